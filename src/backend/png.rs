@@ -1,0 +1,143 @@
+//! The raster backend: tiny-skia draws the display list into a pixmap, and encodes PNG.
+//!
+//! Surfaces are rasterized by [`crate::raster`] (exact, seam-free interiors) into a scratch
+//! pixmap, which is then painted through the surface's anti-aliased silhouette path as a
+//! pattern: interior pixels keep their exact values and only the outline is blended.
+
+use tiny_skia::{
+    FillRule, IntSize, LineCap as SkiaCap, LineJoin, Paint, PathBuilder, Pattern, Pixmap,
+    SpreadMode, StrokeDash, Transform,
+};
+
+use crate::display::{Color, DisplayList, LineCap, Path, PathCommand, Shape, Stroke, Surface};
+use crate::raster::rasterize;
+
+/// The largest image side this backend draws, in pixels.
+pub const MAX_SIDE: u32 = 16_384;
+
+/// Draws `list` at `scale` pixels per canvas unit. `None` when the image would be empty
+/// or larger than [`MAX_SIDE`] on a side (the diagram resolver rejects such sizes first).
+pub fn render(list: &DisplayList, scale: f32) -> Option<Pixmap> {
+    let width = (list.size.x * scale).round();
+    let height = (list.size.y * scale).round();
+    if !(1.0..=MAX_SIDE as f32).contains(&width) || !(1.0..=MAX_SIDE as f32).contains(&height) {
+        return None;
+    }
+    let mut pixmap = Pixmap::new(width as u32, height as u32)?;
+    if let Some(background) = list.background {
+        pixmap.fill(color(background));
+    }
+    let transform = Transform::from_scale(scale, scale);
+    for shape in &list.shapes {
+        match shape {
+            Shape::Surface(surface) => draw_surface(&mut pixmap, surface, scale),
+            Shape::Path(p) => {
+                if let Some(fill) = p.fill {
+                    fill_path(&mut pixmap, &p.path, fill, transform);
+                }
+                if let Some(stroke) = &p.stroke {
+                    stroke_path(&mut pixmap, &p.path, stroke, transform);
+                }
+            }
+            Shape::Text(t) => fill_path(&mut pixmap, &t.outline, t.color, transform),
+        }
+    }
+    Some(pixmap)
+}
+
+/// Draws `list` and encodes it as PNG bytes.
+pub fn encode(list: &DisplayList, scale: f32) -> Option<Vec<u8>> {
+    render(list, scale)?.encode_png().ok()
+}
+
+fn draw_surface(pixmap: &mut Pixmap, surface: &Surface, scale: f32) {
+    let (w, h) = (pixmap.width(), pixmap.height());
+    let mut image = rasterize(surface, w, h, scale);
+    image.dilate();
+    let data: Vec<u8> = image
+        .pixels
+        .iter()
+        .flat_map(|&[r, g, b, _]| [r, g, b, 255])
+        .collect();
+    let Some(size) = IntSize::from_wh(w, h) else {
+        return;
+    };
+    let Some(scratch) = Pixmap::from_vec(data, size) else {
+        return;
+    };
+    let Some(outline) = to_skia_path(&surface.outline())
+        .and_then(|p| p.transform(Transform::from_scale(scale, scale)))
+    else {
+        return;
+    };
+    let pattern = Pattern::new(
+        scratch.as_ref(),
+        SpreadMode::Pad,
+        tiny_skia::FilterQuality::Nearest,
+        1.0,
+        Transform::identity(),
+    );
+    let paint = Paint {
+        shader: pattern,
+        anti_alias: true,
+        ..Paint::default()
+    };
+    pixmap.fill_path(
+        &outline,
+        &paint,
+        FillRule::Winding,
+        Transform::identity(),
+        None,
+    );
+}
+
+fn color(c: Color) -> tiny_skia::Color {
+    tiny_skia::Color::from_rgba8(c.r, c.g, c.b, c.a)
+}
+
+fn solid(c: Color) -> Paint<'static> {
+    let mut paint = Paint::default();
+    paint.set_color(color(c));
+    paint.anti_alias = true;
+    paint
+}
+
+fn fill_path(pixmap: &mut Pixmap, path: &Path, fill: Color, transform: Transform) {
+    if let Some(p) = to_skia_path(path) {
+        pixmap.fill_path(&p, &solid(fill), FillRule::Winding, transform, None);
+    }
+}
+
+fn stroke_path(pixmap: &mut Pixmap, path: &Path, stroke: &Stroke, transform: Transform) {
+    let Some(p) = to_skia_path(path) else { return };
+    let skia_stroke = tiny_skia::Stroke {
+        width: stroke.width,
+        line_cap: match stroke.cap {
+            LineCap::Butt => SkiaCap::Butt,
+            LineCap::Round => SkiaCap::Round,
+        },
+        line_join: LineJoin::Round,
+        dash: if stroke.dash.is_empty() {
+            None
+        } else {
+            StrokeDash::new(stroke.dash.clone(), 0.0)
+        },
+        ..tiny_skia::Stroke::default()
+    };
+    pixmap.stroke_path(&p, &solid(stroke.color), &skia_stroke, transform, None);
+}
+
+/// Converts a display path; `None` for an empty or degenerate path.
+fn to_skia_path(path: &Path) -> Option<tiny_skia::Path> {
+    let mut builder = PathBuilder::new();
+    for command in &path.commands {
+        match *command {
+            PathCommand::MoveTo(p) => builder.move_to(p.x, p.y),
+            PathCommand::LineTo(p) => builder.line_to(p.x, p.y),
+            PathCommand::QuadTo(c, p) => builder.quad_to(c.x, c.y, p.x, p.y),
+            PathCommand::CubicTo(c1, c2, p) => builder.cubic_to(c1.x, c1.y, c2.x, c2.y, p.x, p.y),
+            PathCommand::Close => builder.close(),
+        }
+    }
+    builder.finish()
+}

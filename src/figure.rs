@@ -1,0 +1,259 @@
+//! The immediate-mode description of one figure panel: a resolved, typed scene.
+//!
+//! A [`Figure`] is what a diagram file resolves to and what code builds directly; it holds
+//! no defaults to look up and no references to follow. [`Figure::display_list`] lowers it.
+
+use std::sync::Arc;
+
+use glam::{Vec2, Vec3};
+
+use crate::camera::Camera;
+use crate::display::{Anchor, Color, DisplayList, FontStyle, ShadingMode};
+use crate::geometry::{Mesh, Transform};
+use crate::lighting::{Illumination, Light, Material};
+use crate::shading::{self, ProbeReadout};
+
+/// One lit object.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Object {
+    /// Geometry in object space (shared: panels of a grid reuse one mesh).
+    pub mesh: Arc<Mesh>,
+    /// Placement in the world.
+    pub transform: Transform,
+    /// Reflection coefficients.
+    pub material: Material,
+    /// Where the lighting is evaluated.
+    pub shading: ShadingMode,
+    /// Which formula is evaluated.
+    pub illumination: Illumination,
+}
+
+impl Object {
+    /// A Phong-shaded, Phong-lit object with the default material and no transform.
+    pub fn new(mesh: Mesh) -> Self {
+        Self {
+            mesh: Arc::new(mesh),
+            transform: Transform::default(),
+            material: Material::DEFAULT,
+            shading: ShadingMode::Phong,
+            illumination: Illumination::default(),
+        }
+    }
+
+    /// Sets the material.
+    pub fn material(mut self, material: Material) -> Self {
+        self.material = material;
+        self
+    }
+
+    /// Sets the shading mode.
+    pub fn shading(mut self, shading: ShadingMode) -> Self {
+        self.shading = shading;
+        self
+    }
+
+    /// Sets the illumination formula.
+    pub fn illumination(mut self, illumination: Illumination) -> Self {
+        self.illumination = illumination;
+        self
+    }
+
+    /// Sets the placement.
+    pub fn transform(mut self, transform: Transform) -> Self {
+        self.transform = transform;
+        self
+    }
+}
+
+/// The vectors a probe can draw.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Vector {
+    /// Surface normal.
+    N,
+    /// Towards the light.
+    L,
+    /// Towards the viewer.
+    V,
+    /// Mirror direction of L.
+    R,
+    /// Halfway between L and V.
+    H,
+}
+
+impl Vector {
+    /// All five, in the order they are drawn and listed.
+    pub const ALL: [Vector; 5] = [Vector::N, Vector::L, Vector::V, Vector::R, Vector::H];
+
+    /// The letter used as its label.
+    pub fn letter(self) -> &'static str {
+        match self {
+            Vector::N => "N",
+            Vector::L => "L",
+            Vector::V => "V",
+            Vector::R => "R",
+            Vector::H => "H",
+        }
+    }
+
+    /// Its colour in every figure (Okabe–Ito palette, distinguishable with colour-blindness):
+    /// N blue, L orange, V bluish green, R vermilion, H reddish purple.
+    pub fn color(self) -> Color {
+        match self {
+            Vector::N => Color::rgb(0x00, 0x72, 0xb2),
+            Vector::L => Color::rgb(0xe6, 0x9f, 0x00),
+            Vector::V => Color::rgb(0x00, 0x9e, 0x73),
+            Vector::R => Color::rgb(0xd5, 0x5e, 0x00),
+            Vector::H => Color::rgb(0xcc, 0x79, 0xa7),
+        }
+    }
+}
+
+/// A point of interest on the surface where the model's vectors are drawn.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Probe {
+    /// Screen position (canvas units) of the ray that picks the surface point.
+    pub at: Vec2,
+    /// Which vectors to draw.
+    pub vectors: Vec<Vector>,
+    /// Index of the light whose L, R and H are drawn.
+    pub light: usize,
+    /// Arrow length in world units.
+    pub length: f32,
+}
+
+impl Probe {
+    /// A probe at `at` drawing all five vectors for light 0, arrows 0.6 units long.
+    pub fn new(at: Vec2) -> Self {
+        Self {
+            at,
+            vectors: Vector::ALL.to_vec(),
+            light: 0,
+            length: 0.6,
+        }
+    }
+}
+
+/// A text label placed on the canvas.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Label {
+    /// The text.
+    pub text: String,
+    /// Position of the anchor point.
+    pub at: Vec2,
+    /// Font size in canvas units.
+    pub size: f32,
+    /// Face.
+    pub font: FontStyle,
+    /// Which point of the text sits at `at`.
+    pub anchor: Anchor,
+    /// Colour.
+    pub color: Color,
+}
+
+/// A complete one-panel figure.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Figure {
+    /// Canvas size in canvas units (pixels at scale 1).
+    pub size: Vec2,
+    /// Background; `None` is transparent.
+    pub background: Option<Color>,
+    /// The camera.
+    pub camera: Camera,
+    /// Lights in world space.
+    pub lights: Vec<Light>,
+    /// Objects, all depth-tested together.
+    pub objects: Vec<Object>,
+    /// Probes with vector arrows.
+    pub probes: Vec<Probe>,
+    /// Free text.
+    pub labels: Vec<Label>,
+    /// A title centred at the top.
+    pub title: Option<String>,
+}
+
+impl Figure {
+    /// An empty figure of `width × height` with a white background, the default camera
+    /// and no lights.
+    pub fn new(width: f32, height: f32) -> Self {
+        Self {
+            size: Vec2::new(width, height),
+            background: Some(Color::WHITE),
+            camera: Camera::default(),
+            lights: Vec::new(),
+            objects: Vec::new(),
+            probes: Vec::new(),
+            labels: Vec::new(),
+            title: None,
+        }
+    }
+
+    /// Sets the camera.
+    pub fn camera(mut self, camera: Camera) -> Self {
+        self.camera = camera;
+        self
+    }
+
+    /// Adds a light.
+    pub fn light(mut self, light: Light) -> Self {
+        self.lights.push(light);
+        self
+    }
+
+    /// Adds an object.
+    pub fn object(mut self, object: Object) -> Self {
+        self.objects.push(object);
+        self
+    }
+
+    /// Adds a probe.
+    pub fn probe(mut self, probe: Probe) -> Self {
+        self.probes.push(probe);
+        self
+    }
+
+    /// Adds a label in the math italic face, anchored at its baseline centre.
+    pub fn label(mut self, text: &str, at: Vec2, size: f32) -> Self {
+        self.labels.push(Label {
+            text: text.to_owned(),
+            at,
+            size,
+            font: FontStyle::MathItalic,
+            anchor: Anchor::BaselineCenter,
+            color: Color::BLACK,
+        });
+        self
+    }
+
+    /// Sets the title.
+    pub fn title(mut self, title: &str) -> Self {
+        self.title = Some(title.to_owned());
+        self
+    }
+
+    /// Sets the background (`None` for transparent).
+    pub fn background(mut self, background: Option<Color>) -> Self {
+        self.background = background;
+        self
+    }
+
+    /// Lowers the figure to a display list.
+    pub fn display_list(&self) -> DisplayList {
+        shading::lower(self).display_list
+    }
+
+    /// Lowers the figure and also returns what each probe found.
+    pub fn lower(&self) -> shading::Lowered {
+        shading::lower(self)
+    }
+
+    /// What the probe at screen position `at` would find: the picked point and the full
+    /// lighting explanation there (`None` if the ray misses every object).
+    pub fn probe_at(&self, at: Vec2) -> Option<ProbeReadout> {
+        shading::probe(self, at)
+    }
+
+    /// The point on the screen where a world-space point appears.
+    pub fn world_to_screen(&self, world: Vec3) -> Option<Vec2> {
+        shading::world_to_screen(self, world)
+    }
+}

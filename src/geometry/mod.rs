@@ -1,0 +1,13 @@
+//! Meshes in object space: the generated primitives, normals and transforms.
+//!
+//! Pure data and maths (glam only). File formats live in [`crate::diagram`].
+
+mod mesh;
+mod normals;
+mod primitives;
+mod transform;
+
+pub use mesh::{Mesh, MeshError};
+pub use normals::{NormalWeighting, face_normal, vertex_normals};
+pub use primitives::{cube, cylinder, icosphere, plane, sphere, torus};
+pub use transform::{Transform, normal_matrix};

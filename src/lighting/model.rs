@@ -1,0 +1,256 @@
+//! The reflection model itself, written once: the lecture's `phong()` function, its
+//! Blinn-Phong variant and the two toon forms.
+
+use glam::Vec3;
+
+use super::{Light, LightKind, Material, Rgb};
+
+/// How the specular term measures closeness to the mirror direction.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Reflection {
+    /// `(R·V)^n` with `R = reflect(−L, N)`.
+    #[default]
+    Phong,
+    /// `(N·H)^n` with `H = normalize(L + V)`.
+    BlinnPhong,
+}
+
+/// The formula that turns light terms into a colour.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Illumination {
+    /// Ambient + diffuse + specular, with the given specular form.
+    Phong(Reflection),
+    /// Ambient plus a diffuse term quantized to `levels` bands:
+    /// `ceil(N·L·levels)/levels · kd·Ld`; no specular.
+    ToonBands {
+        /// Number of diffuse bands (at least 1).
+        levels: u32,
+    },
+    /// Two flat colours: `lit` where `N·L > threshold` for some light, `unlit` elsewhere.
+    ToonTwoTone {
+        /// The `N·L` value that separates the two colours.
+        threshold: f32,
+        /// Colour where `N·L` exceeds the threshold.
+        lit: Rgb,
+        /// Colour elsewhere.
+        unlit: Rgb,
+    },
+}
+
+impl Default for Illumination {
+    fn default() -> Self {
+        Self::Phong(Reflection::Phong)
+    }
+}
+
+/// A point being lit, in eye space.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfacePoint {
+    /// Position `p`.
+    pub position: Vec3,
+    /// Unit surface normal `N`.
+    pub normal: Vec3,
+    /// Unit vector `V` from the point towards the viewer.
+    pub to_viewer: Vec3,
+}
+
+/// What one light does at one point: the vectors, the dot products and the three terms.
+///
+/// Vectors that do not exist for a light (L of an ambient light) are zero, and so are the
+/// dot products built from them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LightTerms {
+    /// Unit vector from the point to the light.
+    pub to_light: Vec3,
+    /// Mirror direction of L about N: `reflect(−L, N) = 2(N·L)N − L`.
+    pub reflected: Vec3,
+    /// Half vector `normalize(L + V)`.
+    pub halfway: Vec3,
+    /// `N·L` before clamping (negative: the light is behind the surface).
+    pub n_dot_l: f32,
+    /// `R·V` before clamping.
+    pub r_dot_v: f32,
+    /// `N·H` before clamping.
+    pub n_dot_h: f32,
+    /// Distance attenuation factor (1 for ambient and directional lights).
+    pub attenuation: f32,
+    /// Spot cone factor `max(0, −L·D)^e` inside the cone, 0 outside (1 for non-spots).
+    pub spot: f32,
+    /// `ka·La`.
+    pub ambient: Rgb,
+    /// `kd·Ld·(N·L)·attenuation·spot`, zero unless `N·L > 0`.
+    pub diffuse: Rgb,
+    /// `ks·Ls·max(0, R·V or N·H)^n·attenuation·spot`, zero unless `N·L > 0`.
+    pub specular: Rgb,
+}
+
+impl LightTerms {
+    /// The light's whole contribution before the final clamp.
+    pub fn total(&self) -> Rgb {
+        self.ambient + self.diffuse + self.specular
+    }
+}
+
+/// The terms of one light at one point. This is the only implementation of the model.
+pub fn light_terms(
+    light: &Light,
+    material: &Material,
+    illumination: Illumination,
+    point: &SurfacePoint,
+) -> LightTerms {
+    let n = point.normal;
+    let v = point.to_viewer;
+    let (to_light, distance_factor, spot) = match light.kind {
+        LightKind::Ambient => (Vec3::ZERO, 1.0, 1.0),
+        LightKind::Directional { direction } => (-direction, 1.0, 1.0),
+        LightKind::Point { position } => {
+            let d = position - point.position;
+            let distance = d.length();
+            (
+                d.normalize_or_zero(),
+                light.attenuation.factor(distance),
+                1.0,
+            )
+        }
+        LightKind::Spot {
+            position,
+            direction,
+            exponent,
+            cos_cutoff,
+        } => {
+            let d = position - point.position;
+            let distance = d.length();
+            let l = d.normalize_or_zero();
+            let cos_phi = (-l).dot(direction);
+            let spot = if cos_phi >= cos_cutoff {
+                cos_phi.max(0.0).powf(exponent)
+            } else {
+                0.0
+            };
+            (l, light.attenuation.factor(distance), spot)
+        }
+    };
+    let n_dot_l = n.dot(to_light);
+    let reflected = 2.0 * n_dot_l * n - to_light;
+    let halfway = (to_light + v).normalize_or_zero();
+    let r_dot_v = reflected.dot(v);
+    let n_dot_h = n.dot(halfway);
+    let ambient = material.ambient * light.ambient;
+    let falloff = distance_factor * spot;
+    let (diffuse, specular) = match illumination {
+        Illumination::Phong(reflection) if n_dot_l > 0.0 && falloff > 0.0 => {
+            let closeness = match reflection {
+                Reflection::Phong => r_dot_v,
+                Reflection::BlinnPhong => n_dot_h,
+            };
+            let highlight = closeness.max(0.0).powf(material.shininess);
+            (
+                material.diffuse * light.diffuse * (n_dot_l * falloff),
+                material.specular * light.specular * (highlight * falloff),
+            )
+        }
+        Illumination::ToonBands { levels } => {
+            let levels = levels.max(1) as f32;
+            let band = (n_dot_l.max(0.0) * levels).ceil() / levels;
+            (
+                material.diffuse * light.diffuse * (band * falloff),
+                Rgb::ZERO,
+            )
+        }
+        Illumination::Phong(_) | Illumination::ToonTwoTone { .. } => (Rgb::ZERO, Rgb::ZERO),
+    };
+    LightTerms {
+        to_light,
+        reflected,
+        halfway,
+        n_dot_l,
+        r_dot_v,
+        n_dot_h,
+        attenuation: distance_factor,
+        spot,
+        ambient,
+        diffuse,
+        specular,
+    }
+}
+
+/// The colour at a point: the sum over lights, clamped to [0, 1] per channel.
+pub fn shade(
+    material: &Material,
+    lights: &[Light],
+    illumination: Illumination,
+    point: &SurfacePoint,
+) -> Rgb {
+    let mut sum = Rgb::ZERO;
+    let mut any_lit = false;
+    for light in lights {
+        let terms = light_terms(light, material, illumination, point);
+        sum += terms.total();
+        any_lit |= is_lit_for_two_tone(light, &terms, illumination);
+    }
+    finish(sum, any_lit, illumination)
+}
+
+/// Everything [`shade`] computed at a point, for arrows, readouts and tests.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Explanation {
+    /// The point that was lit.
+    pub point: SurfacePoint,
+    /// The terms of each light, in the order of the lights given.
+    pub lights: Vec<LightTerms>,
+    /// The sum of all terms before clamping.
+    pub unclamped: Rgb,
+    /// The final colour, identical to what [`shade`] returns for the same inputs.
+    pub color: Rgb,
+}
+
+/// The same evaluation as [`shade`], keeping every intermediate value.
+pub fn explain(
+    material: &Material,
+    lights: &[Light],
+    illumination: Illumination,
+    point: &SurfacePoint,
+) -> Explanation {
+    let terms: Vec<LightTerms> = lights
+        .iter()
+        .map(|light| light_terms(light, material, illumination, point))
+        .collect();
+    let unclamped = terms.iter().map(LightTerms::total).sum();
+    let any_lit = lights
+        .iter()
+        .zip(&terms)
+        .any(|(light, t)| is_lit_for_two_tone(light, t, illumination));
+    Explanation {
+        point: *point,
+        color: finish(unclamped, any_lit, illumination),
+        lights: terms,
+        unclamped,
+    }
+}
+
+fn is_lit_for_two_tone(light: &Light, terms: &LightTerms, illumination: Illumination) -> bool {
+    match illumination {
+        Illumination::ToonTwoTone { threshold, .. } => {
+            !matches!(light.kind, LightKind::Ambient)
+                && terms.n_dot_l > threshold
+                && terms.attenuation * terms.spot > 0.0
+        }
+        _ => false,
+    }
+}
+
+fn finish(sum: Rgb, any_lit: bool, illumination: Illumination) -> Rgb {
+    match illumination {
+        Illumination::ToonTwoTone { lit, unlit, .. } => {
+            if any_lit { lit } else { unlit }.clamp(Rgb::ZERO, Rgb::ONE)
+        }
+        _ => sum.clamp(Rgb::ZERO, Rgb::ONE),
+    }
+}
+
+/// The 8-bit value of a clamped colour, `round(255·c)` per channel, as OpenGL writes it.
+/// NaN channels become 0.
+pub fn to_rgb8(color: Rgb) -> [u8; 3] {
+    let q = |c: f32| (c.clamp(0.0, 1.0) * 255.0).round() as u8;
+    [q(color.x), q(color.y), q(color.z)]
+}

@@ -1,0 +1,93 @@
+//! Homogeneous clipping of triangles against the near and far planes and a guard band.
+//!
+//! Clipping happens in clip space, before the perspective divide, where attributes are
+//! still linear along edges. The guard band (twice the view volume in x and y) keeps
+//! screen coordinates small enough for the rasterizer's fixed-point arithmetic while
+//! leaving triangles that merely overlap the border unclipped.
+
+use glam::{Vec3, Vec4};
+
+/// Half-width of the guard band in NDC units: |x|, |y| ≤ GUARD·w survive.
+const GUARD: f32 = 2.0;
+
+/// A polygon corner during clipping: its clip position and eye-space attributes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ClipVertex {
+    /// Clip-space position.
+    pub clip: Vec4,
+    /// Eye-space position.
+    pub eye: Vec3,
+    /// Eye-space normal (not yet re-normalized after interpolation).
+    pub normal: Vec3,
+    /// Lit colour for Gouraud.
+    pub color: Vec3,
+}
+
+impl ClipVertex {
+    fn lerp(&self, other: &Self, t: f32) -> Self {
+        Self {
+            clip: self.clip.lerp(other.clip, t),
+            eye: self.eye.lerp(other.eye, t),
+            normal: self.normal.lerp(other.normal, t),
+            color: self.color.lerp(other.color, t),
+        }
+    }
+}
+
+/// Signed distances to the six planes; a vertex is inside where all are ≥ 0.
+fn distances(c: Vec4) -> [f32; 6] {
+    [
+        c.z + c.w,
+        c.w - c.z,
+        GUARD * c.w - c.x,
+        GUARD * c.w + c.x,
+        GUARD * c.w - c.y,
+        GUARD * c.w + c.y,
+    ]
+}
+
+/// Whether every corner is inside every plane (the common case: no clipping needed).
+pub fn is_inside(corners: &[Vec4; 3]) -> bool {
+    corners
+        .iter()
+        .all(|&c| distances(c).iter().all(|&d| d >= 0.0))
+}
+
+/// Whether all corners are outside one plane (the triangle cannot be visible).
+pub fn is_outside(corners: &[Vec4; 3]) -> bool {
+    (0..6).any(|plane| corners.iter().all(|&c| distances(c)[plane] < 0.0))
+}
+
+/// Clips a convex polygon against all six planes (Sutherland–Hodgman). The intersection
+/// point of an edge is always computed from its endpoints in a fixed order, so the two
+/// triangles sharing an edge get bit-identical new vertices (no cracks).
+pub fn clip_polygon(mut polygon: Vec<ClipVertex>) -> Vec<ClipVertex> {
+    for plane in 0..6 {
+        if polygon.is_empty() {
+            break;
+        }
+        let mut out = Vec::with_capacity(polygon.len() + 2);
+        for i in 0..polygon.len() {
+            let a = &polygon[i];
+            let b = &polygon[(i + 1) % polygon.len()];
+            let (da, db) = (distances(a.clip)[plane], distances(b.clip)[plane]);
+            if da >= 0.0 {
+                out.push(*a);
+            }
+            if (da >= 0.0) != (db >= 0.0) {
+                out.push(intersect(a, da, b, db));
+            }
+        }
+        polygon = out;
+    }
+    polygon
+}
+
+fn intersect(a: &ClipVertex, da: f32, b: &ClipVertex, db: f32) -> ClipVertex {
+    let key = |v: &ClipVertex| v.clip.to_array().map(f32::to_bits);
+    if key(a) <= key(b) {
+        a.lerp(b, da / (da - db))
+    } else {
+        b.lerp(a, db / (db - da))
+    }
+}

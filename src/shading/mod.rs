@@ -1,0 +1,366 @@
+//! Lowering: a [`Figure`] becomes a [`DisplayList`].
+//!
+//! Per object: model-view transform (normals by the normal matrix), lighting at vertices
+//! and faces where the shading mode needs it, clipping in clip space, projection to the
+//! canvas and back-face culling. All objects of a figure go into one [`Surface`] so that
+//! they hide each other per pixel. Probes, labels and the title are lowered to vector
+//! shapes on top.
+
+mod clip;
+mod overlay;
+
+use glam::{Mat3, Vec2, Vec3, Vec4};
+
+use crate::camera::Viewport;
+use crate::display::{
+    Anchor, Color, DisplayList, FontStyle, ShadingMode, Shape, Surface, SurfaceObject,
+    SurfaceTriangle, SurfaceVertex, TextShape,
+};
+use crate::figure::{Figure, Object};
+use crate::geometry::normal_matrix;
+use crate::lighting::{Explanation, Light, Rgb, SurfacePoint, explain};
+use crate::triangulate::triangulate_polygon;
+
+use clip::ClipVertex;
+
+pub use overlay::{arrow, probe_shapes};
+
+/// The result of lowering: the display list and what each probe found.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Lowered {
+    /// What to draw.
+    pub display_list: DisplayList,
+    /// One entry per probe of the figure, `None` where its ray missed every object.
+    pub probes: Vec<Option<ProbeReadout>>,
+}
+
+/// What a probe found on the surface.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ProbeReadout {
+    /// Index of the object hit.
+    pub object: usize,
+    /// Screen position of the picked point.
+    pub screen: Vec2,
+    /// The lighting model evaluated where (and with the normal) the shading mode
+    /// evaluates it: the face centroid for flat shading, the picked point otherwise.
+    pub explanation: Explanation,
+    /// The colour the pixel shows: for Gouraud shading the interpolated vertex colours,
+    /// which differ from `explanation.color` (that difference is the lesson).
+    pub displayed: Rgb,
+    /// The picked point on the surface, in eye space, with its shading normal; arrows
+    /// start here.
+    pub point: SurfacePoint,
+}
+
+/// Lowers a figure (see the module docs).
+pub fn lower(figure: &Figure) -> Lowered {
+    let viewport = Viewport::new(&figure.camera, figure.size);
+    let surface = build_surface(figure, &viewport);
+    let mut list = DisplayList::new(figure.size, figure.background);
+    let probes: Vec<Option<ProbeReadout>> =
+        figure.probes.iter().map(|p| pick(&surface, p.at)).collect();
+    let has_triangles = !surface.triangles.is_empty();
+    let lights = figure.lights.clone();
+    if has_triangles {
+        list.push(Shape::Surface(Box::new(surface)));
+    }
+    for (probe, readout) in figure.probes.iter().zip(&probes) {
+        if let Some(readout) = readout {
+            list.shapes
+                .extend(probe_shapes(probe, readout, &viewport, &lights));
+        }
+    }
+    for label in &figure.labels {
+        list.push(Shape::Text(TextShape::new(
+            &label.text,
+            label.font,
+            label.size,
+            label.color,
+            label.at,
+            label.anchor,
+        )));
+    }
+    if let Some(title) = &figure.title {
+        let size = (figure.size.y * 0.05).clamp(12.0, 24.0);
+        list.push(Shape::Text(TextShape::new(
+            title,
+            FontStyle::SansBold,
+            size,
+            Color::rgb(0x22, 0x22, 0x22),
+            Vec2::new(figure.size.x * 0.5, size * 1.5),
+            Anchor::BaselineCenter,
+        )));
+    }
+    Lowered {
+        display_list: list,
+        probes,
+    }
+}
+
+/// What a probe at screen position `at` finds (see [`ProbeReadout`]).
+pub fn probe(figure: &Figure, at: Vec2) -> Option<ProbeReadout> {
+    let viewport = Viewport::new(&figure.camera, figure.size);
+    pick(&build_surface(figure, &viewport), at)
+}
+
+/// Where a world-space point lands on the canvas, if it is in front of the camera.
+pub fn world_to_screen(figure: &Figure, world: Vec3) -> Option<Vec2> {
+    let viewport = Viewport::new(&figure.camera, figure.size);
+    let clip = viewport.projection * viewport.view * world.extend(1.0);
+    (clip.w > 0.0).then(|| viewport.clip_to_screen(clip).0)
+}
+
+/// Builds the depth-tested surface of all objects.
+pub fn build_surface(figure: &Figure, viewport: &Viewport) -> Surface {
+    let mut surface = Surface {
+        lights: figure
+            .lights
+            .iter()
+            .map(|l| l.to_eye(viewport.view))
+            .collect(),
+        orthographic: figure.camera.is_orthographic(),
+        ..Surface::default()
+    };
+    for object in &figure.objects {
+        add_object(&mut surface, object, viewport);
+    }
+    surface
+}
+
+fn add_object(surface: &mut Surface, object: &Object, viewport: &Viewport) {
+    let model_view = viewport.view * object.transform.matrix();
+    let Some(normal_m) = normal_matrix(model_view) else {
+        return;
+    };
+    let index = surface.objects.len() as u32;
+    let settings = SurfaceObject {
+        material: object.material,
+        illumination: object.illumination,
+        shading: object.shading,
+    };
+    surface.objects.push(settings);
+    let mesh = &object.mesh;
+    let eye: Vec<Vec3> = mesh
+        .positions
+        .iter()
+        .map(|&p| model_view.transform_point3(p))
+        .collect();
+    let normals: Vec<Vec3> = mesh
+        .normals
+        .iter()
+        .map(|&n| (normal_m * n).normalize_or(Vec3::Z))
+        .collect();
+    let lights = &surface.lights;
+    let colors: Vec<Rgb> = if object.shading == ShadingMode::Gouraud {
+        eye.iter()
+            .zip(&normals)
+            .map(|(&p, &n)| surface_color(surface, &settings, lights, p, n))
+            .collect()
+    } else {
+        vec![Rgb::ZERO; eye.len()]
+    };
+    let faces = face_frames(mesh, &eye, normal_m);
+    let face_colors: Vec<Rgb> = if object.shading == ShadingMode::Flat {
+        faces
+            .iter()
+            .map(|f| surface_color(surface, &settings, lights, f.centroid, f.normal))
+            .collect()
+    } else {
+        vec![Rgb::ZERO; faces.len()]
+    };
+    let clip: Vec<Vec4> = eye
+        .iter()
+        .map(|&p| viewport.projection * p.extend(1.0))
+        .collect();
+    let base = surface.vertices.len() as u32;
+    surface
+        .vertices
+        .extend(eye.iter().zip(&normals).zip(&colors).zip(&clip).map(
+            |(((&p, &n), &color), &c)| {
+                let (screen, depth) = if c.w > 0.0 {
+                    viewport.clip_to_screen(c)
+                } else {
+                    (Vec2::ZERO, 0.0)
+                };
+                SurfaceVertex {
+                    screen,
+                    depth,
+                    inv_w: 1.0 / c.w,
+                    eye_position: p,
+                    eye_normal: n,
+                    color,
+                }
+            },
+        ));
+    for (t, &face) in mesh.triangles.iter().zip(&mesh.triangle_faces) {
+        let frame = &faces[face as usize];
+        let make = |vertices: [u32; 3]| SurfaceTriangle {
+            vertices,
+            object: index,
+            face_normal: frame.normal,
+            face_centroid: frame.centroid,
+            face_color: face_colors[face as usize],
+        };
+        let corners = t.map(|i| clip[i as usize]);
+        if clip::is_outside(&corners) {
+            continue;
+        }
+        if clip::is_inside(&corners) {
+            push_front_facing(surface, make(t.map(|i| base + i)));
+            continue;
+        }
+        let polygon: Vec<ClipVertex> = t
+            .iter()
+            .map(|&i| {
+                let i = i as usize;
+                ClipVertex {
+                    clip: clip[i],
+                    eye: eye[i],
+                    normal: normals[i],
+                    color: colors[i],
+                }
+            })
+            .collect();
+        let clipped = clip::clip_polygon(polygon);
+        if clipped.len() < 3 {
+            continue;
+        }
+        let first = surface.vertices.len() as u32;
+        for v in &clipped {
+            let (screen, depth) = viewport.clip_to_screen(v.clip);
+            surface.vertices.push(SurfaceVertex {
+                screen,
+                depth,
+                inv_w: 1.0 / v.clip.w,
+                eye_position: v.eye,
+                eye_normal: v.normal.normalize_or(frame.normal),
+                color: v.color,
+            });
+        }
+        let screen: Vec<Vec2> = clipped
+            .iter()
+            .map(|v| viewport.clip_to_screen(v.clip).0)
+            .collect();
+        for [a, b, c] in triangulate_polygon(&screen) {
+            push_front_facing(surface, make([a, b, c].map(|k| first + k as u32)));
+        }
+    }
+}
+
+/// Keeps a triangle if it faces the camera, ordering it so its signed area is positive.
+/// Front faces are counter-clockwise in NDC (y up), so negative in canvas space (y down).
+fn push_front_facing(surface: &mut Surface, mut triangle: SurfaceTriangle) {
+    let area = surface.signed_area(&triangle);
+    if area < 0.0 {
+        triangle.vertices.swap(1, 2);
+        surface.triangles.push(triangle);
+    }
+}
+
+fn surface_color(
+    surface: &Surface,
+    object: &SurfaceObject,
+    lights: &[Light],
+    p: Vec3,
+    n: Vec3,
+) -> Rgb {
+    let point = SurfacePoint {
+        position: p,
+        normal: n,
+        to_viewer: surface.to_viewer(p),
+    };
+    crate::lighting::shade(&object.material, lights, object.illumination, &point)
+}
+
+struct FaceFrame {
+    centroid: Vec3,
+    normal: Vec3,
+}
+
+/// Eye-space centroid (area-weighted over the face's triangles) and unit normal of every
+/// face. A face with zero area falls back to its mean vertex normal.
+fn face_frames(mesh: &crate::geometry::Mesh, eye: &[Vec3], normal_m: Mat3) -> Vec<FaceFrame> {
+    let count = mesh.face_count() as usize;
+    let mut area_normal = vec![Vec3::ZERO; count];
+    let mut weighted_centroid = vec![Vec3::ZERO; count];
+    let mut area = vec![0.0f32; count];
+    let mut vertex_normal_sum = vec![Vec3::ZERO; count];
+    for (t, &face) in mesh.triangles.iter().zip(&mesh.triangle_faces) {
+        let [a, b, c] = t.map(|i| eye[i as usize]);
+        let cross = (b - a).cross(c - a);
+        let f = face as usize;
+        area_normal[f] += cross;
+        area[f] += cross.length();
+        weighted_centroid[f] += (a + b + c) / 3.0 * cross.length();
+        vertex_normal_sum[f] += t
+            .iter()
+            .map(|&i| normal_m * mesh.normals[i as usize])
+            .sum::<Vec3>();
+    }
+    (0..count)
+        .map(|f| FaceFrame {
+            centroid: if area[f] > 0.0 {
+                weighted_centroid[f] / area[f]
+            } else {
+                Vec3::ZERO
+            },
+            normal: area_normal[f]
+                .try_normalize()
+                .or_else(|| vertex_normal_sum[f].try_normalize())
+                .unwrap_or(Vec3::Z),
+        })
+        .collect()
+}
+
+/// The nearest surface point under a screen position: the triangle that covers it with
+/// the smallest depth, exactly as the depth buffer decides.
+fn pick(surface: &Surface, at: Vec2) -> Option<ProbeReadout> {
+    let mut best: Option<(f32, usize, Vec3)> = None;
+    for (index, triangle) in surface.triangles.iter().enumerate() {
+        let [a, b, c] = triangle.vertices.map(|i| &surface.vertices[i as usize]);
+        let area = surface.signed_area(triangle);
+        let w0 = (c.screen - b.screen).perp_dot(at - b.screen) / area;
+        let w1 = (a.screen - c.screen).perp_dot(at - c.screen) / area;
+        let w2 = 1.0 - w0 - w1;
+        if w0 < 0.0 || w1 < 0.0 || w2 < 0.0 {
+            continue;
+        }
+        let depth = w0 * a.depth + w1 * b.depth + w2 * c.depth;
+        if best.is_none_or(|(d, _, _)| depth < d) {
+            best = Some((depth, index, Vec3::new(w0, w1, w2)));
+        }
+    }
+    let (_, index, screen_bary) = best?;
+    let triangle = &surface.triangles[index];
+    let bary = surface.perspective_correct(triangle, screen_bary);
+    let object = &surface.objects[triangle.object as usize];
+    let picked = surface.interpolate(triangle, bary);
+    let point = match object.shading {
+        ShadingMode::Flat => SurfacePoint {
+            normal: triangle.face_normal,
+            ..picked
+        },
+        ShadingMode::Gouraud | ShadingMode::Phong => picked,
+    };
+    let evaluated = match object.shading {
+        ShadingMode::Flat => SurfacePoint {
+            position: triangle.face_centroid,
+            normal: triangle.face_normal,
+            to_viewer: surface.to_viewer(triangle.face_centroid),
+        },
+        ShadingMode::Gouraud | ShadingMode::Phong => picked,
+    };
+    let explanation = explain(
+        &object.material,
+        &surface.lights,
+        object.illumination,
+        &evaluated,
+    );
+    Some(ProbeReadout {
+        object: triangle.object as usize,
+        screen: at,
+        displayed: surface.color_at(triangle, bary),
+        explanation,
+        point,
+    })
+}
