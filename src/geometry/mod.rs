@@ -5,9 +5,11 @@
 mod mesh;
 mod normals;
 mod primitives;
+mod teapot;
 mod transform;
 
 pub use mesh::{Mesh, MeshError};
 pub use normals::{NormalWeighting, face_normal, vertex_normals};
 pub use primitives::{cube, cylinder, icosphere, plane, sphere, torus};
+pub use teapot::teapot;
 pub use transform::{Transform, normal_matrix};
