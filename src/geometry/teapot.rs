@@ -4,7 +4,7 @@
 //! the four unused ones near the lid tip are kept so the indices match the published file;
 //! the bottom is Frank Crow's later addition). The data is z-up; [`teapot`] turns it y-up.
 
-use glam::{DVec3, Vec3};
+use glam::DVec3;
 
 use super::Mesh;
 
@@ -297,6 +297,7 @@ fn normal(control: &[[DVec3; 4]; 4], u: f64, v: f64) -> DVec3 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use glam::Vec3;
 
     #[test]
     fn the_data_has_32_patches_over_306_control_points() {
