@@ -41,6 +41,7 @@ pub mod display;
 pub mod figure;
 pub mod geometry;
 pub mod lighting;
+pub mod obj;
 pub mod raster;
 pub mod shading;
 pub mod triangulate;
