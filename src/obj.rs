@@ -57,7 +57,6 @@ pub fn parse_obj(source: &str, weighting: NormalWeighting) -> Result<Mesh, ObjEr
         triangulate: false,
         ignore_points: true,
         ignore_lines: true,
-        ..Default::default()
     };
     let (models, _materials) = tobj::load_obj_buf(&mut scan.cleaned.as_bytes(), &options, |_| {
         Err(tobj::LoadError::OpenFileFailed)
