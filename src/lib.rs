@@ -37,6 +37,7 @@
 
 pub mod backend;
 pub mod camera;
+pub mod diagram;
 pub mod display;
 pub mod figure;
 pub mod geometry;

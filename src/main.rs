@@ -1,1 +1,170 @@
-fn main() {}
+//! The `shadelab` command: render diagram files to figures, list materials, run the app.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+use shadelab::diagram::{self, Diagnostic};
+use shadelab::lighting::PRESETS;
+
+/// Correctly lit shading and illumination figures for teaching.
+#[derive(Parser)]
+#[command(version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Render diagram files (or folders of them) to figures.
+    Render(RenderArgs),
+    /// Print the material preset table.
+    Materials,
+}
+
+#[derive(clap::Args)]
+struct RenderArgs {
+    /// Diagram files or folders (default: `diagrams/`).
+    paths: Vec<PathBuf>,
+    /// Output folder.
+    #[arg(short, long, default_value = "figures")]
+    output: PathBuf,
+    /// Pixels per canvas unit for PNG output (2 for @2x slides).
+    #[arg(long, default_value_t = 1.0)]
+    scale: f32,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.command {
+        Some(Command::Materials) => {
+            print_materials();
+            ExitCode::SUCCESS
+        }
+        Some(Command::Render(args)) => render(args),
+        None => render(RenderArgs {
+            paths: Vec::new(),
+            output: "figures".into(),
+            scale: 1.0,
+        }),
+    }
+}
+
+fn print_materials() {
+    println!(
+        "{:<15} {:<26} {:<26} {:<26} {:>9}",
+        "name", "ambient (ka)", "diffuse (kd)", "specular (ks)", "shininess"
+    );
+    let triple = |v: glam::Vec3| format!("{:.6} {:.6} {:.6}", v.x, v.y, v.z);
+    for preset in PRESETS {
+        let m = preset.material;
+        println!(
+            "{:<15} {:<26} {:<26} {:<26} {:>9.3}",
+            preset.name,
+            triple(m.ambient),
+            triple(m.diffuse),
+            triple(m.specular),
+            m.shininess
+        );
+    }
+}
+
+fn render(args: RenderArgs) -> ExitCode {
+    if !(args.scale.is_finite() && args.scale > 0.0 && args.scale <= 8.0) {
+        eprintln!(
+            "error: --scale must be more than 0 and at most 8 (got {})",
+            args.scale
+        );
+        return ExitCode::FAILURE;
+    }
+    let inputs = if args.paths.is_empty() {
+        vec![PathBuf::from("diagrams")]
+    } else {
+        args.paths
+    };
+    let files = match collect_diagrams(&inputs) {
+        Ok(files) => files,
+        Err(e) => {
+            eprintln!("{e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    if let Err(e) = std::fs::create_dir_all(&args.output) {
+        eprintln!(
+            "error: cannot create output folder `{}`: {e}",
+            args.output.display()
+        );
+        return ExitCode::FAILURE;
+    }
+    let mut failures = 0;
+    for file in &files {
+        match render_file(file, &args.output, args.scale) {
+            Ok(written) => {
+                for path in written {
+                    println!("wrote {}", path.display());
+                }
+            }
+            Err(e) => {
+                eprintln!("{e}\n");
+                failures += 1;
+            }
+        }
+    }
+    if failures > 0 {
+        eprintln!("error: {failures} of {} diagrams failed", files.len());
+        ExitCode::FAILURE
+    } else {
+        ExitCode::SUCCESS
+    }
+}
+
+/// Expands folders into the `.toml` files they contain, sorted by name.
+fn collect_diagrams(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, Diagnostic> {
+    let mut files = Vec::new();
+    for input in inputs {
+        if input.is_dir() {
+            let entries = std::fs::read_dir(input)
+                .map_err(|e| Diagnostic::whole_file(input, format!("cannot read folder: {e}")))?;
+            let mut found: Vec<PathBuf> = entries
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+                .collect();
+            found.sort();
+            files.extend(found);
+        } else if input.exists() {
+            files.push(input.clone());
+        } else {
+            return Err(Diagnostic::whole_file(input, "no such file or folder"));
+        }
+    }
+    Ok(files)
+}
+
+fn render_file(file: &Path, output: &Path, scale: f32) -> Result<Vec<PathBuf>, Diagnostic> {
+    let figure = diagram::load(file)?;
+    let list = figure.display_list();
+    let stem = file.file_stem().unwrap_or_default();
+    let target = output.join(stem).with_extension("png");
+    let bytes = shadelab::backend::png::encode(&list, scale).ok_or_else(|| {
+        Diagnostic::whole_file(
+            file,
+            format!("the image at scale {scale} is too large to draw"),
+        )
+    })?;
+    write_atomically(&target, &bytes)
+        .map_err(|e| Diagnostic::whole_file(&target, format!("cannot write: {e}")))?;
+    Ok(vec![target])
+}
+
+/// Writes through a temporary file in the same folder and renames it into place, so an
+/// interrupted run never leaves a half-written figure.
+fn write_atomically(target: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let name = target.file_name().unwrap_or_default().to_string_lossy();
+    let temporary = target.with_file_name(format!(".{name}.partial"));
+    std::fs::write(&temporary, bytes)?;
+    std::fs::rename(&temporary, target).inspect_err(|_| {
+        let _ = std::fs::remove_file(&temporary);
+    })
+}

@@ -84,25 +84,64 @@ pub fn probe_shapes(
     let origin = readout.point.position;
     let (start, _) = viewport.eye_to_screen(origin);
     let light = probe.light.min(lights.len().saturating_sub(1));
+    let mut placed: Vec<(Vec2, f32)> = vec![(start, 6.0)];
+    let mut labels = Vec::new();
     for &vector in &probe.vectors {
         let Some(dir) = vector_direction(vector, readout, light) else {
             continue;
         };
         let tip_eye = origin + dir * probe.length;
-        if tip_eye.z >= 0.0 {
-            continue;
-        }
-        let (tip, _) = viewport.eye_to_screen(tip_eye);
-        shapes.extend(arrow(start, tip, vector.color(), ARROW_WIDTH));
-        let out = (tip - start).try_normalize().unwrap_or(Vec2::NEG_Y);
-        shapes.push(Shape::Text(TextShape::new(
+        let (tip, _) = if tip_eye.z < 0.0 {
+            viewport.eye_to_screen(tip_eye)
+        } else {
+            (start, 0.0)
+        };
+        let color = vector.color();
+        let out = if (tip - start).length() < MIN_ARROW {
+            // The vector points (almost) straight at the viewer: draw the "out of the
+            // page" symbol, a ring with a dot, as in printed diagrams.
+            let ring = Path::circle(start, 9.0);
+            shapes.push(Shape::Path(PathShape {
+                path: ring,
+                fill: None,
+                stroke: Some(Stroke::new(2.0, color)),
+            }));
+            shapes.push(Shape::Path(PathShape {
+                path: Path::circle(start, 2.5),
+                fill: Some(color),
+                stroke: None,
+            }));
+            placed.push((start, 11.0));
+            Vec2::new(-1.0, 1.0).normalize()
+        } else {
+            shapes.extend(arrow(start, tip, color, ARROW_WIDTH));
+            let steps = ((tip - start).length() / 8.0).ceil() as usize;
+            placed.extend((1..=steps).map(|k| (start.lerp(tip, k as f32 / steps as f32), 3.0)));
+            (tip - start).normalize()
+        };
+        let anchor = if (tip - start).length() < MIN_ARROW {
+            start + out * 9.0
+        } else {
+            tip
+        };
+        labels.push((vector, anchor, out));
+    }
+    for (vector, anchor, out) in labels {
+        let position = place_label(anchor, out, &mut placed);
+        let text = TextShape::new(
             vector.letter(),
             FontStyle::MathItalic,
             LABEL_SIZE,
             vector.color(),
-            tip + out * (LABEL_SIZE * 0.6),
+            position,
             Anchor::Center,
-        )));
+        );
+        shapes.push(Shape::Path(PathShape {
+            path: text.outline.clone(),
+            fill: None,
+            stroke: Some(Stroke::new(3.0, Color::WHITE.with_alpha(220))),
+        }));
+        shapes.push(Shape::Text(text));
     }
     shapes.push(Shape::Path(PathShape {
         path: Path::circle(start, 3.5),
@@ -110,4 +149,35 @@ pub fn probe_shapes(
         stroke: Some(Stroke::new(1.5, Color::WHITE)),
     }));
     shapes
+}
+
+/// Projected arrows shorter than this (canvas units) are drawn as pointing at the viewer.
+const MIN_ARROW: f32 = 10.0;
+
+/// A label position beyond `anchor` in direction `out`, turned away from labels and arrow
+/// tips already placed so that letters do not overlap. `placed` holds discs (centre,
+/// radius) to avoid; the chosen label's disc is added.
+fn place_label(anchor: Vec2, out: Vec2, placed: &mut Vec<(Vec2, f32)>) -> Vec2 {
+    let radius = LABEL_SIZE * 0.45;
+    let distance = LABEL_SIZE * 0.75;
+    let turns = [0.0f32, 0.5, -0.5, 1.0, -1.0, 1.6, -1.6, 2.3, -2.3, 3.1];
+    let candidates = turns
+        .iter()
+        .map(|&a| anchor + Vec2::from_angle(a).rotate(out) * distance);
+    let clearance = |p: Vec2| {
+        placed
+            .iter()
+            .map(|&(c, r)| (p - c).length() - r - radius)
+            .fold(f32::INFINITY, f32::min)
+    };
+    let best = candidates
+        .clone()
+        .find(|&p| clearance(p) >= 0.0)
+        .unwrap_or_else(|| {
+            candidates
+                .max_by(|a, b| clearance(*a).total_cmp(&clearance(*b)))
+                .unwrap_or(anchor)
+        });
+    placed.push((best, radius));
+    best
 }

@@ -1,0 +1,674 @@
+//! Resolution: a checked [`Diagram`] document becomes a [`Figure`].
+//!
+//! Every value is validated here (finite, in range, present where its type needs it), so
+//! that lowering and rendering cannot fail. Errors carry the key path of the offending
+//! value; [`super`] turns the path into a line and column.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use glam::{Vec2, Vec3};
+
+use super::format::*;
+use crate::camera::{Camera, Projection};
+use crate::display::{Anchor, Color, FontStyle, ShadingMode};
+use crate::figure::{Figure, Label, Object, Probe, Vector};
+use crate::geometry::{self, Mesh, NormalWeighting, Transform};
+use crate::lighting::{Attenuation, Illumination, Light, LightKind, Material, PRESETS, Reflection};
+
+/// One step of a key path: a table key or an array index.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Key {
+    /// A table key.
+    Name(&'static str),
+    /// An array element.
+    Index(usize),
+}
+
+/// A resolution error: where (key path) and what.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ResolveError {
+    /// Path of the offending value from the document root.
+    pub path: Vec<Key>,
+    /// What is wrong.
+    pub message: String,
+    /// For errors inside a referenced file (OBJ): that file, and the 1-based line and
+    /// column there, plus the file's text for the snippet.
+    pub external: Option<External>,
+}
+
+/// A position inside a file the diagram refers to.
+#[derive(Clone, Debug, PartialEq)]
+pub struct External {
+    /// The referenced file.
+    pub path: std::path::PathBuf,
+    /// Its text.
+    pub source: String,
+    /// 1-based line.
+    pub line: usize,
+    /// 1-based column.
+    pub column: usize,
+}
+
+type Result<T> = std::result::Result<T, ResolveError>;
+
+/// Loads files referenced by a diagram (OBJ meshes). The CLI reads from disk; the app
+/// and tests can supply files from memory.
+pub trait FileSource {
+    /// The text of the file at `path`, or a message saying why it cannot be read.
+    fn read(&self, path: &Path) -> std::result::Result<String, String>;
+}
+
+/// Reads referenced files from the file system.
+pub struct Disk;
+
+impl FileSource for Disk {
+    fn read(&self, path: &Path) -> std::result::Result<String, String> {
+        std::fs::read_to_string(path).map_err(|e| e.to_string())
+    }
+}
+
+/// Largest canvas side accepted, in canvas units.
+pub const MAX_CANVAS: f64 = 8192.0;
+/// Largest number of triangles per object.
+pub const MAX_TRIANGLES: usize = 4_000_000;
+
+struct Resolver<'a> {
+    base_dir: &'a Path,
+    files: &'a dyn FileSource,
+    path: Vec<Key>,
+}
+
+/// Resolves `diagram`; OBJ paths are relative to `base_dir` and read through `files`.
+pub fn resolve(diagram: &Diagram, base_dir: &Path, files: &dyn FileSource) -> Result<Figure> {
+    Resolver {
+        base_dir,
+        files,
+        path: Vec::new(),
+    }
+    .diagram(diagram)
+}
+
+impl Resolver<'_> {
+    fn error<T>(&self, message: impl Into<String>) -> Result<T> {
+        Err(ResolveError {
+            path: self.path.clone(),
+            message: message.into(),
+            external: None,
+        })
+    }
+
+    fn at<T>(&mut self, key: Key, f: impl FnOnce(&mut Self) -> Result<T>) -> Result<T> {
+        self.path.push(key);
+        let result = f(self);
+        self.path.pop();
+        result
+    }
+
+    fn field<T>(
+        &mut self,
+        name: &'static str,
+        f: impl FnOnce(&mut Self) -> Result<T>,
+    ) -> Result<T> {
+        self.at(Key::Name(name), f)
+    }
+
+    fn diagram(&mut self, d: &Diagram) -> Result<Figure> {
+        let (size, background) = self.field("canvas", |r| r.canvas(&d.canvas))?;
+        let camera = self.field("camera", |r| r.camera(&d.camera))?;
+        let lights: Vec<Light> = self.field("lights", |r| {
+            d.lights
+                .iter()
+                .enumerate()
+                .map(|(i, l)| r.at(Key::Index(i), |r| r.light(l)))
+                .collect()
+        })?;
+        let objects = self.field("objects", |r| {
+            d.objects
+                .iter()
+                .enumerate()
+                .map(|(i, o)| r.at(Key::Index(i), |r| r.object(o)))
+                .collect()
+        })?;
+        let probes = self.field("probes", |r| {
+            d.probes
+                .iter()
+                .enumerate()
+                .map(|(i, p)| r.at(Key::Index(i), |r| r.probe(p, &lights, size)))
+                .collect()
+        })?;
+        let labels = self.field("labels", |r| {
+            d.labels
+                .iter()
+                .enumerate()
+                .map(|(i, l)| r.at(Key::Index(i), |r| r.label(l)))
+                .collect()
+        })?;
+        Ok(Figure {
+            size,
+            background,
+            camera,
+            lights,
+            objects,
+            probes,
+            labels,
+            title: d.title.clone(),
+        })
+    }
+
+    fn canvas(&mut self, c: &Canvas) -> Result<(Vec2, Option<Color>)> {
+        let width = self.field("width", |r| r.range(c.width, 1.0, MAX_CANVAS))?;
+        let height = self.field("height", |r| r.range(c.height, 1.0, MAX_CANVAS))?;
+        let background = self.field("background", |r| {
+            if c.background == "transparent" {
+                Ok(None)
+            } else {
+                r.color(&c.background).map(Some)
+            }
+        })?;
+        Ok((Vec2::new(width as f32, height as f32), background))
+    }
+
+    fn camera(&mut self, c: &CameraSpec) -> Result<Camera> {
+        let eye = self.field("eye", |r| r.vector(c.eye))?;
+        let target = self.field("target", |r| r.vector(c.target))?;
+        if (target - eye).length() < 1e-6 {
+            return self.field("target", |r| {
+                r.error("the camera target must differ from the eye position")
+            });
+        }
+        let up = self.field("up", |r| r.direction(c.up))?;
+        if (target - eye).normalize().cross(up).length() < 1e-4 {
+            return self.field("up", |r| {
+                r.error("`up` must not be parallel to the viewing direction")
+            });
+        }
+        let projection = match c.projection {
+            ProjectionKind::Perspective => Projection::Perspective {
+                fov_y_deg: self.field("fov_y", |r| r.open_range(c.fov_y, 0.0, 180.0))? as f32,
+            },
+            ProjectionKind::Orthographic => Projection::Orthographic {
+                height: self.field("height", |r| r.open_range(c.height, 0.0, 1e6))? as f32,
+            },
+        };
+        let near = self.field("near", |r| r.open_range(c.near, 0.0, 1e6))?;
+        let far = self.field("far", |r| r.open_range(c.far, 0.0, 1e7))?;
+        if far <= near {
+            return self.field("far", |r| {
+                r.error(format!(
+                    "`far` ({far}) must be greater than `near` ({near})"
+                ))
+            });
+        }
+        Ok(Camera {
+            eye,
+            target,
+            up,
+            projection,
+            near: near as f32,
+            far: far as f32,
+        })
+    }
+
+    fn light(&mut self, l: &LightSpec) -> Result<Light> {
+        let forbid = |r: &mut Self, present: bool, name: &'static str, kind: &str| -> Result<()> {
+            if present {
+                r.field(name, |r| r.error(format!("{kind} lights take no `{name}`")))
+            } else {
+                Ok(())
+            }
+        };
+        if l.kind == LightType::Ambient {
+            for (present, name) in [
+                (l.position.is_some(), "position"),
+                (l.direction.is_some(), "direction"),
+                (l.ambient.is_some(), "ambient"),
+                (l.diffuse.is_some(), "diffuse"),
+                (l.specular.is_some(), "specular"),
+                (l.attenuation.is_some(), "attenuation"),
+                (l.exponent.is_some(), "exponent"),
+                (l.cutoff.is_some(), "cutoff"),
+            ] {
+                forbid(self, present, name, "ambient")?;
+            }
+            let intensity = self.field("intensity", |r| match l.intensity {
+                Some(c) => r.intensity(c),
+                None => r.error("ambient lights need `intensity = [r, g, b]` (Ia)"),
+            })?;
+            return Ok(Light::ambient(intensity));
+        }
+        if l.intensity.is_some() {
+            return self.field("intensity", |r| {
+                r.error("`intensity` is only for ambient lights; use `ambient`, `diffuse` and `specular`")
+            });
+        }
+        let kind_name = match l.kind {
+            LightType::Directional => "directional",
+            LightType::Point => "point",
+            LightType::Spot => "spot",
+            LightType::Ambient => "ambient",
+        };
+        let needs =
+            |r: &mut Self, value: Option<[f64; 3]>, name: &'static str| -> Result<[f64; 3]> {
+                match value {
+                    Some(v) => Ok(v),
+                    None => r.error(format!("{kind_name} lights need `{name} = [x, y, z]`")),
+                }
+            };
+        let kind = match l.kind {
+            LightType::Directional => {
+                forbid(self, l.position.is_some(), "position", "directional")?;
+                forbid(self, l.exponent.is_some(), "exponent", "directional")?;
+                forbid(self, l.cutoff.is_some(), "cutoff", "directional")?;
+                forbid(self, l.attenuation.is_some(), "attenuation", "directional")?;
+                let d = needs(self, l.direction, "direction")?;
+                LightKind::Directional {
+                    direction: self.field("direction", |r| r.direction(d))?,
+                }
+            }
+            LightType::Point => {
+                forbid(self, l.direction.is_some(), "direction", "point")?;
+                forbid(self, l.exponent.is_some(), "exponent", "point")?;
+                forbid(self, l.cutoff.is_some(), "cutoff", "point")?;
+                let p = needs(self, l.position, "position")?;
+                LightKind::Point {
+                    position: self.field("position", |r| r.vector(p))?,
+                }
+            }
+            LightType::Spot | LightType::Ambient => {
+                let p = needs(self, l.position, "position")?;
+                let d = needs(self, l.direction, "direction")?;
+                let position = self.field("position", |r| r.vector(p))?;
+                let direction = self.field("direction", |r| r.direction(d))?;
+                let exponent = self.field("exponent", |r| {
+                    r.range(l.exponent.unwrap_or(0.0), 0.0, 10_000.0)
+                })?;
+                let cutoff = self.field("cutoff", |r| {
+                    r.open_range(l.cutoff.unwrap_or(45.0), 0.0, 90.0 + 1e-9)
+                })?;
+                LightKind::Spot {
+                    position,
+                    direction,
+                    exponent: exponent as f32,
+                    cos_cutoff: (cutoff as f32).to_radians().cos(),
+                }
+            }
+        };
+        let ambient = self.field("ambient", |r| r.intensity(l.ambient.unwrap_or([0.0; 3])))?;
+        let diffuse = self.field("diffuse", |r| r.intensity(l.diffuse.unwrap_or([1.0; 3])))?;
+        let specular = self.field("specular", |r| r.intensity(l.specular.unwrap_or([1.0; 3])))?;
+        let [kc, kl, kq] = self
+            .field("attenuation", |r| {
+                let a = l.attenuation.unwrap_or([1.0, 0.0, 0.0]);
+                let v = r.intensity(a)?;
+                if v.max_element() <= 0.0 {
+                    return r.error("attenuation [kc, kl, kq] must not be all zero");
+                }
+                Ok(v)
+            })?
+            .to_array();
+        Ok(Light {
+            kind,
+            ambient,
+            diffuse,
+            specular,
+            attenuation: Attenuation::NONE,
+        }
+        .with_attenuation(kc, kl, kq))
+    }
+
+    fn object(&mut self, o: &ObjectSpec) -> Result<Object> {
+        let weighting = match o.normals {
+            Some(NormalsSpec::Angle) => NormalWeighting::Angle,
+            Some(NormalsSpec::Area) | None => NormalWeighting::Area,
+        };
+        if o.normals.is_some() && !matches!(o.mesh, MeshSpec::Obj(_)) {
+            return self.field("normals", |r| {
+                r.error("`normals` only applies to OBJ meshes")
+            });
+        }
+        let mesh = self.field("mesh", |r| r.mesh(&o.mesh, weighting))?;
+        let transform = self.field("transform", |r| r.transform(&o.transform))?;
+        let material = self.field("material", |r| r.material(&o.material))?;
+        let reflection = match o.reflection {
+            ReflectionSpec::Phong => Reflection::Phong,
+            ReflectionSpec::BlinnPhong => Reflection::BlinnPhong,
+        };
+        if o.levels.is_some() && o.shading != ShadingSpec::Toon {
+            return self.field("levels", |r| {
+                r.error("`levels` applies only to `shading = \"toon\"`")
+            });
+        }
+        if (o.threshold.is_some() || o.colors.is_some()) && o.shading != ShadingSpec::TwoTone {
+            let key = if o.threshold.is_some() {
+                "threshold"
+            } else {
+                "colors"
+            };
+            return self.field(key, |r| {
+                r.error(format!("`{key}` applies only to `shading = \"two-tone\"`"))
+            });
+        }
+        let (shading, illumination) = match o.shading {
+            ShadingSpec::Flat => (ShadingMode::Flat, Illumination::Phong(reflection)),
+            ShadingSpec::Gouraud => (ShadingMode::Gouraud, Illumination::Phong(reflection)),
+            ShadingSpec::Phong => (ShadingMode::Phong, Illumination::Phong(reflection)),
+            ShadingSpec::Toon => {
+                let levels = self.field("levels", |r| {
+                    let levels = o.levels.unwrap_or(3);
+                    if (1..=256).contains(&levels) {
+                        Ok(levels)
+                    } else {
+                        r.error("`levels` must be between 1 and 256")
+                    }
+                })?;
+                (ShadingMode::Phong, Illumination::ToonBands { levels })
+            }
+            ShadingSpec::TwoTone => {
+                let threshold = self.field("threshold", |r| {
+                    r.range(o.threshold.unwrap_or(0.5), -1.0, 1.0)
+                })? as f32;
+                let [lit, unlit] = match &o.colors {
+                    Some([a, b]) => self.field("colors", |r| {
+                        let to_rgb =
+                            |c: Color| Vec3::new(c.r as f32, c.g as f32, c.b as f32) / 255.0;
+                        Ok([to_rgb(r.color(a)?), to_rgb(r.color(b)?)])
+                    })?,
+                    None => [Vec3::new(1.0, 1.0, 0.0), Vec3::new(1.0, 0.0, 0.0)],
+                };
+                (
+                    ShadingMode::Phong,
+                    Illumination::ToonTwoTone {
+                        threshold,
+                        lit,
+                        unlit,
+                    },
+                )
+            }
+        };
+        Ok(Object {
+            mesh: Arc::new(mesh),
+            transform,
+            material,
+            shading,
+            illumination,
+        })
+    }
+
+    fn mesh(&mut self, m: &MeshSpec, weighting: NormalWeighting) -> Result<Mesh> {
+        let count =
+            |r: &mut Self, name: &'static str, value: u32, min: u32, max: u32| -> Result<u32> {
+                r.at(Key::Name(name), |r| {
+                    if (min..=max).contains(&value) {
+                        Ok(value)
+                    } else {
+                        r.error(format!("`{name}` must be between {min} and {max}"))
+                    }
+                })
+            };
+        let mut mesh = match m {
+            MeshSpec::Sphere { stacks, slices } => self.field("sphere", |r| {
+                Ok(geometry::sphere(
+                    count(r, "stacks", *stacks, 2, 1024)?,
+                    count(r, "slices", *slices, 3, 2048)?,
+                ))
+            })?,
+            MeshSpec::Icosphere { subdivisions } => self.field("icosphere", |r| {
+                Ok(geometry::icosphere(count(
+                    r,
+                    "subdivisions",
+                    *subdivisions,
+                    0,
+                    7,
+                )?))
+            })?,
+            MeshSpec::Cube => geometry::cube(),
+            MeshSpec::Torus {
+                major,
+                minor,
+                rings,
+                sides,
+            } => self.field("torus", |r| {
+                let major = r.field("major", |r| r.open_range(*major, 0.0, 1e6))? as f32;
+                let minor = r.field("minor", |r| r.open_range(*minor, 0.0, 1e6))? as f32;
+                Ok(geometry::torus(
+                    major,
+                    minor,
+                    count(r, "rings", *rings, 3, 2048)?,
+                    count(r, "sides", *sides, 3, 1024)?,
+                ))
+            })?,
+            MeshSpec::Cylinder { slices } => self.field("cylinder", |r| {
+                Ok(geometry::cylinder(count(r, "slices", *slices, 3, 4096)?))
+            })?,
+            MeshSpec::Plane { divisions } => self.field("plane", |r| {
+                Ok(geometry::plane(count(r, "divisions", *divisions, 1, 1024)?))
+            })?,
+            MeshSpec::Teapot => geometry::teapot(10),
+            MeshSpec::Obj(file) => self.field("obj", |r| r.obj(file, weighting))?,
+        };
+        if mesh.triangles.len() > MAX_TRIANGLES {
+            return self.error(format!(
+                "the mesh has {} triangles; the limit is {MAX_TRIANGLES}",
+                mesh.triangles.len()
+            ));
+        }
+        if let Err(e) = mesh.validate() {
+            return self.error(format!("invalid mesh: {e}"));
+        }
+        Ok(mesh)
+    }
+
+    fn obj(&mut self, file: &str, weighting: NormalWeighting) -> Result<Mesh> {
+        let path = self.base_dir.join(file);
+        let source = match self.files.read(&path) {
+            Ok(s) => s,
+            Err(e) => return self.error(format!("cannot read OBJ file `{}`: {e}", path.display())),
+        };
+        crate::obj::parse_obj(&source, weighting).map_err(|e| ResolveError {
+            path: self.path.clone(),
+            message: format!("in OBJ file: {}", e.message),
+            external: Some(External {
+                path: path.clone(),
+                source: source.clone(),
+                line: e.line,
+                column: e.column,
+            }),
+        })
+    }
+
+    fn transform(&mut self, t: &TransformSpec) -> Result<Transform> {
+        let translate = self.field("translate", |r| r.vector(t.translate))?;
+        let rotate_deg = self.field("rotate_deg", |r| r.vector(t.rotate_deg))?;
+        let scale = self.field("scale", |r| {
+            let s = r.vector(t.scale)?;
+            if s.abs().min_element() < 1e-6 {
+                return r
+                    .error("scale factors must be non-zero (a flattened object has no normals)");
+            }
+            Ok(s)
+        })?;
+        Ok(Transform {
+            translate,
+            rotate_deg,
+            scale,
+        })
+    }
+
+    fn material(&mut self, m: &MaterialSpec) -> Result<Material> {
+        match m {
+            MaterialSpec::Preset(name) if name == "default" => Ok(Material::DEFAULT),
+            MaterialSpec::Preset(name) => Material::preset(name).map_or_else(
+                || {
+                    let names: Vec<&str> = PRESETS.iter().map(|p| p.name).collect();
+                    self.error(format!(
+                        "unknown material `{name}`; presets are: default, {}",
+                        names.join(", ")
+                    ))
+                },
+                Ok,
+            ),
+            MaterialSpec::Custom(c) => Ok(Material {
+                ambient: self.field("ambient", |r| r.intensity(c.ambient))?,
+                diffuse: self.field("diffuse", |r| r.intensity(c.diffuse))?,
+                specular: self.field("specular", |r| r.intensity(c.specular))?,
+                shininess: self.field("shininess", |r| r.range(c.shininess, 0.0, 100_000.0))?
+                    as f32,
+            }),
+        }
+    }
+
+    fn probe(&mut self, p: &ProbeSpec, lights: &[Light], size: Vec2) -> Result<Probe> {
+        let at = self.field("at", |r| {
+            let x = r.range(p.at[0], 0.0, size.x as f64)?;
+            let y = r.range(p.at[1], 0.0, size.y as f64)?;
+            Ok(Vec2::new(x as f32, y as f32))
+        })?;
+        let vectors = match &p.vectors {
+            None => Vector::ALL.to_vec(),
+            Some(names) => self.field("vectors", |r| {
+                names
+                    .iter()
+                    .enumerate()
+                    .map(|(i, n)| {
+                        r.at(Key::Index(i), |r| {
+                            Vector::ALL
+                                .into_iter()
+                                .find(|v| v.letter().eq_ignore_ascii_case(n))
+                                .map_or_else(
+                                    || {
+                                        r.error(format!(
+                                            "unknown vector `{n}`; use N, L, V, R or H"
+                                        ))
+                                    },
+                                    Ok,
+                                )
+                        })
+                    })
+                    .collect::<Result<Vec<_>>>()
+            })?,
+        };
+        let is_directed = |l: &Light| !matches!(l.kind, LightKind::Ambient);
+        let light = match p.light {
+            Some(i) => self.field("light", |r| match lights.get(i) {
+                Some(l) if is_directed(l) => Ok(i),
+                Some(_) => r.error(format!("light {i} is ambient and has no direction to draw")),
+                None => r.error(format!("there is no light {i} (the diagram has {})", lights.len())),
+            })?,
+            None => match lights.iter().position(is_directed) {
+                Some(i) => i,
+                None if vectors.iter().all(|v| matches!(v, Vector::N | Vector::V)) => 0,
+                None => return self.error("the probe draws L, R or H but the diagram has no point, spot or directional light"),
+            },
+        };
+        let length = self.field("length", |r| {
+            r.open_range(p.length.unwrap_or(0.6), 0.0, 1e4)
+        })? as f32;
+        Ok(Probe {
+            at,
+            vectors,
+            light,
+            length,
+        })
+    }
+
+    fn label(&mut self, l: &LabelSpec) -> Result<Label> {
+        let at = self.field("at", |r| {
+            Ok(Vec2::new(
+                r.range(l.at[0], -1e5, 1e5)? as f32,
+                r.range(l.at[1], -1e5, 1e5)? as f32,
+            ))
+        })?;
+        let size = self.field("size", |r| {
+            r.open_range(l.size.unwrap_or(18.0), 0.0, 1000.0)
+        })? as f32;
+        let color = match &l.color {
+            Some(c) => self.field("color", |r| r.color(c))?,
+            None => Color::rgb(0x22, 0x22, 0x22),
+        };
+        let font = match l.font {
+            FontSpec::Math => FontStyle::MathItalic,
+            FontSpec::Sans => FontStyle::Sans,
+            FontSpec::Bold => FontStyle::SansBold,
+        };
+        let anchor = match l.anchor {
+            AnchorSpec::Left => Anchor::BaselineLeft,
+            AnchorSpec::Center => Anchor::BaselineCenter,
+            AnchorSpec::Right => Anchor::BaselineRight,
+            AnchorSpec::Middle => Anchor::Center,
+        };
+        Ok(Label {
+            text: l.text.clone(),
+            at,
+            size,
+            font,
+            anchor,
+            color,
+        })
+    }
+
+    fn finite(&self, v: f64) -> Result<f64> {
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            self.error("the value must be a finite number")
+        }
+    }
+
+    fn range(&self, v: f64, min: f64, max: f64) -> Result<f64> {
+        let v = self.finite(v)?;
+        if (min..=max).contains(&v) {
+            Ok(v)
+        } else {
+            self.error(format!("{v} is out of range; expected {min} to {max}"))
+        }
+    }
+
+    fn open_range(&self, v: f64, min: f64, max: f64) -> Result<f64> {
+        let v = self.finite(v)?;
+        if v > min && v < max {
+            Ok(v)
+        } else {
+            self.error(format!(
+                "{v} is out of range; expected more than {min} and less than {max}"
+            ))
+        }
+    }
+
+    fn vector(&self, v: [f64; 3]) -> Result<Vec3> {
+        for c in v {
+            self.finite(c)?;
+            if c.abs() > 1e6 {
+                return self.error(format!(
+                    "{c} is too large; coordinates must stay within ±1e6"
+                ));
+            }
+        }
+        Ok(Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32))
+    }
+
+    fn direction(&self, v: [f64; 3]) -> Result<Vec3> {
+        let d = self.vector(v)?;
+        d.try_normalize()
+            .map_or_else(|| self.error("a direction must not be the zero vector"), Ok)
+    }
+
+    fn intensity(&self, v: [f64; 3]) -> Result<Vec3> {
+        let c = self.vector(v)?;
+        if c.min_element() < 0.0 {
+            return self.error("colour and coefficient values must not be negative");
+        }
+        Ok(c)
+    }
+
+    fn color(&self, text: &str) -> Result<Color> {
+        Color::from_hex(text).map_or_else(
+            || {
+                self.error(format!(
+                    "`{text}` is not a colour; use \"#rrggbb\", \"#rrggbbaa\" or \"transparent\""
+                ))
+            },
+            Ok,
+        )
+    }
+}

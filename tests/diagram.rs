@@ -1,0 +1,143 @@
+//! Diagram files: the documented form parses, and bad input gets a precise diagnostic.
+
+use std::path::Path;
+
+use shadelab::diagram::{self, Diagnostic, Disk};
+
+const ISSUE_EXAMPLE: &str = r##"
+[canvas]
+width = 600
+height = 400
+background = "#ffffff"
+[camera]
+eye = [0.0, 0.0, 5.0]
+target = [0.0, 0.0, 0.0]
+up = [0.0, 1.0, 0.0]
+projection = "perspective"
+fov_y = 30.0
+near = 0.1
+far = 100.0
+[[lights]]
+type = "point"
+position = [3.0, 3.0, 5.0]
+ambient = [0.1, 0.1, 0.1]
+diffuse = [1.0, 1.0, 1.0]
+specular = [1.0, 1.0, 1.0]
+attenuation = [1.0, 0.0, 0.0]
+[[objects]]
+mesh = { sphere = { stacks = 32, slices = 64 } }
+transform = { translate = [0, 0, 0], rotate_deg = [0, 0, 0], scale = [1, 1, 1] }
+material = "gold"
+shading = "phong"
+reflection = "phong"
+"##;
+
+fn load(text: &str) -> Result<shadelab::Figure, Diagnostic> {
+    let path = Path::new("test.toml");
+    let d = diagram::parse(text, path)?;
+    diagram::resolve_source(&d, text, path, &Disk)
+}
+
+fn error(text: &str) -> Diagnostic {
+    load(text).expect_err("the diagram must be rejected")
+}
+
+#[test]
+fn the_documented_example_resolves() {
+    let figure = load(ISSUE_EXAMPLE).expect("valid");
+    assert_eq!(figure.size, glam::Vec2::new(600.0, 400.0));
+    assert_eq!(figure.objects.len(), 1);
+    assert_eq!(
+        figure.objects[0].material,
+        shadelab::lighting::Material::preset("gold").unwrap()
+    );
+    assert_eq!(figure.lights[0].ambient, glam::Vec3::splat(0.1));
+}
+
+#[test]
+fn the_document_round_trips_through_toml() {
+    let d = diagram::parse(ISSUE_EXAMPLE, Path::new("a.toml")).unwrap();
+    let text = diagram::to_toml(&d);
+    assert_eq!(diagram::parse(&text, Path::new("b.toml")).unwrap(), d);
+}
+
+#[test]
+fn unknown_keys_are_errors_with_line_and_column() {
+    let text = ISSUE_EXAMPLE.replace("fov_y = 30.0", "fov_y = 30.0\nzoom = 2");
+    let e = error(&text);
+    assert_eq!((e.line, e.column), (12, 1), "{e}");
+    assert!(e.message.contains("zoom"), "{e}");
+    let shown = e.to_string();
+    assert!(
+        shown.contains("test.toml:12:1") && shown.contains("zoom = 2") && shown.contains('^'),
+        "{shown}"
+    );
+}
+
+#[test]
+fn wrong_types_point_at_the_value() {
+    let e = error(&ISSUE_EXAMPLE.replace("width = 600", "width = \"wide\""));
+    assert_eq!(e.line, 3, "{e}");
+    assert_eq!(e.column, 9, "{e}");
+}
+
+#[test]
+fn out_of_range_values_point_at_the_value() {
+    let e = error(&ISSUE_EXAMPLE.replace("stacks = 32", "stacks = 1"));
+    assert_eq!(e.line, 22, "{e}");
+    assert!(
+        e.message.contains("stacks") && e.message.contains("between 2"),
+        "{e}"
+    );
+    let e = error(&ISSUE_EXAMPLE.replace("fov_y = 30.0", "fov_y = nan"));
+    assert_eq!((e.line, e.column), (11, 9), "{e}");
+    assert!(e.message.contains("finite"), "{e}");
+    let e = error(&ISSUE_EXAMPLE.replace("width = 600", "width = 100000"));
+    assert_eq!(e.line, 3, "{e}");
+    let e = error(&ISSUE_EXAMPLE.replace("scale = [1, 1, 1]", "scale = [1, 0, 1]"));
+    assert!(e.message.contains("non-zero"), "{e}");
+}
+
+#[test]
+fn lights_need_the_keys_of_their_type() {
+    let e = error(&ISSUE_EXAMPLE.replace("position = [3.0, 3.0, 5.0]\n", ""));
+    assert!(e.message.contains("point lights need `position"), "{e}");
+    assert_eq!(e.line, 14, "points at the [[lights]] table: {e}");
+    let e = error(&ISSUE_EXAMPLE.replace("type = \"point\"", "type = \"spot\""));
+    assert!(e.message.contains("direction"), "{e}");
+    let e = error(&ISSUE_EXAMPLE.replace("type = \"point\"", "type = \"laser\""));
+    assert_eq!(e.line, 15, "{e}");
+    let e = error(&ISSUE_EXAMPLE.replace("type = \"point\"", "type = \"ambient\""));
+    assert!(
+        e.message.contains("ambient lights take no `position`"),
+        "{e}"
+    );
+}
+
+#[test]
+fn unknown_materials_list_the_presets() {
+    let e = error(&ISSUE_EXAMPLE.replace("\"gold\"", "\"unobtainium\""));
+    assert_eq!(e.line, 24, "{e}");
+    assert!(
+        e.message.contains("unobtainium") && e.message.contains("copper"),
+        "{e}"
+    );
+    let e = error(&ISSUE_EXAMPLE.replace("\"gold\"", "{ ambient = [1, 1, 1] }"));
+    assert!(e.message.contains("material preset name"), "{e}");
+}
+
+#[test]
+fn a_missing_obj_file_is_reported_on_the_mesh_line() {
+    let e = error(&ISSUE_EXAMPLE.replace(
+        "{ sphere = { stacks = 32, slices = 64 } }",
+        "{ obj = \"missing.obj\" }",
+    ));
+    assert_eq!(e.line, 22, "{e}");
+    assert!(e.message.contains("missing.obj"), "{e}");
+}
+
+#[test]
+fn syntax_errors_have_positions() {
+    let e = error("[canvas]\nwidth = 600\nheight = = 4\n");
+    assert_eq!(e.line, 3, "{e}");
+}

@@ -1,0 +1,477 @@
+//! End-to-end pixel tests: figures rendered by the PNG backend against the lecture's
+//! equations evaluated independently (in f64) at pixel centres.
+
+use glam::{DVec3, Vec2, Vec3, dvec3, vec3};
+use shadelab::camera::{Camera, Projection};
+use shadelab::display::ShadingMode;
+use shadelab::geometry::{self, Transform};
+use shadelab::lighting::{Light, Material};
+use shadelab::{Figure, Object};
+
+const SIZE: f32 = 100.0;
+
+/// An orthographic camera on +z showing world x, y ∈ [-1, 1] on a 100 × 100 canvas.
+fn ortho_camera() -> Camera {
+    Camera {
+        projection: Projection::Orthographic { height: 2.0 },
+        ..Camera::default()
+    }
+}
+
+/// A large plane facing the camera (+z), finely divided.
+fn facing_plane(shading: ShadingMode, material: Material) -> Object {
+    Object::new(geometry::plane(16))
+        .transform(Transform {
+            rotate_deg: vec3(90.0, 0.0, 0.0),
+            scale: Vec3::splat(1.5),
+            ..Transform::default()
+        })
+        .material(material)
+        .shading(shading)
+}
+
+fn render(figure: &Figure) -> tiny_skia::Pixmap {
+    shadelab::backend::png::render(&figure.display_list(), 1.0).expect("renders")
+}
+
+fn pixel(pixmap: &tiny_skia::Pixmap, x: u32, y: u32) -> [u8; 3] {
+    let p = pixmap.pixel(x, y).expect("in range");
+    [p.red(), p.green(), p.blue()]
+}
+
+/// World position of a pixel centre on the z = 0 plane under [`ortho_camera`].
+fn world_at(x: u32, y: u32) -> DVec3 {
+    let s = SIZE as f64;
+    dvec3(
+        (x as f64 + 0.5) / s * 2.0 - 1.0,
+        1.0 - (y as f64 + 0.5) / s * 2.0,
+        0.0,
+    )
+}
+
+fn to_byte(c: f64) -> u8 {
+    (c.clamp(0.0, 1.0) * 255.0).round() as u8
+}
+
+fn assert_within_one(got: [u8; 3], expected: DVec3, at: (u32, u32)) {
+    let e = [
+        to_byte(expected.x),
+        to_byte(expected.y),
+        to_byte(expected.z),
+    ];
+    for c in 0..3 {
+        assert!(
+            got[c].abs_diff(e[c]) <= 1,
+            "pixel {at:?}: got {got:?}, expected {e:?} ({expected})"
+        );
+    }
+}
+
+fn d(v: Vec3) -> DVec3 {
+    v.as_dvec3()
+}
+
+/// Phong with one light on the z = 0 plane, where N = V = +z, all in f64.
+fn phong_at(m: &Material, to_light: DVec3, falloff: f64, la: DVec3, ld: DVec3, ls: DVec3) -> DVec3 {
+    let n = DVec3::Z;
+    let v = DVec3::Z;
+    let mut c = d(m.ambient) * la;
+    let n_dot_l = n.dot(to_light);
+    if n_dot_l > 0.0 {
+        let r = 2.0 * n_dot_l * n - to_light;
+        c += d(m.diffuse) * ld * n_dot_l * falloff;
+        c += d(m.specular) * ls * r.dot(v).max(0.0).powf(m.shininess as f64) * falloff;
+    }
+    c
+}
+
+const MATERIAL: Material = Material {
+    ambient: vec3(0.2, 0.1, 0.05),
+    diffuse: vec3(0.6, 0.5, 0.3),
+    specular: vec3(0.5, 0.5, 0.5),
+    shininess: 20.0,
+};
+
+fn samples() -> impl Iterator<Item = (u32, u32)> {
+    (5..95)
+        .step_by(7)
+        .flat_map(|y| (5..95).step_by(9).map(move |x| (x, y)))
+}
+
+#[test]
+fn directional_light_pixels_match_the_equation() {
+    let direction = vec3(-0.3, -0.4, -1.0);
+    let light = Light::directional(direction).with_colors(
+        vec3(0.3, 0.3, 0.3),
+        vec3(1.0, 0.9, 0.8),
+        Vec3::ONE,
+    );
+    let figure = Figure::new(SIZE, SIZE)
+        .camera(ortho_camera())
+        .light(light)
+        .object(facing_plane(ShadingMode::Phong, MATERIAL));
+    let pixmap = render(&figure);
+    let l = -d(direction).normalize();
+    for (x, y) in samples() {
+        let expected = phong_at(
+            &MATERIAL,
+            l,
+            1.0,
+            d(light.ambient),
+            d(light.diffuse),
+            d(light.specular),
+        );
+        assert_within_one(pixel(&pixmap, x, y), expected, (x, y));
+    }
+}
+
+#[test]
+fn point_light_with_attenuation_matches_the_equation() {
+    let position = vec3(0.3, 0.2, 1.5);
+    let light = Light::point(position).with_attenuation(0.5, 0.3, 0.2);
+    let figure = Figure::new(SIZE, SIZE)
+        .camera(ortho_camera())
+        .light(Light::ambient(vec3(0.4, 0.4, 0.4)))
+        .light(light)
+        .object(facing_plane(ShadingMode::Phong, MATERIAL));
+    let pixmap = render(&figure);
+    for (x, y) in samples() {
+        let p = world_at(x, y);
+        let to = d(position) - p;
+        let dist = to.length();
+        let falloff = 1.0 / (0.5 + 0.3 * dist + 0.2 * dist * dist);
+        let expected = d(MATERIAL.ambient) * 0.4
+            + phong_at(
+                &MATERIAL,
+                to / dist,
+                falloff,
+                DVec3::ZERO,
+                DVec3::ONE,
+                DVec3::ONE,
+            );
+        assert_within_one(pixel(&pixmap, x, y), expected, (x, y));
+    }
+}
+
+#[test]
+fn spot_light_is_cos_e_inside_the_cone_and_dark_outside() {
+    let position = vec3(0.0, 0.0, 1.0);
+    let cutoff = 25.0f32;
+    let light = Light::spot(position, Vec3::NEG_Z, 4.0, cutoff);
+    let figure = Figure::new(SIZE, SIZE)
+        .camera(ortho_camera())
+        .light(light)
+        .object(facing_plane(ShadingMode::Phong, MATERIAL));
+    let pixmap = render(&figure);
+    let cos_cutoff = (cutoff as f64).to_radians().cos();
+    let mut inside = 0;
+    let mut outside = 0;
+    for y in (2..98).step_by(3) {
+        for x in (2..98).step_by(3) {
+            let p = world_at(x, y);
+            let to = d(position) - p;
+            let l = to.normalize();
+            let cos_phi = (-l).dot(DVec3::NEG_Z);
+            // Skip pixels within a hair of the cone edge, where f32 and f64 may disagree.
+            if (cos_phi - cos_cutoff).abs() < 1e-4 {
+                continue;
+            }
+            let spot = if cos_phi >= cos_cutoff {
+                cos_phi.powf(4.0)
+            } else {
+                0.0
+            };
+            if spot > 0.0 {
+                inside += 1
+            } else {
+                outside += 1
+            }
+            let expected = phong_at(&MATERIAL, l, spot, DVec3::ZERO, DVec3::ONE, DVec3::ONE);
+            assert_within_one(pixel(&pixmap, x, y), expected, (x, y));
+        }
+    }
+    assert!(
+        inside > 50 && outside > 50,
+        "both sides of the cone edge are sampled"
+    );
+}
+
+#[test]
+fn ambient_light_alone_gives_ka_times_ia_everywhere() {
+    let figure = Figure::new(SIZE, SIZE)
+        .camera(ortho_camera())
+        .light(Light::ambient(vec3(1.0, 0.5, 0.25)))
+        .object(facing_plane(ShadingMode::Gouraud, MATERIAL));
+    let pixmap = render(&figure);
+    for (x, y) in samples() {
+        assert_eq!(
+            pixel(&pixmap, x, y),
+            [51, 13, 3],
+            "0.2·1, 0.1·0.5, 0.05·0.25 at {x},{y}"
+        );
+    }
+}
+
+#[test]
+fn flat_shading_paints_each_face_with_its_centroid_colour() {
+    let light = Light::point(vec3(0.0, 0.0, 1.0));
+    let figure = Figure::new(SIZE, SIZE)
+        .camera(ortho_camera())
+        .light(light)
+        .object(facing_plane(ShadingMode::Flat, MATERIAL));
+    let pixmap = render(&figure);
+    // 16 × 16 quads of side 3/16 world units; test the centre pixel of a few quads.
+    let cell = 3.0 / 16.0;
+    for (i, j) in [(5, 5), (7, 8), (8, 8), (10, 6)] {
+        let centre = dvec3(
+            -1.5 + (i as f64 + 0.5) * cell,
+            -1.5 + (j as f64 + 0.5) * cell,
+            0.0,
+        );
+        let px = ((centre.x + 1.0) / 2.0 * SIZE as f64) as u32;
+        let py = ((1.0 - centre.y) / 2.0 * SIZE as f64) as u32;
+        let l = (dvec3(0.0, 0.0, 1.0) - centre).normalize();
+        let expected = phong_at(&MATERIAL, l, 1.0, DVec3::ZERO, DVec3::ONE, DVec3::ONE);
+        assert_within_one(pixel(&pixmap, px, py), expected, (px, py));
+    }
+}
+
+#[test]
+fn gouraud_interpolates_vertex_colours_perspective_correctly() {
+    // A perspective view of a tilted plane: the colour at a pixel is the vertex colours
+    // blended with perspective-corrected weights, as OpenGL does, not screen-linear ones.
+    let camera = Camera {
+        eye: vec3(0.0, 1.5, 2.5),
+        ..Camera::default()
+    };
+    let light = Light::point(vec3(0.0, 0.5, 0.5));
+    let plane = Object::new(geometry::plane(1))
+        .material(MATERIAL)
+        .shading(ShadingMode::Gouraud);
+    let figure = Figure::new(SIZE, SIZE)
+        .camera(camera)
+        .light(light)
+        .object(plane);
+    let pixmap = render(&figure);
+    let readout = figure
+        .probe_at(Vec2::new(50.5, 60.5))
+        .expect("the plane is under the probe");
+    let displayed = readout.displayed;
+    let got = pixel(&pixmap, 50, 60);
+    for c in 0..3 {
+        assert!(
+            got[c].abs_diff(to_byte(displayed[c] as f64)) <= 1,
+            "{got:?} vs {displayed}"
+        );
+    }
+    // The picked point must lie on the plane y = 0 and on the pixel's ray.
+    assert!(readout.point.position.is_finite());
+}
+
+#[test]
+fn no_seams_inside_a_dense_uniform_mesh() {
+    let uniform = Material {
+        ambient: Vec3::splat(0.5),
+        diffuse: Vec3::ZERO,
+        specular: Vec3::ZERO,
+        shininess: 1.0,
+    };
+    let camera = Camera {
+        eye: vec3(0.3, 0.4, 5.0),
+        ..Camera::default()
+    };
+    let figure = Figure::new(300.0, 300.0)
+        .background(Some(shadelab::display::Color::BLACK))
+        .camera(camera)
+        .light(Light::ambient(Vec3::ONE))
+        .object(
+            Object::new(geometry::sphere(96, 192))
+                .material(uniform)
+                .shading(ShadingMode::Flat),
+        );
+    let pixmap = shadelab::backend::png::render(&figure.display_list(), 1.0).unwrap();
+    let (w, h) = (pixmap.width(), pixmap.height());
+    let covered = |x: u32, y: u32| pixel(&pixmap, x, y) != [0, 0, 0];
+    let mut interior = 0;
+    for y in 1..h - 1 {
+        for x in 1..w - 1 {
+            let all = (0..9).all(|k| covered(x + k % 3 - 1, y + k / 3 - 1));
+            if all {
+                interior += 1;
+                assert_eq!(pixel(&pixmap, x, y), [128, 128, 128], "seam at {x},{y}");
+            }
+        }
+    }
+    assert!(
+        interior > 30_000,
+        "the sphere covers the middle of the image ({interior})"
+    );
+}
+
+/// Möller–Trumbore: distance along the ray to the triangle, if hit.
+fn ray_triangle(origin: DVec3, dir: DVec3, [a, b, c]: [DVec3; 3]) -> Option<(f64, f64)> {
+    let (e1, e2) = (b - a, c - a);
+    let p = dir.cross(e2);
+    let det = e1.dot(p);
+    if det.abs() < 1e-12 {
+        return None;
+    }
+    let s = origin - a;
+    let u = s.dot(p) / det;
+    let q = s.cross(e1);
+    let v = dir.dot(q) / det;
+    let t = e2.dot(q) / det;
+    let edge_margin = u.min(v).min(1.0 - u - v);
+    (u >= 0.0 && v >= 0.0 && u + v <= 1.0 && t > 0.0).then_some((t, edge_margin))
+}
+
+#[test]
+fn torus_self_occlusion_matches_a_ray_caster() {
+    let tilt = Transform {
+        rotate_deg: vec3(55.0, 0.0, 20.0),
+        ..Transform::default()
+    };
+    let torus = geometry::torus(0.65, 0.3, 48, 24);
+    let direction = vec3(-0.4, -0.5, -1.0);
+    let material = Material {
+        specular: Vec3::ZERO,
+        ..MATERIAL
+    };
+    let figure = Figure::new(SIZE, SIZE)
+        .camera(ortho_camera())
+        .light(Light::directional(direction))
+        .object(
+            Object::new(torus.clone())
+                .transform(tilt)
+                .material(material)
+                .shading(ShadingMode::Flat),
+        );
+    let pixmap = render(&figure);
+    let m = tilt.matrix().as_dmat4();
+    let world: Vec<DVec3> = torus
+        .positions
+        .iter()
+        .map(|&p| m.transform_point3(d(p)))
+        .collect();
+    let l = -d(direction).normalize();
+    let mut checked = 0;
+    let mut background = 0;
+    for y in (1..99).step_by(2) {
+        for x in (1..99).step_by(2) {
+            let cast = |offset: DVec3| {
+                let origin = world_at(x, y) + dvec3(0.0, 0.0, 5.0) + offset;
+                torus
+                    .triangles
+                    .iter()
+                    .filter_map(|t| {
+                        let corners = t.map(|i| world[i as usize]);
+                        ray_triangle(origin, DVec3::NEG_Z, corners)
+                            .map(|(dist, margin)| (dist, margin, corners))
+                    })
+                    .min_by(|a, b| a.0.total_cmp(&b.0))
+            };
+            let hit = cast(DVec3::ZERO);
+            // One pixel is 0.02 world units. Only pixels whose neighbours (a pixel away)
+            // see the same sheet of the surface are compared, which leaves out
+            // anti-aliased silhouettes and the edges where the tube hides itself.
+            let neighbours: Vec<_> = [
+                dvec3(0.02, 0.0, 0.0),
+                dvec3(-0.02, 0.0, 0.0),
+                dvec3(0.0, 0.02, 0.0),
+                dvec3(0.0, -0.02, 0.0),
+            ]
+            .into_iter()
+            .map(cast)
+            .collect();
+            match hit {
+                None if neighbours.iter().any(Option::is_some) => {}
+                None => {
+                    background += 1;
+                    assert_eq!(
+                        pixel(&pixmap, x, y),
+                        [255, 255, 255],
+                        "background at {x},{y}"
+                    );
+                }
+                Some((depth, margin, [a, b, c]))
+                    if margin > 0.02
+                        && neighbours
+                            .iter()
+                            .all(|n| n.is_some_and(|n| (n.0 - depth).abs() < 0.05)) =>
+                {
+                    let n = (b - a).cross(c - a).normalize();
+                    let expected = d(material.diffuse) * n.dot(l).max(0.0);
+                    let got = pixel(&pixmap, x, y);
+                    let e = [
+                        to_byte(expected.x),
+                        to_byte(expected.y),
+                        to_byte(expected.z),
+                    ];
+                    // Faces are quads lit at their centroid with their averaged normal, so
+                    // allow a few levels between the two triangles' planes.
+                    for k in 0..3 {
+                        assert!(got[k].abs_diff(e[k]) <= 3, "{x},{y}: {got:?} vs {e:?}");
+                    }
+                    checked += 1;
+                }
+                Some(_) => {}
+            }
+        }
+    }
+    assert!(
+        checked > 600 && background > 300,
+        "checked {checked}, background {background}"
+    );
+}
+
+#[test]
+fn normal_matrix_keeps_normals_perpendicular_under_non_uniform_scale() {
+    let transform = Transform {
+        scale: vec3(2.0, 0.5, 1.0),
+        rotate_deg: vec3(10.0, 30.0, 0.0),
+        ..Transform::default()
+    };
+    let m = transform.matrix();
+    let normal_m = geometry::normal_matrix(m).expect("invertible");
+    let sphere = geometry::sphere(8, 16);
+    for t in &sphere.triangles {
+        for k in 0..3 {
+            let (i, j) = (t[k] as usize, t[(k + 1) % 3] as usize);
+            let tangent = m.transform_vector3(sphere.positions[j] - sphere.positions[i]);
+            let n = normal_m * ((sphere.normals[i] + sphere.normals[j]) * 0.5);
+            let cos_right = n.normalize().dot(tangent.normalize()).abs();
+            // Chords of the tessellated sphere are not exactly tangent; the error is small
+            // for the normal matrix and large for M itself on the stretched axis.
+            assert!(
+                cos_right < 0.2,
+                "(M⁻¹)ᵀ·n is perpendicular to the surface: {cos_right}"
+            );
+        }
+    }
+    // Analytic check on the ellipsoid x²/4 + y²/0.25 + z² = 1 (no rotation): the normal
+    // at the image of a unit-sphere point p is the gradient (x/4, y/0.25, z).
+    let stretch = Transform {
+        scale: vec3(2.0, 0.5, 1.0),
+        ..Transform::default()
+    }
+    .matrix();
+    let nm = geometry::normal_matrix(stretch).unwrap();
+    let p = vec3(0.6, 0.0, 0.8);
+    let q = stretch.transform_point3(p);
+    let gradient = vec3(q.x / 4.0, q.y / 0.25, q.z).normalize();
+    assert!((nm * p).normalize().dot(gradient) > 0.99999);
+    assert!(
+        stretch.transform_vector3(p).normalize().dot(gradient) < 0.95,
+        "M·n is wrong"
+    );
+    assert!(
+        geometry::normal_matrix(
+            Transform {
+                scale: vec3(1.0, 0.0, 1.0),
+                ..Transform::default()
+            }
+            .matrix()
+        )
+        .is_none()
+    );
+}

@@ -1,0 +1,135 @@
+//! Reference images: a few bundled diagrams rendered to PNG and compared with images
+//! reviewed by eye, stored in `tests/snapshots/`.
+//!
+//! Tolerance: every channel of every pixel within 2 levels, except at most 0.2 % of the
+//! pixels (anti-aliased edges may differ across CPUs' float rounding). On failure a
+//! three-panel image (expected | difference ×8 | actual) is written to
+//! `target/snapshot-diffs/`. `UPDATE_SNAPSHOTS=1 cargo test --test snapshots` rewrites
+//! the references.
+
+use std::path::{Path, PathBuf};
+
+use tiny_skia::{IntSize, Pixmap};
+
+const DIAGRAMS: &[&str] = &["gold-sphere-vectors", "flat-gouraud-phong", "toon-sphere"];
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn render(stem: &str) -> Pixmap {
+    let path = root().join("diagrams").join(format!("{stem}.toml"));
+    let figure = shadelab::diagram::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    shadelab::backend::png::render(&figure.display_list(), 1.0).expect("renders")
+}
+
+fn diff_image(expected: &Pixmap, actual: &Pixmap) -> Option<Pixmap> {
+    let (w, h) = (expected.width(), expected.height());
+    let mut data = Vec::with_capacity((w * 3 * h * 4) as usize);
+    for y in 0..h {
+        for panel in 0..3 {
+            for x in 0..w {
+                let e = expected.pixel(x, y)?;
+                let a = actual.pixel(x, y)?;
+                let rgba = match panel {
+                    0 => [e.red(), e.green(), e.blue(), 255],
+                    2 => [a.red(), a.green(), a.blue(), 255],
+                    _ => {
+                        let d = e
+                            .red()
+                            .abs_diff(a.red())
+                            .max(e.green().abs_diff(a.green()))
+                            .max(e.blue().abs_diff(a.blue()));
+                        let v = 255 - d.saturating_mul(8);
+                        [255, v, v, 255]
+                    }
+                };
+                data.extend_from_slice(&rgba);
+            }
+        }
+    }
+    Pixmap::from_vec(data, IntSize::from_wh(w * 3, h)?)
+}
+
+fn compare(stem: &str, reference: &Path) -> Result<(), String> {
+    let actual = render(stem);
+    if std::env::var_os("UPDATE_SNAPSHOTS").is_some() {
+        actual.save_png(reference).map_err(|e| e.to_string())?;
+        return Ok(());
+    }
+    let expected = Pixmap::load_png(reference).map_err(|e| {
+        format!(
+            "{}: {e}; run UPDATE_SNAPSHOTS=1 cargo test --test snapshots",
+            reference.display()
+        )
+    })?;
+    if (expected.width(), expected.height()) != (actual.width(), actual.height()) {
+        return Err(format!("{stem}: size changed"));
+    }
+    let mut over = 0usize;
+    let mut worst = 0u8;
+    for (e, a) in expected.pixels().iter().zip(actual.pixels()) {
+        let d = [
+            e.red().abs_diff(a.red()),
+            e.green().abs_diff(a.green()),
+            e.blue().abs_diff(a.blue()),
+            e.alpha().abs_diff(a.alpha()),
+        ];
+        let d = d.into_iter().max().unwrap_or(0);
+        worst = worst.max(d);
+        if d > 2 {
+            over += 1;
+        }
+    }
+    let allowed = expected.pixels().len() / 500;
+    if over > allowed {
+        let dir = root().join("target").join("snapshot-diffs");
+        std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
+        let out = dir.join(format!("{stem}.diff.png"));
+        if let Some(diff) = diff_image(&expected, &actual) {
+            diff.save_png(&out).map_err(|e| e.to_string())?;
+        }
+        return Err(format!(
+            "{stem}: {over} pixels differ by more than 2 (max {worst}); see {}",
+            out.display()
+        ));
+    }
+    Ok(())
+}
+
+#[test]
+fn bundled_diagrams_match_their_reference_images() {
+    let failures: Vec<String> = DIAGRAMS
+        .iter()
+        .filter_map(|stem| {
+            compare(
+                stem,
+                &root().join("tests/snapshots").join(format!("{stem}.png")),
+            )
+            .err()
+        })
+        .collect();
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn a_changed_image_is_detected_and_a_diff_is_written() {
+    let stem = DIAGRAMS[0];
+    let reference = root().join("tests/snapshots").join(format!("{stem}.png"));
+    let mut altered = Pixmap::load_png(&reference).expect("reference exists");
+    for p in altered.pixels_mut().iter_mut().take(5000) {
+        *p = tiny_skia::PremultipliedColorU8::from_rgba(0, 0, 0, 255).expect("valid");
+    }
+    let path = std::env::temp_dir().join(format!("shadelab-altered-{}.png", std::process::id()));
+    altered.save_png(&path).expect("writes");
+    let result = if std::env::var_os("UPDATE_SNAPSHOTS").is_some() {
+        Err(String::new())
+    } else {
+        compare(stem, &path)
+    };
+    let _ = std::fs::remove_file(&path);
+    assert!(
+        result.is_err(),
+        "5000 black pixels must fail the comparison"
+    );
+}
