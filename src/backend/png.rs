@@ -10,7 +10,7 @@ use tiny_skia::{
 };
 
 use crate::display::{Color, DisplayList, LineCap, Path, PathCommand, Shape, Stroke, Surface};
-use crate::raster::rasterize;
+use crate::raster::{RasterImage, rasterize, rasterize_rows};
 
 /// The largest image side this backend draws, in pixels.
 pub const MAX_SIDE: u32 = 16_384;
@@ -52,7 +52,7 @@ pub fn encode(list: &DisplayList, scale: f32) -> Option<Vec<u8>> {
 
 fn draw_surface(pixmap: &mut Pixmap, surface: &Surface, scale: f32) {
     let (w, h) = (pixmap.width(), pixmap.height());
-    let mut image = rasterize(surface, w, h, scale);
+    let mut image = rasterize_in_parallel(surface, w, h, scale);
     image.dilate();
     let data: Vec<u8> = image
         .pixels
@@ -89,6 +89,42 @@ fn draw_surface(pixmap: &mut Pixmap, surface: &Surface, scale: f32) {
         Transform::identity(),
         None,
     );
+}
+
+/// [`rasterize`] split into horizontal bands, one per available core. The bands join
+/// into exactly the single-threaded image (each pixel depends only on the surface).
+#[cfg(not(target_arch = "wasm32"))]
+fn rasterize_in_parallel(surface: &Surface, width: u32, height: u32, scale: f32) -> RasterImage {
+    let threads = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .clamp(1, 16) as u32;
+    if threads == 1 || height < 64 {
+        return rasterize(surface, width, height, scale);
+    }
+    let band = height.div_ceil(threads);
+    let pixels = std::thread::scope(|scope| {
+        let workers: Vec<_> = (0..threads)
+            .map(|i| {
+                let rows = (i * band).min(height)..((i + 1) * band).min(height);
+                scope.spawn(move || rasterize_rows(surface, width, height, scale, rows))
+            })
+            .collect();
+        workers
+            .into_iter()
+            .flat_map(|w| w.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+            .collect()
+    });
+    RasterImage {
+        width,
+        height,
+        pixels,
+    }
+}
+
+/// On the web there are no threads: one band.
+#[cfg(target_arch = "wasm32")]
+fn rasterize_in_parallel(surface: &Surface, width: u32, height: u32, scale: f32) -> RasterImage {
+    rasterize(surface, width, height, scale)
 }
 
 fn color(c: Color) -> tiny_skia::Color {

@@ -151,60 +151,70 @@ impl Surface {
     }
 }
 
+/// A screen position snapped to 1/256 canvas unit, used to match vertices.
+type SnappedPoint = (i64, i64);
+
+fn snapped(p: Vec2) -> SnappedPoint {
+    ((p.x * 256.0).round() as i64, (p.y * 256.0).round() as i64)
+}
+
+/// A directed boundary edge waiting to be chained: its start point and its end key.
+#[derive(Clone, Copy)]
+struct BoundaryEdge {
+    from: Vec2,
+    to: SnappedPoint,
+}
+
 impl Surface {
     /// The silhouette of the surface: the closed loops formed by triangle edges that only
     /// one triangle uses, oriented like the triangles, so that filling the path with the
     /// non-zero rule covers exactly the union of all triangles. Vertices are matched by
     /// their screen position snapped to 1/256 unit, so seams of a mesh (duplicated
-    /// vertices with different normals) do not count as boundaries.
+    /// vertices with different normals) do not count as boundaries. The result does not
+    /// depend on hash order (figures are byte-for-byte reproducible).
     pub fn outline(&self) -> Path {
-        use std::collections::HashMap;
-        let key = |p: Vec2| ((p.x * 256.0).round() as i64, (p.y * 256.0).round() as i64);
-        let mut directed: HashMap<((i64, i64), (i64, i64)), (Vec2, Vec2, u32)> = HashMap::new();
+        use std::collections::{BTreeMap, HashMap};
+        // Count each directed edge; an edge met in both directions is interior.
+        let mut counts: HashMap<(SnappedPoint, SnappedPoint), (Vec2, i32)> = HashMap::new();
         for t in &self.triangles {
             let p = t.vertices.map(|i| self.vertices[i as usize].screen);
             for k in 0..3 {
                 let (a, b) = (p[k], p[(k + 1) % 3]);
-                let (ka, kb) = (key(a), key(b));
+                let (ka, kb) = (snapped(a), snapped(b));
                 if ka == kb {
                     continue;
                 }
-                if let Some(reverse) = directed.get_mut(&(kb, ka)) {
-                    reverse.2 -= 1;
-                    if reverse.2 == 0 {
-                        directed.remove(&(kb, ka));
-                    }
-                } else {
-                    directed.entry((ka, kb)).or_insert((a, b, 0)).2 += 1;
+                match counts.get_mut(&(kb, ka)) {
+                    Some(reverse) if reverse.1 > 0 => reverse.1 -= 1,
+                    _ => counts.entry((ka, kb)).or_insert((a, 0)).1 += 1,
                 }
             }
         }
-        let mut edges: Vec<_> = directed.into_iter().collect();
-        edges.sort_unstable_by_key(|(k, _)| *k);
-        let mut outgoing: HashMap<(i64, i64), Vec<(i64, i64, Vec2, Vec2)>> = HashMap::new();
-        for ((ka, kb), (a, b, count)) in edges.iter().rev() {
-            for _ in 0..*count {
-                outgoing.entry(*ka).or_default().push((kb.0, kb.1, *a, *b));
+        let mut outgoing: BTreeMap<SnappedPoint, Vec<BoundaryEdge>> = BTreeMap::new();
+        let mut sorted: Vec<_> = counts.into_iter().filter(|(_, (_, n))| *n > 0).collect();
+        sorted.sort_unstable_by_key(|(key, _)| *key);
+        for ((ka, kb), (from, n)) in sorted.into_iter().rev() {
+            for _ in 0..n {
+                outgoing
+                    .entry(ka)
+                    .or_default()
+                    .push(BoundaryEdge { from, to: kb });
             }
         }
+        // Every vertex of a triangle set's boundary has as many edges in as out, so
+        // following unused edges from any start always returns to it.
+        let starts: Vec<SnappedPoint> = outgoing.keys().copied().collect();
         let mut path = Path::new();
-        for ((start, _), _) in &edges {
-            while let Some((next, first, _)) = outgoing
-                .get_mut(start)
-                .and_then(|v| v.pop())
-                .map(|(x, y, a, b)| ((x, y), a, b))
-            {
-                path.move_to(first);
-                let mut current = next;
-                let mut point_count = 0usize;
-                while current != *start && point_count <= self.triangles.len() * 3 {
-                    let Some((x, y, a, _)) = outgoing.get_mut(&current).and_then(|v| v.pop())
-                    else {
+        for start in starts {
+            while let Some(first) = outgoing.get_mut(&start).and_then(Vec::pop) {
+                path.move_to(first.from);
+                let mut current = first.to;
+                while current != start {
+                    let Some(edge) = outgoing.get_mut(&current).and_then(Vec::pop) else {
                         break;
                     };
-                    path.line_to(a);
-                    current = (x, y);
-                    point_count += 1;
+                    path.line_to(edge.from);
+                    current = edge.to;
                 }
                 path.close();
             }

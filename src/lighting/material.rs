@@ -85,7 +85,9 @@ const fn preset(
 /// The classic OpenGL material table (as collected from the OpenGL "Teapots" demo and widely
 /// reprinted). The table lists shininess as a fraction of 128; the exponents here are that
 /// value × 128, so Gold's is 51.2 as in the lecture.
+// The values are the published table, digit for digit.
 #[rustfmt::skip]
+#[allow(clippy::excessive_precision)]
 pub const PRESETS: &[MaterialPreset] = &[
     preset("emerald", [0.0215, 0.1745, 0.0215], [0.07568, 0.61424, 0.07568], [0.633, 0.727811, 0.633], 0.6),
     preset("jade", [0.135, 0.2225, 0.1575], [0.54, 0.89, 0.63], [0.316228, 0.316228, 0.316228], 0.1),

@@ -85,6 +85,23 @@ pub struct LightTerms {
 }
 
 impl LightTerms {
+    /// The terms of an ambient light: no direction, only `ka·Ia`.
+    fn ambient_only(ambient: Rgb) -> Self {
+        Self {
+            to_light: Vec3::ZERO,
+            reflected: Vec3::ZERO,
+            halfway: Vec3::ZERO,
+            n_dot_l: 0.0,
+            r_dot_v: 0.0,
+            n_dot_h: 0.0,
+            attenuation: 1.0,
+            spot: 1.0,
+            ambient,
+            diffuse: Rgb::ZERO,
+            specular: Rgb::ZERO,
+        }
+    }
+
     /// The light's whole contribution before the final clamp.
     pub fn total(&self) -> Rgb {
         self.ambient + self.diffuse + self.specular
@@ -100,8 +117,9 @@ pub fn light_terms(
 ) -> LightTerms {
     let n = point.normal;
     let v = point.to_viewer;
+    let ambient = material.ambient * light.ambient;
     let (to_light, distance_factor, spot) = match light.kind {
-        LightKind::Ambient => (Vec3::ZERO, 1.0, 1.0),
+        LightKind::Ambient => return LightTerms::ambient_only(ambient),
         LightKind::Directional { direction } => (-direction, 1.0, 1.0),
         LightKind::Point { position } => {
             let d = position - point.position;
@@ -135,7 +153,6 @@ pub fn light_terms(
     let halfway = (to_light + v).normalize_or_zero();
     let r_dot_v = reflected.dot(v);
     let n_dot_h = n.dot(halfway);
-    let ambient = material.ambient * light.ambient;
     let falloff = distance_factor * spot;
     let (diffuse, specular) = match illumination {
         Illumination::Phong(reflection) if n_dot_l > 0.0 && falloff > 0.0 => {

@@ -1,0 +1,152 @@
+//! The `shadelab` binary end to end: outputs, exit codes and diagnostics.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn shadelab() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_shadelab"))
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("shadelab-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir
+}
+
+const GOOD: &str = r##"
+[canvas]
+width = 64
+height = 48
+[[lights]]
+type = "directional"
+direction = [0, 0, -1]
+[[objects]]
+mesh = "cube"
+transform = { rotate_deg = [30, 40, 0] }
+"##;
+
+fn files_in(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .map(|d| {
+            d.filter_map(|e| e.ok())
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .collect()
+        })
+        .unwrap_or_default();
+    names.sort();
+    names
+}
+
+#[test]
+fn renders_a_diagram_and_says_what_it_wrote() {
+    let dir = scratch("good");
+    std::fs::write(dir.join("cube.toml"), GOOD).unwrap();
+    let out = dir.join("out");
+    let run = shadelab()
+        .args(["render"])
+        .arg(dir.join("cube.toml"))
+        .arg("-o")
+        .arg(&out)
+        .arg("--scale")
+        .arg("2")
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert!(String::from_utf8_lossy(&run.stdout).contains("cube.png"));
+    let png = tiny_skia::Pixmap::load_png(out.join("cube.png")).expect("a PNG");
+    assert_eq!(
+        (png.width(), png.height()),
+        (128, 96),
+        "--scale 2 doubles the pixels"
+    );
+}
+
+#[test]
+fn a_bad_diagram_exits_non_zero_names_the_position_and_writes_nothing() {
+    let dir = scratch("bad");
+    std::fs::write(
+        dir.join("bad.toml"),
+        GOOD.replace("width = 64", "width = -3"),
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let run = shadelab()
+        .arg("render")
+        .arg(dir.join("bad.toml"))
+        .arg("-o")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(run.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(stderr.contains("bad.toml:3:9"), "{stderr}");
+    assert!(
+        stderr.contains("width = -3") && stderr.contains('^'),
+        "{stderr}"
+    );
+    assert!(
+        files_in(&out).is_empty(),
+        "no output, not even a partial file: {:?}",
+        files_in(&out)
+    );
+}
+
+#[test]
+fn one_bad_file_does_not_stop_the_others() {
+    let dir = scratch("mixed");
+    std::fs::write(dir.join("a.toml"), GOOD).unwrap();
+    std::fs::write(dir.join("b.toml"), "[canvas\n").unwrap();
+    std::fs::write(dir.join("c.toml"), [0xff, 0xfe, 0x00, 0x41]).unwrap();
+    let out = dir.join("out");
+    let run = shadelab()
+        .arg("render")
+        .arg(&dir)
+        .arg("-o")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(run.status.code(), Some(1));
+    assert_eq!(files_in(&out), ["a.png"]);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        stderr.contains("b.toml:1:") && stderr.contains("c.toml"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("2 of 3 diagrams failed"), "{stderr}");
+}
+
+#[test]
+fn rejects_absurd_scales_and_missing_inputs() {
+    let run = shadelab()
+        .args(["render", "--scale", "NaN", "diagrams"])
+        .output()
+        .unwrap();
+    assert_eq!(run.status.code(), Some(1));
+    let run = shadelab()
+        .args(["render", "no/such/file.toml"])
+        .output()
+        .unwrap();
+    assert_eq!(run.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&run.stderr).contains("no/such/file.toml"));
+}
+
+#[test]
+fn materials_prints_the_preset_table() {
+    let run = shadelab().arg("materials").output().unwrap();
+    assert!(run.status.success());
+    let text = String::from_utf8_lossy(&run.stdout);
+    let gold = text
+        .lines()
+        .find(|l| l.starts_with("gold"))
+        .expect("a gold row");
+    assert!(
+        gold.contains("0.247250 0.199500 0.074500") && gold.contains("51.200"),
+        "{gold}"
+    );
+    assert_eq!(text.lines().count(), 25, "header + 24 presets");
+}
