@@ -45,6 +45,8 @@ pub mod lighting;
 pub mod obj;
 pub mod raster;
 pub mod shading;
+pub mod sheet;
 pub mod triangulate;
 
 pub use figure::{Figure, Label, Object, Probe, Vector};
+pub use sheet::{PlacedPanel, Sheet};

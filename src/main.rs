@@ -143,8 +143,8 @@ fn collect_diagrams(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, Diagnostic> {
 }
 
 fn render_file(file: &Path, output: &Path, scale: f32) -> Result<Vec<PathBuf>, Diagnostic> {
-    let figure = diagram::load(file)?;
-    let list = figure.display_list();
+    let sheet = diagram::load_sheet(file)?;
+    let list = sheet.display_list();
     let stem = file.file_stem().unwrap_or_default();
     let target = output.join(stem).with_extension("png");
     let bytes = shadelab::backend::png::encode(&list, scale).ok_or_else(|| {

@@ -141,3 +141,111 @@ fn syntax_errors_have_positions() {
     let e = error("[canvas]\nwidth = 600\nheight = = 4\n");
     assert_eq!(e.line, 3, "{e}");
 }
+
+const PANELS: &str = r##"
+title = "t"
+[canvas]
+width = 100
+height = 80
+[[lights]]
+type = "directional"
+direction = [0, 0, -1]
+[[objects]]
+mesh = "cube"
+material = { ambient = [0.1, 0.1, 0.1], diffuse = [0.5, 0.5, 0.5], specular = [0, 0, 0], shininess = 1 }
+[layout]
+columns = 2
+[[panels]]
+caption = "a"
+set = { "objects.0.material.diffuse" = [1.0, 0.0, 0.0] }
+[[panels]]
+caption = "b"
+set = { "objects.0.shading" = "flat" }
+[[panels]]
+caption = "c"
+"##;
+
+fn sheet(text: &str) -> Result<shadelab::Sheet, Diagnostic> {
+    let path = Path::new("panels.toml");
+    let d = diagram::parse(text, path)?;
+    diagram::resolve_sheet(&d, text, path, &Disk)
+}
+
+#[test]
+fn panels_replace_keys_of_the_shared_document() {
+    let s = sheet(PANELS).expect("valid");
+    assert_eq!(s.panels.len(), 3);
+    let red = shadelab::lighting::Material {
+        diffuse: glam::vec3(1.0, 0.0, 0.0),
+        ..s.panels[2].figure.objects[0].material
+    };
+    assert_eq!(s.panels[0].figure.objects[0].material, red);
+    assert_eq!(
+        s.panels[1].figure.objects[0].shading,
+        shadelab::display::ShadingMode::Flat
+    );
+    assert_eq!(
+        s.panels[2].figure.objects[0].shading,
+        shadelab::display::ShadingMode::Phong
+    );
+    // Two columns: the third panel starts the second row, right below the first.
+    assert_eq!(s.panels[2].origin.x, s.panels[0].origin.x);
+    assert!(s.panels[2].origin.y > s.panels[0].origin.y + 80.0);
+    assert!(s.size.x >= 200.0 && s.size.y >= 160.0);
+    let captions: Vec<&str> = s.labels.iter().map(|l| l.text.as_str()).collect();
+    assert_eq!(captions, ["t", "a", "b", "c"]);
+}
+
+#[test]
+fn a_bad_replacement_points_at_the_panel_that_wrote_it() {
+    let text = PANELS.replace("\"flat\" }", "\"glossy\" }");
+    let e = sheet(&text).expect_err("unknown shading");
+    assert_eq!(
+        (e.line, e.column),
+        (19, 31),
+        "points at the replacement value: {e}"
+    );
+    let text = PANELS.replace(
+        "\"objects.0.shading\" = \"flat\"",
+        "\"objects.0.transform.scale\" = [0, 1, 1]",
+    );
+    let e = sheet(&text).expect_err("zero scale");
+    assert_eq!(e.line, 19, "{e}");
+    assert!(
+        e.message.contains("in this panel") && e.message.contains("non-zero"),
+        "{e}"
+    );
+    let text = PANELS.replace(
+        "\"objects.0.shading\" = \"flat\"",
+        "\"objects.3.shading\" = \"flat\"",
+    );
+    let e = sheet(&text).expect_err("no such object");
+    assert!(e.message.contains("only 1 entries"), "{e}");
+}
+
+#[test]
+fn a_sweep_makes_a_grid_with_headers() {
+    let text = PANELS.split("[layout]").next().unwrap().to_owned()
+        + "[sweep]\ncolumns = { set = \"objects.0.material.shininess\", values = [1.0, 10.0, 100.0], label = \"n = {}\" }\n\
+           rows = { set = \"lights.0.direction\", values = [[0, 0, -1], [1, 0, -1]], labels = [\"front\", \"side\"] }\n";
+    let s = sheet(&text).expect("valid");
+    assert_eq!(s.panels.len(), 6);
+    assert_eq!(s.panels[4].figure.objects[0].material.shininess, 10.0);
+    assert!(s.panels[4].figure.lights[0].kind != s.panels[1].figure.lights[0].kind);
+    let texts: Vec<&str> = s.labels.iter().map(|l| l.text.as_str()).collect();
+    assert_eq!(texts, ["t", "n = 1", "n = 10", "n = 100", "front", "side"]);
+    let list = s.display_list();
+    let surfaces = list
+        .shapes
+        .iter()
+        .filter(|s| matches!(s, shadelab::display::Shape::Surface(_)))
+        .count();
+    assert_eq!(surfaces, 6);
+}
+
+#[test]
+fn a_single_panel_sheet_draws_exactly_its_figure() {
+    let f = load(ISSUE_EXAMPLE).unwrap();
+    let s = sheet(ISSUE_EXAMPLE).unwrap();
+    assert_eq!(s.display_list(), f.display_list());
+}

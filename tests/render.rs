@@ -482,11 +482,24 @@ fn faces_cut_by_the_near_plane_are_clipped_not_dropped() {
     // are clipped in clip space, then re-triangulated. With a diffuse-only material and a
     // directional light every visible floor pixel has the same colour, right down to the
     // bottom rows, which only clipped triangles cover.
-    let matte = Material { ambient: Vec3::ZERO, diffuse: vec3(0.8, 0.6, 0.4), specular: Vec3::ZERO, shininess: 1.0 };
+    let matte = Material {
+        ambient: Vec3::ZERO,
+        diffuse: vec3(0.8, 0.6, 0.4),
+        specular: Vec3::ZERO,
+        shininess: 1.0,
+    };
     let floor = Object::new(geometry::plane(6))
-        .transform(Transform { scale: vec3(100.0, 1.0, 100.0), ..Transform::default() })
+        .transform(Transform {
+            scale: vec3(100.0, 1.0, 100.0),
+            ..Transform::default()
+        })
         .material(matte);
-    let camera = Camera { eye: vec3(0.0, 1.0, 0.0), target: vec3(0.0, 0.0, -3.0), near: 0.5, ..Camera::default() };
+    let camera = Camera {
+        eye: vec3(0.0, 1.0, 0.0),
+        target: vec3(0.0, 0.0, -3.0),
+        near: 0.5,
+        ..Camera::default()
+    };
     let figure = Figure::new(SIZE, SIZE)
         .camera(camera)
         .light(Light::directional(vec3(0.0, -1.0, 0.0)))

@@ -6,6 +6,7 @@
 
 mod error;
 mod format;
+mod panels;
 mod resolve;
 
 use std::ops::Range;
@@ -15,6 +16,7 @@ use toml::de::{DeTable, DeValue};
 
 pub use error::Diagnostic;
 pub use format::*;
+pub use panels::resolve_sheet;
 pub use resolve::{Disk, FileSource, Key, MAX_CANVAS, MAX_TRIANGLES, ResolveError, resolve};
 
 use crate::Figure;
@@ -22,11 +24,19 @@ use crate::Figure;
 /// Largest diagram file accepted, in bytes.
 pub const MAX_FILE_SIZE: usize = 4 << 20;
 
-/// Reads, parses and resolves the diagram file at `path` (OBJ files relative to it).
+/// Reads, parses and resolves the one-panel diagram file at `path` (OBJ files relative
+/// to it). Files with panels are rejected; use [`load_sheet`] for them.
 pub fn load(path: &Path) -> Result<Figure, Diagnostic> {
     let source = read(path)?;
     let diagram = parse(&source, path)?;
     resolve_source(&diagram, &source, path, &Disk)
+}
+
+/// Reads, parses and resolves a diagram file that may have panels or a sweep.
+pub fn load_sheet(path: &Path) -> Result<crate::Sheet, Diagnostic> {
+    let source = read(path)?;
+    let diagram = parse(&source, path)?;
+    resolve_sheet(&diagram, &source, path, &Disk)
 }
 
 /// Reads a diagram file's text, refusing files larger than [`MAX_FILE_SIZE`].
@@ -106,10 +116,16 @@ fn span_of(source: &str, path: &[Key]) -> Option<Range<usize>> {
     let mut array: Option<&[toml::Spanned<DeValue<'_>>]> = None;
     for key in path {
         let value = match (key, table, array) {
-            (Key::Name(name), Some(t), _) => t
-                .iter()
-                .find(|(k, _)| k.get_ref().as_ref() == *name)
-                .map(|(_, v)| v),
+            (Key::Name(_) | Key::Text(_), Some(t), _) => {
+                let name = match key {
+                    Key::Name(n) => *n,
+                    Key::Text(n) => n.as_str(),
+                    Key::Index(_) => "",
+                };
+                t.iter()
+                    .find(|(k, _)| k.get_ref().as_ref() == name)
+                    .map(|(_, v)| v)
+            }
             (Key::Index(i), _, Some(a)) => a.get(*i),
             _ => None,
         };

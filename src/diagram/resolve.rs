@@ -21,6 +21,8 @@ use crate::lighting::{Attenuation, Illumination, Light, LightKind, Material, PRE
 pub enum Key {
     /// A table key.
     Name(&'static str),
+    /// A table key that is not a fixed name (a dotted key of a panel's `set`).
+    Text(String),
     /// An array element.
     Index(usize),
 }
@@ -114,6 +116,16 @@ impl Resolver<'_> {
     }
 
     fn diagram(&mut self, d: &Diagram) -> Result<Figure> {
+        if !d.panels.is_empty() || d.sweep.is_some() {
+            let key = if d.panels.is_empty() {
+                "sweep"
+            } else {
+                "panels"
+            };
+            return self.field(key, |r| {
+                r.error("this diagram has several panels; load it as a sheet")
+            });
+        }
         let (size, background) = self.field("canvas", |r| r.canvas(&d.canvas))?;
         let camera = self.field("camera", |r| r.camera(&d.camera))?;
         let lights: Vec<Light> = self.field("lights", |r| {

@@ -1,0 +1,92 @@
+//! A sheet: several figure panels laid out on one canvas, with captions and headers.
+//!
+//! Like [`Figure`], a sheet is resolved: panels are complete figures with their places.
+//! A one-panel sheet draws exactly what its figure draws.
+
+use glam::Vec2;
+
+use crate::display::{Color, DisplayList, Shape, TextShape};
+use crate::figure::{Figure, Label};
+use crate::shading::ProbeReadout;
+
+/// A panel and where its top-left corner sits on the sheet.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlacedPanel {
+    /// Top-left corner on the sheet.
+    pub origin: Vec2,
+    /// The panel's figure (its `size` is the panel's size).
+    pub figure: Figure,
+}
+
+/// Panels on one canvas.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sheet {
+    /// Total size.
+    pub size: Vec2,
+    /// Background of the whole sheet; `None` is transparent.
+    pub background: Option<Color>,
+    /// The panels.
+    pub panels: Vec<PlacedPanel>,
+    /// Captions, headers and the sheet's title, in sheet coordinates.
+    pub labels: Vec<Label>,
+}
+
+impl Sheet {
+    /// A sheet holding one figure and nothing else.
+    pub fn single(figure: Figure) -> Self {
+        Self {
+            size: figure.size,
+            background: figure.background,
+            panels: vec![PlacedPanel {
+                origin: Vec2::ZERO,
+                figure,
+            }],
+            labels: Vec::new(),
+        }
+    }
+
+    /// Lowers every panel and places it; labels go on top.
+    pub fn display_list(&self) -> DisplayList {
+        self.lower().0
+    }
+
+    /// Lowers the sheet and returns each panel's probe readouts too.
+    pub fn lower(&self) -> (DisplayList, Vec<Vec<Option<ProbeReadout>>>) {
+        if let ([panel], []) = (self.panels.as_slice(), self.labels.as_slice())
+            && panel.origin == Vec2::ZERO
+            && panel.figure.size == self.size
+        {
+            let lowered = panel.figure.lower();
+            return (lowered.display_list, vec![lowered.probes]);
+        }
+        let mut list = DisplayList::new(self.size, self.background);
+        let mut probes = Vec::with_capacity(self.panels.len());
+        for panel in &self.panels {
+            let lowered = panel.figure.lower();
+            if panel.figure.background != self.background
+                && let Some(fill) = panel.figure.background
+            {
+                let rect = crate::display::Path::polygon(&[
+                    panel.origin,
+                    panel.origin + Vec2::new(panel.figure.size.x, 0.0),
+                    panel.origin + panel.figure.size,
+                    panel.origin + Vec2::new(0.0, panel.figure.size.y),
+                ]);
+                list.path(rect, Some(fill), None);
+            }
+            list.append_translated(lowered.display_list, panel.origin);
+            probes.push(lowered.probes);
+        }
+        for label in &self.labels {
+            list.push(Shape::Text(TextShape::new(
+                &label.text,
+                label.font,
+                label.size,
+                label.color,
+                label.at,
+                label.anchor,
+            )));
+        }
+        (list, probes)
+    }
+}
