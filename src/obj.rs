@@ -576,6 +576,31 @@ mod tests {
     }
 
     #[test]
+    fn odd_polygons_load_or_fail_without_panicking() {
+        let polygons = [
+            "f 1 2 3 1",
+            "f 1 2 2 3",
+            "f 1 1 1 1",
+            "f 1 2 5 3",
+            "f 1 5 2 6",
+            "f 1 2 3 4 5 6 7 8",
+            "f 7 8 7 8",
+            "f 1 2 3 4 1 2 3 4",
+        ];
+        let vertices = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0.5 0 0\nv 2 0 0\n\
+                        v 1e30 1e30 0\nv -1e30 1e30 1e30\n";
+        for polygon in polygons {
+            let source = format!("{vertices}{polygon}\n");
+            for weighting in [NormalWeighting::Area, NormalWeighting::Angle] {
+                match parse_obj(&source, weighting) {
+                    Ok(mesh) => assert!(mesh.normals.iter().all(|n| n.is_normalized())),
+                    Err(e) => assert_eq!((e.line, e.column), (9, 1), "{polygon}: {e}"),
+                }
+            }
+        }
+    }
+
+    #[test]
     fn too_many_triangles_is_an_error() {
         let fan: String = std::iter::once("f")
             .chain(std::iter::repeat_n("1", MAX_TRIANGLES + 3))
