@@ -156,12 +156,14 @@ const PATCHES: [[u16; 16]; 32] = [
     [270, 270, 270, 270, 300, 305, 306, 279, 297, 303, 304, 275, 294, 301, 302, 271],
 ];
 
-/// The patches of the lid.
-const LID: std::ops::Range<usize> = 20..28;
+/// The patches of the lid's brim, whose last control row is the lid's edge.
+const LID_BRIM: std::ops::Range<usize> = 24..28;
 
 /// The lid's edge has radius 1.3 and the rim's inner edge radius 1.4, which leaves a gap
-/// one sees the background through (the body's inside faces away and is culled). Widening
-/// the lid by this factor horizontally makes the two edges coincide.
+/// one sees the background through (the body's inside faces away and is culled). Moving
+/// the brim's last control row out by this factor makes the two edges coincide while the
+/// rest of the brim stays inside the rim (widening the whole lid instead would make the
+/// brim and the rim's crest cross, which shows as a dotted seam).
 const LID_WIDENING: f64 = 1.4 / 1.3;
 
 /// The Utah teapot, y up, spout towards +x, centred on the centre of its bounding box and
@@ -172,20 +174,20 @@ const LID_WIDENING: f64 = 1.4 / 1.3;
 /// analytic normals `∂P/∂u × ∂P/∂v`; where that cross product vanishes (the lid tip and the
 /// bottom centre, where a whole row of control points coincides) the normal is taken from
 /// a sample a little inside the patch. Every grid cell is one face; the cells that touch a
-/// collapsed row become single triangles. The lid is widened by 1.4/1.3 horizontally so
-/// its edge meets the rim (Newell's lid leaves a see-through gap); the spout and handle
+/// collapsed row become single triangles. The lid's edge is moved out from radius 1.3 to
+/// 1.4 so it meets the rim (Newell's lid leaves a see-through gap); the spout and handle
 /// stay open tubes pushed into the body, as in the original.
 pub fn teapot(subdivisions: u32) -> Mesh {
     let n = subdivisions.clamp(1, 64);
     let (centre, scale) = framing();
     let mut mesh = Mesh::default();
     for (index, patch) in PATCHES.iter().enumerate() {
-        let widen = if LID.contains(&index) {
-            DVec3::new(LID_WIDENING, 1.0, LID_WIDENING)
-        } else {
-            DVec3::ONE
-        };
         let control: [[DVec3; 4]; 4] = std::array::from_fn(|row| {
+            let widen = if row == 3 && LID_BRIM.contains(&index) {
+                DVec3::new(LID_WIDENING, 1.0, LID_WIDENING)
+            } else {
+                DVec3::ONE
+            };
             std::array::from_fn(|col| point(patch[4 * row + col]) * widen)
         });
         let base = mesh.positions.len() as u32;
