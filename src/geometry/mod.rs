@@ -1,6 +1,8 @@
-//! Meshes in object space: the generated primitives, normals and transforms.
+//! Meshes in object space: the generated primitives, the Utah teapot, normals and
+//! transforms.
 //!
-//! Pure data and maths (glam only). File formats live in [`crate::diagram`].
+//! Pure data and maths (glam only). File formats live in [`crate::obj`] (meshes) and
+//! [`crate::diagram`] (scenes).
 
 mod mesh;
 mod normals;
