@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 
 use tiny_skia::{IntSize, Pixmap};
 
-const DIAGRAMS: &[&str] = &["gold-sphere-vectors", "flat-gouraud-phong", "toon-sphere"];
+const DIAGRAMS: &[&str] = &["gold-sphere-vectors", "flat-gouraud-phong", "toon-sphere", "obj-soccer-ball"];
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
