@@ -11,7 +11,12 @@ use std::path::{Path, PathBuf};
 
 use tiny_skia::{IntSize, Pixmap};
 
-const DIAGRAMS: &[&str] = &["gold-sphere-vectors", "flat-gouraud-phong", "toon-sphere", "obj-soccer-ball"];
+const DIAGRAMS: &[&str] = &[
+    "gold-sphere-vectors",
+    "flat-gouraud-phong",
+    "toon-sphere",
+    "obj-soccer-ball",
+];
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
