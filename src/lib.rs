@@ -39,6 +39,7 @@ pub mod backend;
 pub mod camera;
 pub mod diagram;
 pub mod display;
+pub mod explain;
 pub mod figure;
 pub mod geometry;
 pub mod lighting;

@@ -1,0 +1,46 @@
+//! Explanatory 2D figures: textbook cross-sections computed by the lighting core.
+//!
+//! Each primitive is a function `fn xxx(params: &XxxParams, size: Vec2) -> DisplayList`
+//! that draws into a canvas of `size` canvas units (origin top-left, y down), so a figure
+//! can place it as a panel with [`DisplayList::append_translated`]. The parameters are
+//! plain structs with a `Default` that draws the lecture's version of the figure.
+//!
+//! Nothing here is drawn by hand: every direction, radius, colour and number comes from
+//! [`crate::lighting`] (`light_terms`, `shade`), from [`crate::geometry`] (`normal_matrix`,
+//! `face_normal`, `vertex_normals`) or from [`Surface::color_at`](crate::display::Surface)
+//! evaluated by the rasterizer. The 2D diagrams live in the plane `z = 0` of a 3D space
+//! with x to the right and y up; the lighting core is called with those 3D vectors and
+//! its answers are projected back onto the plane.
+//!
+//! Vector colours and letters are those of [`Vector`]; series colours come from
+//! [`PALETTE`]. Text sizes are chosen to be readable with a ~600-unit-wide panel shown
+//! at a third of a 16:9 slide.
+
+mod draw;
+mod gouraud;
+mod lights;
+mod lobes;
+mod normals;
+mod plot;
+mod vectors;
+
+pub use draw::{Frame, PALETTE};
+pub use gouraud::{ScanlineParams, ScanlineValues, scanline_interpolation, scanline_values};
+pub use lights::{LightTypeParams, ShownLight, light_frame, light_type, shown_light};
+pub use lobes::{
+    LobeParams, LobeSeries, ReflectionTypesParams, lobe_frame, reflection_lobes, reflection_types,
+};
+pub use normals::{
+    NormalTransformParams, NormalTransformVectors, SurfaceShape, VertexNormalsParams,
+    face_vs_vertex_normals, normal_transform, normal_transform_vectors, profile_normals,
+};
+pub use plot::{
+    LegendPosition, PlotFrame, PlotParams, Series, attenuation_series, cos_lobe_series, nice_ticks,
+    plot, plot_frame, spot_falloff_series,
+};
+pub use vectors::{VectorDiagramParams, VectorSurface, vector_diagram, vector_frame, vector_terms};
+
+#[cfg(doc)]
+use crate::display::DisplayList;
+#[cfg(doc)]
+use crate::figure::Vector;
