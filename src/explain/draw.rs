@@ -110,7 +110,7 @@ pub(crate) fn sub_label(
     let sub_size = size * 0.7;
     let w_base = text_width(base, FontStyle::MathItalic, size);
     let w_sub = text_width(sub, FontStyle::MathItalic, sub_size);
-    let w_rest = text_width(rest, FontStyle::Sans, size * 0.85);
+    let w_rest = text_width(rest, FontStyle::Sans, rest_size(size));
     let width = w_base + w_sub + w_rest;
     let cap = size * CAP_HEIGHT;
     let (dx, dy) = match anchor {
@@ -131,27 +131,35 @@ pub(crate) fn sub_label(
         left,
         Anchor::BaselineLeft,
     );
-    text(
-        list,
-        sub,
-        FontStyle::MathItalic,
-        sub_size,
-        color,
-        left + Vec2::new(w_base, size * 0.22),
-        Anchor::BaselineLeft,
-    );
+    if !sub.is_empty() {
+        text(
+            list,
+            sub,
+            FontStyle::MathItalic,
+            sub_size,
+            color,
+            left + Vec2::new(w_base, size * 0.22),
+            Anchor::BaselineLeft,
+        );
+    }
     if !rest.is_empty() {
         text(
             list,
             rest,
             FontStyle::Sans,
-            size * 0.85,
+            rest_size(size),
             color,
             left + Vec2::new(w_base + w_sub, 0.0),
             Anchor::BaselineLeft,
         );
     }
     (left.x, left.x + width)
+}
+
+/// Size of the sans text after a math symbol: a little smaller, so both look alike, but
+/// never below 16 units.
+pub(crate) fn rest_size(size: f32) -> f32 {
+    (size * 0.85).max(16.0)
 }
 
 /// An open arc around canvas point `centre` of radius `r`, from plane angle `a0` to `a1`

@@ -274,7 +274,8 @@ fn shape_paths(params: &NormalTransformParams, frame: Frame) -> (Path, Path) {
 /// Parameters of [`face_vs_vertex_normals`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct VertexNormalsParams {
-    /// The cross-section's vertices, left to right, in a unit box (x right, y up).
+    /// The cross-section's vertices, left to right, in a unit box (x right, y up) that is
+    /// stretched to the panel.
     pub profile: Vec<Vec2>,
     /// How face normals are averaged into vertex normals.
     pub weighting: NormalWeighting,
@@ -333,13 +334,21 @@ pub fn face_vs_vertex_normals(params: &VertexNormalsParams, size: Vec2) -> Displ
     if params.profile.len() < 2 {
         return list;
     }
-    let (faces, vertex) = profile_normals(&params.profile, params.weighting);
     let pw = size.x * 0.5;
     let caption = CAPTION_SIZE * 2.0;
     let arrow = (pw * 0.13).min(size.y * 0.18);
     let margin = arrow + 12.0;
     let frame_w = pw - 2.0 * margin;
     let frame_h = size.y - caption - 2.0 * margin;
+    // Normals are computed on the profile as drawn (canvas proportions, y up): computing
+    // them in the unit box and then stretching would be the very mistake of
+    // `normal_transform`.
+    let drawn: Vec<Vec2> = params
+        .profile
+        .iter()
+        .map(|p| Vec2::new(p.x * frame_w, p.y * frame_h))
+        .collect();
+    let (faces, vertex) = profile_normals(&drawn, params.weighting);
     for (k, name) in [
         "Face normals (flat shading)",
         "Averaged vertex normals (smooth)",

@@ -235,7 +235,7 @@ pub fn vector_diagram(params: &VectorDiagramParams, size: Vec2) -> DisplayList {
             .map(|(name, value)| {
                 let rest = format!(" = {value:.1}°");
                 let w = text_width(name, FontStyle::MathItalic, SMALL_SIZE)
-                    + text_width(&rest, FontStyle::Sans, SMALL_SIZE * 0.85);
+                    + text_width(&rest, FontStyle::Sans, super::draw::rest_size(SMALL_SIZE));
                 (rest, w)
             })
             .collect();
