@@ -383,7 +383,16 @@ fn point_light_floor_pixels_fall_off_as_the_core_says() {
             pixel.red()
         );
     }
-    let _ = shown_light(&params);
+    let light = shown_light(&params);
+    assert_eq!(
+        (
+            light.attenuation.constant,
+            light.attenuation.linear,
+            light.attenuation.quadratic
+        ),
+        (0.0, 0.0, 1.0),
+        "the physical inverse-square law"
+    );
 }
 
 #[test]
@@ -544,8 +553,7 @@ fn no_label_is_clipped_and_labels_are_readable() {
         }
         for shape in &list.shapes {
             if let Shape::Text(t) = shape {
-                // Subscripts are 0.7 of their label; everything else is at least 16.
-                assert!(t.size >= 15.0, "{name}: {:?} at {}", t.text, t.size);
+                assert!(t.size >= 16.0, "{name}: {:?} at {}", t.text, t.size);
             }
         }
     }

@@ -38,6 +38,8 @@ pub(crate) const SMALL_SIZE: f32 = 17.0;
 pub(crate) const CAPTION_SIZE: f32 = 19.0;
 /// Vector arrows.
 pub(crate) const ARROW_WIDTH: f32 = 3.0;
+/// Size of a subscript relative to its symbol (16.5 units under a 22-unit label).
+pub(crate) const SUB_RATIO: f32 = 0.75;
 /// Cap height of the bundled DejaVu faces, as a fraction of the font size.
 pub(crate) const CAP_HEIGHT: f32 = 0.73;
 
@@ -90,7 +92,7 @@ pub(crate) fn text(
 /// Width of `base` followed by a subscript `sub`.
 pub(crate) fn sub_width(base: &str, sub: &str, size: f32) -> f32 {
     text_width(base, FontStyle::MathItalic, size)
-        + text_width(sub, FontStyle::MathItalic, size * 0.7)
+        + text_width(sub, FontStyle::MathItalic, size * SUB_RATIO)
 }
 
 /// `base` in math italic with `sub` as a subscript (and `rest`, e.g. " = 0.42", in sans
@@ -107,7 +109,7 @@ pub(crate) fn sub_label(
     at: Vec2,
     anchor: Anchor,
 ) -> (f32, f32) {
-    let sub_size = size * 0.7;
+    let sub_size = size * SUB_RATIO;
     let w_base = text_width(base, FontStyle::MathItalic, size);
     let w_sub = text_width(sub, FontStyle::MathItalic, sub_size);
     let w_rest = text_width(rest, FontStyle::Sans, rest_size(size));

@@ -287,12 +287,12 @@ impl Default for VertexNormalsParams {
     fn default() -> Self {
         Self {
             profile: vec![
-                Vec2::new(0.0, 0.2),
-                Vec2::new(0.22, 0.62),
-                Vec2::new(0.45, 0.75),
-                Vec2::new(0.62, 0.45),
-                Vec2::new(0.8, 0.5),
-                Vec2::new(1.0, 0.15),
+                Vec2::new(0.0, 0.25),
+                Vec2::new(0.18, 0.6),
+                Vec2::new(0.4, 0.78),
+                Vec2::new(0.58, 0.52),
+                Vec2::new(0.8, 0.58),
+                Vec2::new(1.0, 0.22),
             ],
             weighting: NormalWeighting::Area,
             background: Some(Color::WHITE),
