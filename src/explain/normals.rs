@@ -124,9 +124,11 @@ pub fn normal_transform(params: &NormalTransformParams, size: Vec2) -> DisplayLi
         super::draw::format_number(params.scale.x, 2),
         super::draw::format_number(params.scale.y, 2)
     );
-    let half_height = ext_y * scale + arrow * 0.6 + 10.0;
-    let block = 2.0 * half_height + caption_room;
-    let centre_y = (CAPTION_SIZE * 1.4).max((size.y - block) * 0.5) + half_height;
+    // Above the centre: the shape and an upward arrow; below: the shape and two captions.
+    let above = ext_y * scale + arrow * 0.6 + 10.0;
+    let below = ext_y * scale + CAPTION_SIZE * 3.6;
+    let centre_y = (CAPTION_SIZE * 1.6).max((size.y - above - below) * 0.5) + above;
+    let half_height = above;
     let name_y = centre_y + ext_y * scale + CAPTION_SIZE * 2.2;
     for (k, correct) in [false, true].into_iter().enumerate() {
         let frame = Frame {
