@@ -339,8 +339,9 @@ fn scanline_values_follow_the_lectures_formulas_and_the_pixels() {
     let i_a = i1 - (i1 - i2) * (v1.y - ys) / (v1.y - v2.y);
     let i_b = i1 - (i1 - i3) * (v1.y - ys) / (v1.y - v3.y);
     let i_p = i_b - (i_b - i_a) * (s.b.x - s.p.x) / (s.b.x - s.a.x);
-    assert!((s.i_a - i_a).abs() < 1e-4 && (s.i_b - i_b).abs() < 1e-4 && (s.i_p - i_p).abs() < 1e-4);
-    assert!((s.i_a - 0.575).abs() < 1e-4, "half way down edge 1–2");
+    let (sa, sb, sp) = (s.i_a.unwrap(), s.i_b.unwrap(), s.i_p.unwrap());
+    assert!((sa - i_a).abs() < 1e-4 && (sb - i_b).abs() < 1e-4 && (sp - i_p).abs() < 1e-4);
+    assert!((sa - 0.575).abs() < 1e-4, "half way down edge 1–2");
     let list = scanline_interpolation(&params, PANEL);
     let labels = texts(&list).join("|");
     assert!(labels.contains(" = 0.575"), "{labels}");
@@ -555,6 +556,125 @@ fn no_label_is_clipped_and_labels_are_readable() {
             if let Shape::Text(t) = shape {
                 assert!(t.size >= 16.0, "{name}: {:?} at {}", t.text, t.size);
             }
+        }
+    }
+}
+
+#[test]
+fn odd_parameters_never_panic() {
+    let nan = f32::NAN;
+    let sizes = [
+        Vec2::new(600.0, 420.0),
+        Vec2::new(40.0, 30.0),
+        Vec2::new(1.0, 1.0),
+    ];
+    for size in sizes {
+        let mut lists = vec![
+            vector_diagram(
+                &VectorDiagramParams {
+                    light: Vec2::new(2.0, -1.0),
+                    eye: Vec2::ZERO,
+                    surface: VectorSurface::Arc { radius: 0.0 },
+                    psi: true,
+                    ..VectorDiagramParams::default()
+                },
+                size,
+            ),
+            vector_diagram(
+                &VectorDiagramParams {
+                    light: Vec2::new(nan, 1.0),
+                    vectors: Vec::new(),
+                    ..VectorDiagramParams::default()
+                },
+                size,
+            ),
+            reflection_lobes(
+                &LobeParams {
+                    incidence_deg: 95.0,
+                    series: vec![LobeSeries::phong(0.0), LobeSeries::blinn_phong(nan)],
+                    ..LobeParams::default()
+                },
+                size,
+            ),
+            reflection_types(
+                &ReflectionTypesParams {
+                    incidence_deg: -30.0,
+                    glossy_shininess: 0.0,
+                    ..ReflectionTypesParams::default()
+                },
+                size,
+            ),
+            scanline_interpolation(
+                &ScanlineParams {
+                    vertices: [Vec2::ZERO, Vec2::splat(0.5), Vec2::ONE],
+                    intensities: [nan, 2.0, -1.0],
+                    scanline: 7.0,
+                    ..ScanlineParams::default()
+                },
+                size,
+            ),
+            normal_transform(
+                &NormalTransformParams {
+                    scale: Vec2::new(0.0, 1.0),
+                    ..NormalTransformParams::default()
+                },
+                size,
+            ),
+            normal_transform(
+                &NormalTransformParams {
+                    scale: Vec2::new(-1.0, 3.0),
+                    shape: SurfaceShape::Line { angle_deg: 90.0 },
+                    at: 5.0,
+                    ..NormalTransformParams::default()
+                },
+                size,
+            ),
+            face_vs_vertex_normals(
+                &VertexNormalsParams {
+                    profile: vec![Vec2::ZERO, Vec2::ZERO, Vec2::ONE],
+                    ..VertexNormalsParams::default()
+                },
+                size,
+            ),
+            face_vs_vertex_normals(
+                &VertexNormalsParams {
+                    profile: vec![Vec2::ONE],
+                    ..VertexNormalsParams::default()
+                },
+                size,
+            ),
+            plot(&PlotParams::default(), size),
+            plot(
+                &PlotParams {
+                    x_range: Some((1.0, -1.0)),
+                    y_range: Some((0.0, 0.0)),
+                    series: vec![Series::new("nan", vec![Vec2::new(nan, 1.0), Vec2::ONE])],
+                    ..PlotParams::default()
+                },
+                size,
+            ),
+        ];
+        for light in [
+            ShownLight::Point,
+            ShownLight::Spot {
+                exponent: nan,
+                cutoff_deg: 180.0,
+            },
+            ShownLight::Directional { angle_deg: 90.0 },
+            ShownLight::Ambient,
+        ] {
+            lists.push(light_type(
+                &LightTypeParams {
+                    light,
+                    height: 0.0,
+                    ..LightTypeParams::default()
+                },
+                size,
+            ));
+        }
+        for list in &lists {
+            assert_eq!(list.size, size);
+            assert!(shadelab::backend::png::render(list, 1.0).is_some());
         }
     }
 }

@@ -12,7 +12,7 @@ use super::draw::{
     stroke_path, sub_label, sub_width,
 };
 use crate::display::{
-    Anchor, Color, DisplayList, Path, ShadingMode, Shape, Surface, SurfaceObject,
+    Anchor, Color, DisplayList, Path, ShadingMode, Shape, Surface, SurfaceObject, SurfaceTriangle,
 };
 use crate::lighting::{Illumination, Material, Rgb};
 
@@ -61,12 +61,13 @@ pub struct ScanlineValues {
     pub b: Vec2,
     /// The point on the scan line.
     pub p: Vec2,
-    /// Interpolated intensity at a (`Surface::color_at`).
-    pub i_a: f32,
+    /// Interpolated intensity at a (`Surface::color_at`); `None` for a degenerate
+    /// (zero-area) triangle.
+    pub i_a: Option<f32>,
     /// At b.
-    pub i_b: f32,
+    pub i_b: Option<f32>,
     /// At p.
-    pub i_p: f32,
+    pub i_p: Option<f32>,
 }
 
 fn layout(params: &ScanlineParams, size: Vec2) -> (Vec2, Vec2) {
@@ -105,8 +106,7 @@ fn triangle_surface(vertices: [Vec2; 3], intensities: [f32; 3]) -> Surface {
 }
 
 /// Screen-space barycentric weights of `p` in the triangle `t` of `surface`.
-fn barycentric(surface: &Surface, p: Vec2) -> Vec3 {
-    let t = &surface.triangles[0];
+fn barycentric(surface: &Surface, t: &SurfaceTriangle, p: Vec2) -> Vec3 {
     let [a, b, c] = t.vertices.map(|i| surface.vertices[i as usize].screen);
     let area = (b - a).perp_dot(c - a);
     Vec3::new(
@@ -141,8 +141,8 @@ pub fn scanline_values(params: &ScanlineParams, size: Vec2) -> ScanlineValues {
     let p = a.lerp(b, params.p.clamp(0.0, 1.0));
     let surface = triangle_surface(vertices, params.intensities);
     let value = |q: Vec2| {
-        let t = &surface.triangles[0];
-        surface.color_at(t, barycentric(&surface, q)).x
+        let t = surface.triangles.first()?;
+        Some(surface.color_at(t, barycentric(&surface, t, q)).x)
     };
     ScanlineValues {
         vertices,
@@ -239,10 +239,10 @@ pub fn scanline_interpolation(params: &ScanlineParams, size: Vec2) -> DisplayLis
     );
 
     if params.values {
-        let rows: [(&str, f32, Color); 6] = [
-            ("1", params.intensities[0], INK),
-            ("2", params.intensities[1], INK),
-            ("3", params.intensities[2], INK),
+        let rows: [(&str, Option<f32>, Color); 6] = [
+            ("1", Some(params.intensities[0]), INK),
+            ("2", Some(params.intensities[1]), INK),
+            ("3", Some(params.intensities[2]), INK),
             ("a", s.i_a, point_color),
             ("b", s.i_b, point_color),
             ("p", s.i_p, p_color),
@@ -256,7 +256,9 @@ pub fn scanline_interpolation(params: &ScanlineParams, size: Vec2) -> DisplayLis
                 &mut list,
                 "I",
                 name,
-                &format!(" = {}", format_number(*value, 3)),
+                &value.map_or(" = –".to_owned(), |v| {
+                    format!(" = {}", format_number(v, 3))
+                }),
                 LABEL_SIZE,
                 *color,
                 Vec2::new(x, y),
