@@ -13,8 +13,31 @@
 //! its answers are projected back onto the plane.
 //!
 //! Vector colours and letters are those of [`Vector`]; series colours come from
-//! [`PALETTE`]. Text sizes are chosen to be readable with a ~600-unit-wide panel shown
-//! at a third of a 16:9 slide.
+//! [`PALETTE`]. Text sizes (at least 16 units) are chosen to be readable with a
+//! ~600-unit-wide panel shown at a third of a 16:9 slide, and layouts measure their text
+//! with [`text_width`](crate::display::text_width) so that no label leaves the canvas.
+//!
+//! # Example
+//!
+//! Two primitives as the panels of one figure (a panel's own background is not copied
+//! by `append_translated`; the host's shows through):
+//!
+//! ```
+//! use glam::Vec2;
+//! use shadelab::display::{Color, DisplayList};
+//! use shadelab::explain::{PlotParams, VectorDiagramParams, plot, spot_falloff_series, vector_diagram};
+//!
+//! let panel = Vec2::new(600.0, 420.0);
+//! let mut figure = DisplayList::new(Vec2::new(1200.0, 420.0), Some(Color::WHITE));
+//! figure.append_translated(vector_diagram(&VectorDiagramParams::default(), panel), Vec2::ZERO);
+//! let falloff = PlotParams {
+//!     x_label: "φ (degrees)".into(),
+//!     series: spot_falloff_series(&[1.0, 8.0, 32.0], 45.0),
+//!     ..PlotParams::default()
+//! };
+//! figure.append_translated(plot(&falloff, panel), Vec2::new(600.0, 0.0));
+//! assert!(shadelab::backend::png::encode(&figure, 1.0).is_some());
+//! ```
 
 mod draw;
 mod gouraud;
