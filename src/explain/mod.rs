@@ -39,6 +39,8 @@
 //! assert!(shadelab::backend::png::encode(&figure, 1.0).is_some());
 //! ```
 
+use glam::Vec2;
+
 mod draw;
 mod gouraud;
 mod lights;
@@ -67,3 +69,41 @@ pub use vectors::{VectorDiagramParams, VectorSurface, vector_diagram, vector_fra
 use crate::display::DisplayList;
 #[cfg(doc)]
 use crate::figure::Vector;
+
+/// Any one explanatory primitive with its parameters: the single entry point a diagram
+/// file or a panel grid needs.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Primitive {
+    /// [`vector_diagram`].
+    Vectors(VectorDiagramParams),
+    /// [`reflection_lobes`].
+    Lobes(LobeParams),
+    /// [`reflection_types`].
+    ReflectionTypes(ReflectionTypesParams),
+    /// [`light_type`].
+    LightType(LightTypeParams),
+    /// [`scanline_interpolation`].
+    Scanline(ScanlineParams),
+    /// [`normal_transform`].
+    NormalTransform(NormalTransformParams),
+    /// [`face_vs_vertex_normals`].
+    FaceVsVertexNormals(VertexNormalsParams),
+    /// [`plot`].
+    Plot(PlotParams),
+}
+
+impl Primitive {
+    /// Draws the primitive into a canvas of `size` canvas units.
+    pub fn display_list(&self, size: Vec2) -> crate::display::DisplayList {
+        match self {
+            Self::Vectors(p) => vector_diagram(p, size),
+            Self::Lobes(p) => reflection_lobes(p, size),
+            Self::ReflectionTypes(p) => reflection_types(p, size),
+            Self::LightType(p) => light_type(p, size),
+            Self::Scanline(p) => scanline_interpolation(p, size),
+            Self::NormalTransform(p) => normal_transform(p, size),
+            Self::FaceVsVertexNormals(p) => face_vs_vertex_normals(p, size),
+            Self::Plot(p) => plot(p, size),
+        }
+    }
+}
