@@ -275,13 +275,13 @@ pub fn light_type(params: &LightTypeParams, size: Vec2) -> DisplayList {
                 ]),
                 Color::rgb(0xff, 0xf4, 0xd6),
             );
-            for k in 0..5 {
-                let x = -0.8 + k as f32 * 0.4;
-                for a in [-60.0f32, -30.0, 0.0, 30.0, 60.0] {
+            for k in 0..4 {
+                let x = -0.66 + k as f32 * 0.44;
+                for a in [-55.0f32, -27.5, 0.0, 27.5, 55.0] {
                     let d = Vec2::new(a.to_radians().sin(), a.to_radians().cos());
                     let hit = Vec2::new(x, 0.0);
                     list.shapes.extend(crate::shading::arrow(
-                        frame.to_canvas(hit + d * 0.3),
+                        frame.to_canvas(hit + d * 0.25),
                         frame.to_canvas(hit + d * 0.02),
                         ray_color.with_alpha(220),
                         2.0,
