@@ -497,6 +497,27 @@ fn check_corner(corner: Word, counts: &Counts, line: usize) -> Result<bool, ObjE
     Ok(parts.get(2).is_some_and(|p| !p.is_empty()))
 }
 
+/// Writes a mesh as OBJ text with positions, normals and one `f` line per triangle
+/// (`v//vn` corners), 6 significant decimals: the inverse of [`parse_obj`] up to rounding.
+pub fn write_obj(mesh: &Mesh, comment: &str) -> String {
+    use std::fmt::Write as _;
+    let mut out = String::new();
+    for line in comment.lines() {
+        let _ = writeln!(out, "# {line}");
+    }
+    for p in &mesh.positions {
+        let _ = writeln!(out, "v {:.6} {:.6} {:.6}", p.x, p.y, p.z);
+    }
+    for n in &mesh.normals {
+        let _ = writeln!(out, "vn {:.6} {:.6} {:.6}", n.x, n.y, n.z);
+    }
+    for t in &mesh.triangles {
+        let [a, b, c] = t.map(|i| i + 1);
+        let _ = writeln!(out, "f {a}//{a} {b}//{b} {c}//{c}");
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -609,5 +630,24 @@ mod tests {
         let e = error(&format!("{SQUARE}{fan}\n"));
         assert_eq!((e.line, e.column), (5, 1));
         assert!(e.message.contains("more than 5000000 triangles"));
+    }
+
+    #[test]
+    fn written_meshes_read_back() {
+        let teapot = crate::geometry::teapot(3);
+        let text = write_obj(&teapot, "teapot\nsecond line");
+        assert!(text.starts_with("# teapot\n# second line\n"));
+        let back = parse_obj(&text, NormalWeighting::Area).expect("valid OBJ");
+        assert_eq!(back.triangles.len(), teapot.triangles.len());
+        let area = |m: &Mesh| -> f32 {
+            m.triangles
+                .iter()
+                .map(|t| {
+                    let [a, b, c] = t.map(|i| m.positions[i as usize]);
+                    (b - a).cross(c - a).length() * 0.5
+                })
+                .sum()
+        };
+        assert!((area(&back) - area(&teapot)).abs() < 1e-3 * area(&teapot));
     }
 }

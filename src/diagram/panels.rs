@@ -115,6 +115,8 @@ pub fn resolve_sheet(
     ))
 }
 
+/// The panels to build, and the sweep axes whose values become column and row headers.
+/// A sweep with only columns that wraps onto several rows labels each panel instead.
 fn plan(diagram: &Diagram) -> (Vec<PanelPlan>, Option<&SweepAxis>, Option<&SweepAxis>) {
     if let Some(sweep) = &diagram.sweep {
         let column_values = sweep.columns.as_ref().map_or(1, |a| a.values.len().max(1));
@@ -147,6 +149,18 @@ fn plan(diagram: &Diagram) -> (Vec<PanelPlan>, Option<&SweepAxis>, Option<&Sweep
                     title: None,
                 });
             }
+        }
+        let wraps = sweep.rows.is_none()
+            && diagram
+                .layout
+                .as_ref()
+                .and_then(|l| l.columns)
+                .is_some_and(|c| (c as usize) < column_values);
+        if let (true, Some(axis)) = (wraps, &sweep.columns) {
+            for (plan, text) in plans.iter_mut().zip(axis_headers(axis)) {
+                plan.caption = Some(text);
+            }
+            return (plans, None, None);
         }
         return (plans, sweep.columns.as_ref(), sweep.rows.as_ref());
     }
@@ -239,8 +253,18 @@ fn arrange(
         0.0
     };
     let cell = Vec2::new(panel.x + gap, panel.y + caption_height + gap);
-    let grid_origin = Vec2::new(gap + row_header_width, gap + title_height + header_height);
-    let size = grid_origin + Vec2::new(cell.x * columns as f32, cell.y * rows as f32);
+    let grid_width = row_header_width + cell.x * columns as f32 + gap;
+    let title_size = caption_size * 1.25;
+    let title_width = diagram.title.as_deref().map_or(0.0, |t| {
+        text_width(t, FontStyle::SansBold, title_size) + 4.0 * gap
+    });
+    // A title wider than the grid widens the sheet; the grid stays centred.
+    let indent = ((title_width - grid_width) * 0.5).max(0.0);
+    let grid_origin = Vec2::new(
+        indent + gap + row_header_width,
+        gap + title_height + header_height,
+    );
+    let size = grid_origin + Vec2::new(cell.x * columns as f32 + indent, cell.y * rows as f32);
     let mut labels = Vec::new();
     let label = |text_: &str, at: Vec2, font: FontStyle, size: f32, anchor: Anchor| Label {
         text: text_.to_owned(),
@@ -301,6 +325,20 @@ fn arrange(
         panels,
         labels,
     }
+}
+
+/// The header of each value of an axis: its `labels` entry, or `label` with `{}` filled.
+fn axis_headers(axis: &SweepAxis) -> Vec<String> {
+    axis.values
+        .iter()
+        .enumerate()
+        .map(|(i, v)| {
+            axis.labels
+                .as_ref()
+                .and_then(|l| l.get(i).cloned())
+                .unwrap_or_else(|| header_text(axis, v))
+        })
+        .collect()
 }
 
 fn header_text(axis: &SweepAxis, value: &toml::Value) -> String {

@@ -14,7 +14,7 @@ use glam::{Mat3, Vec2, Vec3, Vec4};
 use crate::camera::Viewport;
 use crate::display::{
     Anchor, Color, DisplayList, FontStyle, ShadingMode, Shape, Surface, SurfaceObject,
-    SurfaceTriangle, SurfaceVertex, TextShape,
+    SurfaceTriangle, SurfaceVertex, TextShape, text_width,
 };
 use crate::figure::{Figure, Object};
 use crate::geometry::normal_matrix;
@@ -81,7 +81,9 @@ pub fn lower(figure: &Figure) -> Lowered {
         )));
     }
     if let Some(title) = &figure.title {
-        let size = (figure.size.y * 0.05).clamp(12.0, 24.0);
+        // As large as suits the canvas height, but never wider than the canvas.
+        let fitting = figure.size.x * 0.94 / text_width(title, FontStyle::SansBold, 1.0).max(1e-3);
+        let size = (figure.size.y * 0.05).clamp(12.0, 24.0).min(fitting);
         list.push(Shape::Text(TextShape::new(
             title,
             FontStyle::SansBold,
