@@ -1,31 +1,40 @@
-//! Reference images: a few bundled diagrams rendered to PNG and compared with images
-//! reviewed by eye, stored in `tests/snapshots/`.
+//! The tracked gallery is the reference: every diagram in `diagrams/` rendered to PNG must
+//! match its image in `gallery/`, which was reviewed by eye, and the gallery holds nothing
+//! else. The gallery cannot rot, and any visible change to a figure shows up here.
 //!
 //! Tolerance: every channel of every pixel within 2 levels, except at most 0.2 % of the
-//! pixels (anti-aliased edges may differ across CPUs' float rounding). On failure a
+//! pixels (anti-aliased edges may differ with CPUs' float rounding). On failure a
 //! three-panel image (expected | difference ×8 | actual) is written to
-//! `target/snapshot-diffs/`. `UPDATE_SNAPSHOTS=1 cargo test --test snapshots` rewrites
-//! the references.
+//! `target/gallery-diffs/`. After a reviewed change, regenerate the gallery with
+//! `cargo run --release -- render --format png -o gallery` (or `UPDATE_GALLERY=1 cargo test
+//! --test gallery`).
 
 use std::path::{Path, PathBuf};
 
 use tiny_skia::{IntSize, Pixmap};
 
-const DIAGRAMS: &[&str] = &[
-    "gold-sphere-vectors",
-    "flat-gouraud-phong",
-    "toon-sphere",
-    "obj-soccer-ball",
-];
-
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
+/// The stems of all bundled diagrams, sorted.
+fn diagrams() -> Vec<String> {
+    let mut stems: Vec<String> = std::fs::read_dir(root().join("diagrams"))
+        .expect("diagrams/ exists")
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .filter_map(|p| p.file_stem().map(|s| s.to_string_lossy().into_owned()))
+        .collect();
+    stems.sort();
+    stems
+}
+
+/// What `shadelab render --format png` writes for a diagram, decoded.
 fn render(stem: &str) -> Pixmap {
     let path = root().join("diagrams").join(format!("{stem}.toml"));
-    let figure = shadelab::diagram::load(&path).unwrap_or_else(|e| panic!("{e}"));
-    shadelab::backend::png::render(&figure.display_list(), 1.0).expect("renders")
+    let sheet = shadelab::diagram::load_sheet(&path).unwrap_or_else(|e| panic!("{e}"));
+    let png = shadelab::backend::png::encode(&sheet.display_list(), 1.0).expect("renders");
+    Pixmap::decode_png(&png).expect("valid PNG")
 }
 
 fn diff_image(expected: &Pixmap, actual: &Pixmap) -> Option<Pixmap> {
@@ -58,13 +67,13 @@ fn diff_image(expected: &Pixmap, actual: &Pixmap) -> Option<Pixmap> {
 
 fn compare(stem: &str, reference: &Path) -> Result<(), String> {
     let actual = render(stem);
-    if std::env::var_os("UPDATE_SNAPSHOTS").is_some() {
+    if std::env::var_os("UPDATE_GALLERY").is_some() {
         actual.save_png(reference).map_err(|e| e.to_string())?;
         return Ok(());
     }
     let expected = Pixmap::load_png(reference).map_err(|e| {
         format!(
-            "{}: {e}; run UPDATE_SNAPSHOTS=1 cargo test --test snapshots",
+            "{}: {e}; regenerate the gallery (see the top of tests/gallery.rs)",
             reference.display()
         )
     })?;
@@ -88,7 +97,7 @@ fn compare(stem: &str, reference: &Path) -> Result<(), String> {
     }
     let allowed = expected.pixels().len() / 500;
     if over > allowed {
-        let dir = root().join("target").join("snapshot-diffs");
+        let dir = root().join("target").join("gallery-diffs");
         std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
         let out = dir.join(format!("{stem}.diff.png"));
         if let Some(diff) = diff_image(&expected, &actual) {
@@ -103,31 +112,41 @@ fn compare(stem: &str, reference: &Path) -> Result<(), String> {
 }
 
 #[test]
-fn bundled_diagrams_match_their_reference_images() {
-    let failures: Vec<String> = DIAGRAMS
+fn every_diagram_matches_its_gallery_image() {
+    let stems = diagrams();
+    assert!(stems.len() >= 10, "the figure set is bundled");
+    let failures: Vec<String> = stems
         .iter()
-        .filter_map(|stem| {
-            compare(
-                stem,
-                &root().join("tests/snapshots").join(format!("{stem}.png")),
-            )
-            .err()
-        })
+        .filter_map(|stem| compare(stem, &root().join("gallery").join(format!("{stem}.png"))).err())
         .collect();
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
 #[test]
+fn the_gallery_holds_only_the_diagrams_figures() {
+    let stems = diagrams();
+    let extra: Vec<String> = std::fs::read_dir(root().join("gallery"))
+        .expect("gallery/ exists")
+        .filter_map(|e| e.ok().map(|e| e.file_name().to_string_lossy().into_owned()))
+        .filter(|name| !stems.iter().any(|s| format!("{s}.png") == *name))
+        .collect();
+    assert!(
+        extra.is_empty(),
+        "gallery files without a diagram: {extra:?}"
+    );
+}
+
+#[test]
 fn a_changed_image_is_detected_and_a_diff_is_written() {
-    let stem = DIAGRAMS[0];
-    let reference = root().join("tests/snapshots").join(format!("{stem}.png"));
+    let stem = "gold-sphere-vectors";
+    let reference = root().join("gallery").join(format!("{stem}.png"));
     let mut altered = Pixmap::load_png(&reference).expect("reference exists");
     for p in altered.pixels_mut().iter_mut().take(5000) {
         *p = tiny_skia::PremultipliedColorU8::from_rgba(0, 0, 0, 255).expect("valid");
     }
     let path = std::env::temp_dir().join(format!("shadelab-altered-{}.png", std::process::id()));
     altered.save_png(&path).expect("writes");
-    let result = if std::env::var_os("UPDATE_SNAPSHOTS").is_some() {
+    let result = if std::env::var_os("UPDATE_GALLERY").is_some() {
         Err(String::new())
     } else {
         compare(stem, &path)
@@ -137,4 +156,14 @@ fn a_changed_image_is_detected_and_a_diff_is_written() {
         result.is_err(),
         "5000 black pixels must fail the comparison"
     );
+}
+
+#[test]
+fn the_readme_shows_every_gallery_image() {
+    let readme = std::fs::read_to_string(root().join("README.md")).expect("README.md");
+    let missing: Vec<String> = diagrams()
+        .into_iter()
+        .filter(|stem| !readme.contains(&format!("gallery/{stem}.png")))
+        .collect();
+    assert!(missing.is_empty(), "README.md's gallery lacks {missing:?}");
 }
