@@ -8,7 +8,7 @@ use std::sync::Arc;
 use glam::{Vec2, Vec3};
 
 use crate::camera::Camera;
-use crate::display::{Anchor, Color, DisplayList, FontStyle, ShadingMode};
+use crate::display::{Anchor, Color, DisplayList, FontStyle, ShadingMode, Shape, TextShape};
 use crate::geometry::{Mesh, Transform};
 use crate::lighting::{Illumination, Light, Material};
 use crate::shading::{self, ProbeReadout};
@@ -148,6 +148,20 @@ pub struct Label {
     pub anchor: Anchor,
     /// Colour.
     pub color: Color,
+}
+
+impl Label {
+    /// The label laid out as a text shape.
+    pub fn to_shape(&self) -> Shape {
+        Shape::Text(TextShape::new(
+            &self.text,
+            self.font,
+            self.size,
+            self.color,
+            self.at,
+            self.anchor,
+        ))
+    }
 }
 
 /// A complete one-panel figure.

@@ -5,7 +5,7 @@
 
 use glam::Vec2;
 
-use crate::display::{Color, DisplayList, Shape, TextShape};
+use crate::display::{Color, DisplayList};
 use crate::figure::{Figure, Label};
 use crate::shading::ProbeReadout;
 
@@ -77,16 +77,7 @@ impl Sheet {
             list.append_translated(lowered.display_list, panel.origin);
             probes.push(lowered.probes);
         }
-        for label in &self.labels {
-            list.push(Shape::Text(TextShape::new(
-                &label.text,
-                label.font,
-                label.size,
-                label.color,
-                label.at,
-                label.anchor,
-            )));
-        }
+        list.shapes.extend(self.labels.iter().map(Label::to_shape));
         (list, probes)
     }
 }

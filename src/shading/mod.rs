@@ -16,7 +16,7 @@ use crate::display::{
     Anchor, Color, DisplayList, FontStyle, ShadingMode, Shape, Surface, SurfaceObject,
     SurfaceTriangle, SurfaceVertex, TextShape, text_width,
 };
-use crate::figure::{Figure, Object};
+use crate::figure::{Figure, Label, Object};
 use crate::geometry::normal_matrix;
 use crate::lighting::{Explanation, Light, Rgb, SurfacePoint, explain};
 use crate::triangulate::triangulate_polygon;
@@ -70,16 +70,8 @@ pub fn lower(figure: &Figure) -> Lowered {
                 .extend(probe_shapes(probe, readout, &viewport, &lights));
         }
     }
-    for label in &figure.labels {
-        list.push(Shape::Text(TextShape::new(
-            &label.text,
-            label.font,
-            label.size,
-            label.color,
-            label.at,
-            label.anchor,
-        )));
-    }
+    list.shapes
+        .extend(figure.labels.iter().map(Label::to_shape));
     if let Some(title) = &figure.title {
         // As large as suits the canvas height, but never wider than the canvas.
         let fitting = figure.size.x * 0.94 / text_width(title, FontStyle::SansBold, 1.0).max(1e-3);
