@@ -106,3 +106,107 @@ fn contains(polygon: &[Vec2], p: Vec2) -> bool {
     }
     inside
 }
+
+/// Triangulates a convex polygon and refines it where `split` asks for it.
+///
+/// `boundary` lists the polygon's points in order (either orientation), including points
+/// that lie on its straight sides: every boundary segment becomes a constraint edge and is
+/// never split, so a neighbour that splits a shared side at the same points meets this
+/// triangulation without T-junctions. Then, round by round, `split` is called for every
+/// triangle not yet accepted; it returns `None` to accept the triangle or a point to
+/// insert. A point that is not strictly inside the polygon (farther than `margin` from its
+/// sides) is replaced by the triangle's centroid; if that is not inside either, the
+/// triangle is accepted. Refinement stops when every triangle is accepted or after
+/// `max_points` inserted points.
+///
+/// Returns the triangles, each with the orientation of `boundary`. Fewer than three
+/// distinct or non-finite points give no triangles.
+pub fn refine_convex(
+    boundary: &[DVec2],
+    margin: f64,
+    max_points: usize,
+    mut split: impl FnMut([DVec2; 3]) -> Option<DVec2>,
+) -> Vec<[DVec2; 3]> {
+    let mut cdt = ConstrainedDelaunayTriangulation::<Site>::new();
+    let mut handles = Vec::with_capacity(boundary.len());
+    for p in boundary {
+        match cdt.insert(Site::from(Point2::new(p.x, p.y))) {
+            Ok(h) => handles.push(h),
+            Err(_) => return Vec::new(),
+        }
+    }
+    for i in 0..handles.len() {
+        let (a, b) = (handles[i], handles[(i + 1) % handles.len()]);
+        if a != b && cdt.can_add_constraint(a, b) {
+            cdt.add_constraint(a, b);
+        }
+    }
+    let n = boundary.len();
+    let orientation: f64 = (0..n)
+        .map(|i| boundary[i].perp_dot(boundary[(i + 1) % n]))
+        .sum();
+    let inside = |p: DVec2| {
+        p.is_finite()
+            && (0..n).all(|i| {
+                let (a, b) = (boundary[i], boundary[(i + 1) % n]);
+                let side = b - a;
+                let length = side.length();
+                length == 0.0 || side.perp_dot(p - a) * orientation.signum() > margin * length
+            })
+    };
+    let key = |t: &[DVec2; 3]| {
+        let mut k = t.map(|p| (p.x.to_bits(), p.y.to_bits()));
+        k.sort_unstable();
+        k
+    };
+    let mut accepted = std::collections::HashSet::new();
+    let mut added = 0usize;
+    loop {
+        let mut points = Vec::new();
+        for face in cdt.inner_faces() {
+            let t = face.positions().map(|p| DVec2::new(p.x, p.y));
+            let k = key(&t);
+            if accepted.contains(&k) {
+                continue;
+            }
+            let candidate = split(t)
+                .map(|p| {
+                    if inside(p) {
+                        p
+                    } else {
+                        (t[0] + t[1] + t[2]) / 3.0
+                    }
+                })
+                .filter(|&p| inside(p));
+            match candidate {
+                Some(p) => points.push((p, k)),
+                None => {
+                    accepted.insert(k);
+                }
+            }
+        }
+        if points.is_empty() || added >= max_points {
+            break;
+        }
+        for (p, k) in points.into_iter().take(max_points - added) {
+            let before = cdt.num_vertices();
+            if cdt.insert(Site::from(Point2::new(p.x, p.y))).is_err()
+                || cdt.num_vertices() == before
+            {
+                accepted.insert(k);
+                continue;
+            }
+            added += 1;
+        }
+    }
+    cdt.inner_faces()
+        .map(|face| {
+            let [a, b, c] = face.positions().map(|p| DVec2::new(p.x, p.y));
+            if (b - a).perp_dot(c - a) * orientation < 0.0 {
+                [a, c, b]
+            } else {
+                [a, b, c]
+            }
+        })
+        .collect()
+}

@@ -1,0 +1,517 @@
+//! Surfaces as vector triangles: the part of the SVG and PDF backends that both share.
+//!
+//! A vector format can fill a triangle with one colour (SVG paths, PDF fills) or with a
+//! colour that is affine in canvas space (SVG channel gradients, PDF Type 4 shading). This
+//! module turns a [`Surface`] into such triangles, each colour taken from
+//! [`Surface::color_at`] with perspective-corrected weights, so the lighting core is the
+//! only formula:
+//!
+//! - Every projected triangle is kept as long as the affine interpolation of its corner
+//!   colours stays within the tolerance of the per-pixel colour (always true for flat
+//!   shading, nearly always for Gouraud; the error checked is against what the PNG
+//!   backend computes, perspective correction included).
+//! - Otherwise (Phong shading, toon bands, large perspective triangles) it is subdivided.
+//!   First each *edge* is split by a rule that depends only on that edge: the union of the
+//!   points every triangle using it needs so that the colour along the edge is within
+//!   tolerance, placed on the edge's canonical parametrisation; neighbours therefore split
+//!   a shared edge at identical points (no T-junctions). Then the interior is triangulated
+//!   with the split edges as constraints ([`refine_convex`]) and refined where samples
+//!   exceed the tolerance.
+//! - Colour jumps (toon band edges) are located by bisection to [`JUMP_PRECISION`] and
+//!   become vertices; a corner on a jump takes the colour of its own triangle's side, so
+//!   both sides of a band edge keep their own flat colour and the edge comes out crisp
+//!   (triangles straddling it are refined until they are thinner than `JUMP_HEIGHT`).
+//!
+//! Triangles are returned back to front (painter's algorithm on the mean depth of each
+//! projected triangle). This replaces the PNG's z-buffer and is exact when projected
+//! triangles do not overlap or are ordered by depth (convex objects, separate objects
+//! that do not interpenetrate); interpenetrating or cyclically overlapping triangles can
+//! be drawn in the wrong order.
+
+use std::collections::BTreeMap;
+
+use glam::{DMat2, DVec2, Vec2, Vec3};
+
+use crate::display::{Color, Path, Surface, SurfaceTriangle};
+use crate::lighting::Rgb;
+use crate::raster::rasterize;
+use crate::triangulate::refine_convex;
+
+/// Segments and triangles shorter than this (canvas units) are not split further.
+pub const MIN_EDGE: f64 = 0.25;
+/// How exactly a colour jump is located along a segment, in canvas units.
+pub const JUMP_PRECISION: f64 = 1e-5;
+/// How far towards the centroid (as a fraction) a corner's colour is compared, to tell
+/// whether the corner sits on a colour jump.
+const NUDGE: f64 = 1e-2;
+/// Triangles thinner than this (canvas units) are not split further.
+const MIN_HEIGHT: f64 = 0.05;
+/// Triangles across a colour jump thinner than this are not split further: the jump's
+/// vector boundary is then within this distance (canvas units) of the true one.
+const JUMP_HEIGHT: f64 = 0.2;
+/// The share of the tolerance allowed along edges; interiors can then converge next to them.
+const EDGE_SHARE: f32 = 0.75;
+/// The most points inserted into one projected triangle.
+const MAX_POINTS_PER_TRIANGLE: usize = 4096;
+/// Width of the skirt around the silhouette, in canvas units.
+const SKIRT: f32 = 1.0;
+/// Points nearer than this (canvas units) to a split edge are not inserted into the interior.
+const MARGIN: f64 = 1e-4;
+
+/// A triangle of the vector approximation: colours at its corners, interpolated affinely
+/// in canvas space (what SVG gradients and PDF Type 4 shadings draw).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VectorTriangle {
+    /// Corners in canvas units, ordered like the surface's triangles (positive
+    /// [`Surface::signed_area`]).
+    pub points: [Vec2; 3],
+    /// Colours at the corners, in [0, 1].
+    pub colors: [Rgb; 3],
+}
+
+impl VectorTriangle {
+    /// The one 8-bit colour that fills the triangle within half a step, if its corner
+    /// colours differ by at most half a step per channel.
+    pub fn flat_color(&self) -> Option<Color> {
+        let [a, b, c] = self.colors;
+        let spread = a.max(b).max(c) - a.min(b).min(c);
+        (spread.max_element() <= 0.5 / 255.0).then(|| Color::from_rgb((a + b + c) / 3.0))
+    }
+}
+
+/// A surface as vector triangles, back to front, with its silhouette. The first
+/// triangles are a one-unit skirt outside the boundary edges (flat, in the edge's colour),
+/// so that the anti-aliased rim of the clip shows the surface's colour, as the PNG
+/// backend's dilation does.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct VectorSurface {
+    /// Triangles in painting order.
+    pub triangles: Vec<VectorTriangle>,
+    /// The silhouette ([`Surface::outline`]); backends clip to it.
+    pub outline: Path,
+}
+
+/// Converts `surface` to vector triangles whose affine colours are within
+/// `max_color_error` (per channel, colours in [0, 1]) of the per-pixel colours, except on
+/// colour jumps and in triangles smaller than [`MIN_EDGE`] or thinner than `MIN_HEIGHT`
+/// (see the module docs).
+pub fn vectorize(surface: &Surface, max_color_error: f32) -> VectorSurface {
+    let tolerance = if max_color_error.is_finite() {
+        max_color_error.max(0.25 / 255.0)
+    } else {
+        2.0 / 255.0
+    };
+    let mut order: Vec<usize> = (0..surface.triangles.len()).collect();
+    let depth = |t: &SurfaceTriangle| -> f32 {
+        t.vertices
+            .iter()
+            .map(|&i| surface.vertices[i as usize].depth)
+            .sum()
+    };
+    order.sort_by(|&a, &b| depth(&surface.triangles[b]).total_cmp(&depth(&surface.triangles[a])));
+    let parents: Vec<Option<Parent>> = surface
+        .triangles
+        .iter()
+        .map(|t| Parent::new(surface, t))
+        .collect();
+
+    // Edge splits: the union of what every triangle using an edge needs.
+    let mut edges: BTreeMap<EdgeKey, EdgeSplits> = BTreeMap::new();
+    for parent in parents.iter().flatten() {
+        for k in 0..3 {
+            let (a, b) = (parent.corners[k], parent.corners[(k + 1) % 3]);
+            let Some((key, reversed)) = EdgeKey::new(a, b) else {
+                continue;
+            };
+            let entry = edges.entry(key).or_insert_with(|| {
+                let (start, end) = if reversed { (b, a) } else { (a, b) };
+                EdgeSplits {
+                    start,
+                    end,
+                    splits: Vec::new(),
+                }
+            });
+            let (start, end) = (entry.start, entry.end);
+            let along = |t: f64| parent.color(start + (end - start) * t);
+            let length = (end - start).length();
+            let inset = (JUMP_PRECISION / length).min(0.25);
+            let (c0, c1) = (along(inset), along(1.0 - inset));
+            split_segment(
+                &along,
+                (0.0, c0),
+                (1.0, c1),
+                length,
+                tolerance * EDGE_SHARE,
+                0,
+                &mut entry.splits,
+            );
+        }
+    }
+    for edge in edges.values_mut() {
+        let length = (edge.end - edge.start).length();
+        edge.splits.sort_by(f64::total_cmp);
+        let mut kept: Vec<f64> = Vec::with_capacity(edge.splits.len());
+        for &t in &edge.splits {
+            let clear_of_last = kept.last().is_none_or(|&last| (t - last) * length > MARGIN);
+            if t * length > MARGIN && (1.0 - t) * length > MARGIN && clear_of_last {
+                kept.push(t);
+            }
+        }
+        edge.splits = kept;
+    }
+
+    let mut triangles = Vec::with_capacity(surface.triangles.len());
+    for &index in &order {
+        let Some(parent) = &parents[index] else {
+            continue;
+        };
+        let mut boundary = Vec::with_capacity(3);
+        for k in 0..3 {
+            let (a, b) = (parent.corners[k], parent.corners[(k + 1) % 3]);
+            boundary.push(a);
+            let Some((key, reversed)) = EdgeKey::new(a, b) else {
+                continue;
+            };
+            if let Some(edge) = edges.get(&key) {
+                let point = |t: &f64| edge.start + (edge.end - edge.start) * *t;
+                if reversed {
+                    boundary.extend(edge.splits.iter().rev().map(point));
+                } else {
+                    boundary.extend(edge.splits.iter().map(point));
+                }
+            }
+        }
+        let split = |t: [DVec2; 3]| parent.split(t, tolerance);
+        let pieces = if boundary.len() == 3 && split(parent.corners).is_none() {
+            vec![parent.corners]
+        } else {
+            refine_convex(&boundary, MARGIN, MAX_POINTS_PER_TRIANGLE, split)
+        };
+        triangles.extend(pieces.into_iter().map(|t| VectorTriangle {
+            points: t.map(|p| p.as_vec2()),
+            colors: parent.corner_colors(t, tolerance),
+        }));
+    }
+    let mut painted = skirt(&triangles);
+    painted.extend(triangles);
+    VectorSurface {
+        triangles: painted,
+        outline: surface.outline(),
+    }
+}
+
+/// Flat quads of width [`SKIRT`] outside every boundary edge of `triangles`, in the colour
+/// of the edge's midpoint. They are painted first, under everything, and only show in
+/// the anti-aliased rim of the silhouette clip, where pixels whose centre lies just
+/// outside the triangles would otherwise show the background.
+fn skirt(triangles: &[VectorTriangle]) -> Vec<VectorTriangle> {
+    let snap = |p: Vec2| [(p.x * 256.0).round() as i64, (p.y * 256.0).round() as i64];
+    let mut uses: BTreeMap<([i64; 2], [i64; 2]), i32> = BTreeMap::new();
+    for t in triangles {
+        for k in 0..3 {
+            let (a, b) = (snap(t.points[k]), snap(t.points[(k + 1) % 3]));
+            if a != b {
+                *uses.entry((a.min(b), a.max(b))).or_default() += 1;
+            }
+        }
+    }
+    let mut quads = Vec::new();
+    for t in triangles {
+        for k in 0..3 {
+            let (a, b) = (t.points[k], t.points[(k + 1) % 3]);
+            let (ka, kb) = (snap(a), snap(b));
+            if ka == kb || uses.get(&(ka.min(kb), ka.max(kb))) != Some(&1) {
+                continue;
+            }
+            let d = b - a;
+            let outward = Vec2::new(d.y, -d.x).normalize_or_zero() * SKIRT;
+            let color = (t.colors[k] + t.colors[(k + 1) % 3]) * 0.5;
+            for points in [[a, a + outward, b], [b, a + outward, b + outward]] {
+                quads.push(VectorTriangle {
+                    points,
+                    colors: [color; 3],
+                });
+            }
+        }
+    }
+    quads
+}
+
+/// A surface rasterized for embedding: the crop of the canvas raster that covers the
+/// silhouette, opaque everywhere (colours next to the silhouette are copied outwards, so
+/// an anti-aliased clip to the outline shows no dark fringe).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SurfaceImage {
+    /// Top-left corner of the crop in canvas units.
+    pub origin: Vec2,
+    /// Size of the crop in canvas units.
+    pub size: Vec2,
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// `width × height` RGB pixels, row by row.
+    pub rgb: Vec<u8>,
+}
+
+/// Rasterizes `surface` for a canvas of `canvas` units at `dpi` (one canvas unit is one
+/// point, 1/72 inch), cropped to the silhouette. `None` when the surface covers no pixel
+/// or the image would exceed `max_side` pixels on a side.
+pub fn surface_image(
+    surface: &Surface,
+    canvas: Vec2,
+    dpi: f32,
+    max_side: u32,
+) -> Option<SurfaceImage> {
+    let scale = dpi / 72.0;
+    if !(scale.is_finite() && scale > 0.0) || surface.triangles.is_empty() {
+        return None;
+    }
+    let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
+    for t in &surface.triangles {
+        for &i in &t.vertices {
+            let p = surface.vertices[i as usize].screen;
+            lo = lo.min(p);
+            hi = hi.max(p);
+        }
+    }
+    let full = (canvas * scale).round();
+    let x0 = ((lo.x * scale).floor() - 1.0).clamp(0.0, full.x);
+    let y0 = ((lo.y * scale).floor() - 1.0).clamp(0.0, full.y);
+    let x1 = ((hi.x * scale).ceil() + 1.0).clamp(0.0, full.x);
+    let y1 = ((hi.y * scale).ceil() + 1.0).clamp(0.0, full.y);
+    let (width, height) = (x1 - x0, y1 - y0);
+    if !(width >= 1.0 && height >= 1.0 && width <= max_side as f32 && height <= max_side as f32) {
+        return None;
+    }
+    let (width, height) = (width as u32, height as u32);
+    let mut shifted = surface.clone();
+    shifted.translate(-Vec2::new(x0, y0) / scale);
+    let mut image = rasterize(&shifted, width, height, scale);
+    image.dilate();
+    Some(SurfaceImage {
+        origin: Vec2::new(x0, y0) / scale,
+        size: Vec2::new(width as f32, height as f32) / scale,
+        width,
+        height,
+        rgb: image
+            .pixels
+            .iter()
+            .flat_map(|p| [p[0], p[1], p[2]])
+            .collect(),
+    })
+}
+
+/// A projected triangle with what is needed to colour any canvas point inside it.
+struct Parent<'a> {
+    surface: &'a Surface,
+    triangle: &'a SurfaceTriangle,
+    corners: [DVec2; 3],
+    /// Maps `p − corners[0]` to the screen-space weights of corners 1 and 2.
+    inverse: DMat2,
+}
+
+impl<'a> Parent<'a> {
+    /// `None` for a degenerate (zero-area or non-finite) triangle, which covers no pixel.
+    fn new(surface: &'a Surface, triangle: &'a SurfaceTriangle) -> Option<Self> {
+        let corners = triangle
+            .vertices
+            .map(|i| surface.vertices[i as usize].screen.as_dvec2());
+        let m = DMat2::from_cols(corners[1] - corners[0], corners[2] - corners[0]);
+        let det = m.determinant();
+        (det.is_finite() && det.abs() > 1e-12).then(|| Self {
+            surface,
+            triangle,
+            corners,
+            inverse: m.inverse(),
+        })
+    }
+
+    /// The per-pixel colour at canvas point `p` (clamped to [0, 1]), exactly as the
+    /// rasterizer computes it for a pixel centre there.
+    fn color(&self, p: DVec2) -> Rgb {
+        let l = self.inverse * (p - self.corners[0]);
+        let w = Vec3::new((1.0 - l.x - l.y) as f32, l.x as f32, l.y as f32).max(Vec3::ZERO);
+        let sum = w.x + w.y + w.z;
+        let screen = if sum > 0.0 { w / sum } else { Vec3::X };
+        let bary = self.surface.perspective_correct(self.triangle, screen);
+        self.surface
+            .color_at(self.triangle, bary)
+            .clamp(Rgb::ZERO, Rgb::ONE)
+    }
+
+    /// The colours a vector triangle `t` inside this one gets at its corners: the colour
+    /// at the corner, unless it differs by more than `tolerance` from the colour a little
+    /// way ([`NUDGE`]) towards the centroid, i.e. the corner sits on a colour jump; then
+    /// the colour of the triangle's own side.
+    fn corner_colors(&self, t: [DVec2; 3], tolerance: f32) -> [Rgb; 3] {
+        let centroid = (t[0] + t[1] + t[2]) / 3.0;
+        t.map(|p| {
+            let (at, inside) = (self.color(p), self.color(p + (centroid - p) * NUDGE));
+            if difference(at, inside) <= tolerance {
+                at
+            } else {
+                inside
+            }
+        })
+    }
+
+    /// `None` if the affine colours of `t` are within `tolerance` at the samples (or `t`
+    /// is too small to split), else the point to insert.
+    fn split(&self, t: [DVec2; 3], tolerance: f32) -> Option<DVec2> {
+        const LEVEL: u32 = 4;
+        let corners = self.corner_colors(t, tolerance);
+        let mut worst: Option<(f32, DVec2, Rgb)> = None;
+        for i in 0..=LEVEL {
+            for j in 0..=LEVEL - i {
+                let k = LEVEL - i - j;
+                if i == LEVEL || j == LEVEL || k == LEVEL {
+                    continue;
+                }
+                let w = Vec3::new(i as f32, j as f32, k as f32) / LEVEL as f32;
+                let p = (t[0] * i as f64 + t[1] * j as f64 + t[2] * k as f64) / LEVEL as f64;
+                let truth = self.color(p);
+                let approx = corners[0] * w.x + corners[1] * w.y + corners[2] * w.z;
+                let error = difference(truth, approx);
+                if error > tolerance && worst.is_none_or(|(e, _, _)| error > e) {
+                    worst = Some((error, p, truth));
+                }
+            }
+        }
+        let (_, sample, truth) = worst?;
+        let longest = (0..3)
+            .map(|k| (t[(k + 1) % 3] - t[k]).length())
+            .fold(0.0, f64::max);
+        let height = (t[1] - t[0]).perp_dot(t[2] - t[0]).abs() / longest.max(1e-12);
+        if longest < MIN_EDGE || height < MIN_HEIGHT {
+            return None;
+        }
+        // A jump between the most different corner and the worst sample becomes a vertex.
+        let corner = (0..3)
+            .max_by(|&a, &b| {
+                difference(corners[a], truth).total_cmp(&difference(corners[b], truth))
+            })
+            .unwrap_or(0);
+        let centroid = (t[0] + t[1] + t[2]) / 3.0;
+        let start = t[corner] + (centroid - t[corner]) * NUDGE;
+        let along = |s: f64| self.color(start + (sample - start) * s);
+        let length = (sample - start).length();
+        match find_jump(
+            &along,
+            (0.0, corners[corner]),
+            (1.0, truth),
+            length,
+            tolerance,
+        ) {
+            // Across a jump, a triangle this thin misplaces the edge by less than its height.
+            Some(_) if height < JUMP_HEIGHT => None,
+            Some((s, _, _)) => Some(start + (sample - start) * s),
+            None => Some(sample),
+        }
+    }
+}
+
+/// The largest per-channel difference.
+fn difference(a: Rgb, b: Rgb) -> f32 {
+    (a - b).abs().max_element()
+}
+
+/// Adds to `out` the parameters where segment `[a, b]` (of a function of the edge
+/// parameter, `length` canvas units for a parameter range of 1) must be split so that
+/// linear interpolation is within `tolerance`: at colour jumps, else in the middle.
+fn split_segment(
+    f: &impl Fn(f64) -> Rgb,
+    a: (f64, Rgb),
+    b: (f64, Rgb),
+    length: f64,
+    tolerance: f32,
+    depth: u32,
+    out: &mut Vec<f64>,
+) {
+    let span = b.0 - a.0;
+    if span * length < MIN_EDGE || depth > 24 {
+        return;
+    }
+    let samples = [0.25, 0.5, 0.75].map(|s| (a.0 + span * s, f(a.0 + span * s)));
+    let error = samples
+        .iter()
+        .zip([0.25, 0.5, 0.75])
+        .map(|(&(_, c), s)| difference(c, a.1.lerp(b.1, s)))
+        .fold(0.0, f32::max);
+    if error <= tolerance {
+        return;
+    }
+    let points = [a, samples[0], samples[1], samples[2], b];
+    let steepest = (0..4)
+        .max_by(|&i, &j| {
+            difference(points[i].1, points[i + 1].1)
+                .total_cmp(&difference(points[j].1, points[j + 1].1))
+        })
+        .unwrap_or(0);
+    if let Some((t, left, right)) =
+        find_jump(f, points[steepest], points[steepest + 1], length, tolerance)
+    {
+        out.push(t);
+        split_segment(f, a, (t, left), length, tolerance, depth + 1, out);
+        split_segment(f, (t, right), b, length, tolerance, depth + 1, out);
+    } else {
+        let middle = samples[1];
+        out.push(middle.0);
+        split_segment(f, a, middle, length, tolerance, depth + 1, out);
+        split_segment(f, middle, b, length, tolerance, depth + 1, out);
+    }
+}
+
+/// Bisects towards a jump of more than `tolerance` between `a` and `b`: `Some((t, colour
+/// just before, colour just after))` when the difference survives down to
+/// [`JUMP_PRECISION`], `None` when it fades (the function is merely steep).
+fn find_jump(
+    f: &impl Fn(f64) -> Rgb,
+    a: (f64, Rgb),
+    b: (f64, Rgb),
+    length: f64,
+    tolerance: f32,
+) -> Option<(f64, Rgb, Rgb)> {
+    let ((mut ta, mut ca), (mut tb, mut cb)) = (a, b);
+    loop {
+        if difference(ca, cb) <= tolerance {
+            return None;
+        }
+        if (tb - ta) * length < JUMP_PRECISION {
+            return Some((0.5 * (ta + tb), ca, cb));
+        }
+        let tm = 0.5 * (ta + tb);
+        let cm = f(tm);
+        if difference(ca, cm) >= difference(cm, cb) {
+            (tb, cb) = (tm, cm);
+        } else {
+            (ta, ca) = (tm, cm);
+        }
+    }
+}
+
+/// An undirected edge, keyed by its end points snapped to 1/256 canvas unit (as
+/// [`Surface::outline`] matches them), smaller end first.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+struct EdgeKey([i64; 2], [i64; 2]);
+
+impl EdgeKey {
+    /// The key of the edge from `a` to `b` and whether `b` is its canonical start; `None`
+    /// for a degenerate edge.
+    fn new(a: DVec2, b: DVec2) -> Option<(Self, bool)> {
+        let snap = |p: DVec2| [(p.x * 256.0).round() as i64, (p.y * 256.0).round() as i64];
+        let (ka, kb) = (snap(a), snap(b));
+        match ka.cmp(&kb) {
+            std::cmp::Ordering::Less => Some((Self(ka, kb), false)),
+            std::cmp::Ordering::Greater => Some((Self(kb, ka), true)),
+            std::cmp::Ordering::Equal => None,
+        }
+    }
+}
+
+/// Where one edge is split, as parameters along its canonical direction.
+struct EdgeSplits {
+    start: DVec2,
+    end: DVec2,
+    splits: Vec<f64>,
+}
