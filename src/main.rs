@@ -5,6 +5,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+use shadelab::backend::{SurfaceMode, VectorOptions};
 use shadelab::diagram::{self, Diagnostic};
 use shadelab::lighting::PRESETS;
 
@@ -24,7 +25,7 @@ enum Command {
     Materials,
 }
 
-#[derive(clap::Args)]
+#[derive(clap::Args, Clone)]
 struct RenderArgs {
     /// Diagram files or folders (default: `diagrams/`).
     paths: Vec<PathBuf>,
@@ -34,6 +35,50 @@ struct RenderArgs {
     /// Pixels per canvas unit for PNG output (2 for @2x slides).
     #[arg(long, default_value_t = 1.0)]
     scale: f32,
+    /// Output formats, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "png,svg,pdf")]
+    format: Vec<Format>,
+    /// How SVG and PDF draw lit surfaces: as vector shapes, or as an embedded raster image
+    /// under vector overlays.
+    #[arg(long, value_enum, default_value_t = SurfaceArg::Vector)]
+    surface: SurfaceArg,
+    /// Resolution of the embedded image with `--surface image`, in pixels per inch
+    /// (one canvas unit is one point).
+    #[arg(long, default_value_t = 288.0)]
+    dpi: f32,
+}
+
+/// A figure file format.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum Format {
+    /// Raster image (tiny-skia).
+    Png,
+    /// Scalable vector graphics.
+    Svg,
+    /// Portable document format.
+    Pdf,
+}
+
+/// How vector formats draw surfaces.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum SurfaceArg {
+    /// Vector triangles and gradients.
+    Vector,
+    /// An embedded raster image.
+    Image,
+}
+
+impl RenderArgs {
+    fn vector_options(&self) -> VectorOptions {
+        let surface = match self.surface {
+            SurfaceArg::Vector => SurfaceMode::Vector,
+            SurfaceArg::Image => SurfaceMode::Image { dpi: self.dpi },
+        };
+        VectorOptions {
+            surface,
+            ..VectorOptions::default()
+        }
+    }
 }
 
 fn main() -> ExitCode {
@@ -44,11 +89,10 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Some(Command::Render(args)) => render(args),
-        None => render(RenderArgs {
-            paths: Vec::new(),
-            output: "figures".into(),
-            scale: 1.0,
-        }),
+        None => match Cli::parse_from(["shadelab", "render"]).command {
+            Some(Command::Render(defaults)) => render(defaults),
+            _ => unreachable!("`shadelab render` parses as the render command"),
+        },
     }
 }
 
@@ -82,7 +126,7 @@ fn render(args: RenderArgs) -> ExitCode {
     let inputs = if args.paths.is_empty() {
         vec![PathBuf::from("diagrams")]
     } else {
-        args.paths
+        args.paths.clone()
     };
     let files = match collect_diagrams(&inputs) {
         Ok(files) => files,
@@ -100,7 +144,7 @@ fn render(args: RenderArgs) -> ExitCode {
     }
     let mut failures = 0;
     for file in &files {
-        match render_file(file, &args.output, args.scale) {
+        match render_file(file, &args) {
             Ok(written) => {
                 for path in written {
                     println!("wrote {}", path.display());
@@ -142,20 +186,39 @@ fn collect_diagrams(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, Diagnostic> {
     Ok(files)
 }
 
-fn render_file(file: &Path, output: &Path, scale: f32) -> Result<Vec<PathBuf>, Diagnostic> {
+fn render_file(file: &Path, args: &RenderArgs) -> Result<Vec<PathBuf>, Diagnostic> {
     let sheet = diagram::load_sheet(file)?;
     let list = sheet.display_list();
     let stem = file.file_stem().unwrap_or_default();
-    let target = output.join(stem).with_extension("png");
-    let bytes = shadelab::backend::png::encode(&list, scale).ok_or_else(|| {
-        Diagnostic::whole_file(
-            file,
-            format!("the image at scale {scale} is too large to draw"),
-        )
-    })?;
-    write_atomically(&target, &bytes)
-        .map_err(|e| Diagnostic::whole_file(&target, format!("cannot write: {e}")))?;
-    Ok(vec![target])
+    let mut formats = args.format.clone();
+    formats.dedup();
+    let mut written = Vec::new();
+    for format in formats {
+        let (extension, bytes) = match format {
+            Format::Png => {
+                let bytes = shadelab::backend::png::encode(&list, args.scale).ok_or_else(|| {
+                    Diagnostic::whole_file(
+                        file,
+                        format!("the image at scale {} is too large to draw", args.scale),
+                    )
+                })?;
+                ("png", bytes)
+            }
+            Format::Svg => (
+                "svg",
+                shadelab::backend::svg::encode(&list, &args.vector_options()).into_bytes(),
+            ),
+            Format::Pdf => (
+                "pdf",
+                shadelab::backend::pdf::encode(&list, &args.vector_options()),
+            ),
+        };
+        let target = args.output.join(stem).with_extension(extension);
+        write_atomically(&target, &bytes)
+            .map_err(|e| Diagnostic::whole_file(&target, format!("cannot write: {e}")))?;
+        written.push(target);
+    }
+    Ok(written)
 }
 
 /// Writes through a temporary file in the same folder and renames it into place, so an
