@@ -111,7 +111,7 @@ fn one_bad_file_does_not_stop_the_others() {
         .output()
         .unwrap();
     assert_eq!(run.status.code(), Some(1));
-    assert_eq!(files_in(&out), ["a.png"]);
+    assert_eq!(files_in(&out), ["a.pdf", "a.png", "a.svg"]);
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert!(
         stderr.contains("b.toml:1:") && stderr.contains("c.toml"),
