@@ -64,6 +64,46 @@ fn renders_a_diagram_and_says_what_it_wrote() {
         (128, 96),
         "--scale 2 doubles the pixels"
     );
+    assert_eq!(
+        files_in(&out),
+        ["cube.pdf", "cube.png", "cube.svg"],
+        "all three formats by default"
+    );
+    let svg = std::fs::read_to_string(out.join("cube.svg")).unwrap();
+    assert!(svg.contains("<svg"), "an SVG document");
+    assert!(
+        std::fs::read(out.join("cube.pdf"))
+            .unwrap()
+            .starts_with(b"%PDF-")
+    );
+}
+
+#[test]
+fn format_picks_the_outputs() {
+    let dir = scratch("formats");
+    std::fs::write(dir.join("cube.toml"), GOOD).unwrap();
+    let out = dir.join("out");
+    let run = shadelab()
+        .arg("render")
+        .arg(dir.join("cube.toml"))
+        .args(["--format", "svg"])
+        .arg("-o")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert_eq!(files_in(&out), ["cube.svg"]);
+    let run = shadelab()
+        .arg("render")
+        .arg(dir.join("cube.toml"))
+        .args(["--format", "gif"])
+        .output()
+        .unwrap();
+    assert_eq!(run.status.code(), Some(2), "clap rejects unknown formats");
 }
 
 #[test]
