@@ -238,34 +238,90 @@ fn flat_shading_paints_each_face_with_its_centroid_colour() {
 
 #[test]
 fn gouraud_interpolates_vertex_colours_perspective_correctly() {
-    // A perspective view of a tilted plane: the colour at a pixel is the vertex colours
-    // blended with perspective-corrected weights, as OpenGL does, not screen-linear ones.
+    // A receding plane of two triangles, lit at its four corners by a point light. The
+    // expected colour at a pixel is the corner colours blended with the barycentric
+    // weights of the *world-space* point the pixel sees (what OpenGL's perspective-correct
+    // interpolation computes), evaluated here in f64 without the renderer.
+    let eye = dvec3(0.0, 1.5, 2.5);
     let camera = Camera {
-        eye: vec3(0.0, 1.5, 2.5),
+        eye: eye.as_vec3(),
         ..Camera::default()
     };
-    let light = Light::point(vec3(0.0, 0.5, 0.5));
+    let light_at = dvec3(0.0, 0.5, 0.5);
     let plane = Object::new(geometry::plane(1))
         .material(MATERIAL)
         .shading(ShadingMode::Gouraud);
     let figure = Figure::new(SIZE, SIZE)
         .camera(camera)
-        .light(light)
+        .light(Light::point(light_at.as_vec3()))
         .object(plane);
     let pixmap = render(&figure);
-    let readout = figure
-        .probe_at(Vec2::new(50.5, 60.5))
-        .expect("the plane is under the probe");
-    let displayed = readout.displayed;
-    let got = pixel(&pixmap, 50, 60);
-    for c in 0..3 {
-        assert!(
-            got[c].abs_diff(to_byte(displayed[c] as f64)) <= 1,
-            "{got:?} vs {displayed}"
+    let corner_color = |p: DVec3| {
+        let l = (light_at - p).normalize();
+        let v = (eye - p).normalize();
+        let n = DVec3::Y;
+        let r = 2.0 * n.dot(l) * n - l;
+        d(MATERIAL.diffuse) * n.dot(l).max(0.0)
+            + d(MATERIAL.specular) * r.dot(v).max(0.0).powf(MATERIAL.shininess as f64)
+    };
+    // plane(1): corners (x, z) = (-1, 1), (1, 1), (-1, -1), (1, -1); triangles 0 1 3 and 0 3 2.
+    let corners = [
+        dvec3(-1.0, 0.0, 1.0),
+        dvec3(1.0, 0.0, 1.0),
+        dvec3(-1.0, 0.0, -1.0),
+        dvec3(1.0, 0.0, -1.0),
+    ];
+    let colors = corners.map(corner_color);
+    let viewport = shadelab::camera::Viewport::new(&camera, Vec2::splat(SIZE));
+    let view_inverse = viewport.view.inverse().as_dmat4();
+    let mut differs_from_screen_linear = 0;
+    for (x, y) in [(50, 60), (30, 75), (70, 45), (52, 88), (40, 52)] {
+        let (origin, dir) = viewport.screen_ray(Vec2::new(x as f32 + 0.5, y as f32 + 0.5));
+        let (o, dir) = (
+            view_inverse.transform_point3(d(origin)),
+            view_inverse.transform_vector3(d(dir)),
         );
+        let p = o + dir * (-o.y / dir.y);
+        let weights = |[a, b, c]: [usize; 3]| {
+            let area = |p0: DVec3, p1: DVec3, p2: DVec3| (p1 - p0).cross(p2 - p0).y;
+            let whole = area(corners[a], corners[b], corners[c]);
+            [
+                area(p, corners[b], corners[c]) / whole,
+                area(corners[a], p, corners[c]) / whole,
+                area(corners[a], corners[b], p) / whole,
+            ]
+        };
+        let (triangle, w) = [[0, 1, 3], [0, 3, 2]]
+            .into_iter()
+            .map(|t| (t, weights(t)))
+            .find(|(_, w)| w.iter().all(|&x| x >= -1e-9))
+            .expect("the pixel sees the plane");
+        let expected: DVec3 = (0..3).map(|k| colors[triangle[k]] * w[k]).sum();
+        assert_within_one(pixel(&pixmap, x, y), expected, (x, y));
+        // The same corners blended with screen-space weights give a visibly different colour.
+        let screen = |q: DVec3| {
+            viewport
+                .eye_to_screen(viewport.view.transform_point3(q.as_vec3()))
+                .0
+                .as_dvec2()
+        };
+        let [s0, s1, s2] = triangle.map(|k| screen(corners[k]));
+        let at = glam::dvec2(x as f64 + 0.5, y as f64 + 0.5);
+        let whole = (s1 - s0).perp_dot(s2 - s0);
+        let linear = [
+            (s1 - at).perp_dot(s2 - at) / whole,
+            (s2 - at).perp_dot(s0 - at) / whole,
+            (s0 - at).perp_dot(s1 - at) / whole,
+        ];
+        let screen_linear: DVec3 = (0..3).map(|k| colors[triangle[k]] * linear[k]).sum();
+        if (screen_linear - expected).abs().max_element() * 255.0 > 3.0 {
+            differs_from_screen_linear += 1;
+        }
     }
-    // The picked point must lie on the plane y = 0 and on the pixel's ray.
-    assert!(readout.point.position.is_finite());
+    assert!(
+        differs_from_screen_linear >= 2,
+        "the test can tell perspective-correct from screen-linear"
+    );
 }
 
 #[test]
