@@ -199,7 +199,36 @@ pub fn refine_convex(
             added += 1;
         }
     }
+    // Split points are collinear only up to rounding, so the convex hull can bridge a
+    // slightly concave stretch of the boundary: faces reachable from the outside without
+    // crossing a constraint lie outside the polygon.
+    let mut outside = std::collections::HashSet::new();
+    let mut stack: Vec<_> = cdt
+        .inner_faces()
+        .filter(|face| {
+            face.adjacent_edges()
+                .iter()
+                .any(|e| !e.is_constraint_edge() && e.rev().face().is_outer())
+        })
+        .map(|face| face.fix())
+        .collect();
+    while let Some(f) = stack.pop() {
+        if !outside.insert(f) {
+            continue;
+        }
+        for e in cdt.face(f).adjacent_edges() {
+            if let Some(next) = e
+                .rev()
+                .face()
+                .as_inner()
+                .filter(|_| !e.is_constraint_edge())
+            {
+                stack.push(next.fix());
+            }
+        }
+    }
     cdt.inner_faces()
+        .filter(|face| !outside.contains(&face.fix()))
         .map(|face| {
             let [a, b, c] = face.positions().map(|p| DVec2::new(p.x, p.y));
             if (b - a).perp_dot(c - a) * orientation < 0.0 {

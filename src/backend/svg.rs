@@ -529,7 +529,7 @@ mod tests {
             let s = (p.as_dvec2() - g.start).dot(along) / along.length_squared();
             assert!((s - v as f64).abs() < 1e-6, "{s} vs {v}");
         }
-        assert_eq!(g.decimals, 1);
+        assert_eq!(g.decimals, 2);
         assert!(channel_gradient(points, [0.5, 0.501, 0.5]).is_none());
     }
 }

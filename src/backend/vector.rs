@@ -87,6 +87,8 @@ impl VectorTriangle {
 pub struct VectorSurface {
     /// Triangles in painting order.
     pub triangles: Vec<VectorTriangle>,
+    /// How many of the first triangles are the skirt.
+    pub skirt: usize,
     /// The silhouette ([`Surface::outline`]); backends clip to it.
     pub outline: Path,
 }
@@ -109,10 +111,19 @@ pub fn vectorize(surface: &Surface, max_color_error: f32) -> VectorSurface {
             .sum()
     };
     order.sort_by(|&a, &b| depth(&surface.triangles[b]).total_cmp(&depth(&surface.triangles[a])));
+    // Vertices that coincide up to 1/256 unit (duplicates along a mesh's seams, whose
+    // projections differ in the last bits) get one position, so shared edges match exactly.
+    let mut canonical: BTreeMap<[i64; 2], DVec2> = BTreeMap::new();
     let parents: Vec<Option<Parent>> = surface
         .triangles
         .iter()
-        .map(|t| Parent::new(surface, t))
+        .map(|t| {
+            let corners = t.vertices.map(|i| {
+                let p = surface.vertices[i as usize].screen.as_dvec2();
+                *canonical.entry(snap(p)).or_insert(p)
+            });
+            Parent::new(surface, t, corners)
+        })
         .collect();
 
     // Edge splits: the union of what every triangle using an edge needs.
@@ -193,9 +204,11 @@ pub fn vectorize(surface: &Surface, max_color_error: f32) -> VectorSurface {
         }));
     }
     let mut painted = skirt(&triangles);
+    let skirt = painted.len();
     painted.extend(triangles);
     VectorSurface {
         triangles: painted,
+        skirt,
         outline: surface.outline(),
     }
 }
@@ -312,11 +325,13 @@ struct Parent<'a> {
 }
 
 impl<'a> Parent<'a> {
-    /// `None` for a degenerate (zero-area or non-finite) triangle, which covers no pixel.
-    fn new(surface: &'a Surface, triangle: &'a SurfaceTriangle) -> Option<Self> {
-        let corners = triangle
-            .vertices
-            .map(|i| surface.vertices[i as usize].screen.as_dvec2());
+    /// The triangle with its screen `corners`; `None` for a degenerate (zero-area or
+    /// non-finite) triangle, which covers no pixel.
+    fn new(
+        surface: &'a Surface,
+        triangle: &'a SurfaceTriangle,
+        corners: [DVec2; 3],
+    ) -> Option<Self> {
         let m = DMat2::from_cols(corners[1] - corners[0], corners[2] - corners[0]);
         let det = m.determinant();
         (det.is_finite() && det.abs() > 1e-12).then(|| Self {
@@ -490,6 +505,11 @@ fn find_jump(
     }
 }
 
+/// A canvas point snapped to 1/256 unit.
+fn snap(p: DVec2) -> [i64; 2] {
+    [(p.x * 256.0).round() as i64, (p.y * 256.0).round() as i64]
+}
+
 /// An undirected edge, keyed by its end points snapped to 1/256 canvas unit (as
 /// [`Surface::outline`] matches them), smaller end first.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
@@ -499,7 +519,6 @@ impl EdgeKey {
     /// The key of the edge from `a` to `b` and whether `b` is its canonical start; `None`
     /// for a degenerate edge.
     fn new(a: DVec2, b: DVec2) -> Option<(Self, bool)> {
-        let snap = |p: DVec2| [(p.x * 256.0).round() as i64, (p.y * 256.0).round() as i64];
         let (ka, kb) = (snap(a), snap(b));
         match ka.cmp(&kb) {
             std::cmp::Ordering::Less => Some((Self(ka, kb), false)),

@@ -1,0 +1,622 @@
+//! The SVG and PDF backends against the PNG backend: golden text, render-back with resvg
+//! and poppler (`pdftocairo`), seams, T-junctions, determinism and file sizes.
+//!
+//! PDF render-back needs poppler-utils (`apt-get install -y poppler-utils`); without it
+//! those tests fail with a message, unless `SHADELAB_SKIP_POPPLER=1` is set.
+//! `SHADELAB_UPDATE_GOLDEN=1` rewrites the golden files under `tests/golden/`.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+use glam::{Vec2, Vec3, vec3};
+use resvg::tiny_skia::{Pixmap, Transform};
+use shadelab::backend::vector::vectorize;
+use shadelab::backend::{SurfaceMode, VectorOptions, pdf, png, svg};
+use shadelab::camera::Camera;
+use shadelab::display::{
+    Color, DisplayList, ShadingMode, Shape, Surface, SurfaceObject, SurfaceTriangle, SurfaceVertex,
+};
+use shadelab::lighting::{Illumination, Light, Material};
+use shadelab::raster::rasterize;
+use shadelab::{Figure, Object, Probe, geometry};
+
+/// A gold sphere under an ambient and a point light, as in `examples/probe_vectors.rs`.
+fn sphere_figure(stacks: u32, shading: ShadingMode, illumination: Illumination) -> Figure {
+    Figure::new(600.0, 400.0)
+        .camera(Camera {
+            eye: vec3(1.5, 1.0, 5.0),
+            ..Camera::default()
+        })
+        .light(Light::ambient(vec3(0.2, 0.2, 0.2)))
+        .light(Light::point(vec3(3.0, 3.0, 5.0)))
+        .object(
+            Object::new(geometry::sphere(stacks, 2 * stacks))
+                .material(Material::preset("gold").expect("gold"))
+                .shading(shading)
+                .illumination(illumination),
+        )
+}
+
+fn with_overlays(figure: Figure) -> Figure {
+    figure
+        .probe(Probe {
+            light: 1,
+            ..Probe::new(Vec2::new(330.0, 170.0))
+        })
+        .title("Phong reflection at one point")
+}
+
+fn surface(list: &DisplayList) -> &Surface {
+    list.shapes
+        .iter()
+        .find_map(|s| match s {
+            Shape::Surface(s) => Some(&**s),
+            _ => None,
+        })
+        .expect("the figure has a surface")
+}
+
+fn render_svg(text: &str, size: Vec2) -> Pixmap {
+    let tree = resvg::usvg::Tree::from_str(text, &resvg::usvg::Options::default())
+        .expect("resvg parses our SVG");
+    let mut pixmap = Pixmap::new(size.x as u32, size.y as u32).expect("pixmap");
+    resvg::render(&tree, Transform::identity(), &mut pixmap.as_mut());
+    pixmap
+}
+
+/// Whether poppler may be used; panics with instructions when it is missing and the
+/// skip variable is not set.
+fn poppler() -> bool {
+    if Command::new("pdftocairo").arg("-v").output().is_ok() {
+        return true;
+    }
+    if std::env::var("SHADELAB_SKIP_POPPLER").is_ok_and(|v| v == "1") {
+        eprintln!("SKIPPED: pdftocairo (poppler-utils) is missing and SHADELAB_SKIP_POPPLER=1");
+        return false;
+    }
+    panic!(
+        "pdftocairo (poppler-utils) is needed for the PDF render-back tests: \
+         apt-get install -y poppler-utils, or set SHADELAB_SKIP_POPPLER=1 to skip them"
+    );
+}
+
+/// Renders PDF bytes at 72 dpi (one point per pixel) with poppler's Cairo backend.
+fn render_pdf(bytes: &[u8], name: &str) -> Pixmap {
+    let dir = std::env::temp_dir().join(format!("shadelab-vector-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let input: PathBuf = dir.join(format!("{name}.pdf"));
+    std::fs::write(&input, bytes).expect("write pdf");
+    let stem = dir.join(name);
+    let status = Command::new("pdftocairo")
+        .args(["-r", "72", "-png", "-singlefile"])
+        .arg(&input)
+        .arg(&stem)
+        .status()
+        .expect("run pdftocairo");
+    assert!(status.success(), "pdftocairo failed on {}", input.display());
+    Pixmap::load_png(stem.with_extension("png")).expect("pdftocairo wrote a PNG")
+}
+
+/// Pixels whose 3×3 neighbourhood is covered by the surface and that are at least two
+/// pixels away from any overlay (arrows, text).
+fn interior(list: &DisplayList) -> Vec<bool> {
+    let (w, h) = (list.size.x as i64, list.size.y as i64);
+    let covered = rasterize(surface(list), w as u32, h as u32, 1.0);
+    let mut overlays = DisplayList::new(list.size, None);
+    for shape in &list.shapes {
+        if !matches!(shape, Shape::Surface(_)) {
+            overlays.push(shape.clone());
+        }
+    }
+    let overlay = png::render(&overlays, 1.0).expect("overlay pixmap");
+    let mut mask = vec![false; (w * h) as usize];
+    for y in 2..h - 2 {
+        for x in 2..w - 2 {
+            let all_covered = (-1..=1).all(|dy| {
+                (-1..=1).all(|dx| covered.pixel((x + dx) as u32, (y + dy) as u32)[3] == 255)
+            });
+            let near_overlay = (-2..=2).any(|dy| {
+                (-2..=2).any(|dx| {
+                    overlay
+                        .pixel((x + dx) as u32, (y + dy) as u32)
+                        .is_some_and(|p| p.alpha() > 0)
+                })
+            });
+            mask[(y * w + x) as usize] = all_covered && !near_overlay;
+        }
+    }
+    mask
+}
+
+/// Differences in 1/255 steps. "Mean" in the targets is `channel_mean`.
+#[derive(Debug)]
+struct Stats {
+    /// Pixels compared.
+    count: usize,
+    /// Largest channel difference.
+    max: u8,
+    /// Mean over pixels of the largest channel difference.
+    mean: f64,
+    /// Mean absolute difference over all channels.
+    channel_mean: f64,
+}
+
+fn compare(a: &Pixmap, b: &Pixmap, mask: Option<&[bool]>) -> Stats {
+    assert_eq!((a.width(), a.height()), (b.width(), b.height()));
+    let (mut count, mut max, mut sum, mut channel_sum) = (0usize, 0u8, 0u64, 0u64);
+    for (i, (p, q)) in a.pixels().iter().zip(b.pixels()).enumerate() {
+        if mask.is_some_and(|m| !m[i]) {
+            continue;
+        }
+        let (p, q) = (p.demultiply(), q.demultiply());
+        let d = [
+            p.red().abs_diff(q.red()),
+            p.green().abs_diff(q.green()),
+            p.blue().abs_diff(q.blue()),
+            p.alpha().abs_diff(q.alpha()),
+        ];
+        let m = d.into_iter().max().unwrap_or(0);
+        count += 1;
+        max = max.max(m);
+        sum += m as u64;
+        channel_sum += d[..3].iter().map(|&v| v as u64).sum::<u64>();
+    }
+    Stats {
+        count,
+        max,
+        mean: sum as f64 / count.max(1) as f64,
+        channel_mean: channel_sum as f64 / (3 * count.max(1)) as f64,
+    }
+}
+
+/// Splits `mask` for flat shading: pixels whose 3×3 neighbourhood in `reference` has one
+/// colour (inside a face), and the others (on an edge between faces, where a renderer
+/// may anti-alias or assign the pixel to either face).
+fn split_faces(reference: &Pixmap, mask: &[bool]) -> (Vec<bool>, Vec<bool>) {
+    let w = reference.width() as usize;
+    let pixels = reference.pixels();
+    let mut inside = mask.to_vec();
+    let mut edges = vec![false; mask.len()];
+    for (i, &m) in mask.iter().enumerate() {
+        if !m {
+            continue;
+        }
+        let uniform = [
+            i - w - 1,
+            i - w,
+            i - w + 1,
+            i - 1,
+            i + 1,
+            i + w - 1,
+            i + w,
+            i + w + 1,
+        ]
+        .iter()
+        .all(|&j| pixels[j] == pixels[i]);
+        inside[i] = uniform;
+        edges[i] = !uniform;
+    }
+    (inside, edges)
+}
+
+/// Seam check on face edges: each rendered pixel must lie within the range of the
+/// reference's 3×3 neighbourhood (±`slack`), so no background shows between faces.
+/// Returns how many pixels fall outside.
+fn seams(reference: &Pixmap, back: &Pixmap, edges: &[bool], slack: u8) -> usize {
+    let w = reference.width() as usize;
+    let (r, b) = (reference.pixels(), back.pixels());
+    let mut bad = 0;
+    for (i, _) in edges.iter().enumerate().filter(|(_, e)| **e) {
+        let around = [
+            i - w - 1,
+            i - w,
+            i - w + 1,
+            i - 1,
+            i,
+            i + 1,
+            i + w - 1,
+            i + w,
+            i + w + 1,
+        ];
+        let channel =
+            |p: resvg::tiny_skia::PremultipliedColorU8, c: usize| [p.red(), p.green(), p.blue()][c];
+        let outside = (0..3).any(|c| {
+            let lo = around.iter().map(|&j| channel(r[j], c)).min().unwrap_or(0);
+            let hi = around
+                .iter()
+                .map(|&j| channel(r[j], c))
+                .max()
+                .unwrap_or(255);
+            let v = channel(b[i], c);
+            v.saturating_add(slack) < lo || v > hi.saturating_add(slack)
+        });
+        bad += outside as usize;
+    }
+    bad
+}
+
+fn golden(name: &str, actual: &str) {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/golden")
+        .join(name);
+    if std::env::var("SHADELAB_UPDATE_GOLDEN").is_ok_and(|v| v == "1") {
+        std::fs::create_dir_all(path.parent().expect("golden dir")).expect("golden dir");
+        std::fs::write(&path, actual).expect("write golden");
+        return;
+    }
+    let expected = std::fs::read_to_string(&path).unwrap_or_else(|_| {
+        panic!(
+            "missing {}; run with SHADELAB_UPDATE_GOLDEN=1",
+            path.display()
+        )
+    });
+    assert!(
+        expected == actual,
+        "{} differs from the output (run with SHADELAB_UPDATE_GOLDEN=1 after review)",
+        path.display()
+    );
+}
+
+fn small_figure(shading: ShadingMode) -> Figure {
+    Figure::new(48.0, 40.0)
+        .light(Light::ambient(vec3(0.2, 0.2, 0.2)))
+        .light(Light::directional(vec3(1.0, 1.0, 1.0)))
+        .object(Object::new(geometry::sphere(3, 6)).shading(shading))
+        .label("N", Vec2::new(40.0, 36.0), 10.0)
+}
+
+#[test]
+fn golden_svg_of_a_small_flat_sphere() {
+    let list = small_figure(ShadingMode::Flat).display_list();
+    golden(
+        "small_flat_sphere.svg",
+        &svg::encode(&list, &VectorOptions::default()),
+    );
+}
+
+#[test]
+fn golden_svg_of_a_small_gouraud_sphere() {
+    let list = small_figure(ShadingMode::Gouraud).display_list();
+    golden(
+        "small_gouraud_sphere.svg",
+        &svg::encode(&list, &VectorOptions::default()),
+    );
+}
+
+/// SVG rendered back with resvg: interior within 3/255 (max) and 0.5/255 (mean) of the
+/// PNG for every shading mode; everything else (silhouette, arrows, text) within AA. For
+/// flat shading, "interior" is inside faces; on face edges (where either face's colour is
+/// right) the pixel must lie between its neighbours' colours: no seam.
+#[test]
+fn svg_render_back_matches_png() {
+    for (shading, illumination) in [
+        (ShadingMode::Flat, Illumination::default()),
+        (ShadingMode::Gouraud, Illumination::default()),
+        (ShadingMode::Phong, Illumination::default()),
+    ] {
+        let list = with_overlays(sphere_figure(24, shading, illumination)).display_list();
+        let reference = png::render(&list, 1.0).expect("png");
+        let text = svg::encode(&list, &VectorOptions::default());
+        let back = render_svg(&text, list.size);
+        let mut mask = interior(&list);
+        if shading == ShadingMode::Flat {
+            let (faces, edges) = split_faces(&reference, &mask);
+            let bad = seams(&reference, &back, &edges, 2);
+            eprintln!("SVG Flat: {bad} face-edge pixels outside their neighbours' range");
+            assert_eq!(bad, 0);
+            mask = faces;
+        }
+        let inside = compare(&reference, &back, Some(&mask));
+        let all = compare(&reference, &back, None);
+        eprintln!(
+            "SVG {shading:?}: {} bytes, interior {inside:?}, all {all:?}",
+            text.len()
+        );
+        assert!(inside.count > 30_000, "{inside:?}");
+        assert!(inside.max <= 3, "{shading:?}: {inside:?}");
+        assert!(inside.channel_mean <= 0.5, "{shading:?}: {inside:?}");
+        assert!(all.max <= 64 && all.mean <= 0.5, "{shading:?}: {all:?}");
+    }
+}
+
+/// Toon bands: colours on both sides of each band edge are exact, the edge itself is
+/// crisp (only pixels on it may differ).
+#[test]
+fn svg_toon_bands_are_exact_and_crisp() {
+    let list = sphere_figure(
+        16,
+        ShadingMode::Phong,
+        Illumination::ToonBands { levels: 4 },
+    )
+    .display_list();
+    let reference = png::render(&list, 1.0).expect("png");
+    let text = svg::encode(&list, &VectorOptions::default());
+    let back = render_svg(&text, list.size);
+    let mask = interior(&list);
+    let inside = compare(&reference, &back, Some(&mask));
+    eprintln!("SVG toon: {} bytes, interior {inside:?}", text.len());
+    // Pixels that differ at all are band-edge pixels: fewer than 0.2 % of the interior.
+    let differing = reference
+        .pixels()
+        .iter()
+        .zip(back.pixels())
+        .zip(&mask)
+        .filter(|((p, q), m)| **m && p != q)
+        .count();
+    assert!(
+        differing * 500 < inside.count,
+        "{differing} of {}",
+        inside.count
+    );
+    assert!(inside.mean <= 0.5, "{inside:?}");
+}
+
+/// PDF rendered back with poppler (Cairo backend). Flat shading and embedded images are
+/// exact inside faces (Cairo anti-aliases the edges between mesh triangles, which the
+/// seam check bounds by the neighbouring colours). For Gouraud and Phong, poppler's own Type 4 rasterizer is off
+/// by up to 6/255 where the colour changes fast (measured: the same with 4× as many
+/// triangles, and Splash is worse, quantizing to steps of ~3/256); its mean per channel
+/// is 0.5/255 for Gouraud and 0.61/255 for Phong (our refinement's own error adds).
+#[test]
+fn pdf_render_back_matches_png() {
+    if !poppler() {
+        return;
+    }
+    for (shading, max, mean) in [
+        (ShadingMode::Flat, 3, 0.5),
+        (ShadingMode::Gouraud, 6, 0.5),
+        (ShadingMode::Phong, 6, 0.65),
+    ] {
+        let list =
+            with_overlays(sphere_figure(24, shading, Illumination::default())).display_list();
+        let reference = png::render(&list, 1.0).expect("png");
+        let bytes = pdf::encode(&list, &VectorOptions::default());
+        let back = render_pdf(&bytes, &format!("{shading:?}"));
+        let mut mask = interior(&list);
+        if shading == ShadingMode::Flat {
+            let (faces, edges) = split_faces(&reference, &mask);
+            let bad = seams(&reference, &back, &edges, 2);
+            eprintln!(
+                "PDF Flat: {} face-edge pixels, {bad} outside their neighbours' range",
+                edges.iter().filter(|e| **e).count()
+            );
+            assert_eq!(bad, 0);
+            mask = faces;
+        }
+        let inside = compare(&reference, &back, Some(&mask));
+        let all = compare(&reference, &back, None);
+        eprintln!(
+            "PDF {shading:?}: {} bytes, interior {inside:?}, all {all:?}",
+            bytes.len()
+        );
+        assert!(inside.count > 30_000, "{inside:?}");
+        assert!(inside.max <= max, "{shading:?}: {inside:?}");
+        assert!(inside.channel_mean <= mean, "{shading:?}: {inside:?}");
+        assert!(all.mean <= 0.5, "{shading:?}: {all:?}");
+    }
+}
+
+/// `SurfaceMode::Image` at 72 dpi is the PNG's surface, pixel for pixel, in SVG and PDF.
+#[test]
+fn image_mode_embeds_the_raster() {
+    let list = with_overlays(sphere_figure(
+        24,
+        ShadingMode::Phong,
+        Illumination::default(),
+    ))
+    .display_list();
+    let reference = png::render(&list, 1.0).expect("png");
+    let options = VectorOptions {
+        surface: SurfaceMode::Image { dpi: 72.0 },
+        ..VectorOptions::default()
+    };
+    let mask = interior(&list);
+    let text = svg::encode(&list, &options);
+    assert!(text.contains("data:image/png;base64,"));
+    let inside = compare(&reference, &render_svg(&text, list.size), Some(&mask));
+    eprintln!("SVG image mode: {} bytes, interior {inside:?}", text.len());
+    assert!(inside.max <= 1, "{inside:?}");
+    if poppler() {
+        let bytes = pdf::encode(&list, &options);
+        let inside = compare(&reference, &render_pdf(&bytes, "image"), Some(&mask));
+        eprintln!("PDF image mode: {} bytes, interior {inside:?}", bytes.len());
+        assert!(inside.max <= 1, "{inside:?}");
+    }
+}
+
+/// A dense grid of `n × n` cells (two triangles each) over the canvas with Gouraud vertex
+/// colours from `color`.
+fn grid(n: u32, size: f32, color: impl Fn(Vec2) -> Vec3) -> DisplayList {
+    let mut surface = Surface {
+        objects: vec![SurfaceObject {
+            material: Material::DEFAULT,
+            illumination: Illumination::default(),
+            shading: ShadingMode::Gouraud,
+        }],
+        ..Surface::default()
+    };
+    let step = size / n as f32;
+    for j in 0..=n {
+        for i in 0..=n {
+            let screen = Vec2::new(i as f32, j as f32) * step;
+            surface.vertices.push(SurfaceVertex {
+                screen,
+                depth: 0.5,
+                inv_w: 1.0,
+                eye_position: Vec3::ZERO,
+                eye_normal: Vec3::Z,
+                color: color(screen / size),
+            });
+        }
+    }
+    let index = |i: u32, j: u32| j * (n + 1) + i;
+    let triangle = |vertices| SurfaceTriangle {
+        vertices,
+        object: 0,
+        face_normal: Vec3::Z,
+        face_centroid: Vec3::ZERO,
+        face_color: Vec3::ZERO,
+    };
+    for j in 0..n {
+        for i in 0..n {
+            let (a, b, c, d) = (
+                index(i, j),
+                index(i + 1, j),
+                index(i + 1, j + 1),
+                index(i, j + 1),
+            );
+            surface.triangles.push(triangle([a, b, c]));
+            surface.triangles.push(triangle([a, c, d]));
+        }
+    }
+    for t in &surface.triangles {
+        assert!(surface.signed_area(t) > 0.0);
+    }
+    let mut list = DisplayList::new(Vec2::splat(size), Some(Color::WHITE));
+    list.push(Shape::Surface(Box::new(surface)));
+    list
+}
+
+/// Seams: a uniform dense mesh renders back as one colour, and a dense mesh of gradient
+/// triangles shows no lines along its edges (mean signed error on edge pixels ≈ 0).
+#[test]
+fn svg_dense_meshes_have_no_seams() {
+    let uniform = grid(50, 300.0, |_| Vec3::splat(0.5));
+    let back = render_svg(
+        &svg::encode(&uniform, &VectorOptions::default()),
+        uniform.size,
+    );
+    let mask = interior(&uniform);
+    let grey = back.pixel(150, 150).expect("pixel").demultiply();
+    assert_eq!((grey.red(), grey.green(), grey.blue()), (128, 128, 128));
+    let stats = compare(
+        &png::render(&uniform, 1.0).expect("png"),
+        &back,
+        Some(&mask),
+    );
+    assert_eq!(stats.max, 0, "{stats:?}");
+
+    let shaded = grid(50, 300.0, |p| vec3(0.2 + 0.6 * p.x, 0.3 + 0.4 * p.y, 0.5));
+    let reference = png::render(&shaded, 1.0).expect("png");
+    let back = render_svg(
+        &svg::encode(&shaded, &VectorOptions::default()),
+        shaded.size,
+    );
+    let stats = compare(&reference, &back, Some(&interior(&shaded)));
+    eprintln!("dense gradient grid: {stats:?}");
+    assert!(stats.max <= 1, "{stats:?}");
+    // Pixels on the grid lines (every 6 px) against the PNG, signed.
+    let mut signed = 0i64;
+    let mut count = 0i64;
+    for y in 3..297u32 {
+        for x in (6..294u32).step_by(6) {
+            let (p, q) = (
+                reference.pixel(x, y).expect("px"),
+                back.pixel(x, y).expect("px"),
+            );
+            signed += q.red() as i64 - p.red() as i64 + q.green() as i64 - p.green() as i64;
+            count += 2;
+        }
+    }
+    let mean = signed as f64 / count as f64;
+    assert!(mean.abs() < 0.1, "mean signed error on grid lines {mean}");
+}
+
+/// No T-junctions: every edge of every refined triangle meets an edge of another
+/// triangle with exactly the same end points (the skirt closes the silhouette).
+#[test]
+fn refined_triangles_meet_edge_to_edge() {
+    let list = sphere_figure(12, ShadingMode::Phong, Illumination::default()).display_list();
+    let surface = surface(&list);
+    let vector = vectorize(surface, 2.0 / 255.0);
+    assert!(vector.triangles.len() > surface.triangles.len() * 2);
+    let key = |p: Vec2| (p.x.to_bits(), p.y.to_bits());
+    let mut edges = std::collections::BTreeSet::new();
+    for t in &vector.triangles {
+        for k in 0..3 {
+            edges.insert((key(t.points[k]), key(t.points[(k + 1) % 3])));
+        }
+    }
+    // The skirt's outer edges have no partner; every edge of the refined surface does.
+    let unmatched: Vec<_> = vector.triangles[vector.skirt..]
+        .iter()
+        .flat_map(|t| (0..3).map(move |k| (t.points[k], t.points[(k + 1) % 3])))
+        .filter(|&(a, b)| !edges.contains(&(key(b), key(a))))
+        .collect();
+    assert!(
+        unmatched.is_empty(),
+        "{} unmatched edges, e.g. {:?}",
+        unmatched.len(),
+        unmatched.first()
+    );
+}
+
+fn phong_sphere() -> DisplayList {
+    with_overlays(sphere_figure(
+        32,
+        ShadingMode::Phong,
+        Illumination::default(),
+    ))
+    .display_list()
+}
+
+#[test]
+fn output_is_deterministic() {
+    let toon = sphere_figure(8, ShadingMode::Phong, Illumination::ToonBands { levels: 3 });
+    for list in [phong_sphere(), with_overlays(toon).display_list()] {
+        let options = VectorOptions::default();
+        assert_eq!(svg::encode(&list, &options), svg::encode(&list, &options));
+        assert_eq!(pdf::encode(&list, &options), pdf::encode(&list, &options));
+    }
+    // Lowering the same figure twice gives the same bytes too.
+    let (a, b) = (phong_sphere(), phong_sphere());
+    let options = VectorOptions::default();
+    assert_eq!(svg::encode(&a, &options), svg::encode(&b, &options));
+    assert_eq!(pdf::encode(&a, &options), pdf::encode(&b, &options));
+}
+
+/// A Gouraud sphere of about 2000 visible triangles: SVG ≤ 1 MB, PDF ≤ 40 KB.
+#[test]
+fn gouraud_sphere_sizes() {
+    let list = sphere_figure(38, ShadingMode::Gouraud, Illumination::default()).display_list();
+    let triangles = surface(&list).triangles.len();
+    let options = VectorOptions::default();
+    let (svg_bytes, pdf_bytes) = (
+        svg::encode(&list, &options).len(),
+        pdf::encode(&list, &options).len(),
+    );
+    eprintln!(
+        "Gouraud sphere: {triangles} triangles, SVG {svg_bytes} bytes, PDF {pdf_bytes} bytes"
+    );
+    assert!((1900..=2300).contains(&triangles), "{triangles}");
+    assert!(svg_bytes <= 1_000_000, "{svg_bytes}");
+    assert!(pdf_bytes <= 40_000, "{pdf_bytes}");
+}
+
+/// The Phong sphere of `examples/probe_vectors.rs` in vector form: how many triangles and
+/// bytes, and its measured error against the PNG (resvg).
+#[test]
+fn phong_sphere_in_vector_form() {
+    let list = phong_sphere();
+    let surface = surface(&list);
+    let vector = vectorize(surface, 2.0 / 255.0);
+    let options = VectorOptions::default();
+    let text = svg::encode(&list, &options);
+    let bytes = pdf::encode(&list, &options);
+    let reference = png::render(&list, 1.0).expect("png");
+    let inside = compare(
+        &reference,
+        &render_svg(&text, list.size),
+        Some(&interior(&list)),
+    );
+    eprintln!(
+        "Phong sphere: {} projected -> {} vector triangles ({} skirt), SVG {} bytes, PDF {} bytes, SVG interior {inside:?}",
+        surface.triangles.len(),
+        vector.triangles.len(),
+        vector.skirt,
+        text.len(),
+        bytes.len()
+    );
+    assert!(vector.triangles.len() > surface.triangles.len());
+    assert!(inside.max <= 3 && inside.channel_mean <= 0.5, "{inside:?}");
+}
