@@ -28,7 +28,7 @@
 //! that do not interpenetrate); interpenetrating or cyclically overlapping triangles can
 //! be drawn in the wrong order.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 
 use glam::{DMat2, DVec2, Vec2, Vec3};
 
@@ -192,7 +192,18 @@ pub fn vectorize(surface: &Surface, max_color_error: f32) -> VectorSurface {
                 }
             }
         }
-        let split = |t: [DVec2; 3]| parent.split(t, tolerance);
+        // Triangles accepted without meeting the tolerance (too small to split, or thin
+        // across a jump) are painted flat in their centroid's colour: across a band edge
+        // that keeps the edge crisp instead of a ramp.
+        let mut unresolved = BTreeSet::new();
+        let mut split = |t: [DVec2; 3]| match parent.split(t, tolerance) {
+            Verdict::Within => None,
+            Verdict::Unresolved => {
+                unresolved.insert(face_key(&t));
+                None
+            }
+            Verdict::Insert(p) => Some(p),
+        };
         let pieces = if boundary.len() == 3 && split(parent.corners).is_none() {
             vec![parent.corners]
         } else {
@@ -200,7 +211,11 @@ pub fn vectorize(surface: &Surface, max_color_error: f32) -> VectorSurface {
         };
         triangles.extend(pieces.into_iter().map(|t| VectorTriangle {
             points: t.map(|p| p.as_vec2()),
-            colors: parent.corner_colors(t, tolerance),
+            colors: if unresolved.contains(&face_key(&t)) {
+                [parent.color((t[0] + t[1] + t[2]) / 3.0); 3]
+            } else {
+                parent.corner_colors(t, tolerance)
+            },
         }));
     }
     let mut painted = skirt(&triangles);
@@ -371,9 +386,9 @@ impl<'a> Parent<'a> {
         })
     }
 
-    /// `None` if the affine colours of `t` are within `tolerance` at the samples (or `t`
-    /// is too small to split), else the point to insert.
-    fn split(&self, t: [DVec2; 3], tolerance: f32) -> Option<DVec2> {
+    /// Whether the affine colours of `t` are within `tolerance` at the samples, and if not,
+    /// where to split it.
+    fn split(&self, t: [DVec2; 3], tolerance: f32) -> Verdict {
         const LEVEL: u32 = 4;
         let corners = self.corner_colors(t, tolerance);
         let mut worst: Option<(f32, DVec2, Rgb)> = None;
@@ -393,13 +408,15 @@ impl<'a> Parent<'a> {
                 }
             }
         }
-        let (_, sample, truth) = worst?;
+        let Some((_, sample, truth)) = worst else {
+            return Verdict::Within;
+        };
         let longest = (0..3)
             .map(|k| (t[(k + 1) % 3] - t[k]).length())
             .fold(0.0, f64::max);
         let height = (t[1] - t[0]).perp_dot(t[2] - t[0]).abs() / longest.max(1e-12);
         if longest < MIN_EDGE || height < MIN_HEIGHT {
-            return None;
+            return Verdict::Unresolved;
         }
         // A jump between the most different corner and the worst sample becomes a vertex.
         let corner = (0..3)
@@ -419,11 +436,28 @@ impl<'a> Parent<'a> {
             tolerance,
         ) {
             // Across a jump, a triangle this thin misplaces the edge by less than its height.
-            Some(_) if height < JUMP_HEIGHT => None,
-            Some((s, _, _)) => Some(start + (sample - start) * s),
-            None => Some(sample),
+            Some(_) if height < JUMP_HEIGHT => Verdict::Unresolved,
+            Some((s, _, _)) => Verdict::Insert(start + (sample - start) * s),
+            None => Verdict::Insert(sample),
         }
     }
+}
+
+/// What [`Parent::split`] decided about a triangle.
+enum Verdict {
+    /// Its affine colours are within the tolerance.
+    Within,
+    /// They are not, but it is too small or thin to split.
+    Unresolved,
+    /// Insert this point.
+    Insert(DVec2),
+}
+
+/// A triangle's corners as bits, in an order independent of their rotation.
+fn face_key(t: &[DVec2; 3]) -> [(u64, u64); 3] {
+    let mut k = t.map(|p| (p.x.to_bits(), p.y.to_bits()));
+    k.sort_unstable();
+    k
 }
 
 /// The largest per-channel difference.
