@@ -260,8 +260,12 @@ fn golden(name: &str, actual: &str) {
 fn small_figure(shading: ShadingMode) -> Figure {
     Figure::new(48.0, 40.0)
         .light(Light::ambient(vec3(0.2, 0.2, 0.2)))
-        .light(Light::directional(vec3(1.0, 1.0, 1.0)))
-        .object(Object::new(geometry::sphere(3, 6)).shading(shading))
+        .light(Light::directional(vec3(-1.0, -1.0, -1.0)))
+        .object(
+            Object::new(geometry::sphere(4, 8))
+                .material(Material::preset("gold").expect("gold"))
+                .shading(shading),
+        )
         .label("N", Vec2::new(40.0, 36.0), 10.0)
 }
 
