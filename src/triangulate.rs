@@ -112,7 +112,8 @@ fn contains(polygon: &[Vec2], p: Vec2) -> bool {
 /// `boundary` lists the polygon's points in order (either orientation), including points
 /// that lie on its straight sides: every boundary segment becomes a constraint edge and is
 /// never split, so a neighbour that splits a shared side at the same points meets this
-/// triangulation without T-junctions. Then, round by round, `split` is called for every
+/// triangulation without T-junctions. `constraints` are further segments inside the
+/// polygon that become edges (skipped where one would cross an earlier one). Then, round by round, `split` is called for every
 /// triangle not yet accepted; it returns `None` to accept the triangle or a point to
 /// insert. A point that is not strictly inside the polygon (farther than `margin` from its
 /// sides) is replaced by the triangle's centroid; if that is not inside either, the
@@ -123,6 +124,7 @@ fn contains(polygon: &[Vec2], p: Vec2) -> bool {
 /// distinct or non-finite points give no triangles.
 pub fn refine_convex(
     boundary: &[DVec2],
+    constraints: &[[DVec2; 2]],
     margin: f64,
     max_points: usize,
     mut split: impl FnMut([DVec2; 3]) -> Option<DVec2>,
@@ -137,6 +139,17 @@ pub fn refine_convex(
     }
     for i in 0..handles.len() {
         let (a, b) = (handles[i], handles[(i + 1) % handles.len()]);
+        if a != b && cdt.can_add_constraint(a, b) {
+            cdt.add_constraint(a, b);
+        }
+    }
+    for [p, q] in constraints {
+        let (Ok(a), Ok(b)) = (
+            cdt.insert(Site::from(Point2::new(p.x, p.y))),
+            cdt.insert(Site::from(Point2::new(q.x, q.y))),
+        ) else {
+            continue;
+        };
         if a != b && cdt.can_add_constraint(a, b) {
             cdt.add_constraint(a, b);
         }

@@ -352,7 +352,18 @@ fn svg_toon_bands_are_exact_and_crisp() {
         "{differing} of {}",
         inside.count
     );
-    assert!(inside.mean <= 0.5, "{inside:?}");
+    assert!(inside.channel_mean <= 0.5, "{inside:?}");
+    // Band edges are traced as polylines: the bands are flat, so the SVG is one layer of
+    // merged flat paths, and the triangle count stays near the projected one.
+    let vector = vectorize(surface(&list), 2.0 / 255.0);
+    assert!(vector.triangles.iter().all(|t| t.flat_color().is_some()));
+    assert!(!text.contains("mix-blend-mode"));
+    assert!(
+        vector.triangles.len() < 3 * surface(&list).triangles.len(),
+        "{} vector triangles for {} projected",
+        vector.triangles.len(),
+        surface(&list).triangles.len()
+    );
 }
 
 /// PDF rendered back with poppler (Cairo backend). Flat shading and embedded images are

@@ -17,10 +17,14 @@
 //!   a shared edge at identical points (no T-junctions). Then the interior is triangulated
 //!   with the split edges as constraints ([`refine_convex`]) and refined where samples
 //!   exceed the tolerance.
-//! - Colour jumps (toon band edges) are located by bisection to [`JUMP_PRECISION`] and
-//!   become vertices; a corner on a jump takes the colour of its own triangle's side, so
-//!   both sides of a band edge keep their own flat colour and the edge comes out crisp
-//!   (triangles straddling it are refined until they are thinner than `JUMP_HEIGHT`).
+//! - Colour jumps (toon band edges) are located by bisection to [`JUMP_PRECISION`]: on
+//!   the edges first, then each band edge crossing a triangle is traced between its two
+//!   boundary crossings into a polyline within `JUMP_HEIGHT`/2 of the true curve, which
+//!   becomes constraint edges. A corner on a jump takes the colour of its own triangle's
+//!   side, so both sides of a band edge keep their own flat colour and the edge comes out
+//!   crisp. Jumps not reached this way (a band closing inside one triangle) are refined
+//!   until the triangles across them are thinner than `JUMP_HEIGHT`, and such unresolved
+//!   triangles are painted flat.
 //!
 //! Triangles are returned back to front (painter's algorithm on the mean depth of each
 //! projected triangle). This replaces the PNG's z-buffer and is exact when projected
@@ -193,10 +197,11 @@ pub fn vectorize(surface: &Surface, max_color_error: f32) -> VectorSurface {
             }
         }
         // Triangles accepted without meeting the tolerance (too small to split, or thin
-        // across a jump) are painted flat in their centroid's colour: across a band edge
-        // that keeps the edge crisp instead of a ramp.
+        // across a jump, or off at their centroid) are painted flat in their centroid's
+        // colour: across a band edge that keeps the edge crisp instead of a ramp.
+        let curves = parent.trace_jumps(&boundary, tolerance);
         let mut unresolved = BTreeSet::new();
-        let mut split = |t: [DVec2; 3]| match parent.split(t, tolerance) {
+        let mut split = |t: [DVec2; 3]| match parent.split(t, tolerance, &curves) {
             Verdict::Within => None,
             Verdict::Unresolved => {
                 unresolved.insert(face_key(&t));
@@ -207,15 +212,17 @@ pub fn vectorize(surface: &Surface, max_color_error: f32) -> VectorSurface {
         let pieces = if boundary.len() == 3 && split(parent.corners).is_none() {
             vec![parent.corners]
         } else {
-            refine_convex(&boundary, MARGIN, MAX_POINTS_PER_TRIANGLE, split)
+            refine_convex(&boundary, &curves, MARGIN, MAX_POINTS_PER_TRIANGLE, split)
         };
-        triangles.extend(pieces.into_iter().map(|t| VectorTriangle {
-            points: t.map(|p| p.as_vec2()),
-            colors: if unresolved.contains(&face_key(&t)) {
-                [parent.color((t[0] + t[1] + t[2]) / 3.0); 3]
-            } else {
-                parent.corner_colors(t, tolerance)
-            },
+        triangles.extend(pieces.into_iter().map(|t| {
+            let centre = parent.color((t[0] + t[1] + t[2]) / 3.0);
+            let corners = parent.corner_colors(t, tolerance);
+            let mean = (corners[0] + corners[1] + corners[2]) / 3.0;
+            let flat = unresolved.contains(&face_key(&t)) || difference(mean, centre) > tolerance;
+            VectorTriangle {
+                points: t.map(|p| p.as_vec2()),
+                colors: if flat { [centre; 3] } else { corners },
+            }
         }));
     }
     let mut painted = skirt(&triangles);
@@ -386,9 +393,89 @@ impl<'a> Parent<'a> {
         })
     }
 
+    /// Band edges crossing this triangle, as polylines between the colour jumps found on
+    /// its split `boundary`: two jump points whose colours swap sides are joined, and the
+    /// curve between them is traced by bisection across the chord until the polyline is
+    /// within half of `JUMP_HEIGHT` of it. Returns the polylines' segments (they become
+    /// constraint edges, so the band edge is a crisp boundary of the triangulation).
+    fn trace_jumps(&self, boundary: &[DVec2], tolerance: f32) -> Vec<[DVec2; 2]> {
+        let n = boundary.len();
+        let mut jumps: Vec<(DVec2, Rgb, Rgb)> = Vec::new();
+        for i in 0..n {
+            let (prev, p, next) = (
+                boundary[(i + n - 1) % n],
+                boundary[i],
+                boundary[(i + 1) % n],
+            );
+            let step = 10.0 * JUMP_PRECISION;
+            let before = self.color(p + (prev - p).normalize_or_zero() * step);
+            let after = self.color(p + (next - p).normalize_or_zero() * step);
+            if difference(before, after) > tolerance {
+                jumps.push((p, before, after));
+            }
+        }
+        let mut paired = vec![false; jumps.len()];
+        let mut segments = Vec::new();
+        for i in 0..jumps.len() {
+            if paired[i] {
+                continue;
+            }
+            let (_, before, after) = jumps[i];
+            let partner = (1..jumps.len()).map(|k| (i + k) % jumps.len()).find(|&j| {
+                !paired[j]
+                    && difference(jumps[j].1, after) <= tolerance
+                    && difference(jumps[j].2, before) <= tolerance
+            });
+            let Some(j) = partner else { continue };
+            paired[i] = true;
+            paired[j] = true;
+            let mut points = vec![jumps[i].0];
+            self.trace(jumps[i].0, jumps[j].0, tolerance, 0, &mut points);
+            points.push(jumps[j].0);
+            segments.extend(points.windows(2).map(|w| [w[0], w[1]]));
+        }
+        segments
+    }
+
+    /// Appends the curve points strictly between jump points `a` and `b`.
+    fn trace(&self, a: DVec2, b: DVec2, tolerance: f32, depth: u32, out: &mut Vec<DVec2>) {
+        let d = b - a;
+        let length = d.length();
+        if length < MIN_EDGE || depth > 12 {
+            return;
+        }
+        let normal = d.perp() / length;
+        let middle = (a + b) * 0.5;
+        const STEPS: i32 = 16;
+        let samples: Vec<(f64, Rgb)> = (0..=STEPS)
+            .map(|k| (k as f64 / STEPS as f64 - 0.5) * length)
+            .filter(|&s| self.contains(middle + normal * s))
+            .map(|s| (s, self.color(middle + normal * s)))
+            .collect();
+        let along = |s: f64| self.color(middle + normal * s);
+        let crossing = samples
+            .windows(2)
+            .filter_map(|w| find_jump(&along, w[0], w[1], 1.0, tolerance))
+            .map(|(s, _, _)| s)
+            .min_by(|x, y| x.abs().total_cmp(&y.abs()));
+        let Some(s) = crossing else { return };
+        let c = middle + normal * s;
+        if s.abs() > 0.5 * JUMP_HEIGHT {
+            self.trace(a, c, tolerance, depth + 1, out);
+            out.push(c);
+            self.trace(c, b, tolerance, depth + 1, out);
+        }
+    }
+
+    /// Whether canvas point `p` lies inside (or on) this triangle.
+    fn contains(&self, p: DVec2) -> bool {
+        let l = self.inverse * (p - self.corners[0]);
+        l.x >= 0.0 && l.y >= 0.0 && l.x + l.y <= 1.0
+    }
+
     /// Whether the affine colours of `t` are within `tolerance` at the samples, and if not,
     /// where to split it.
-    fn split(&self, t: [DVec2; 3], tolerance: f32) -> Verdict {
+    fn split(&self, t: [DVec2; 3], tolerance: f32, curves: &[[DVec2; 2]]) -> Verdict {
         const LEVEL: u32 = 4;
         let corners = self.corner_colors(t, tolerance);
         let mut worst: Option<(f32, DVec2, Rgb)> = None;
@@ -436,6 +523,14 @@ impl<'a> Parent<'a> {
             tolerance,
         ) {
             // Across a jump, a triangle this thin misplaces the edge by less than its height.
+            // A jump on a traced band edge is already a boundary of the triangulation.
+            Some((s, _, _))
+                if curves.iter().any(|&[a, b]| {
+                    distance_to_segment(start + (sample - start) * s, a, b) < JUMP_HEIGHT
+                }) =>
+            {
+                Verdict::Within
+            }
             Some(_) if height < JUMP_HEIGHT => Verdict::Unresolved,
             Some((s, _, _)) => Verdict::Insert(start + (sample - start) * s),
             None => Verdict::Insert(sample),
@@ -458,6 +553,13 @@ fn face_key(t: &[DVec2; 3]) -> [(u64, u64); 3] {
     let mut k = t.map(|p| (p.x.to_bits(), p.y.to_bits()));
     k.sort_unstable();
     k
+}
+
+/// The distance from `p` to the segment from `a` to `b`.
+fn distance_to_segment(p: DVec2, a: DVec2, b: DVec2) -> f64 {
+    let d = b - a;
+    let t = ((p - a).dot(d) / d.length_squared().max(1e-300)).clamp(0.0, 1.0);
+    (a + d * t - p).length()
 }
 
 /// The largest per-channel difference.
