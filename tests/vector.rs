@@ -635,3 +635,41 @@ fn phong_sphere_in_vector_form() {
     assert!(vector.triangles.len() > surface.triangles.len());
     assert!(inside.max <= 3 && inside.channel_mean <= 0.5, "{inside:?}");
 }
+
+/// Degenerate input (non-finite or huge positions, zero-area triangles, an empty list)
+/// gives a valid document, never a panic. (Image mode is tried with large but not huge
+/// positions: the rasterizer's fixed point overflows at 1e30, which lowering never
+/// produces.)
+#[test]
+fn degenerate_surfaces_still_encode() {
+    let broken = |far: f32| {
+        let mut list = grid(4, 40.0, |p| vec3(p.x, p.y, 0.5));
+        if let Some(Shape::Surface(s)) = list.shapes.first_mut() {
+            s.vertices[0].screen = Vec2::new(f32::NAN, 3.0);
+            s.vertices[1].screen = Vec2::new(far, -far);
+            s.vertices[2].color = Vec3::splat(f32::NAN);
+            s.objects[0].shading = ShadingMode::Phong;
+            let first = s.triangles[5];
+            s.triangles.push(SurfaceTriangle {
+                vertices: [first.vertices[0]; 3],
+                ..first
+            });
+        }
+        list
+    };
+    let image = VectorOptions {
+        surface: SurfaceMode::Image { dpi: 300.0 },
+        max_color_error: 0.0,
+    };
+    for (list, options) in [
+        (broken(1e30), VectorOptions::default()),
+        (broken(1e5), image),
+    ] {
+        let text = svg::encode(&list, &options);
+        assert!(resvg::usvg::Tree::from_str(&text, &resvg::usvg::Options::default()).is_ok());
+        assert!(pdf::encode(&list, &options).starts_with(b"%PDF-"));
+    }
+    let empty = DisplayList::new(Vec2::new(10.0, 10.0), None);
+    let text = svg::encode(&empty, &VectorOptions::default());
+    assert!(text.ends_with("</svg>\n") && !text.contains("<rect"));
+}
