@@ -249,3 +249,18 @@ fn a_single_panel_sheet_draws_exactly_its_figure() {
     let s = sheet(ISSUE_EXAMPLE).unwrap();
     assert_eq!(s.display_list(), f.display_list());
 }
+
+#[test]
+fn absurd_sizes_are_refused_before_rendering() {
+    let big = "mesh = { sphere = { stacks = 1000, slices = 1100 } }";
+    let two = ISSUE_EXAMPLE.replace("mesh = { sphere = { stacks = 32, slices = 64 } }", big)
+        + &format!("[[objects]]\n{big}\n");
+    let e = error(&two);
+    assert!(e.message.contains("triangles together"), "{e}");
+    assert_eq!(e.line, 21, "points at the objects: {e}");
+    let e = error(&ISSUE_EXAMPLE.replace("stacks = 32, slices = 64", "stacks = 100000"));
+    assert!(e.message.contains("between 2 and 1024"), "{e}");
+    let many = PANELS.to_owned() + &"[[panels]]\n".repeat(300);
+    let e = sheet(&many).expect_err("too many panels");
+    assert!(e.message.contains("the limit is 256"), "{e}");
+}

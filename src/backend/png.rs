@@ -14,13 +14,19 @@ use crate::raster::{RasterImage, rasterize, rasterize_rows};
 
 /// The largest image side this backend draws, in pixels.
 pub const MAX_SIDE: u32 = 16_384;
+/// The largest image this backend draws, in pixels (8192², about 0.8 GB of buffers).
+pub const MAX_PIXELS: f32 = 8192.0 * 8192.0;
 
 /// Draws `list` at `scale` pixels per canvas unit. `None` when the image would be empty
-/// or larger than [`MAX_SIDE`] on a side (the diagram resolver rejects such sizes first).
+/// or larger than [`MAX_SIDE`] on a side or [`MAX_PIXELS`] in all (the diagram resolver
+/// rejects absurd canvases first; large scales are the caller's to refuse).
 pub fn render(list: &DisplayList, scale: f32) -> Option<Pixmap> {
     let width = (list.size.x * scale).round();
     let height = (list.size.y * scale).round();
-    if !(1.0..=MAX_SIDE as f32).contains(&width) || !(1.0..=MAX_SIDE as f32).contains(&height) {
+    if !(1.0..=MAX_SIDE as f32).contains(&width)
+        || !(1.0..=MAX_SIDE as f32).contains(&height)
+        || width * height > MAX_PIXELS
+    {
         return None;
     }
     let mut pixmap = Pixmap::new(width as u32, height as u32)?;

@@ -15,6 +15,9 @@ use crate::display::{Anchor, Color, FontStyle, text_width};
 use crate::figure::Label;
 use crate::sheet::{PlacedPanel, Sheet};
 
+/// Largest number of panels in one diagram.
+pub const MAX_PANELS: usize = 256;
+
 /// One replaced key of a panel and where in the file it was written.
 struct Override {
     key: String,
@@ -65,6 +68,17 @@ pub fn resolve_sheet(
     let base_table =
         toml::Table::try_from(&base).map_err(|e| Diagnostic::whole_file(path, e.to_string()))?;
     let (plans, columns_axis, rows_axis) = plan(diagram);
+    if plans.len() > MAX_PANELS {
+        let key = if diagram.sweep.is_some() {
+            "sweep"
+        } else {
+            "panels"
+        };
+        return Err(at(
+            &[Key::Name(key)],
+            format!("{} panels; the limit is {MAX_PANELS}", plans.len()),
+        ));
+    }
     let base_dir = path.parent().unwrap_or(Path::new(""));
     let mut figures = Vec::with_capacity(plans.len());
     for plan in &plans {

@@ -72,7 +72,7 @@ impl FileSource for Disk {
 
 /// Largest canvas side accepted, in canvas units.
 pub const MAX_CANVAS: f64 = 8192.0;
-/// Largest number of triangles per object.
+/// Largest number of triangles in one figure (all objects together).
 pub const MAX_TRIANGLES: usize = 4_000_000;
 
 struct Resolver<'a> {
@@ -135,13 +135,21 @@ impl Resolver<'_> {
                 .map(|(i, l)| r.at(Key::Index(i), |r| r.light(l)))
                 .collect()
         })?;
-        let objects = self.field("objects", |r| {
+        let objects: Vec<Object> = self.field("objects", |r| {
             d.objects
                 .iter()
                 .enumerate()
                 .map(|(i, o)| r.at(Key::Index(i), |r| r.object(o)))
                 .collect()
         })?;
+        let triangles: usize = objects.iter().map(|o| o.mesh.triangles.len()).sum();
+        if triangles > MAX_TRIANGLES {
+            return self.field("objects", |r| {
+                r.error(format!(
+                    "the objects have {triangles} triangles together; the limit is {MAX_TRIANGLES}"
+                ))
+            });
+        }
         let probes = self.field("probes", |r| {
             d.probes
                 .iter()

@@ -84,9 +84,16 @@ impl Mesh {
         self.triangle_faces.push(face);
     }
 
+    /// The index a new face gets: one more than the face of the last triangle pushed
+    /// (generators number faces in the order they push them). Constant time, unlike
+    /// [`Mesh::face_count`], so generators of million-triangle meshes stay linear.
+    pub fn next_face(&self) -> u32 {
+        self.triangle_faces.last().map_or(0, |&f| f + 1)
+    }
+
     /// Appends the quad `a b c d` (counter-clockwise) as two triangles of one new face.
     pub fn push_quad(&mut self, [a, b, c, d]: [u32; 4]) {
-        let face = self.face_count();
+        let face = self.next_face();
         self.push_triangle([a, b, c], face);
         self.push_triangle([a, c, d], face);
     }

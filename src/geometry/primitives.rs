@@ -32,7 +32,7 @@ pub fn sphere(stacks: u32, slices: u32) -> Mesh {
         for j in 0..slices {
             let (a, b) = (i * row + j, (i + 1) * row + j);
             let (c, d) = (b + 1, a + 1);
-            let face = mesh.face_count();
+            let face = mesh.next_face();
             if i != 0 {
                 mesh.push_triangle([a, b, d], face);
             }
@@ -163,7 +163,7 @@ pub fn cylinder(slices: u32) -> Mesh {
         for j in 0..slices {
             mesh.push_vertex(ring(j) + Vec3::Y * y, normal);
         }
-        let face = mesh.face_count();
+        let face = mesh.next_face();
         for j in 0..slices {
             let (a, b) = (first + j, first + (j + 1) % slices);
             let triangle = if y > 0.0 {

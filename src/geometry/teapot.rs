@@ -221,7 +221,7 @@ fn push_cell(mesh: &mut Mesh, corners: [u32; 4]) {
     match distinct[..] {
         [a, b, c, d] => mesh.push_quad([a, b, c, d]),
         [a, b, c] => {
-            let face = mesh.face_count();
+            let face = mesh.next_face();
             mesh.push_triangle([a, b, c], face);
         }
         _ => {}
