@@ -5,11 +5,13 @@
 //! does no I/O. Coordinates are canvas units (1 unit = 1 pixel at scale 1), x right, y down,
 //! origin at the top-left corner. Shapes are painted in order, later ones on top.
 
+mod arrow;
 mod color;
 mod path;
 mod surface;
 mod text;
 
+pub use arrow::arrow;
 pub use color::Color;
 pub use path::{LineCap, Path, PathCommand, PathShape, Stroke};
 pub use surface::{ShadingMode, Surface, SurfaceObject, SurfaceTriangle, SurfaceVertex};

@@ -4,10 +4,10 @@
 use glam::Vec2;
 
 use crate::display::{
-    Anchor, Color, DisplayList, FontStyle, Path, PathShape, Shape, Stroke, TextShape, text_width,
+    Anchor, Color, DisplayList, FontStyle, Path, PathShape, Shape, Stroke, TextShape, arrow,
+    text_width,
 };
 use crate::figure::Vector;
-use crate::shading::arrow;
 
 /// Series colours, in order: the five vector colours of [`Vector::color`] (so a curve of
 /// R·V can share R's colour) followed by the rest of the Okabe–Ito palette.

@@ -163,7 +163,7 @@ pub fn light_type(params: &LightTypeParams, size: Vec2) -> DisplayList {
                     source + canvas_dir(d) * frame.scale * 0.3
                 };
                 if (end - start).length() > 20.0 {
-                    list.shapes.extend(crate::shading::arrow(
+                    list.shapes.extend(crate::display::arrow(
                         start,
                         end,
                         ray_color.with_alpha(170),
@@ -212,7 +212,7 @@ pub fn light_type(params: &LightTypeParams, size: Vec2) -> DisplayList {
                 }
                 let spot = terms_at(x).spot;
                 let alpha = (40.0 + 215.0 * spot).round() as u8;
-                list.shapes.extend(crate::shading::arrow(
+                list.shapes.extend(crate::display::arrow(
                     source + canvas_dir(d) * LABEL_SIZE * 1.1,
                     floor_at(x),
                     ray_color.with_alpha(alpha),
@@ -253,7 +253,7 @@ pub fn light_type(params: &LightTypeParams, size: Vec2) -> DisplayList {
                     t = t.min((edge + x * d.x.signum()) / d.x.abs());
                 }
                 let hit = Vec2::new(x, 0.0);
-                list.shapes.extend(crate::shading::arrow(
+                list.shapes.extend(crate::display::arrow(
                     frame.to_canvas(hit - d * t),
                     floor_at(x),
                     ray_color,
@@ -280,7 +280,7 @@ pub fn light_type(params: &LightTypeParams, size: Vec2) -> DisplayList {
                 for a in [-55.0f32, -27.5, 0.0, 27.5, 55.0] {
                     let d = Vec2::new(a.to_radians().sin(), a.to_radians().cos());
                     let hit = Vec2::new(x, 0.0);
-                    list.shapes.extend(crate::shading::arrow(
+                    list.shapes.extend(crate::display::arrow(
                         frame.to_canvas(hit + d * 0.25),
                         frame.to_canvas(hit + d * 0.02),
                         ray_color.with_alpha(220),

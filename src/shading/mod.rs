@@ -23,7 +23,7 @@ use crate::triangulate::triangulate_polygon;
 
 use clip::ClipVertex;
 
-pub use overlay::{arrow, probe_shapes};
+pub use overlay::probe_shapes;
 
 /// The result of lowering: the display list and what each probe found.
 #[derive(Clone, Debug, PartialEq)]

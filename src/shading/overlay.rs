@@ -3,7 +3,7 @@
 use glam::{Vec2, Vec3};
 
 use crate::camera::Viewport;
-use crate::display::{Anchor, Color, FontStyle, Path, PathShape, Shape, Stroke, TextShape};
+use crate::display::{Anchor, Color, FontStyle, Path, PathShape, Shape, Stroke, TextShape, arrow};
 use crate::figure::{Probe, Vector};
 use crate::lighting::Light;
 
@@ -13,51 +13,6 @@ use super::ProbeReadout;
 const ARROW_WIDTH: f32 = 2.5;
 /// Font size of probe labels.
 const LABEL_SIZE: f32 = 18.0;
-
-/// An arrow from `from` to `to`: a shaft and a filled head, with a thin white halo under
-/// both so the arrow reads on dark and light surfaces. Returns nothing for a zero-length
-/// arrow.
-pub fn arrow(from: Vec2, to: Vec2, color: Color, width: f32) -> Vec<Shape> {
-    let d = to - from;
-    let length = d.length();
-    if length < 1e-3 {
-        return Vec::new();
-    }
-    let dir = d / length;
-    let normal = dir.perp();
-    let head_length = (width * 4.0).min(length * 0.5);
-    let head_half_width = head_length * 0.45;
-    let base = to - dir * head_length;
-    let shaft = Path::polyline(&[from, base + dir * (head_length * 0.2)]);
-    let head = Path::polygon(&[
-        to,
-        base + normal * head_half_width,
-        base - normal * head_half_width,
-    ]);
-    let halo = Color::WHITE.with_alpha(200);
-    vec![
-        Shape::Path(PathShape {
-            path: shaft.clone(),
-            fill: None,
-            stroke: Some(Stroke::new(width + 2.5, halo).round()),
-        }),
-        Shape::Path(PathShape {
-            path: head.clone(),
-            fill: None,
-            stroke: Some(Stroke::new(2.5, halo)),
-        }),
-        Shape::Path(PathShape {
-            path: shaft,
-            fill: None,
-            stroke: Some(Stroke::new(width, color).round()),
-        }),
-        Shape::Path(PathShape {
-            path: head,
-            fill: Some(color),
-            stroke: None,
-        }),
-    ]
-}
 
 /// The eye-space direction of one of a probe's vectors.
 pub fn vector_direction(vector: Vector, readout: &ProbeReadout, light: usize) -> Option<Vec3> {
