@@ -9,6 +9,7 @@ use glam::{Vec2, Vec3};
 
 use crate::camera::Camera;
 use crate::display::{Anchor, Color, DisplayList, FontStyle, ShadingMode, Shape, TextShape};
+use crate::explain::Primitive;
 use crate::geometry::{Mesh, Transform};
 use crate::lighting::{Illumination, Light, Material};
 use crate::shading::{self, ProbeReadout};
@@ -181,6 +182,8 @@ pub struct Figure {
     pub probes: Vec<Probe>,
     /// Free text.
     pub labels: Vec<Label>,
+    /// An explanatory 2D diagram filling the canvas, drawn over the objects.
+    pub explain: Option<Primitive>,
     /// A title centred at the top.
     pub title: Option<String>,
 }
@@ -197,6 +200,7 @@ impl Figure {
             objects: Vec::new(),
             probes: Vec::new(),
             labels: Vec::new(),
+            explain: None,
             title: None,
         }
     }
@@ -235,6 +239,12 @@ impl Figure {
             anchor: Anchor::BaselineCenter,
             color: Color::BLACK,
         });
+        self
+    }
+
+    /// Sets the explanatory diagram.
+    pub fn explain(mut self, primitive: Primitive) -> Self {
+        self.explain = Some(primitive);
         self
     }
 

@@ -31,6 +31,9 @@ pub struct Diagram {
     /// Free text.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub labels: Vec<LabelSpec>,
+    /// An explanatory 2D diagram drawn over the canvas (after any objects).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub explain: Option<ExplainSpec>,
     /// How panels are arranged (with `panels` or `sweep`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub layout: Option<Layout>,
@@ -531,4 +534,217 @@ pub struct LabelSpec {
     /// `"#rrggbb"`, default near-black.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub color: Option<String>,
+}
+
+/// The explanatory diagram of an `[explain]` table.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ExplainKind {
+    /// N, L, V, R, H at a surface point with the angles θ, α (and ψ).
+    #[default]
+    Vectors,
+    /// Polar lobes of Phong and Blinn-Phong for several exponents.
+    Lobes,
+    /// Diffuse, mirror and glossy reflection side by side.
+    ReflectionTypes,
+    /// One light type lighting a floor.
+    LightType,
+    /// Gouraud's scan-line interpolation on one triangle.
+    Scanline,
+    /// A normal under non-uniform scale: `M·n` against `(M⁻¹)ᵀ·n`.
+    NormalTransform,
+    /// Face normals against averaged vertex normals on a profile.
+    FaceVsVertexNormals,
+    /// 1D curves of the model with axes and ticks.
+    Plot,
+}
+
+/// The cross-section of a vector diagram.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum VectorSurfaceSpec {
+    /// A straight line.
+    Flat,
+    /// A convex arc (`radius`).
+    Arc,
+}
+
+/// The surface of a normal-transform diagram.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ShapeSpec {
+    /// The unit circle; `at` is an angle in degrees.
+    Circle,
+    /// A line at `angle` degrees; `at` is a position from −1 to 1.
+    Line,
+}
+
+/// The curves of a plot, each computed by the lighting core.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CurvesSpec {
+    /// The specular term against the angle between R and V, one curve per exponent.
+    CosLobe,
+    /// `1/(kc + kl·d + kq·d²)` against distance, one curve per coefficient set.
+    Attenuation,
+    /// The spot factor `cos^e φ` against the angle off the axis, one curve per exponent.
+    SpotFalloff,
+}
+
+/// Legend placement of a plot.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LegendSpec {
+    /// The corner covering the fewest data points.
+    Auto,
+    /// Top right.
+    TopRight,
+    /// Top left.
+    TopLeft,
+    /// Bottom right.
+    BottomRight,
+    /// Bottom left.
+    BottomLeft,
+    /// No legend.
+    Hidden,
+}
+
+/// `[explain]`: an explanatory diagram. Which keys apply depends on `kind`; the resolver
+/// checks, and every key left out takes the primitive's default.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExplainSpec {
+    /// Which diagram.
+    pub kind: ExplainKind,
+    /// `vectors`: the point light `[x, y]` relative to the surface point, in arrow lengths
+    /// (the normal is +y).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub light_position: Option<[f64; 2]>,
+    /// `vectors`: the eye `[x, y]` relative to the surface point.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub eye_position: Option<[f64; 2]>,
+    /// `vectors`: the cross-section.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub surface: Option<VectorSurfaceSpec>,
+    /// `vectors`: radius of the arc surface, in arrow lengths.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius: Option<f64>,
+    /// `vectors`: which of `"N" "L" "V" "R" "H"` to draw.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vectors: Option<Vec<String>>,
+    /// `vectors`: draw θ between N and L.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub theta: Option<bool>,
+    /// `vectors`: draw α between R and V.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub alpha: Option<bool>,
+    /// `vectors`: draw ψ between N and H.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub psi: Option<bool>,
+    /// `vectors`, `scanline`: print the values.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub values: Option<bool>,
+    /// `lobes`, `reflection-types`: angle of the incoming light from the normal, degrees.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub incidence: Option<f64>,
+    /// `lobes`: the exponents n; `plot`: n (`cos-lobe`) or e (`spot-falloff`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub exponents: Option<Vec<f64>>,
+    /// `lobes`: the specular forms drawn for every exponent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub models: Option<Vec<ReflectionSpec>>,
+    /// `lobes`: also draw the diffuse half-disc.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub diffuse: Option<bool>,
+    /// `reflection-types`: the exponent of the glossy lobe.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shininess: Option<f64>,
+    /// `light-type`: which light.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub light: Option<LightType>,
+    /// `light-type` (spot): the falloff exponent e.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub exponent: Option<f64>,
+    /// `light-type` (spot), `plot` (`spot-falloff`): the cone's half-angle, degrees.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cutoff: Option<f64>,
+    /// `light-type` (directional): the rays' angle from the vertical, degrees;
+    /// `normal-transform` (line): the line's angle from the x axis, degrees.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub angle: Option<f64>,
+    /// `light-type` (point, spot): height of the light, in floor half-widths.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub height: Option<f64>,
+    /// `light-type`: draw the type's name and law under the floor.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub caption: Option<bool>,
+    /// `scanline`: the vertices 1, 2, 3 as fractions of the triangle's box (x right,
+    /// y down).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vertices: Option<[[f64; 2]; 3]>,
+    /// `scanline`: the intensities I₁, I₂, I₃ in [0, 1].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub intensities: Option<[f64; 3]>,
+    /// `scanline`: height of the scan line from the top vertex (0) to the bottom (1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scanline: Option<f64>,
+    /// `scanline`: where p lies between a (0) and b (1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub p: Option<f64>,
+    /// `normal-transform`: the scale M = diag(sx, sy).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scale: Option<[f64; 2]>,
+    /// `normal-transform`: the surface before scaling.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shape: Option<ShapeSpec>,
+    /// `normal-transform`: where the normal is drawn (see [`ShapeSpec`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub at: Option<f64>,
+    /// `face-vs-vertex-normals`: the cross-section's vertices `[x, y]`, left to right, in
+    /// a unit box (y up).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub profile: Option<Vec<[f64; 2]>>,
+    /// `face-vs-vertex-normals`: how face normals are averaged.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub weighting: Option<NormalsSpec>,
+    /// `plot`: what is plotted (required).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub curves: Option<CurvesSpec>,
+    /// `plot` (`cos-lobe`): the specular form.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model: Option<ReflectionSpec>,
+    /// `plot` (`attenuation`): the `[kc, kl, kq]` of each curve.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coefficients: Option<Vec<[f64; 3]>>,
+    /// `plot` (`attenuation`): the largest distance shown.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_distance: Option<f64>,
+    /// `plot`: title above the axes.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub title: Option<String>,
+    /// `plot`: label under the x axis (default: the curves' variable).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub x_label: Option<String>,
+    /// `plot`: label left of the y axis (default: the curves' quantity).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub y_label: Option<String>,
+    /// `plot`: `[min, max]` of the x axis (default: the data's range).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub x_range: Option<[f64; 2]>,
+    /// `plot`: `[min, max]` of the y axis (default: the data's range, with 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub y_range: Option<[f64; 2]>,
+    /// `plot`: legend placement.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub legend: Option<LegendSpec>,
+}
+
+impl ExplainSpec {
+    /// A diagram of `kind` with every parameter at its default.
+    pub fn new(kind: ExplainKind) -> Self {
+        Self {
+            kind,
+            ..Self::default()
+        }
+    }
 }

@@ -52,6 +52,8 @@ pub struct External {
     pub column: usize,
 }
 
+mod explain;
+
 type Result<T> = std::result::Result<T, ResolveError>;
 
 /// Loads files referenced by a diagram (OBJ meshes). The CLI reads from disk; the app
@@ -156,6 +158,10 @@ impl Resolver<'_> {
                 .map(|(i, l)| r.at(Key::Index(i), |r| r.label(l)))
                 .collect()
         })?;
+        let explain = match &d.explain {
+            Some(e) => Some(self.field("explain", |r| r.explain(e, background))?),
+            None => None,
+        };
         Ok(Figure {
             size,
             background,
@@ -164,6 +170,7 @@ impl Resolver<'_> {
             objects,
             probes,
             labels,
+            explain,
             title: d.title.clone(),
         })
     }

@@ -3,8 +3,8 @@
 //! Per object: model-view transform (normals by the normal matrix), lighting at vertices
 //! and faces where the shading mode needs it, clipping in clip space, projection to the
 //! canvas and back-face culling. All objects of a figure go into one [`Surface`] so that
-//! they hide each other per pixel. Probes, labels and the title are lowered to vector
-//! shapes on top.
+//! they hide each other per pixel. The explanatory diagram ([`crate::explain`]), probes,
+//! labels and the title are lowered to vector shapes on top, in that order.
 
 mod clip;
 mod overlay;
@@ -63,6 +63,9 @@ pub fn lower(figure: &Figure) -> Lowered {
     let lights = figure.lights.clone();
     if has_triangles {
         list.push(Shape::Surface(Box::new(surface)));
+    }
+    if let Some(primitive) = &figure.explain {
+        list.append_translated(primitive.display_list(figure.size), Vec2::ZERO);
     }
     for (probe, readout) in figure.probes.iter().zip(&probes) {
         if let Some(readout) = readout {
