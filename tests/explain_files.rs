@@ -445,6 +445,22 @@ kind = "reflection-types"
     assert!(!own.shapes.is_empty());
     assert_eq!(list.shapes.len(), 1 + own.shapes.len());
     assert_eq!(&list.shapes[1..], &own.shapes[..]);
+
+    // With a title, the diagram moves below the title's band and the title comes last.
+    let titled = shadelab::Figure {
+        title: Some("Reflection types".into()),
+        ..figure.clone()
+    };
+    let (origin, size) = shadelab::shading::explain_area(&titled);
+    assert!(
+        origin.y > 20.0 && origin.y + size.y == titled.size.y,
+        "{origin} {size}"
+    );
+    let mut below = DisplayList::new(titled.size, None);
+    below.append_translated(titled.explain.as_ref().unwrap().display_list(size), origin);
+    let list = titled.display_list();
+    assert_eq!(&list.shapes[1..list.shapes.len() - 1], &below.shapes[..]);
+    assert!(matches!(list.shapes.last(), Some(Shape::Text(t)) if t.text == "Reflection types"));
 }
 
 /// The figure set's explanatory files and the kinds of primitive each panel draws.
@@ -495,8 +511,9 @@ fn the_figure_set_files_draw_their_primitives() {
         let list = s.display_list();
         for panel in &s.panels {
             let primitive = panel.figure.explain.as_ref().unwrap();
+            let (origin, size) = shadelab::shading::explain_area(&panel.figure);
             let mut own = DisplayList::new(s.size, None);
-            own.append_translated(primitive.display_list(panel.figure.size), panel.origin);
+            own.append_translated(primitive.display_list(size), panel.origin + origin);
             assert!(own.shapes.len() > 5, "{name}");
             assert!(contains_in_order(&list.shapes, &own.shapes), "{name}");
         }

@@ -4,7 +4,8 @@
 //! and faces where the shading mode needs it, clipping in clip space, projection to the
 //! canvas and back-face culling. All objects of a figure go into one [`Surface`] so that
 //! they hide each other per pixel. The explanatory diagram ([`crate::explain`]), probes,
-//! labels and the title are lowered to vector shapes on top, in that order.
+//! labels and the title are lowered to vector shapes on top, in that order; the
+//! explanatory diagram fills the canvas below the title's band.
 
 mod clip;
 mod overlay;
@@ -64,8 +65,10 @@ pub fn lower(figure: &Figure) -> Lowered {
     if has_triangles {
         list.push(Shape::Surface(Box::new(surface)));
     }
+    let title_size = figure.title.as_deref().map(|t| title_size(t, figure.size));
     if let Some(primitive) = &figure.explain {
-        list.append_translated(primitive.display_list(figure.size), Vec2::ZERO);
+        let (origin, size) = explain_area(figure);
+        list.append_translated(primitive.display_list(size), origin);
     }
     for (probe, readout) in figure.probes.iter().zip(&probes) {
         if let Some(readout) = readout {
@@ -75,10 +78,7 @@ pub fn lower(figure: &Figure) -> Lowered {
     }
     list.shapes
         .extend(figure.labels.iter().map(Label::to_shape));
-    if let Some(title) = &figure.title {
-        // As large as suits the canvas height, but never wider than the canvas.
-        let fitting = figure.size.x * 0.94 / text_width(title, FontStyle::SansBold, 1.0).max(1e-3);
-        let size = (figure.size.y * 0.05).clamp(12.0, 24.0).min(fitting);
+    if let (Some(title), Some(size)) = (&figure.title, title_size) {
         list.push(Shape::Text(TextShape::new(
             title,
             FontStyle::SansBold,
@@ -92,6 +92,25 @@ pub fn lower(figure: &Figure) -> Lowered {
         display_list: list,
         probes,
     }
+}
+
+/// Where a figure's explanatory diagram is drawn: its top-left corner and size. It fills
+/// the canvas below the title's band, so that the two never overlap.
+pub fn explain_area(figure: &Figure) -> (Vec2, Vec2) {
+    let band = figure.title.as_deref().map_or(0.0, |t| {
+        (title_size(t, figure.size) * 2.2).min(figure.size.y * 0.5)
+    });
+    (
+        Vec2::new(0.0, band),
+        Vec2::new(figure.size.x, figure.size.y - band),
+    )
+}
+
+/// The font size of a figure's title: as large as suits the canvas height, but never
+/// wider than the canvas.
+fn title_size(title: &str, canvas: Vec2) -> f32 {
+    let fitting = canvas.x * 0.94 / text_width(title, FontStyle::SansBold, 1.0).max(1e-3);
+    (canvas.y * 0.05).clamp(12.0, 24.0).min(fitting)
 }
 
 /// What a probe at screen position `at` finds (see [`ProbeReadout`]).
