@@ -543,3 +543,19 @@ fn the_spot_and_attenuation_floors_sweep_the_light() {
         assert!((f - 1.0).abs() < 1e-5, "{a:?}");
     }
 }
+
+#[test]
+fn the_readme_example_of_explain_resolves() {
+    let readme =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
+    let section = readme
+        .split("### Explanatory diagrams")
+        .nth(1)
+        .expect("README documents [explain]");
+    let block = section
+        .split("```toml\n")
+        .nth(1)
+        .and_then(|b| b.split("```").next())
+        .expect("a toml block");
+    assert!(matches!(primitive(block), Primitive::Vectors(_)));
+}
