@@ -559,3 +559,59 @@ fn the_readme_example_of_explain_resolves() {
         .expect("a toml block");
     assert!(matches!(primitive(block), Primitive::Vectors(_)));
 }
+
+#[test]
+fn any_value_of_any_key_is_rejected_or_rendered_without_panicking() {
+    const VALUES: [&str; 16] = [
+        "nan",
+        "inf",
+        "-inf",
+        "0",
+        "-1",
+        "1e30",
+        "1e-30",
+        "\"\"",
+        "[]",
+        "[0, 0, 0]",
+        "[[0.0, 0.0]]",
+        "[nan, 1]",
+        "[1e9, -1e9]",
+        "99999999",
+        "true",
+        "\"flat\"",
+    ];
+    let (mut rejected, mut rendered) = (0, 0);
+    for table in FULL {
+        let lines: Vec<&str> = table.lines().collect();
+        for (i, line) in lines.iter().enumerate().skip(1) {
+            let key = line.split(" = ").next().unwrap();
+            for value in VALUES {
+                let mut changed = lines.clone();
+                let replaced = format!("{key} = {value}");
+                changed[i] = &replaced;
+                let text = format!(
+                    "[canvas]\nwidth = 300\nheight = 200\n[explain]\n{}\n",
+                    changed.join("\n")
+                );
+                let outcome = std::panic::catch_unwind(|| {
+                    let figure = load(&text)?;
+                    let list = figure.display_list();
+                    Ok::<_, Diagnostic>(shadelab::backend::png::render(&list, 0.2).is_some())
+                });
+                match outcome {
+                    Ok(Ok(true)) => rendered += 1,
+                    Ok(Ok(false)) => panic!("a resolved figure failed to render:\n{text}"),
+                    Ok(Err(e)) => {
+                        assert!(e.line >= 5, "points into [explain]: {e}\n{text}");
+                        rejected += 1;
+                    }
+                    Err(_) => panic!("panicked on:\n{text}"),
+                }
+            }
+        }
+    }
+    assert!(
+        rejected > 500 && rendered > 20,
+        "{rejected} rejected, {rendered} rendered"
+    );
+}
