@@ -464,8 +464,9 @@ kind = "reflection-types"
 }
 
 /// The figure set's explanatory files and the kinds of primitive each panel draws.
-const SET: [(&str, &[&str]); 9] = [
+const SET: [(&str, &[&str]); 10] = [
     ("vector-diagram", &["vectors"]),
+    ("phong-vs-blinn-vectors", &["vectors", "vectors"]),
     ("reflection-types", &["reflection-types"]),
     ("lobes-phong-vs-blinn", &["lobes"]),
     ("light-types", &["point", "spot", "directional", "ambient"]),
@@ -614,4 +615,53 @@ fn any_value_of_any_key_is_rejected_or_rendered_without_panicking() {
         rejected > 500 && rendered > 20,
         "{rejected} rejected, {rendered} rendered"
     );
+}
+
+/// Every point of every path and glyph outline of `list`.
+fn points(list: &DisplayList) -> Vec<Vec2> {
+    use shadelab::display::PathCommand;
+    let mut out = Vec::new();
+    for shape in &list.shapes {
+        let path = match shape {
+            Shape::Path(p) => &p.path,
+            Shape::Text(t) => &t.outline,
+            Shape::Surface(s) => {
+                out.extend(s.vertices.iter().map(|v| v.screen));
+                continue;
+            }
+        };
+        for c in &path.commands {
+            match *c {
+                PathCommand::MoveTo(p) | PathCommand::LineTo(p) => out.push(p),
+                PathCommand::QuadTo(a, b) => out.extend([a, b]),
+                PathCommand::CubicTo(a, b, c) => out.extend([a, b, c]),
+                PathCommand::Close => {}
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn the_set_draws_inside_each_panel_so_panels_never_overlap() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("diagrams");
+    for (name, _) in SET {
+        let s = diagram::load_sheet(&dir.join(format!("{name}.toml"))).unwrap();
+        for panel in &s.panels {
+            let (_, size) = shadelab::shading::explain_area(&panel.figure);
+            let list = panel.figure.explain.as_ref().unwrap().display_list(size);
+            let outside: Vec<Vec2> = points(&list)
+                .into_iter()
+                .filter(|p| {
+                    p.x < -0.01 || p.y < -0.01 || p.x > size.x + 0.01 || p.y > size.y + 0.01
+                })
+                .collect();
+            assert!(
+                outside.is_empty(),
+                "{name}: {} points outside {size}, e.g. {:?}",
+                outside.len(),
+                &outside[..outside.len().min(4)]
+            );
+        }
+    }
 }

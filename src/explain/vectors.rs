@@ -263,20 +263,25 @@ pub fn vector_diagram(params: &VectorDiagramParams, size: Vec2) -> DisplayList {
 
 fn draw_surface(list: &mut DisplayList, surface: VectorSurface, frame: Frame, size: Vec2) {
     let o = frame.origin;
+    // Exactly inside the canvas, so that panels side by side do not overlap.
     let edge = match surface {
         VectorSurface::Flat => Path::polyline(&[Vec2::new(0.0, o.y), Vec2::new(size.x, o.y)]),
         VectorSurface::Arc { radius } => {
             let r = (radius.max(0.6)) * frame.scale;
             let centre = o + Vec2::new(0.0, r);
-            let half = (size.x * 0.5 / r).min(1.0).asin() + 0.05;
+            // The angle from the top at which the arc leaves the canvas: through a side
+            // `d` away, or through the bottom edge, whichever comes first.
+            let below = (size.y - o.y).max(0.0);
+            let bottom = (1.0 - below / r).clamp(-1.0, 1.0).acos();
+            let reach = |d: f32| (d.max(0.0) / r).min(1.0).asin().min(bottom);
             let top = std::f32::consts::FRAC_PI_2;
-            arc(centre, r, top + half, top - half)
+            arc(centre, r, top + reach(o.x), top - reach(size.x - o.x))
         }
     };
     let mut region = edge.clone();
     region
-        .line_to(Vec2::new(size.x + 10.0, size.y + 10.0))
-        .line_to(Vec2::new(-10.0, size.y + 10.0))
+        .line_to(Vec2::new(size.x, size.y))
+        .line_to(Vec2::new(0.0, size.y))
         .close();
     fill_path(list, region, MATTER);
     stroke_path(list, edge, 2.5, INK);
