@@ -464,7 +464,7 @@ kind = "reflection-types"
 }
 
 /// The figure set's explanatory files and the kinds of primitive each panel draws.
-const SET: [(&str, &[&str]); 10] = [
+const SET: [(&str, &[&str]); 11] = [
     ("vector-diagram", &["vectors"]),
     ("phong-vs-blinn-vectors", &["vectors", "vectors"]),
     ("reflection-types", &["reflection-types"]),
@@ -472,6 +472,7 @@ const SET: [(&str, &[&str]); 10] = [
     ("light-types", &["point", "spot", "directional", "ambient"]),
     ("spot-exponent", &["spot", "spot", "spot", "plot"]),
     ("attenuation", &["plot"]),
+    ("specular-exponent-plot", &["plot"]),
     ("scanline", &["scanline"]),
     ("normal-transform", &["normal-transform"]),
     ("face-vs-vertex-normals", &["face-vs-vertex-normals"]),
