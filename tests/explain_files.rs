@@ -666,3 +666,46 @@ fn the_set_draws_inside_each_panel_so_panels_never_overlap() {
         }
     }
 }
+
+#[test]
+fn the_set_exports_as_svg_that_renders_like_the_png() {
+    use shadelab::backend::{VectorOptions, svg};
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("diagrams");
+    for (name, _) in SET {
+        let list = diagram::load_sheet(&dir.join(format!("{name}.toml")))
+            .unwrap()
+            .display_list();
+        let reference = shadelab::backend::png::render(&list, 1.0).expect("png");
+        let text = svg::encode(&list, &VectorOptions::default());
+        let tree = resvg::usvg::Tree::from_str(&text, &resvg::usvg::Options::default())
+            .expect("resvg parses our SVG");
+        let mut back =
+            resvg::tiny_skia::Pixmap::new(reference.width(), reference.height()).unwrap();
+        resvg::render(
+            &tree,
+            resvg::tiny_skia::Transform::identity(),
+            &mut back.as_mut(),
+        );
+        let (mut sum, mut far) = (0u64, 0usize);
+        for (p, q) in reference.pixels().iter().zip(back.pixels()) {
+            let (p, q) = (p.demultiply(), q.demultiply());
+            let d = [
+                p.red().abs_diff(q.red()),
+                p.green().abs_diff(q.green()),
+                p.blue().abs_diff(q.blue()),
+            ]
+            .into_iter()
+            .max()
+            .unwrap_or(0);
+            sum += d as u64;
+            far += usize::from(d > 32);
+        }
+        let n = reference.pixels().len();
+        let mean = sum as f64 / n as f64;
+        eprintln!("{name}: mean {mean:.3}, {far} of {n} pixels differ by more than 32");
+        assert!(
+            mean < 0.2 && far * 5000 < n,
+            "{name}: mean {mean}, {far} far"
+        );
+    }
+}
