@@ -332,14 +332,14 @@ pub fn light_type(params: &LightTypeParams, size: Vec2) -> DisplayList {
         let c = Vec2::new(size.x * 0.5, y);
         match params.light {
             ShownLight::Point => {
-                caption_with_law(&mut list, "Point light", "I/d²", c);
+                caption_with_law(&mut list, "Point light", "", "I/d²", c);
             }
             ShownLight::Spot { exponent, .. } => {
-                let law = format!(
-                    "cos{} φ",
+                let cos = format!(
+                    "cos{} ",
                     superscript(&super::draw::format_number(exponent, 1))
                 );
-                caption_with_law(&mut list, "Spot light", &law, c);
+                caption_with_law(&mut list, "Spot light", &cos, "φ", c);
             }
             ShownLight::Directional { .. } => text(
                 &mut list,
@@ -364,29 +364,31 @@ pub fn light_type(params: &LightTypeParams, size: Vec2) -> DisplayList {
     list
 }
 
-fn caption_with_law(list: &mut DisplayList, name: &str, law: &str, at: Vec2) {
+/// "name   law", centred at `at`: the law's function names (`upright`, e.g. "cos⁸ ") in
+/// the sans face as in print, its variables (`italic`) in math italic.
+fn caption_with_law(list: &mut DisplayList, name: &str, upright: &str, italic: &str, at: Vec2) {
     let name = format!("{name}   ");
-    let w_name = crate::display::text_width(&name, FontStyle::Sans, CAPTION_SIZE);
-    let w_law = crate::display::text_width(law, FontStyle::MathItalic, CAPTION_SIZE);
-    let left = at.x - (w_name + w_law) * 0.5;
-    text(
-        list,
-        &name,
-        FontStyle::Sans,
-        CAPTION_SIZE,
-        INK,
-        Vec2::new(left, at.y),
-        Anchor::BaselineLeft,
-    );
-    text(
-        list,
-        law,
-        FontStyle::MathItalic,
-        CAPTION_SIZE,
-        INK,
-        Vec2::new(left + w_name, at.y),
-        Anchor::BaselineLeft,
-    );
+    let parts = [
+        (name.as_str(), FontStyle::Sans),
+        (upright, FontStyle::Sans),
+        (italic, FontStyle::MathItalic),
+    ];
+    let widths = parts.map(|(t, f)| crate::display::text_width(t, f, CAPTION_SIZE));
+    let mut x = at.x - widths.iter().sum::<f32>() * 0.5;
+    for ((t, font), w) in parts.into_iter().zip(widths) {
+        if !t.is_empty() {
+            text(
+                list,
+                t,
+                font,
+                CAPTION_SIZE,
+                INK,
+                Vec2::new(x, at.y),
+                Anchor::BaselineLeft,
+            );
+        }
+        x += w;
+    }
 }
 
 /// `digits` in Unicode superscript characters (digits, `.` and `-`).
