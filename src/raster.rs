@@ -10,11 +10,9 @@
 //!
 //! Pure: no I/O, no threads, no backend types.
 
-use std::ops::Range;
-
 use glam::{Vec2, Vec3};
 
-use crate::display::{ShadingMode, Surface, SurfaceTriangle};
+use crate::display::{Surface, SurfaceTriangle, TriangleShading, perspective_correct};
 use crate::lighting::to_rgb8;
 
 /// Sub-pixel precision: coordinates are snapped to 1/`SUBPIXEL` pixel.
@@ -65,47 +63,107 @@ impl RasterImage {
     }
 }
 
+/// A rectangle of whole pixels: columns `x0..x1` and rows `y0..y1`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PixelRect {
+    /// First column.
+    pub x0: u32,
+    /// First row.
+    pub y0: u32,
+    /// One past the last column.
+    pub x1: u32,
+    /// One past the last row.
+    pub y1: u32,
+}
+
+impl PixelRect {
+    /// The whole image `width × height`.
+    pub fn image(width: u32, height: u32) -> Self {
+        Self {
+            x0: 0,
+            y0: 0,
+            x1: width,
+            y1: height,
+        }
+    }
+
+    /// Number of columns.
+    pub fn width(&self) -> u32 {
+        self.x1.saturating_sub(self.x0)
+    }
+
+    /// Number of rows.
+    pub fn height(&self) -> u32 {
+        self.y1.saturating_sub(self.y0)
+    }
+
+    /// The rectangle grown by `margin` pixels on every side, kept inside `bounds`.
+    pub fn expand(&self, margin: u32, bounds: PixelRect) -> Self {
+        Self {
+            x0: self.x0.saturating_sub(margin).max(bounds.x0),
+            y0: self.y0.saturating_sub(margin).max(bounds.y0),
+            x1: self.x1.saturating_add(margin).min(bounds.x1),
+            y1: self.y1.saturating_add(margin).min(bounds.y1),
+        }
+    }
+}
+
 /// Rasterizes `surface` into an image of `width × height` pixels, where one canvas unit
 /// is `scale` pixels.
 pub fn rasterize(surface: &Surface, width: u32, height: u32, scale: f32) -> RasterImage {
-    let pixels = rasterize_rows(surface, width, height, scale, 0..height);
-    RasterImage {
-        width,
-        height,
-        pixels,
-    }
+    rasterize_region(surface, scale, PixelRect::image(width, height))
 }
 
-/// Rasterizes only the image rows `rows` (of an image `width × height`), returning their
-/// `rows.len() × width` pixels. Every pixel depends only on the surface, so bands
-/// rasterized separately (e.g. on several threads) join into exactly [`rasterize`]'s image.
-pub fn rasterize_rows(
-    surface: &Surface,
-    width: u32,
-    height: u32,
-    scale: f32,
-    rows: Range<u32>,
-) -> Vec<[u8; 4]> {
-    let rows = rows.start.min(height)..rows.end.min(height);
-    let count = (rows.len() as u32 * width) as usize;
-    let mut band = Band {
-        width,
-        first_row: rows.start,
-        rows: rows.len() as u32,
+/// Rasterizes only the pixels of `region`: pixel (x, y) of the result is pixel
+/// (`region.x0 + x`, `region.y0 + y`) of the whole image. Every pixel depends only on the
+/// surface, so regions rasterized separately (e.g. bands on several threads, or only the
+/// [`covered_region`]) agree exactly with [`rasterize`]'s image.
+pub fn rasterize_region(surface: &Surface, scale: f32, region: PixelRect) -> RasterImage {
+    let (width, height) = (region.width(), region.height());
+    let count = width as usize * height as usize;
+    let mut target = Target {
+        region,
         pixels: vec![[0; 4]; count],
         depth: vec![f32::INFINITY; count],
     };
-    for triangle in &surface.triangles {
-        fill_triangle(surface, triangle, scale, &mut band);
+    if count > 0 {
+        for triangle in &surface.triangles {
+            fill_triangle(surface, triangle, scale, &mut target);
+        }
     }
-    band.pixels
+    RasterImage {
+        width,
+        height,
+        pixels: target.pixels,
+    }
 }
 
-/// The rows being rasterized, with their depth buffer.
-struct Band {
-    width: u32,
-    first_row: u32,
-    rows: u32,
+/// The smallest rectangle of a `width × height` image holding every pixel that `surface`
+/// can cover at `scale` (the pixels under its triangles' bounding box); `None` when the
+/// surface covers no pixel of the image.
+pub fn covered_region(surface: &Surface, width: u32, height: u32, scale: f32) -> Option<PixelRect> {
+    let mut bounds: Option<[i64; 4]> = None;
+    for triangle in &surface.triangles {
+        for &i in &triangle.vertices {
+            let [x, y] = snap(surface.vertices[i as usize].screen, scale).map(pixel_of);
+            let b = bounds.get_or_insert([x, y, x, y]);
+            *b = [b[0].min(x), b[1].min(y), b[2].max(x), b[3].max(y)];
+        }
+    }
+    let [x0, y0, x1, y1] = bounds?;
+    let clamp = |v: i64, size: u32| v.clamp(0, size as i64) as u32;
+    let rect = PixelRect {
+        x0: clamp(x0, width),
+        y0: clamp(y0, height),
+        x1: clamp(x1 + 1, width),
+        y1: clamp(y1 + 1, height),
+    };
+    (rect.width() > 0 && rect.height() > 0).then_some(rect)
+}
+
+/// The pixels being rasterized, with their depth buffer.
+struct Target {
+    region: PixelRect,
     pixels: Vec<[u8; 4]>,
     depth: Vec<f32>,
 }
@@ -118,84 +176,146 @@ fn snap(p: Vec2, scale: f32) -> [i64; 2] {
     ]
 }
 
-fn fill_triangle(surface: &Surface, triangle: &SurfaceTriangle, scale: f32, band: &mut Band) {
-    let vertices = triangle.vertices.map(|i| &surface.vertices[i as usize]);
-    let q = vertices.map(|v| snap(v.screen, scale));
-    // Twice the signed area in fixed point; the lowering stage made it positive in canvas
-    // coordinates (y down), which is clockwise on screen.
-    let area =
-        (q[1][0] - q[0][0]) * (q[2][1] - q[0][1]) - (q[1][1] - q[0][1]) * (q[2][0] - q[0][0]);
-    if area <= 0 {
-        return;
-    }
-    let sub = SUBPIXEL as i64;
-    let coordinate = |axis: usize, pick: fn(i64, i64) -> i64| {
-        q.iter()
-            .map(|p| p[axis])
-            .fold(q[0][axis], pick)
-            .div_euclid(sub)
-    };
-    let min_x = coordinate(0, i64::min).max(0);
-    let max_x = coordinate(0, i64::max).min(band.width as i64 - 1);
-    let min_y = coordinate(1, i64::min).max(band.first_row as i64);
-    let max_y = coordinate(1, i64::max).min((band.first_row + band.rows) as i64 - 1);
-    if min_x > max_x || min_y > max_y {
-        return;
-    }
-    // Edge i runs from vertex i+1 to vertex i+2 and is opposite vertex i, so its value
-    // divided by the area is the barycentric weight of vertex i.
-    let mut a = [0i64; 3];
-    let mut b = [0i64; 3];
-    let mut c = [0i64; 3];
-    for i in 0..3 {
-        let (s, e) = (q[(i + 1) % 3], q[(i + 2) % 3]);
-        let (dx, dy) = (e[0] - s[0], e[1] - s[1]);
-        // value(p) = (e − s) × (p − s), positive inside for our winding.
-        a[i] = -dy;
-        b[i] = dx;
-        // Tie rule: a pixel centre exactly on an edge shared by two triangles belongs to
-        // exactly one of them (they see the edge with opposite directions, so exactly one
-        // of the two gets the value lowered by one).
-        let owns_tie = dy < 0 || (dy == 0 && dx > 0);
-        c[i] = dy * s[0] - dx * s[1] - if owns_tie { 0 } else { 1 };
-    }
-    let depths = Vec3::from(vertices.map(|v| v.depth));
-    let flat = match surface.objects[triangle.object as usize].shading {
-        ShadingMode::Flat => Some(to_rgb8(triangle.face_color)),
-        ShadingMode::Gouraud | ShadingMode::Phong => None,
-    };
-    let inverse_area = 1.0 / area as f64;
-    let half = sub / 2;
-    for y in min_y..=max_y {
-        let py = y * sub + half;
-        let px0 = min_x * sub + half;
-        let mut e = [0i64; 3];
-        for i in 0..3 {
-            e[i] = a[i] * px0 + b[i] * py + c[i];
+/// The pixel column or row holding a fixed-point coordinate.
+fn pixel_of(fixed: i64) -> i64 {
+    fixed.div_euclid(SUBPIXEL as i64)
+}
+
+/// One triangle set up for scan conversion: its edge functions, the pixels it may cover
+/// and its per-vertex depth and `1/w`.
+struct Setup {
+    /// Edge i is `a[i]·x + b[i]·y + c[i]` in fixed point; it is ≥ 0 inside.
+    a: [i64; 3],
+    b: [i64; 3],
+    c: [i64; 3],
+    /// `1 / (twice the area)`, turning edge values into barycentric weights.
+    inverse_area: f32,
+    depths: Vec3,
+    inv_w: Vec3,
+    /// Inclusive pixel bounds, clipped to the target region.
+    x: [i64; 2],
+    y: [i64; 2],
+}
+
+impl Setup {
+    fn new(
+        surface: &Surface,
+        triangle: &SurfaceTriangle,
+        scale: f32,
+        region: PixelRect,
+    ) -> Option<Self> {
+        let vertices = triangle.vertices.map(|i| &surface.vertices[i as usize]);
+        let q = vertices.map(|v| snap(v.screen, scale));
+        // Twice the signed area in fixed point; the lowering stage made it positive in
+        // canvas coordinates (y down), which is clockwise on screen.
+        let area =
+            (q[1][0] - q[0][0]) * (q[2][1] - q[0][1]) - (q[1][1] - q[0][1]) * (q[2][0] - q[0][0]);
+        if area <= 0 {
+            return None;
         }
-        let row = ((y - band.first_row as i64) * band.width as i64) as usize;
-        for x in min_x..=max_x {
-            if (e[0] | e[1] | e[2]) >= 0 {
-                let screen_bary = Vec3::new(
-                    (e[0] as f64 * inverse_area) as f32,
-                    (e[1] as f64 * inverse_area) as f32,
-                    (e[2] as f64 * inverse_area) as f32,
-                );
-                let index = row + x as usize;
-                let z = depths.dot(screen_bary);
-                if z < band.depth[index] {
-                    band.depth[index] = z;
-                    let [red, green, blue] = flat.unwrap_or_else(|| {
-                        let bary = surface.perspective_correct(triangle, screen_bary);
-                        to_rgb8(surface.color_at(triangle, bary))
-                    });
-                    band.pixels[index] = [red, green, blue, 255];
+        let bound = |axis: usize, pick: fn(i64, i64) -> i64| {
+            pixel_of(q.iter().map(|p| p[axis]).fold(q[0][axis], pick))
+        };
+        let x = [
+            bound(0, i64::min).max(region.x0 as i64),
+            bound(0, i64::max).min(region.x1 as i64 - 1),
+        ];
+        let y = [
+            bound(1, i64::min).max(region.y0 as i64),
+            bound(1, i64::max).min(region.y1 as i64 - 1),
+        ];
+        if x[0] > x[1] || y[0] > y[1] {
+            return None;
+        }
+        // Edge i runs from vertex i+1 to vertex i+2 and is opposite vertex i, so its value
+        // divided by the area is the barycentric weight of vertex i.
+        let mut a = [0i64; 3];
+        let mut b = [0i64; 3];
+        let mut c = [0i64; 3];
+        for i in 0..3 {
+            let (s, e) = (q[(i + 1) % 3], q[(i + 2) % 3]);
+            let (dx, dy) = (e[0] - s[0], e[1] - s[1]);
+            // value(p) = (e − s) × (p − s), positive inside for our winding.
+            a[i] = -dy;
+            b[i] = dx;
+            // Tie rule: a pixel centre exactly on an edge shared by two triangles belongs
+            // to exactly one of them (they see the edge with opposite directions, so
+            // exactly one of the two gets the value lowered by one).
+            let owns_tie = dy < 0 || (dy == 0 && dx > 0);
+            c[i] = dy * s[0] - dx * s[1] - if owns_tie { 0 } else { 1 };
+        }
+        Some(Self {
+            a,
+            b,
+            c,
+            inverse_area: (1.0 / area as f64) as f32,
+            depths: Vec3::from(vertices.map(|v| v.depth)),
+            inv_w: Vec3::from(vertices.map(|v| v.inv_w)),
+            x,
+            y,
+        })
+    }
+
+    /// Visits every pixel whose centre the triangle covers and that passes the depth
+    /// test, writing `color(screen-space barycentric weights)` there.
+    fn scan(&self, target: &mut Target, mut color: impl FnMut(Vec3) -> [u8; 3]) {
+        let sub = SUBPIXEL as i64;
+        let half = sub / 2;
+        let step = self.a.map(|a| a * sub);
+        let width = target.region.width() as usize;
+        let columns = (self.x[0] - target.region.x0 as i64) as usize
+            ..=(self.x[1] - target.region.x0 as i64) as usize;
+        for y in self.y[0]..=self.y[1] {
+            let py = y * sub + half;
+            let px0 = self.x[0] * sub + half;
+            let mut e = [0; 3];
+            for i in 0..3 {
+                e[i] = self.a[i] * px0 + self.b[i] * py + self.c[i];
+            }
+            let row = (y - target.region.y0 as i64) as usize * width;
+            let range = row + columns.start()..=row + columns.end();
+            let pixels = &mut target.pixels[range.clone()];
+            let depth = &mut target.depth[range];
+            for (pixel, stored) in pixels.iter_mut().zip(depth) {
+                if (e[0] | e[1] | e[2]) >= 0 {
+                    let screen_bary =
+                        Vec3::new(e[0] as f32, e[1] as f32, e[2] as f32) * self.inverse_area;
+                    let z = self.depths.dot(screen_bary);
+                    if z < *stored {
+                        *stored = z;
+                        let [red, green, blue] = color(screen_bary);
+                        *pixel = [red, green, blue, 255];
+                    }
+                }
+                for i in 0..3 {
+                    e[i] += step[i];
                 }
             }
-            for i in 0..3 {
-                e[i] += a[i] * sub;
-            }
         }
+    }
+
+    /// Perspective-correct weights from screen-space ones.
+    fn perspective(&self, screen_bary: Vec3) -> Vec3 {
+        perspective_correct(screen_bary, self.inv_w)
+    }
+}
+
+fn fill_triangle(surface: &Surface, triangle: &SurfaceTriangle, scale: f32, target: &mut Target) {
+    let Some(setup) = Setup::new(surface, triangle, scale, target.region) else {
+        return;
+    };
+    // One scan loop per shading mode, so the pixel loop does not branch on the mode.
+    match surface.triangle_shading(triangle) {
+        TriangleShading::Flat(color) => {
+            let rgb = to_rgb8(color);
+            setup.scan(target, |_| rgb);
+        }
+        TriangleShading::Gouraud(gouraud) => setup.scan(target, |screen_bary| {
+            to_rgb8(gouraud.color_at(setup.perspective(screen_bary)))
+        }),
+        TriangleShading::Phong(phong) => setup.scan(target, |screen_bary| {
+            to_rgb8(phong.color_at(setup.perspective(screen_bary)))
+        }),
     }
 }
 
@@ -221,7 +341,15 @@ mod tests {
         let whole = rasterize(&s, 120, 90, 1.0);
         let joined: Vec<[u8; 4]> = [0..17, 17..50, 50..90]
             .into_iter()
-            .flat_map(|rows| rasterize_rows(&s, 120, 90, 1.0, rows))
+            .flat_map(|rows| {
+                let band = PixelRect {
+                    x0: 0,
+                    y0: rows.start,
+                    x1: 120,
+                    y1: rows.end,
+                };
+                rasterize_region(&s, 1.0, band).pixels
+            })
             .collect();
         assert_eq!(joined, whole.pixels);
         assert!(whole.pixels.iter().filter(|p| p[3] == 255).count() > 1000);

@@ -10,7 +10,7 @@ use tiny_skia::{
 };
 
 use crate::display::{Color, DisplayList, LineCap, Path, PathCommand, Shape, Stroke, Surface};
-use crate::raster::{RasterImage, rasterize, rasterize_rows};
+use crate::raster::{PixelRect, RasterImage, rasterize, rasterize_region};
 
 /// The largest image side this backend draws, in pixels.
 pub const MAX_SIDE: u32 = 16_384;
@@ -111,8 +111,13 @@ fn rasterize_in_parallel(surface: &Surface, width: u32, height: u32, scale: f32)
     let pixels = std::thread::scope(|scope| {
         let workers: Vec<_> = (0..threads)
             .map(|i| {
-                let rows = (i * band).min(height)..((i + 1) * band).min(height);
-                scope.spawn(move || rasterize_rows(surface, width, height, scale, rows))
+                let rows = PixelRect {
+                    x0: 0,
+                    y0: (i * band).min(height),
+                    x1: width,
+                    y1: ((i + 1) * band).min(height),
+                };
+                scope.spawn(move || rasterize_region(surface, scale, rows).pixels)
             })
             .collect();
         workers

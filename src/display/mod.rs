@@ -14,7 +14,10 @@ mod text;
 pub use arrow::arrow;
 pub use color::Color;
 pub use path::{LineCap, Path, PathCommand, PathShape, Stroke};
-pub use surface::{ShadingMode, Surface, SurfaceObject, SurfaceTriangle, SurfaceVertex};
+pub use surface::{
+    GouraudTriangle, PhongTriangle, ShadingMode, Surface, SurfaceObject, SurfaceTriangle,
+    SurfaceVertex, TriangleAttributes, TriangleShading, perspective_correct,
+};
 pub use text::{Anchor, FontStyle, TextShape, text_width};
 
 use glam::Vec2;

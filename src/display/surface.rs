@@ -85,38 +85,47 @@ impl Surface {
     /// The colour of triangle `triangle` at the point with *perspective-corrected*
     /// barycentric coordinates `bary` (weights of its three vertices, summing to 1).
     pub fn color_at(&self, triangle: &SurfaceTriangle, bary: Vec3) -> Rgb {
+        self.triangle_shading(triangle).color_at(bary)
+    }
+
+    /// Everything needed to colour points of `triangle`, fetched once (a rasterizer colours
+    /// many pixels of one triangle). [`Surface::color_at`] is this followed by
+    /// [`TriangleShading::color_at`].
+    pub fn triangle_shading(&self, triangle: &SurfaceTriangle) -> TriangleShading<'_> {
         let object = &self.objects[triangle.object as usize];
         match object.shading {
-            ShadingMode::Flat => triangle.face_color,
-            ShadingMode::Gouraud => {
-                let [a, b, c] = triangle.vertices.map(|i| self.vertices[i as usize].color);
-                a * bary.x + b * bary.y + c * bary.z
-            }
-            ShadingMode::Phong => self.shade_point(object, &self.interpolate(triangle, bary)),
+            ShadingMode::Flat => TriangleShading::Flat(triangle.face_color),
+            ShadingMode::Gouraud => TriangleShading::Gouraud(GouraudTriangle {
+                colors: triangle.vertices.map(|i| self.vertices[i as usize].color),
+            }),
+            ShadingMode::Phong => TriangleShading::Phong(PhongTriangle {
+                attributes: self.attributes(triangle),
+                object,
+                lights: &self.lights,
+            }),
+        }
+    }
+
+    /// The eye-space vertex attributes of `triangle`.
+    pub fn attributes(&self, triangle: &SurfaceTriangle) -> TriangleAttributes {
+        let vertices = triangle.vertices.map(|i| &self.vertices[i as usize]);
+        TriangleAttributes {
+            positions: vertices.map(|v| v.eye_position),
+            normals: vertices.map(|v| v.eye_normal),
+            face_normal: triangle.face_normal,
+            orthographic: self.orthographic,
         }
     }
 
     /// The eye-space point of `triangle` at `bary`, with its normal interpolated (and
     /// re-normalized, as the lecture's fragment shader does) and its V.
     pub fn interpolate(&self, triangle: &SurfaceTriangle, bary: Vec3) -> SurfacePoint {
-        let [a, b, c] = triangle.vertices.map(|i| &self.vertices[i as usize]);
-        let position = a.eye_position * bary.x + b.eye_position * bary.y + c.eye_position * bary.z;
-        let normal = (a.eye_normal * bary.x + b.eye_normal * bary.y + c.eye_normal * bary.z)
-            .normalize_or(triangle.face_normal);
-        SurfacePoint {
-            position,
-            normal,
-            to_viewer: self.to_viewer(position),
-        }
+        self.attributes(triangle).point(bary)
     }
 
     /// V at an eye-space point.
     pub fn to_viewer(&self, position: Vec3) -> Vec3 {
-        if self.orthographic {
-            Vec3::Z
-        } else {
-            (-position).normalize_or(Vec3::Z)
-        }
+        to_viewer(self.orthographic, position)
     }
 
     /// The lighting core at `point` with the settings of `object`.
@@ -126,14 +135,8 @@ impl Surface {
 
     /// Perspective-correct barycentric weights from screen-space (linear) ones.
     pub fn perspective_correct(&self, triangle: &SurfaceTriangle, screen_bary: Vec3) -> Vec3 {
-        let w = Vec3::from(triangle.vertices.map(|i| self.vertices[i as usize].inv_w));
-        let weighted = screen_bary * w;
-        let sum = weighted.x + weighted.y + weighted.z;
-        if sum > 0.0 {
-            weighted / sum
-        } else {
-            screen_bary
-        }
+        let inv_w = Vec3::from(triangle.vertices.map(|i| self.vertices[i as usize].inv_w));
+        perspective_correct(screen_bary, inv_w)
     }
 
     /// Twice the signed screen area of a triangle in canvas coordinates (y down). Lowering
@@ -148,6 +151,120 @@ impl Surface {
         for v in &mut self.vertices {
             v.screen += offset;
         }
+    }
+}
+
+/// Perspective-correct barycentric weights from screen-space (linear) ones, given the
+/// `1/w` of the three vertices: `bᵢ·(1/wᵢ) / Σⱼ bⱼ·(1/wⱼ)`, as OpenGL interpolates.
+pub fn perspective_correct(screen_bary: Vec3, inv_w: Vec3) -> Vec3 {
+    let weighted = screen_bary * inv_w;
+    let sum = weighted.x + weighted.y + weighted.z;
+    if sum > 0.0 {
+        weighted / sum
+    } else {
+        screen_bary
+    }
+}
+
+/// V at an eye-space point: the constant (0, 0, 1) for an orthographic camera, else
+/// `normalize(−p)`.
+fn to_viewer(orthographic: bool, position: Vec3) -> Vec3 {
+    if orthographic {
+        Vec3::Z
+    } else {
+        (-position).normalize_or(Vec3::Z)
+    }
+}
+
+/// How the points of one triangle get their colour, with the triangle's data copied out of
+/// the [`Surface`] once.
+#[derive(Clone, Copy, Debug)]
+pub enum TriangleShading<'a> {
+    /// Flat shading: the face colour everywhere.
+    Flat(Rgb),
+    /// Gouraud shading: the vertex colours, interpolated.
+    Gouraud(GouraudTriangle),
+    /// Phong shading: the lighting core at every point.
+    Phong(PhongTriangle<'a>),
+}
+
+impl TriangleShading<'_> {
+    /// The colour at perspective-corrected barycentric coordinates `bary`.
+    pub fn color_at(&self, bary: Vec3) -> Rgb {
+        match self {
+            Self::Flat(color) => *color,
+            Self::Gouraud(triangle) => triangle.color_at(bary),
+            Self::Phong(triangle) => triangle.color_at(bary),
+        }
+    }
+}
+
+/// A Gouraud-shaded triangle: its three lit vertex colours.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GouraudTriangle {
+    /// The colours lit at the vertices.
+    pub colors: [Rgb; 3],
+}
+
+impl GouraudTriangle {
+    /// The interpolated colour at perspective-corrected barycentric coordinates `bary`.
+    pub fn color_at(&self, bary: Vec3) -> Rgb {
+        let [a, b, c] = self.colors;
+        a * bary.x + b * bary.y + c * bary.z
+    }
+}
+
+/// The eye-space attributes of one triangle's vertices, for interpolating surface points.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TriangleAttributes {
+    /// Eye-space vertex positions.
+    pub positions: [Vec3; 3],
+    /// Unit eye-space vertex normals.
+    pub normals: [Vec3; 3],
+    /// The face normal, used where the interpolated normal vanishes.
+    pub face_normal: Vec3,
+    /// Whether V is the constant (0, 0, 1).
+    pub orthographic: bool,
+}
+
+impl TriangleAttributes {
+    /// The point at perspective-corrected barycentric coordinates `bary`, with its normal
+    /// interpolated and re-normalized (as the lecture's fragment shader does) and its V.
+    pub fn point(&self, bary: Vec3) -> SurfacePoint {
+        let [pa, pb, pc] = self.positions;
+        let [na, nb, nc] = self.normals;
+        let position = pa * bary.x + pb * bary.y + pc * bary.z;
+        let normal = (na * bary.x + nb * bary.y + nc * bary.z).normalize_or(self.face_normal);
+        SurfacePoint {
+            position,
+            normal,
+            to_viewer: to_viewer(self.orthographic, position),
+        }
+    }
+}
+
+/// A Phong-shaded triangle: its attributes and the lighting settings of its object.
+#[derive(Clone, Copy, Debug)]
+pub struct PhongTriangle<'a> {
+    /// The vertex attributes.
+    pub attributes: TriangleAttributes,
+    /// The object's material, formula and mode.
+    pub object: &'a SurfaceObject,
+    /// The lights, in eye space.
+    pub lights: &'a [Light],
+}
+
+impl PhongTriangle<'_> {
+    /// The lighting core at the point with perspective-corrected barycentric coordinates
+    /// `bary`.
+    pub fn color_at(&self, bary: Vec3) -> Rgb {
+        let point = self.attributes.point(bary);
+        shade(
+            &self.object.material,
+            self.lights,
+            self.object.illumination,
+            &point,
+        )
     }
 }
 
