@@ -8,7 +8,7 @@ use glam::{Vec2, Vec3};
 
 use super::Path;
 
-use crate::lighting::{Illumination, Light, Material, Rgb, SurfacePoint, shade};
+use crate::lighting::{Illumination, Light, Material, Rgb, SurfacePoint, shade, unit_or};
 
 /// Where the lighting equation is evaluated.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -172,7 +172,7 @@ fn to_viewer(orthographic: bool, position: Vec3) -> Vec3 {
     if orthographic {
         Vec3::Z
     } else {
-        (-position).normalize_or(Vec3::Z)
+        unit_or(-position, Vec3::Z)
     }
 }
 
@@ -234,7 +234,8 @@ impl TriangleAttributes {
         let [pa, pb, pc] = self.positions;
         let [na, nb, nc] = self.normals;
         let position = pa * bary.x + pb * bary.y + pc * bary.z;
-        let normal = (na * bary.x + nb * bary.y + nc * bary.z).normalize_or(self.face_normal);
+        let normal = na * bary.x + nb * bary.y + nc * bary.z;
+        let normal = unit_or(normal, self.face_normal);
         SurfacePoint {
             position,
             normal,

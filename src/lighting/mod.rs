@@ -14,6 +14,7 @@ mod model;
 
 pub use light::{Attenuation, Light, LightKind};
 pub use material::{Material, MaterialPreset, PRESETS};
+pub(crate) use model::unit_or;
 pub use model::{
     Explanation, Illumination, LightTerms, Reflection, SurfacePoint, explain, light_terms, shade,
     to_rgb8,

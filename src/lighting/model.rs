@@ -109,6 +109,7 @@ impl LightTerms {
 }
 
 /// The terms of one light at one point. This is the only implementation of the model.
+#[inline(always)]
 pub fn light_terms(
     light: &Light,
     material: &Material,
@@ -122,13 +123,8 @@ pub fn light_terms(
         LightKind::Ambient => return LightTerms::ambient_only(ambient),
         LightKind::Directional { direction } => (-direction, 1.0, 1.0),
         LightKind::Point { position } => {
-            let d = position - point.position;
-            let distance = d.length();
-            (
-                d.normalize_or_zero(),
-                light.attenuation.factor(distance),
-                1.0,
-            )
+            let (l, distance) = direction_and_length(position - point.position);
+            (l, light.attenuation.factor(distance), 1.0)
         }
         LightKind::Spot {
             position,
@@ -136,9 +132,7 @@ pub fn light_terms(
             exponent,
             cos_cutoff,
         } => {
-            let d = position - point.position;
-            let distance = d.length();
-            let l = d.normalize_or_zero();
+            let (l, distance) = direction_and_length(position - point.position);
             let cos_phi = (-l).dot(direction);
             let spot = if cos_phi >= cos_cutoff {
                 cos_phi.max(0.0).powf(exponent)
@@ -150,7 +144,7 @@ pub fn light_terms(
     };
     let n_dot_l = n.dot(to_light);
     let reflected = 2.0 * n_dot_l * n - to_light;
-    let halfway = (to_light + v).normalize_or_zero();
+    let halfway = unit_or(to_light + v, Vec3::ZERO);
     let r_dot_v = reflected.dot(v);
     let n_dot_h = n.dot(halfway);
     let falloff = distance_factor * spot;
@@ -188,6 +182,35 @@ pub fn light_terms(
         ambient,
         diffuse,
         specular,
+    }
+}
+
+/// `v / |v|`, or `fallback` when `|v|` is zero or not finite. The same value as glam's
+/// `v.normalize_or(fallback)` with one comparison instead of classifying `1/|v|`.
+#[inline(always)]
+pub(crate) fn unit_or(v: Vec3, fallback: Vec3) -> Vec3 {
+    direction_or(v, v.dot(v), fallback)
+}
+
+/// `v / |v|` and `|v|` (the zero vector when `|v|` is zero or not finite), with one square
+/// root for both.
+#[inline(always)]
+fn direction_and_length(v: Vec3) -> (Vec3, f32) {
+    let squared = v.dot(v);
+    (direction_or(v, squared, Vec3::ZERO), squared.sqrt())
+}
+
+/// `v / sqrt(squared)` for `squared = v·v` strictly between 0 and infinity, else
+/// `fallback`. glam multiplies by the reciprocal of the length as well, so the result is
+/// bit for bit glam's.
+#[inline(always)]
+fn direction_or(v: Vec3, squared: f32, fallback: Vec3) -> Vec3 {
+    // Positive finite floats are exactly the bit patterns 1 ..= 0x7f7f_ffff: one integer
+    // comparison (LLVM turns `squared > 0.0 && squared < INFINITY` into a dozen).
+    if squared.to_bits().wrapping_sub(1) < f32::MAX.to_bits() {
+        v * squared.sqrt().recip()
+    } else {
+        fallback
     }
 }
 
@@ -268,6 +291,11 @@ fn finish(sum: Rgb, any_lit: bool, illumination: Illumination) -> Rgb {
 /// The 8-bit value of a clamped colour, `round(255·c)` per channel, as OpenGL writes it.
 /// NaN channels become 0.
 pub fn to_rgb8(color: Rgb) -> [u8; 3] {
-    let q = |c: f32| (c.clamp(0.0, 1.0) * 255.0).round() as u8;
+    let q = |c: f32| {
+        let scaled = c.clamp(0.0, 1.0) * 255.0;
+        // `scaled.round()` without the libm call: the fraction `scaled − whole` is exact.
+        let whole = scaled as u8;
+        whole + u8::from(scaled - whole as f32 >= 0.5)
+    };
     [q(color.x), q(color.y), q(color.z)]
 }
