@@ -42,21 +42,27 @@ impl RasterImage {
     /// instead of transparent black.
     pub fn dilate(&mut self) {
         let (w, h) = (self.width as usize, self.height as usize);
-        let mut filled = vec![false; w * h];
         for y in 0..h {
+            let rows = y.saturating_sub(1)..(y + 2).min(h);
             for x in 0..w {
-                let [r, g, b, a] = self.pixels[y * w + x];
-                if a == 0 {
+                if self.pixels[y * w + x][3] != 0 {
                     continue;
                 }
-                for ny in y.saturating_sub(1)..(y + 2).min(h) {
-                    for nx in x.saturating_sub(1)..(x + 2).min(w) {
-                        let n = ny * w + nx;
-                        if self.pixels[n][3] == 0 && !filled[n] {
-                            filled[n] = true;
-                            self.pixels[n] = [r, g, b, 0];
+                // The first covered neighbour in row order gives its colour; dilated pixels
+                // keep alpha 0, so they never count as covered.
+                let columns = x.saturating_sub(1)..(x + 2).min(w);
+                let mut source = None;
+                'search: for ny in rows.clone() {
+                    for nx in columns.clone() {
+                        if self.pixels[ny * w + nx][3] != 0 {
+                            source = Some(ny * w + nx);
+                            break 'search;
                         }
                     }
+                }
+                if let Some(source) = source {
+                    let [r, g, b, _] = self.pixels[source];
+                    self.pixels[y * w + x] = [r, g, b, 0];
                 }
             }
         }

@@ -1,8 +1,9 @@
 //! The raster backend: tiny-skia draws the display list into a pixmap, and encodes PNG.
 //!
 //! Surfaces are rasterized by [`crate::raster`] (exact, seam-free interiors) into a scratch
-//! pixmap, which is then painted through the surface's anti-aliased silhouette path as a
-//! pattern: interior pixels keep their exact values and only the outline is blended.
+//! pixmap the size of their bounding box, which is then painted through the surface's
+//! anti-aliased silhouette path as a pattern: interior pixels keep their exact values and
+//! only the outline is blended.
 
 use tiny_skia::{
     FillRule, IntSize, LineCap as SkiaCap, LineJoin, Paint, PathBuilder, Pattern, Pixmap,
@@ -10,7 +11,7 @@ use tiny_skia::{
 };
 
 use crate::display::{Color, DisplayList, LineCap, Path, PathCommand, Shape, Stroke, Surface};
-use crate::raster::{PixelRect, RasterImage, rasterize, rasterize_region};
+use crate::raster::{PixelRect, RasterImage, covered_region, rasterize_region};
 
 /// The largest image side this backend draws, in pixels.
 pub const MAX_SIDE: u32 = 16_384;
@@ -57,15 +58,20 @@ pub fn encode(list: &DisplayList, scale: f32) -> Option<Vec<u8>> {
 }
 
 fn draw_surface(pixmap: &mut Pixmap, surface: &Surface, scale: f32) {
-    let (w, h) = (pixmap.width(), pixmap.height());
-    let mut image = rasterize_in_parallel(surface, w, h, scale);
+    let canvas = PixelRect::image(pixmap.width(), pixmap.height());
+    let Some(covered) = covered_region(surface, canvas.width(), canvas.height(), scale) else {
+        return;
+    };
+    // Only the surface's bounding box is rasterized, with a margin for the dilated ring
+    // and the anti-aliased silhouette (which lies inside the box, up to snapping).
+    let region = covered.expand(2, canvas);
+    let mut image = rasterize_in_parallel(surface, scale, region);
     image.dilate();
-    let data: Vec<u8> = image
-        .pixels
-        .iter()
-        .flat_map(|&[r, g, b, _]| [r, g, b, 255])
-        .collect();
-    let Some(size) = IntSize::from_wh(w, h) else {
+    let mut data = image.pixels.into_flattened();
+    for alpha in data.iter_mut().skip(3).step_by(4) {
+        *alpha = 255;
+    }
+    let Some(size) = IntSize::from_wh(region.width(), region.height()) else {
         return;
     };
     let Some(scratch) = Pixmap::from_vec(data, size) else {
@@ -81,7 +87,7 @@ fn draw_surface(pixmap: &mut Pixmap, surface: &Surface, scale: f32) {
         SpreadMode::Pad,
         tiny_skia::FilterQuality::Nearest,
         1.0,
-        Transform::identity(),
+        Transform::from_translate(region.x0 as f32, region.y0 as f32),
     );
     let paint = Paint {
         shader: pattern,
@@ -97,36 +103,40 @@ fn draw_surface(pixmap: &mut Pixmap, surface: &Surface, scale: f32) {
     );
 }
 
-/// [`rasterize`] split into horizontal bands, one per available core. The bands join
-/// into exactly the single-threaded image (each pixel depends only on the surface).
+/// [`rasterize_region`] split into horizontal bands, one per available core. The bands
+/// join into exactly the single-threaded image (each pixel depends only on the surface).
 #[cfg(not(target_arch = "wasm32"))]
-fn rasterize_in_parallel(surface: &Surface, width: u32, height: u32, scale: f32) -> RasterImage {
+fn rasterize_in_parallel(surface: &Surface, scale: f32, region: PixelRect) -> RasterImage {
     let threads = std::thread::available_parallelism()
         .map_or(1, |n| n.get())
         .clamp(1, 16) as u32;
+    let height = region.height();
     if threads == 1 || height < 64 {
-        return rasterize(surface, width, height, scale);
+        return rasterize_region(surface, scale, region);
     }
     let band = height.div_ceil(threads);
     let pixels = std::thread::scope(|scope| {
         let workers: Vec<_> = (0..threads)
             .map(|i| {
                 let rows = PixelRect {
-                    x0: 0,
-                    y0: (i * band).min(height),
-                    x1: width,
-                    y1: ((i + 1) * band).min(height),
+                    y0: region.y0 + (i * band).min(height),
+                    y1: region.y0 + ((i + 1) * band).min(height),
+                    ..region
                 };
                 scope.spawn(move || rasterize_region(surface, scale, rows).pixels)
             })
             .collect();
-        workers
-            .into_iter()
-            .flat_map(|w| w.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
-            .collect()
+        let mut pixels = Vec::with_capacity(region.width() as usize * height as usize);
+        for worker in workers {
+            let band = worker
+                .join()
+                .unwrap_or_else(|e| std::panic::resume_unwind(e));
+            pixels.extend_from_slice(&band);
+        }
+        pixels
     });
     RasterImage {
-        width,
+        width: region.width(),
         height,
         pixels,
     }
@@ -134,8 +144,8 @@ fn rasterize_in_parallel(surface: &Surface, width: u32, height: u32, scale: f32)
 
 /// On the web there are no threads: one band.
 #[cfg(target_arch = "wasm32")]
-fn rasterize_in_parallel(surface: &Surface, width: u32, height: u32, scale: f32) -> RasterImage {
-    rasterize(surface, width, height, scale)
+fn rasterize_in_parallel(surface: &Surface, scale: f32, region: PixelRect) -> RasterImage {
+    rasterize_region(surface, scale, region)
 }
 
 fn color(c: Color) -> tiny_skia::Color {

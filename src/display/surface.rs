@@ -276,6 +276,44 @@ fn snapped(p: Vec2) -> SnappedPoint {
     ((p.x * 256.0).round() as i64, (p.y * 256.0).round() as i64)
 }
 
+/// A fast hash for edge keys (multiply-rotate, as rustc's FxHash): the keys are not
+/// adversarial, and [`Surface::outline`] does not depend on hash order.
+#[derive(Clone, Copy, Default)]
+struct EdgeHash;
+
+impl std::hash::BuildHasher for EdgeHash {
+    type Hasher = EdgeHasher;
+
+    fn build_hasher(&self) -> EdgeHasher {
+        EdgeHasher(0)
+    }
+}
+
+/// The state of [`EdgeHash`].
+struct EdgeHasher(u64);
+
+impl EdgeHasher {
+    fn add(&mut self, word: u64) {
+        self.0 = (self.0.rotate_left(5) ^ word).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+}
+
+impl std::hash::Hasher for EdgeHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+
+    fn write(&mut self, bytes: &[u8]) {
+        for &byte in bytes {
+            self.add(u64::from(byte));
+        }
+    }
+
+    fn write_i64(&mut self, value: i64) {
+        self.add(value as u64);
+    }
+}
+
 /// A directed boundary edge waiting to be chained: its start point and its end key.
 #[derive(Clone, Copy)]
 struct BoundaryEdge {
@@ -293,7 +331,8 @@ impl Surface {
     pub fn outline(&self) -> Path {
         use std::collections::{BTreeMap, HashMap};
         // Count each directed edge; an edge met in both directions is interior.
-        let mut counts: HashMap<(SnappedPoint, SnappedPoint), (Vec2, i32)> = HashMap::new();
+        let mut counts: HashMap<(SnappedPoint, SnappedPoint), (Vec2, i32), EdgeHash> =
+            HashMap::with_capacity_and_hasher(self.triangles.len() * 2, EdgeHash);
         for t in &self.triangles {
             let p = t.vertices.map(|i| self.vertices[i as usize].screen);
             for k in 0..3 {
