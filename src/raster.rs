@@ -362,6 +362,58 @@ mod tests {
     }
 
     #[test]
+    fn the_covered_region_rasterized_alone_is_the_crop_of_the_whole_image() {
+        let s = surface();
+        let whole = rasterize(&s, 120, 90, 1.0);
+        let region = covered_region(&s, 120, 90, 1.0).expect("the torus is on the canvas");
+        assert!(region.width() < 120 && region.height() < 90);
+        let crop = rasterize_region(&s, 1.0, region);
+        for y in 0..90 {
+            for x in 0..120 {
+                let inside =
+                    (region.x0..region.x1).contains(&x) && (region.y0..region.y1).contains(&y);
+                let expected = whole.pixel(x, y);
+                if inside {
+                    assert_eq!(
+                        crop.pixel(x - region.x0, y - region.y0),
+                        expected,
+                        "({x}, {y})"
+                    );
+                } else {
+                    assert_eq!(expected, [0; 4], "({x}, {y}) is covered outside the region");
+                }
+            }
+        }
+        let off_canvas = {
+            let mut t = s.clone();
+            t.translate(glam::vec2(500.0, 0.0));
+            t
+        };
+        assert_eq!(covered_region(&off_canvas, 120, 90, 1.0), None);
+    }
+
+    #[test]
+    fn dilation_takes_the_first_covered_neighbour_in_row_order() {
+        let mut image = RasterImage {
+            width: 4,
+            height: 3,
+            pixels: vec![[0; 4]; 12],
+        };
+        // Covered: (1, 0) red and (2, 2) blue; (1, 1) and (2, 1) touch both.
+        image.pixels[1] = [255, 0, 0, 255];
+        image.pixels[10] = [0, 0, 255, 255];
+        image.dilate();
+        let red = [255, 0, 0, 0];
+        let blue = [0, 0, 255, 0];
+        assert_eq!(image.pixel(1, 1), red);
+        assert_eq!(image.pixel(2, 1), red);
+        assert_eq!(image.pixel(3, 1), blue);
+        assert_eq!(image.pixel(3, 0), [0; 4]);
+        assert_eq!(image.pixel(0, 2), [0; 4]);
+        assert_eq!(image.pixel(1, 2), blue);
+    }
+
+    #[test]
     fn dilation_fills_only_the_ring_around_coverage() {
         let mut image = RasterImage {
             width: 5,
