@@ -274,10 +274,8 @@ impl Setup {
         for y in self.y[0]..=self.y[1] {
             let py = y * sub + half;
             let px0 = self.x[0] * sub + half;
-            let mut e = [0; 3];
-            for i in 0..3 {
-                e[i] = self.a[i] * px0 + self.b[i] * py + self.c[i];
-            }
+            let mut e: [i64; 3] =
+                std::array::from_fn(|i| self.a[i] * px0 + self.b[i] * py + self.c[i]);
             let row = (y - target.region.y0 as i64) as usize * width;
             let range = row + columns.start()..=row + columns.end();
             let pixels = &mut target.pixels[range.clone()];
