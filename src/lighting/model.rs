@@ -1,7 +1,7 @@
 //! The reflection model itself, written once: the lecture's `phong()` function, its
 //! Blinn-Phong variant and the two toon forms.
 
-use glam::Vec3;
+use glam::{Vec3, Vec3A};
 
 use super::{Light, LightKind, Material, Rgb};
 
@@ -207,8 +207,11 @@ fn direction_and_length(v: Vec3) -> (Vec3, f32) {
 fn direction_or(v: Vec3, squared: f32, fallback: Vec3) -> Vec3 {
     // Positive finite floats are exactly the bit patterns 1 ..= 0x7f7f_ffff: one integer
     // comparison (LLVM turns `squared > 0.0 && squared < INFINITY` into a dozen).
+    // Computed unconditionally and selected, so that the compiler can drop it where the
+    // caller does not use it (the half vector under Phong reflection).
+    let unit = v * squared.sqrt().recip();
     if squared.to_bits().wrapping_sub(1) < f32::MAX.to_bits() {
-        v * squared.sqrt().recip()
+        unit
     } else {
         fallback
     }
@@ -291,11 +294,47 @@ fn finish(sum: Rgb, any_lit: bool, illumination: Illumination) -> Rgb {
 /// The 8-bit value of a clamped colour, `round(255·c)` per channel, as OpenGL writes it.
 /// NaN channels become 0.
 pub fn to_rgb8(color: Rgb) -> [u8; 3] {
-    let q = |c: f32| {
-        let scaled = c.clamp(0.0, 1.0) * 255.0;
-        // `scaled.round()` without the libm call: the fraction `scaled − whole` is exact.
-        let whole = scaled as u8;
-        whole + u8::from(scaled - whole as f32 >= 0.5)
-    };
-    [q(color.x), q(color.y), q(color.z)]
+    // 2^23: adding it to a value in [0, 255] rounds to an integer (ties to even), which is
+    // then the low byte of the sum's bits. All three channels at once, without libm.
+    const BIAS: f32 = 8_388_608.0;
+    let scaled = Vec3A::from(color).clamp(Vec3A::ZERO, Vec3A::ONE) * 255.0;
+    let even = (scaled + BIAS) - BIAS;
+    // `round` takes ties away from zero: one more where the fraction was exactly ½.
+    let tie = (scaled - even).cmpeq(Vec3A::splat(0.5));
+    let rounded = even + Vec3A::select(tie, Vec3A::ONE, Vec3A::ZERO);
+    (rounded + BIAS).to_array().map(|c| c.to_bits() as u8)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The definition `to_rgb8` implements without libm.
+    fn reference(c: f32) -> u8 {
+        (c.clamp(0.0, 1.0) * 255.0).round() as u8
+    }
+
+    #[test]
+    fn to_rgb8_is_round_255c_for_every_kind_of_value() {
+        let mut values = vec![f32::NAN, -0.0, -1.0, 2.0, f32::INFINITY, f32::NEG_INFINITY];
+        // A fine sweep of [−0.01, 1.01] plus every tie k + ½ and its float neighbours.
+        values.extend((-10_000..=1_010_000).map(|i| i as f32 * 1e-6));
+        let mut exact_ties = 0;
+        for k in 0..255 {
+            let mut c = ((k as f32 + 0.5) / 255.0).next_down().next_down();
+            for _ in 0..5 {
+                values.push(c);
+                exact_ties += usize::from(c * 255.0 == k as f32 + 0.5);
+                c = c.next_up();
+            }
+        }
+        assert!(
+            exact_ties > 50,
+            "only {exact_ties} values hit k + ½ exactly"
+        );
+        for v in values {
+            assert_eq!(to_rgb8(Vec3::splat(v)), [reference(v); 3], "{v:e}");
+        }
+        assert_eq!(to_rgb8(Vec3::new(0.5, 1.5, -0.2)), [128, 255, 0]);
+    }
 }
