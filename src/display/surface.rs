@@ -4,7 +4,7 @@
 //! so a backend can colour a pixel centre, a refined vector triangle or a probe with
 //! [`Surface::color_at`], which calls the lighting core: there is no second formula.
 
-use glam::{Vec2, Vec3};
+use glam::{Vec2, Vec3, Vec3A};
 
 use super::Path;
 
@@ -110,8 +110,8 @@ impl Surface {
     pub fn attributes(&self, triangle: &SurfaceTriangle) -> TriangleAttributes {
         let vertices = triangle.vertices.map(|i| &self.vertices[i as usize]);
         TriangleAttributes {
-            positions: vertices.map(|v| v.eye_position),
-            normals: vertices.map(|v| v.eye_normal),
+            positions: vertices.map(|v| v.eye_position.into()),
+            normals: vertices.map(|v| v.eye_normal.into()),
             face_normal: triangle.face_normal,
             orthographic: self.orthographic,
         }
@@ -217,10 +217,11 @@ impl GouraudTriangle {
 /// The eye-space attributes of one triangle's vertices, for interpolating surface points.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TriangleAttributes {
-    /// Eye-space vertex positions.
-    pub positions: [Vec3; 3],
+    /// Eye-space vertex positions (SIMD vectors: interpolation is one multiply-add per
+    /// vertex).
+    pub positions: [Vec3A; 3],
     /// Unit eye-space vertex normals.
-    pub normals: [Vec3; 3],
+    pub normals: [Vec3A; 3],
     /// The face normal, used where the interpolated normal vanishes.
     pub face_normal: Vec3,
     /// Whether V is the constant (0, 0, 1).
@@ -233,8 +234,8 @@ impl TriangleAttributes {
     pub fn point(&self, bary: Vec3) -> SurfacePoint {
         let [pa, pb, pc] = self.positions;
         let [na, nb, nc] = self.normals;
-        let position = pa * bary.x + pb * bary.y + pc * bary.z;
-        let normal = na * bary.x + nb * bary.y + nc * bary.z;
+        let position = Vec3::from(pa * bary.x + pb * bary.y + pc * bary.z);
+        let normal = Vec3::from(na * bary.x + nb * bary.y + nc * bary.z);
         let normal = unit_or(normal, self.face_normal);
         SurfacePoint {
             position,

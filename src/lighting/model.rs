@@ -116,14 +116,16 @@ pub fn light_terms(
     illumination: Illumination,
     point: &SurfacePoint,
 ) -> LightTerms {
-    let n = point.normal;
-    let v = point.to_viewer;
+    // SIMD vectors inside, plain ones in the result.
+    let n = Vec3A::from(point.normal);
+    let v = Vec3A::from(point.to_viewer);
+    let p = Vec3A::from(point.position);
     let ambient = material.ambient * light.ambient;
     let (to_light, distance_factor, spot) = match light.kind {
         LightKind::Ambient => return LightTerms::ambient_only(ambient),
-        LightKind::Directional { direction } => (-direction, 1.0, 1.0),
+        LightKind::Directional { direction } => (-Vec3A::from(direction), 1.0, 1.0),
         LightKind::Point { position } => {
-            let (l, distance) = direction_and_length(position - point.position);
+            let (l, distance) = direction_and_length(Vec3A::from(position) - p);
             (l, light.attenuation.factor(distance), 1.0)
         }
         LightKind::Spot {
@@ -132,8 +134,8 @@ pub fn light_terms(
             exponent,
             cos_cutoff,
         } => {
-            let (l, distance) = direction_and_length(position - point.position);
-            let cos_phi = (-l).dot(direction);
+            let (l, distance) = direction_and_length(Vec3A::from(position) - p);
+            let cos_phi = (-l).dot(direction.into());
             let spot = if cos_phi >= cos_cutoff {
                 cos_phi.max(0.0).powf(exponent)
             } else {
@@ -144,7 +146,7 @@ pub fn light_terms(
     };
     let n_dot_l = n.dot(to_light);
     let reflected = 2.0 * n_dot_l * n - to_light;
-    let halfway = unit_or(to_light + v, Vec3::ZERO);
+    let halfway = direction_or(to_light + v, Vec3A::ZERO);
     let r_dot_v = reflected.dot(v);
     let n_dot_h = n.dot(halfway);
     let falloff = distance_factor * spot;
@@ -171,9 +173,9 @@ pub fn light_terms(
         Illumination::Phong(_) | Illumination::ToonTwoTone { .. } => (Rgb::ZERO, Rgb::ZERO),
     };
     LightTerms {
-        to_light,
-        reflected,
-        halfway,
+        to_light: to_light.into(),
+        reflected: reflected.into(),
+        halfway: halfway.into(),
         n_dot_l,
         r_dot_v,
         n_dot_h,
@@ -189,27 +191,26 @@ pub fn light_terms(
 /// `v.normalize_or(fallback)` with one comparison instead of classifying `1/|v|`.
 #[inline(always)]
 pub(crate) fn unit_or(v: Vec3, fallback: Vec3) -> Vec3 {
-    direction_or(v, v.dot(v), fallback)
+    direction_or(v.into(), fallback.into()).into()
 }
 
 /// `v / |v|` and `|v|` (the zero vector when `|v|` is zero or not finite), with one square
 /// root for both.
 #[inline(always)]
-fn direction_and_length(v: Vec3) -> (Vec3, f32) {
-    let squared = v.dot(v);
-    (direction_or(v, squared, Vec3::ZERO), squared.sqrt())
+fn direction_and_length(v: Vec3A) -> (Vec3A, f32) {
+    (direction_or(v, Vec3A::ZERO), v.length())
 }
 
-/// `v / sqrt(squared)` for `squared = v·v` strictly between 0 and infinity, else
-/// `fallback`. glam multiplies by the reciprocal of the length as well, so the result is
-/// bit for bit glam's.
+/// `v / |v|` for `|v|` strictly between 0 and infinity, else `fallback`. glam multiplies
+/// by the reciprocal of the length as well, so the result is bit for bit glam's.
 #[inline(always)]
-fn direction_or(v: Vec3, squared: f32, fallback: Vec3) -> Vec3 {
-    // Positive finite floats are exactly the bit patterns 1 ..= 0x7f7f_ffff: one integer
-    // comparison (LLVM turns `squared > 0.0 && squared < INFINITY` into a dozen).
+fn direction_or(v: Vec3A, fallback: Vec3A) -> Vec3A {
+    let squared = v.dot(v);
     // Computed unconditionally and selected, so that the compiler can drop it where the
     // caller does not use it (the half vector under Phong reflection).
     let unit = v * squared.sqrt().recip();
+    // Positive finite floats are exactly the bit patterns 1 ..= 0x7f7f_ffff: one integer
+    // comparison (LLVM turns `squared > 0.0 && squared < INFINITY` into a dozen).
     if squared.to_bits().wrapping_sub(1) < f32::MAX.to_bits() {
         unit
     } else {
