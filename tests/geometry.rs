@@ -351,3 +351,19 @@ fn the_bundled_soccer_ball_loads_as_pentagons_and_hexagons() {
     let volume = (125.0 + 43.0 * 5f32.sqrt()) / 4.0 * a * a * a;
     assert!((six_volumes(&mesh) / 6.0 - volume).abs() < 1e-4);
 }
+
+#[test]
+fn sphere_faces_are_its_grid_cells_in_order() {
+    let (stacks, slices) = (5, 7);
+    let mesh = geometry::sphere(stacks, slices);
+    assert_eq!(mesh.face_count(), stacks * slices);
+    // Cells are visited row by row; the pole rows have one triangle per cell, the others two.
+    let mut expected = Vec::new();
+    for i in 0..stacks {
+        for j in 0..slices {
+            let triangles = if i == 0 || i == stacks - 1 { 1 } else { 2 };
+            expected.extend(std::iter::repeat_n(i * slices + j, triangles));
+        }
+    }
+    assert_eq!(mesh.triangle_faces, expected);
+}
