@@ -195,7 +195,7 @@ struct Setup {
     b: [i64; 3],
     c: [i64; 3],
     /// `1 / (twice the area)`, turning edge values into barycentric weights.
-    inverse_area: f32,
+    inverse_area: f64,
     depths: Vec3,
     inv_w: Vec3,
     /// Inclusive pixel bounds, clipped to the target region.
@@ -254,7 +254,7 @@ impl Setup {
             a,
             b,
             c,
-            inverse_area: (1.0 / area as f64) as f32,
+            inverse_area: 1.0 / area as f64,
             depths: Vec3::from(vertices.map(|v| v.depth)),
             inv_w: Vec3::from(vertices.map(|v| v.inv_w)),
             x,
@@ -282,8 +282,10 @@ impl Setup {
             let depth = &mut target.depth[range];
             for (pixel, stored) in pixels.iter_mut().zip(depth) {
                 if (e[0] | e[1] | e[2]) >= 0 {
-                    let screen_bary =
-                        Vec3::new(e[0] as f32, e[1] as f32, e[2] as f32) * self.inverse_area;
+                    // e/area in f64, rounded once: f32 arithmetic (two roundings) tips
+                    // exact ties such as a uniform 0.5 (byte 127.5) either way. The f64
+                    // product costs about one instruction per weight.
+                    let screen_bary = Vec3::from(e.map(|e| (e as f64 * self.inverse_area) as f32));
                     let z = self.depths.dot(screen_bary);
                     if z < *stored {
                         *stored = z;
