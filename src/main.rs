@@ -22,6 +22,19 @@ enum Command {
     Render(RenderArgs),
     /// Print the material preset table.
     Materials,
+    /// Open the interactive explainer app.
+    #[cfg(feature = "app")]
+    App(AppArgs),
+}
+
+#[cfg(feature = "app")]
+#[derive(clap::Args)]
+struct AppArgs {
+    /// A diagram file to open (default: the document of the last session).
+    diagram: Option<PathBuf>,
+    /// Render a few frames, save a screenshot of the window to this PNG file and exit.
+    #[arg(long, value_name = "FILE")]
+    screenshot: Option<PathBuf>,
 }
 
 #[derive(clap::Args)]
@@ -44,6 +57,14 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Some(Command::Render(args)) => render(args),
+        #[cfg(feature = "app")]
+        Some(Command::App(args)) => match shadelab::app::run(args.diagram, args.screenshot) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::FAILURE
+            }
+        },
         None => render(RenderArgs {
             paths: Vec::new(),
             output: "figures".into(),

@@ -1,0 +1,318 @@
+//! Edits of the document the app's controls and view make, as plain functions on a
+//! [`Diagram`]: each keeps the document valid for [`crate::diagram::resolve`] (it never
+//! leaves a key that the new setting forbids).
+
+use glam::{DQuat, DVec3, Vec2, Vec3};
+
+use crate::Figure;
+use crate::camera::Viewport;
+use crate::diagram::{
+    CameraSpec, CustomMaterial, Diagram, LightSpec, LightType, MaterialSpec, MeshSpec, ObjectSpec,
+    ProbeSpec, ProjectionKind, ShadingSpec,
+};
+use crate::lighting::{Material, PRESETS};
+
+/// The scene the app opens with when there is no file and nothing remembered: a gold
+/// sphere under an ambient and a point light, with a probe on the highlight's side.
+pub fn default_diagram() -> Diagram {
+    let mut ambient = LightSpec::new(LightType::Ambient);
+    ambient.intensity = Some([0.3, 0.3, 0.3]);
+    let mut point = LightSpec::new(LightType::Point);
+    point.position = Some([3.0, 3.0, 5.0]);
+    let mut sphere = ObjectSpec::new(MeshSpec::Sphere {
+        stacks: 32,
+        slices: 64,
+    });
+    sphere.material = MaterialSpec::Preset("gold".to_owned());
+    Diagram {
+        canvas: crate::diagram::Canvas {
+            width: 560.0,
+            height: 440.0,
+            background: "#ffffff".to_owned(),
+        },
+        camera: CameraSpec::default(),
+        lights: vec![ambient, point],
+        objects: vec![sphere],
+        probes: vec![ProbeSpec {
+            at: [310.0, 190.0],
+            vectors: None,
+            light: None,
+            length: None,
+        }],
+        ..Diagram::default()
+    }
+}
+
+/// Sets the shading mode, adding or removing the keys only some modes take.
+pub fn set_shading(object: &mut ObjectSpec, shading: ShadingSpec) {
+    object.shading = shading;
+    if shading != ShadingSpec::Toon {
+        object.levels = None;
+    }
+    if shading != ShadingSpec::TwoTone {
+        object.threshold = None;
+        object.colors = None;
+    }
+}
+
+/// Changes a light's type, keeping the position, direction and colours that still apply.
+pub fn set_light_type(light: &mut LightSpec, kind: LightType) {
+    if light.kind == kind {
+        return;
+    }
+    let old = light.clone();
+    *light = LightSpec::new(kind);
+    match kind {
+        LightType::Ambient => {
+            light.intensity = Some(old.ambient.or(old.intensity).unwrap_or([0.2; 3]));
+            if light.intensity == Some([0.0; 3]) {
+                light.intensity = Some([0.2; 3]);
+            }
+        }
+        LightType::Directional => {
+            light.direction = Some(old.direction.unwrap_or(toward_origin(old.position)));
+        }
+        LightType::Point => {
+            light.position = Some(old.position.unwrap_or([3.0, 3.0, 5.0]));
+            light.attenuation = old.attenuation;
+        }
+        LightType::Spot => {
+            let position = old.position.unwrap_or([3.0, 3.0, 5.0]);
+            light.position = Some(position);
+            light.direction = Some(old.direction.unwrap_or(toward_origin(Some(position))));
+            light.attenuation = old.attenuation;
+            light.exponent = Some(old.exponent.unwrap_or(8.0));
+            light.cutoff = Some(old.cutoff.unwrap_or(30.0));
+        }
+    }
+    if kind != LightType::Ambient {
+        light.ambient = old.ambient;
+        light.diffuse = old.diffuse;
+        light.specular = old.specular;
+    }
+}
+
+fn toward_origin(position: Option<[f64; 3]>) -> [f64; 3] {
+    let p = DVec3::from(position.unwrap_or([3.0, 3.0, 5.0]));
+    (-p).try_normalize().unwrap_or(DVec3::NEG_Z).to_array()
+}
+
+/// The coefficients a material spec stands for (presets looked up in the table; an
+/// unknown name gives the default material, which the resolver reports anyway).
+pub fn material_values(spec: &MaterialSpec) -> Material {
+    match spec {
+        MaterialSpec::Preset(name) => Material::preset(name).unwrap_or(Material::DEFAULT),
+        MaterialSpec::Custom(c) => Material {
+            ambient: to_vec3(c.ambient),
+            diffuse: to_vec3(c.diffuse),
+            specular: to_vec3(c.specular),
+            shininess: c.shininess as f32,
+        },
+    }
+}
+
+/// The material as explicit coefficients, ready to edit one of them.
+pub fn custom_material(spec: &MaterialSpec) -> CustomMaterial {
+    match spec {
+        MaterialSpec::Custom(c) => c.clone(),
+        MaterialSpec::Preset(_) => {
+            let m = material_values(spec);
+            CustomMaterial {
+                ambient: to_f64(m.ambient),
+                diffuse: to_f64(m.diffuse),
+                specular: to_f64(m.specular),
+                shininess: f64::from(m.shininess),
+            }
+        }
+    }
+}
+
+/// The preset names the material menu offers: `default` and the classic table.
+pub fn preset_names() -> impl Iterator<Item = &'static str> {
+    std::iter::once("default").chain(PRESETS.iter().map(|p| p.name))
+}
+
+fn to_vec3(v: [f64; 3]) -> Vec3 {
+    Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32)
+}
+
+fn to_f64(v: Vec3) -> [f64; 3] {
+    [f64::from(v.x), f64::from(v.y), f64::from(v.z)]
+}
+
+/// Orbits the eye around the target: `yaw` about the up vector, `pitch` about the
+/// camera's right axis (radians), stopping short of the poles.
+pub fn orbit(camera: &mut CameraSpec, yaw: f64, pitch: f64) {
+    let target = DVec3::from(camera.target);
+    let up = DVec3::from(camera.up).try_normalize().unwrap_or(DVec3::Y);
+    let offset = DVec3::from(camera.eye) - target;
+    let turned = DQuat::from_axis_angle(up, yaw) * offset;
+    let Some(right) = turned.cross(up).try_normalize() else {
+        return;
+    };
+    let tilted = DQuat::from_axis_angle(right, pitch) * turned;
+    let polar = tilted.angle_between(up);
+    let limit = 2f64.to_radians();
+    let result = if polar > limit && polar < std::f64::consts::PI - limit {
+        tilted
+    } else {
+        turned
+    };
+    camera.eye = (target + result).to_array();
+}
+
+/// Zooms by `factor` (below 1 moves closer): the eye distance under perspective, the
+/// visible height under orthographic projection.
+pub fn zoom(camera: &mut CameraSpec, factor: f64) {
+    match camera.projection {
+        ProjectionKind::Perspective => {
+            let target = DVec3::from(camera.target);
+            let offset = DVec3::from(camera.eye) - target;
+            let distance = offset.length();
+            let wanted = (distance * factor).clamp(camera.near * 2.0, camera.far * 0.5);
+            if distance > 0.0 {
+                camera.eye = (target + offset * (wanted / distance)).to_array();
+            }
+        }
+        ProjectionKind::Orthographic => {
+            camera.height = (camera.height * factor).clamp(0.05, 1000.0);
+        }
+    }
+}
+
+/// Where a light's handle sits in the world: its position, or for a directional light
+/// a point two units up-light of the camera target.
+pub fn light_handle(light: &LightSpec, camera: &CameraSpec) -> Option<DVec3> {
+    match light.kind {
+        LightType::Ambient => None,
+        LightType::Point | LightType::Spot => light.position.map(DVec3::from),
+        LightType::Directional => {
+            let direction = DVec3::from(light.direction?).try_normalize()?;
+            Some(DVec3::from(camera.target) - direction * 2.0)
+        }
+    }
+}
+
+/// Moves a light's handle to the screen point `at` (canvas units of `figure`), keeping it
+/// in the plane through its current place that faces the camera. A directional light
+/// turns to shine from the new place towards the target.
+pub fn drag_light(light: &mut LightSpec, figure: &Figure, camera: &CameraSpec, at: Vec2) {
+    let Some(handle) = light_handle(light, camera) else {
+        return;
+    };
+    let viewport = Viewport::new(&figure.camera, figure.size);
+    let (origin, direction) = viewport.screen_ray(at);
+    let to_world = viewport.view.inverse();
+    let origin = to_world.transform_point3(origin).as_dvec3();
+    let direction = to_world.transform_vector3(direction).as_dvec3();
+    let forward = (DVec3::from(camera.target) - DVec3::from(camera.eye))
+        .try_normalize()
+        .unwrap_or(DVec3::NEG_Z);
+    let denominator = direction.dot(forward);
+    if denominator.abs() < 1e-9 {
+        return;
+    }
+    let t = (handle - origin).dot(forward) / denominator;
+    let moved = origin + direction * t;
+    let round = |v: DVec3| (v * 1000.0).round() / 1000.0;
+    match light.kind {
+        LightType::Point | LightType::Spot => light.position = Some(round(moved).to_array()),
+        LightType::Directional => {
+            if let Some(d) = (DVec3::from(camera.target) - moved).try_normalize() {
+                light.direction = Some(round(d).to_array());
+            }
+        }
+        LightType::Ambient => {}
+    }
+}
+
+/// Puts the probe at `at` (canvas units), keeping its other settings; creates it if the
+/// document has none.
+pub fn place_probe(doc: &mut Diagram, at: Vec2) {
+    let at = [
+        (f64::from(at.x) * 10.0).round() / 10.0,
+        (f64::from(at.y) * 10.0).round() / 10.0,
+    ];
+    match doc.probes.first_mut() {
+        Some(probe) => probe.at = at,
+        None => doc.probes.push(ProbeSpec {
+            at,
+            vectors: None,
+            light: None,
+            length: None,
+        }),
+    }
+}
+
+/// The three documents of compare mode: every object flat, Gouraud and Phong shaded.
+pub fn compare_documents(doc: &Diagram) -> Vec<Diagram> {
+    [ShadingSpec::Flat, ShadingSpec::Gouraud, ShadingSpec::Phong]
+        .into_iter()
+        .map(|shading| {
+            let mut variant = doc.clone();
+            for object in &mut variant.objects {
+                set_shading(object, shading);
+            }
+            variant
+        })
+        .collect()
+}
+
+/// The index of the light a probe explains: its `light`, else the first non-ambient one.
+pub fn probe_light(doc: &Diagram) -> Option<usize> {
+    let chosen = doc.probes.first().and_then(|p| p.light);
+    chosen.or_else(|| doc.lights.iter().position(|l| l.kind != LightType::Ambient))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::diagram::{Disk, resolve};
+
+    #[test]
+    fn every_light_type_change_resolves() {
+        let types = [
+            LightType::Ambient,
+            LightType::Directional,
+            LightType::Point,
+            LightType::Spot,
+        ];
+        for from in types {
+            for to in types {
+                let mut doc = default_diagram();
+                set_light_type(&mut doc.lights[1], from);
+                set_light_type(&mut doc.lights[1], to);
+                assert_eq!(doc.lights[1].kind, to);
+                resolve(&doc, std::path::Path::new("."), &Disk)
+                    .unwrap_or_else(|e| panic!("{from:?} → {to:?}: {}", e.message));
+            }
+        }
+    }
+
+    #[test]
+    fn orbit_keeps_the_distance_and_zoom_scales_it() {
+        let mut camera = CameraSpec::default();
+        orbit(&mut camera, 0.7, 0.3);
+        let eye = DVec3::from(camera.eye);
+        assert!((eye.length() - 5.0).abs() < 1e-9);
+        assert!(eye.x.abs() > 1.0 && eye.y > 0.5);
+        zoom(&mut camera, 0.5);
+        assert!((DVec3::from(camera.eye).length() - 2.5).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_dragged_light_lands_under_the_pointer() {
+        let mut doc = default_diagram();
+        let figure = resolve(&doc, std::path::Path::new("."), &Disk).unwrap();
+        let at = Vec2::new(100.0, 80.0);
+        let camera = doc.camera.clone();
+        drag_light(&mut doc.lights[1], &figure, &camera, at);
+        let moved = DVec3::from(doc.lights[1].position.unwrap()).as_vec3();
+        let screen = figure.world_to_screen(moved).unwrap();
+        assert!((screen - at).length() < 0.1, "{screen}");
+        assert!(
+            (f64::from(moved.z) - 5.0).abs() < 1e-9,
+            "stays in the plane facing the camera"
+        );
+    }
+}

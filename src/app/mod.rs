@@ -1,0 +1,554 @@
+//! The egui explainer app (`shadelab app`): edit a diagram document live, see it rendered
+//! by the same pipeline as `shadelab render`, probe points for the equation with its
+//! numbers, compare shading modes, and save the result as a diagram file.
+//!
+//! The state is a [`Diagram`] document plus UI state. After every change the document is
+//! resolved to a [`crate::Figure`], lowered and rasterized by [`crate::backend::png`] (off
+//! the UI thread natively, see [`render`]); the pixels become an egui texture shown 1:1
+//! when it fits. Probe readouts come from `Lowered::probes`, never from a second formula.
+
+pub mod controls;
+pub mod edit;
+pub mod explain;
+pub mod render;
+pub mod shader;
+mod view;
+
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+
+use eframe::egui::{self, Key, KeyboardShortcut, Modifiers};
+
+use crate::diagram::{self, Diagram, ReflectionSpec};
+use controls::{SHADING_MODES, Selection};
+use render::Renderer;
+
+/// The key under which the document is remembered between runs.
+const STORAGE_DIAGRAM: &str = "shadelab.diagram";
+/// The key under which the open file's path is remembered.
+const STORAGE_FILE: &str = "shadelab.file";
+
+/// What a drag in the view is doing.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Drag {
+    /// Orbiting the camera.
+    Orbit,
+    /// Moving the handle of this light.
+    Light(usize),
+}
+
+/// A request to save a screenshot of the window and quit (`--screenshot`).
+struct Screenshot {
+    path: PathBuf,
+    ready_frames: u32,
+    requested: bool,
+    result: Arc<Mutex<Option<Result<(), String>>>>,
+    started: std::time::Instant,
+}
+
+/// The explainer app's state: the document, the open file and the UI state.
+pub struct ShadelabApp {
+    doc: Diagram,
+    file: Option<PathBuf>,
+    file_text: String,
+    selection: Selection,
+    compare: bool,
+    status: String,
+    renderer: Option<Renderer>,
+    requested: Option<(Vec<Diagram>, f32)>,
+    drag: Option<Drag>,
+    layout: Vec<egui::Rect>,
+    screenshot: Option<Screenshot>,
+    remember: bool,
+}
+
+impl ShadelabApp {
+    /// An app showing `doc`, whose relative OBJ paths start from `file`'s folder (or the
+    /// working folder when `file` is `None`).
+    pub fn new(doc: Diagram, file: Option<PathBuf>) -> Self {
+        Self {
+            doc,
+            file_text: file
+                .as_ref()
+                .map_or(String::new(), |f| f.display().to_string()),
+            file,
+            selection: Selection::default(),
+            compare: false,
+            status: String::new(),
+            renderer: None,
+            requested: None,
+            drag: None,
+            layout: Vec::new(),
+            screenshot: None,
+            remember: false,
+        }
+    }
+
+    /// An app with the diagram file at `path` open.
+    pub fn open(path: &Path) -> Result<Self, String> {
+        let doc = read_diagram(path)?;
+        Ok(Self::new(doc, Some(path.to_owned())))
+    }
+
+    /// The document being edited.
+    pub fn document(&self) -> &Diagram {
+        &self.doc
+    }
+
+    /// The document, to change it as a control would.
+    pub fn document_mut(&mut self) -> &mut Diagram {
+        &mut self.doc
+    }
+
+    /// The folder relative OBJ paths start from.
+    pub fn base_dir(&self) -> PathBuf {
+        self.file
+            .as_deref()
+            .and_then(Path::parent)
+            .map_or_else(|| PathBuf::from("."), Path::to_owned)
+    }
+
+    /// Whether compare mode (flat | Gouraud | Phong) is on.
+    pub fn compare(&self) -> bool {
+        self.compare
+    }
+
+    /// The message of the last file operation.
+    pub fn status(&self) -> &str {
+        &self.status
+    }
+
+    /// The last finished frame of the view, if any.
+    pub fn frame(&self) -> Option<&render::Frame> {
+        self.renderer.as_ref().and_then(Renderer::frame)
+    }
+
+    /// True while the view's newest request is still being drawn.
+    pub fn rendering(&self) -> bool {
+        self.renderer.as_ref().is_some_and(Renderer::pending)
+    }
+
+    /// Blocks until the view's newest request is drawn; the next frame shows it (tests).
+    pub fn wait_for_render(&mut self) {
+        if let Some(renderer) = &mut self.renderer {
+            renderer.wait();
+        }
+    }
+
+    /// Screen rectangles (points) of the view's panels as last drawn.
+    pub fn view_rects(&self) -> &[egui::Rect] {
+        &self.layout
+    }
+
+    /// Opens the diagram file at `path`, replacing the document.
+    pub fn open_file(&mut self, path: &Path) {
+        match read_diagram(path) {
+            Ok(doc) => {
+                self.doc = doc;
+                self.file = Some(path.to_owned());
+                self.file_text = path.display().to_string();
+                self.selection = Selection::default();
+                self.status = format!("opened {}", path.display());
+            }
+            Err(e) => self.status = e,
+        }
+    }
+
+    /// Saves the document as a diagram file.
+    pub fn save_to(&mut self, path: &Path) -> Result<(), String> {
+        let result = std::fs::write(path, diagram::to_toml(&self.doc))
+            .map_err(|e| format!("cannot write {}: {e}", path.display()));
+        self.status = match &result {
+            Ok(()) => format!("saved {}", path.display()),
+            Err(e) => e.clone(),
+        };
+        result
+    }
+
+    /// The PNG `shadelab render` writes for the document: resolve, lower, draw at scale 1.
+    pub fn export_png(&self) -> Result<Vec<u8>, String> {
+        let figure = diagram::resolve(&self.doc, &self.base_dir(), &diagram::Disk)
+            .map_err(|e| render::describe(&e))?;
+        crate::backend::png::encode(&figure.display_list(), 1.0)
+            .ok_or_else(|| "the figure is too large to draw".to_owned())
+    }
+
+    /// Writes [`Self::export_png`] to `path`.
+    pub fn export_png_to(&mut self, path: &Path) -> Result<(), String> {
+        let result = self.export_png().and_then(|bytes| {
+            std::fs::write(path, bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))
+        });
+        self.status = match &result {
+            Ok(()) => format!("exported {}", path.display()),
+            Err(e) => e.clone(),
+        };
+        result
+    }
+
+    fn target_path(&self, extension: &str) -> PathBuf {
+        let text = self.file_text.trim();
+        let base = if text.is_empty() {
+            PathBuf::from("shadelab.toml")
+        } else {
+            PathBuf::from(text)
+        };
+        base.with_extension(extension)
+    }
+
+    /// Draws the whole app into `ui` and handles its input (the body of `eframe::App::ui`,
+    /// callable from tests).
+    pub fn show(&mut self, ui: &mut egui::Ui) {
+        let ctx = ui.ctx().clone();
+        if self.renderer.is_none() {
+            self.renderer = Some(Renderer::new(&ctx));
+        }
+        self.dropped_files(&ctx);
+        self.shortcuts(&ctx);
+        egui::Panel::top("toolbar").show(ui, |ui| self.toolbar(ui));
+        egui::Panel::left("controls")
+            .default_size(320.0)
+            .resizable(true)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    controls::controls(ui, &mut self.doc, &mut self.selection);
+                });
+            });
+        egui::Panel::right("explanation")
+            .default_size(400.0)
+            .resizable(true)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| self.explanation(ui));
+            });
+        egui::CentralPanel::default().show(ui, |ui| self.view(ui));
+        if self.rendering() {
+            ctx.request_repaint();
+        }
+        self.screenshot_step(&ctx);
+    }
+
+    fn toolbar(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            ui.label("File");
+            ui.add(egui::TextEdit::singleline(&mut self.file_text).desired_width(260.0))
+                .on_hover_text("The diagram file to open or save; exports go next to it.");
+            if ui
+                .button("Open")
+                .on_hover_text("Open the diagram file named on the left (or drop one on the window).")
+                .clicked()
+            {
+                let path = PathBuf::from(self.file_text.trim());
+                self.open_file(&path);
+            }
+            if ui
+                .button("Save")
+                .on_hover_text("Save the figure as a diagram file that `shadelab render` draws identically (Ctrl+S).")
+                .clicked()
+            {
+                self.save_action();
+            }
+            if ui
+                .button("Export PNG")
+                .on_hover_text("Write the figure as PNG next to the diagram file, exactly as `shadelab render` would (Ctrl+E).")
+                .clicked()
+            {
+                self.export_action();
+            }
+            ui.separator();
+            ui.toggle_value(&mut self.compare, "Compare")
+                .on_hover_text("Show flat, Gouraud and Phong shading side by side with the same settings (key C).");
+            ui.separator();
+            ui.label(&self.status);
+        });
+    }
+
+    fn save_action(&mut self) {
+        let path = self.target_path("toml");
+        if self.save_to(&path).is_ok() {
+            self.file_text = path.display().to_string();
+            self.file = Some(path);
+        }
+    }
+
+    fn export_action(&mut self) {
+        let path = self.target_path("png");
+        let _ = self.export_png_to(&path);
+    }
+
+    fn dropped_files(&mut self, ctx: &egui::Context) {
+        let dropped = ctx.input(|i| i.raw.dropped_files.clone());
+        for file in dropped {
+            let path = file.path().to_owned();
+            if path.as_os_str().is_empty() {
+                continue;
+            }
+            if path
+                .extension()
+                .is_some_and(|e| e.eq_ignore_ascii_case("obj"))
+            {
+                let absolute = std::path::absolute(&path).unwrap_or(path);
+                if let Some(object) = self.doc.objects.get_mut(self.selection.object) {
+                    object.mesh = diagram::MeshSpec::Obj(absolute.display().to_string());
+                    self.status = format!("mesh {}", absolute.display());
+                }
+            } else {
+                self.open_file(&path);
+            }
+        }
+    }
+
+    fn shortcuts(&mut self, ctx: &egui::Context) {
+        let command = |key| KeyboardShortcut::new(Modifiers::COMMAND, key);
+        if ctx.input_mut(|i| i.consume_shortcut(&command(Key::S))) {
+            self.save_action();
+        }
+        if ctx.input_mut(|i| i.consume_shortcut(&command(Key::E))) {
+            self.export_action();
+        }
+        if ctx.egui_wants_keyboard_input() {
+            return;
+        }
+        let keys = [Key::F, Key::G, Key::P, Key::T, Key::W];
+        for (key, (mode, _, _)) in keys.into_iter().zip(SHADING_MODES) {
+            if ctx.input_mut(|i| i.consume_key(Modifiers::NONE, key))
+                && let Some(object) = self.doc.objects.get_mut(self.selection.object)
+            {
+                edit::set_shading(object, mode);
+            }
+        }
+        if ctx.input_mut(|i| i.consume_key(Modifiers::NONE, Key::B))
+            && let Some(object) = self.doc.objects.get_mut(self.selection.object)
+        {
+            object.reflection = match object.reflection {
+                ReflectionSpec::Phong => ReflectionSpec::BlinnPhong,
+                ReflectionSpec::BlinnPhong => ReflectionSpec::Phong,
+            };
+        }
+        if ctx.input_mut(|i| i.consume_key(Modifiers::NONE, Key::C)) {
+            self.compare = !self.compare;
+        }
+    }
+
+    fn explanation(&mut self, ui: &mut egui::Ui) {
+        let light = edit::probe_light(&self.doc);
+        let Some(frame) = self.frame() else {
+            ui.label("Rendering…");
+            return;
+        };
+        ui.label(format!("Last frame: {:.1} ms", frame.millis));
+        let Ok(panels) = &frame.panels else { return };
+        let names = if panels.len() == 3 {
+            vec!["Flat", "Gouraud", "Phong"]
+        } else {
+            vec![""]
+        };
+        egui::CollapsingHeader::new("Probe readout")
+            .default_open(true)
+            .show(ui, |ui| {
+                for (i, (panel, name)) in panels.iter().zip(&names).enumerate() {
+                    if !name.is_empty() {
+                        ui.heading(*name);
+                    }
+                    ui.push_id(i, |ui| match panel.probes.first() {
+                        Some(Some(readout)) => {
+                            explain::readout(ui, &panel.figure, readout, light);
+                        }
+                        Some(None) => {
+                            ui.label("The probe misses every object; click on the object.");
+                        }
+                        None => {
+                            ui.label("Click the object in the view to probe a point.");
+                        }
+                    });
+                }
+            });
+        let first = &panels[0];
+        let probed = first.probes.first().and_then(Option::as_ref);
+        egui::CollapsingHeader::new("Reflection lobe")
+            .default_open(true)
+            .show(ui, |ui| match probed {
+                Some(readout) => {
+                    let terms = light.and_then(|i| readout.explanation.lights.get(i));
+                    let material = first.figure.objects.get(readout.object).map(|o| o.material);
+                    match (terms, material) {
+                        (Some(t), Some(m)) if t.n_dot_l > 0.0 => {
+                            let incidence = t.n_dot_l.min(1.0).acos().to_degrees();
+                            explain::lobe(ui, &m, incidence);
+                        }
+                        _ => {
+                            ui.label("The probed light is behind the surface here: no lobe.");
+                        }
+                    }
+                }
+                None => {
+                    ui.label("Probe a point to see the lobe at its angle of incidence.");
+                }
+            });
+        egui::CollapsingHeader::new("Shader")
+            .default_open(false)
+            .show(ui, |ui| {
+                let object = self.selection.object;
+                if let Some((vertex, fragment)) = shader::glsl(&first.figure, object) {
+                    if ui
+                        .button("Copy GLSL")
+                        .on_hover_text("Copy the vertex and fragment shader to the clipboard.")
+                        .clicked()
+                    {
+                        ui.ctx().copy_text(format!("{vertex}\n{fragment}"));
+                    }
+                    ui.label("Vertex shader");
+                    ui.add(
+                        egui::Label::new(egui::RichText::new(vertex).monospace()).selectable(true),
+                    );
+                    ui.label("Fragment shader");
+                    ui.add(
+                        egui::Label::new(egui::RichText::new(fragment).monospace())
+                            .selectable(true),
+                    );
+                }
+            });
+    }
+
+    fn documents(&self) -> Vec<Diagram> {
+        if self.compare {
+            edit::compare_documents(&self.doc)
+        } else {
+            vec![self.doc.clone()]
+        }
+    }
+
+    fn screenshot_step(&mut self, ctx: &egui::Context) {
+        let rendering = self.rendering();
+        let has_frame = self.frame().is_some();
+        let Some(shot) = &mut self.screenshot else {
+            return;
+        };
+        ctx.request_repaint();
+        let finished = shot.result.lock().map(|r| r.is_some()).unwrap_or(true);
+        if finished {
+            ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+            return;
+        }
+        if shot.started.elapsed().as_secs() > 60 {
+            if let Ok(mut r) = shot.result.lock() {
+                *r = Some(Err("no frame was rendered within 60 s".to_owned()));
+            }
+            return;
+        }
+        if rendering || !has_frame {
+            return;
+        }
+        shot.ready_frames += 1;
+        if shot.ready_frames >= 3 && !shot.requested {
+            shot.requested = true;
+            let path = shot.path.clone();
+            let result = Arc::clone(&shot.result);
+            let waker = ctx.clone();
+            ctx.request_screenshot(move |image| {
+                let outcome = save_color_image(&image, &path);
+                if let Ok(mut r) = result.lock() {
+                    *r = Some(outcome);
+                }
+                waker.request_repaint();
+            });
+        }
+    }
+}
+
+/// Reads and parses a diagram file (resolution errors show in the view instead).
+fn read_diagram(path: &Path) -> Result<Diagram, String> {
+    let source = diagram::read(path).map_err(|e| e.to_string())?;
+    diagram::parse(&source, path).map_err(|e| e.to_string())
+}
+
+/// Writes an egui image (premultiplied RGBA) as PNG.
+fn save_color_image(image: &egui::ColorImage, path: &Path) -> Result<(), String> {
+    let [w, h] = image.size;
+    let data: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
+    let size = tiny_skia::IntSize::from_wh(w as u32, h as u32)
+        .ok_or_else(|| "the screenshot is empty".to_owned())?;
+    let pixmap = tiny_skia::Pixmap::from_vec(data, size)
+        .ok_or_else(|| "the screenshot has the wrong size".to_owned())?;
+    let png = pixmap.encode_png().map_err(|e| e.to_string())?;
+    std::fs::write(path, png).map_err(|e| format!("cannot write {}: {e}", path.display()))
+}
+
+impl eframe::App for ShadelabApp {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        self.show(ui);
+    }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        if !self.remember {
+            return;
+        }
+        storage.set_string(STORAGE_DIAGRAM, diagram::to_toml(&self.doc));
+        let file = self
+            .file
+            .as_ref()
+            .map_or(String::new(), |f| f.display().to_string());
+        storage.set_string(STORAGE_FILE, file);
+    }
+}
+
+/// Runs the app in a native window: with `file` open if given, else the remembered
+/// document, else [`edit::default_diagram`]. With `screenshot`, renders a few frames,
+/// saves a screenshot of the window there and exits (nothing is remembered then).
+#[cfg(not(target_arch = "wasm32"))]
+pub fn run(file: Option<PathBuf>, screenshot: Option<PathBuf>) -> Result<(), String> {
+    let first = match &file {
+        Some(path) => Some(ShadelabApp::open(path)?),
+        None => None,
+    };
+    let result = Arc::new(Mutex::new(None));
+    let shot = screenshot.map(|path| Screenshot {
+        path,
+        ready_frames: 0,
+        requested: false,
+        result: Arc::clone(&result),
+        started: std::time::Instant::now(),
+    });
+    let remember = shot.is_none();
+    let options = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_title("shadelab")
+            .with_inner_size([1560.0, 860.0])
+            .with_drag_and_drop(true),
+        persist_window: remember,
+        ..Default::default()
+    };
+    eframe::run_native(
+        "shadelab",
+        options,
+        Box::new(move |cc| {
+            cc.egui_ctx.set_theme(egui::Theme::Light);
+            let mut app = match first {
+                Some(app) => app,
+                None => {
+                    let remembered = cc
+                        .storage
+                        .filter(|_| remember)
+                        .and_then(|s| {
+                            let doc = s.get_string(STORAGE_DIAGRAM)?;
+                            let file = s.get_string(STORAGE_FILE).filter(|f| !f.is_empty());
+                            Some((doc, file))
+                        })
+                        .and_then(|(text, file)| {
+                            let path = PathBuf::from(file.clone().unwrap_or_default());
+                            let doc = diagram::parse(&text, &path).ok()?;
+                            Some(ShadelabApp::new(doc, file.map(PathBuf::from)))
+                        });
+                    remembered.unwrap_or_else(|| ShadelabApp::new(edit::default_diagram(), None))
+                }
+            };
+            app.remember = remember;
+            app.screenshot = shot;
+            Ok(Box::new(app))
+        }),
+    )
+    .map_err(|e| format!("cannot open the app window: {e}"))?;
+    match result.lock().map_err(|e| e.to_string())?.take() {
+        Some(outcome) => outcome,
+        None if remember => Ok(()),
+        None => Err("the window closed before the screenshot was taken".to_owned()),
+    }
+}

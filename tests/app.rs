@@ -1,0 +1,241 @@
+//! The explainer app under egui_kittest, headless: controls edit the document and the
+//! view re-renders; a click probes with the core's numbers; save → load round-trips and
+//! `shadelab render` of the saved file equals the app's export byte for byte; compare
+//! mode shows three panels.
+
+use std::path::Path;
+
+use egui::accesskit::Role;
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use shadelab::app::explain::num;
+use shadelab::app::{ShadelabApp, edit};
+use shadelab::diagram::{self, Disk, MaterialSpec, ShadingSpec};
+use shadelab::display::ShadingMode;
+use shadelab::lighting::{Illumination, to_rgb8};
+
+use eframe::egui;
+
+fn harness(app: ShadelabApp) -> Harness<'static, ShadelabApp> {
+    let mut h = Harness::builder()
+        .with_size([1560.0, 900.0])
+        .with_max_steps(20)
+        .build_ui_state(|ui, app: &mut ShadelabApp| app.show(ui), app);
+    settle(&mut h);
+    h
+}
+
+/// Lets the render worker finish the newest request and shows its frame.
+fn settle(h: &mut Harness<'_, ShadelabApp>) {
+    for _ in 0..3 {
+        h.step();
+        h.state_mut().wait_for_render();
+    }
+    h.run();
+    assert!(!h.state().rendering());
+}
+
+fn panels(app: &ShadelabApp) -> &[shadelab::app::render::Panel] {
+    match &app.frame().expect("a finished frame").panels {
+        Ok(panels) => panels,
+        Err(e) => panic!("the document does not render: {e}"),
+    }
+}
+
+fn click_at(h: &mut Harness<'_, ShadelabApp>, pos: egui::Pos2) {
+    h.hover_at(pos);
+    h.step();
+    for pressed in [true, false] {
+        h.event(egui::Event::PointerButton {
+            pos,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: egui::Modifiers::NONE,
+        });
+    }
+    h.step();
+}
+
+#[test]
+fn controls_change_the_document_and_the_view_rerenders() {
+    let mut h = harness(ShadelabApp::new(edit::default_diagram(), None));
+    let first = h.state().frame().unwrap().generation;
+
+    h.get_by_role_and_label(Role::Slider, "Shininess")
+        .set_value_accesskit(10.0);
+    settle(&mut h);
+    let MaterialSpec::Custom(m) = &h.state().document().objects[0].material else {
+        panic!("editing the shininess makes the material custom");
+    };
+    assert_eq!(m.shininess, 10.0);
+    assert_eq!(
+        m.diffuse[0], 0.75164_f32 as f64,
+        "the other coefficients keep the preset's"
+    );
+    let app = h.state();
+    assert!(
+        app.frame().unwrap().generation > first,
+        "the view re-rendered"
+    );
+    assert_eq!(panels(app)[0].figure.objects[0].material.shininess, 10.0);
+
+    h.get_by_label("Flat").click();
+    settle(&mut h);
+    assert_eq!(h.state().document().objects[0].shading, ShadingSpec::Flat);
+    assert_eq!(
+        panels(h.state())[0].figure.objects[0].shading,
+        ShadingMode::Flat
+    );
+
+    h.get_by_label("Toon").click();
+    settle(&mut h);
+    h.get_by_role_and_label(Role::Slider, "Toon levels")
+        .set_value_accesskit(5.0);
+    settle(&mut h);
+    let object = &h.state().document().objects[0];
+    assert_eq!(
+        (object.shading, object.levels),
+        (ShadingSpec::Toon, Some(5))
+    );
+    assert_eq!(
+        panels(h.state())[0].figure.objects[0].illumination,
+        Illumination::ToonBands { levels: 5 }
+    );
+
+    // Keyboard: G switches to Gouraud once no text field has focus.
+    h.key_press(egui::Key::G);
+    settle(&mut h);
+    assert_eq!(
+        h.state().document().objects[0].shading,
+        ShadingSpec::Gouraud
+    );
+}
+
+#[test]
+fn clicking_the_view_shows_the_cores_numbers_for_that_point() {
+    let mut h = harness(ShadelabApp::new(edit::default_diagram(), None));
+    let rect = h.state().view_rects()[0];
+    let size = panels(h.state())[0].figure.size;
+    assert_eq!(rect.width(), size.x, "the view is shown 1:1");
+    let pos = rect.min + egui::vec2(230.0, 260.0);
+    click_at(&mut h, pos);
+    settle(&mut h);
+
+    let app = h.state();
+    let at = app.document().probes[0].at;
+    assert_eq!(at, [230.0, 260.0]);
+    let figure = diagram::resolve(app.document(), Path::new("."), &Disk).unwrap();
+    let expected = figure
+        .probe_at(glam::vec2(230.0, 260.0))
+        .expect("the click hits the sphere");
+    let shown = panels(app)[0].probes[0].clone().expect("the probe hits");
+    assert_eq!(
+        shown, expected,
+        "Lowered::probes agrees with Figure::probe_at"
+    );
+
+    let t = &expected.explanation.lights[1];
+    h.get_by_label_contains(&format!("N·L = {}", num(t.n_dot_l)));
+    let m = figure.objects[0].material;
+    h.get_by_label(&format!(
+        "{}·{}·{} = {}",
+        num(m.diffuse.x),
+        num(1.0),
+        num(t.n_dot_l),
+        num(t.diffuse.x)
+    ));
+    let [r, g, b] = to_rgb8(expected.displayed);
+    h.get_by_label(&format!("pixel rgb8 = ({r}, {g}, {b})"));
+    let c = expected.explanation.color;
+    assert_eq!(
+        h.query_all_by_label(&format!("{} {} {}", num(c.x), num(c.y), num(c.z)))
+            .count(),
+        3,
+        "Σ, clamped colour and pixel agree for Phong shading below 1"
+    );
+}
+
+#[test]
+fn save_load_round_trip_and_the_cli_draws_the_export_byte_for_byte() {
+    let dir = std::env::temp_dir().join(format!("shadelab-app-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut h = harness(ShadelabApp::new(edit::default_diagram(), None));
+    h.get_by_label("Gouraud").click();
+    h.get_by_role_and_label(Role::Slider, "Shininess")
+        .set_value_accesskit(20.0);
+    settle(&mut h);
+    let saved = dir.join("figure.toml");
+    let exported = dir.join("export.png");
+    h.state_mut().save_to(&saved).unwrap();
+    h.state_mut().export_png_to(&exported).unwrap();
+
+    let reopened = ShadelabApp::open(&saved).unwrap();
+    assert_eq!(reopened.document(), h.state().document());
+
+    let out = dir.join("out");
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_shadelab"))
+        .arg("render")
+        .arg(&saved)
+        .arg("-o")
+        .arg(&out)
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let cli = std::fs::read(out.join("figure.png")).unwrap();
+    let app_png = std::fs::read(&exported).unwrap();
+    assert_eq!(
+        cli, app_png,
+        "shadelab render of the saved file = the app's export"
+    );
+
+    // The view shows the same pixels (drawn 1:1 at one pixel per point).
+    let decoded = tiny_skia::Pixmap::decode_png(&cli).unwrap();
+    let view = &panels(h.state())[0].image;
+    assert_eq!(
+        view.size,
+        [decoded.width() as usize, decoded.height() as usize]
+    );
+    let same = view
+        .pixels
+        .iter()
+        .zip(decoded.pixels())
+        .all(|(a, b)| a.to_array() == [b.red(), b.green(), b.blue(), b.alpha()]);
+    assert!(same, "the view's pixels equal the exported PNG's");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn compare_mode_shows_three_panels_with_the_probe_mirrored() {
+    let mut h = harness(ShadelabApp::new(edit::default_diagram(), None));
+    h.get_by_label("Compare").click();
+    settle(&mut h);
+    let app = h.state();
+    assert!(app.compare());
+    let panels = panels(app);
+    assert_eq!(panels.len(), 3);
+    assert_eq!(app.view_rects().len(), 3);
+    let modes: Vec<ShadingMode> = panels.iter().map(|p| p.figure.objects[0].shading).collect();
+    assert_eq!(
+        modes,
+        [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong]
+    );
+    let screens: Vec<_> = panels
+        .iter()
+        .map(|p| {
+            p.probes[0]
+                .as_ref()
+                .expect("the probe hits in every panel")
+                .screen
+        })
+        .collect();
+    assert!(
+        screens.iter().all(|s| (*s - screens[0]).length() < 1.0),
+        "{screens:?}"
+    );
+    for name in ["Flat", "Gouraud", "Phong"] {
+        assert!(
+            h.query_all_by_label(name).count() >= 2,
+            "{name}: button and heading"
+        );
+    }
+}
