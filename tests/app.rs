@@ -117,16 +117,16 @@ fn clicking_the_view_shows_the_cores_numbers_for_that_point() {
     let rect = h.state().view_rects()[0];
     let size = panels(h.state())[0].figure.size;
     assert_eq!(rect.width(), size.x, "the view is shown 1:1");
-    let pos = rect.min + egui::vec2(230.0, 260.0);
+    let pos = rect.min + egui::vec2(280.0, 200.0);
     click_at(&mut h, pos);
     settle(&mut h);
 
     let app = h.state();
     let at = app.document().probes[0].at;
-    assert_eq!(at, [230.0, 260.0]);
+    assert_eq!(at, [280.0, 200.0]);
     let figure = diagram::resolve(app.document(), Path::new("."), &Disk).unwrap();
     let expected = figure
-        .probe_at(glam::vec2(230.0, 260.0))
+        .probe_at(glam::vec2(280.0, 200.0))
         .expect("the click hits the sphere");
     let shown = panels(app)[0].probes[0].clone().expect("the probe hits");
     assert_eq!(
@@ -238,4 +238,56 @@ fn compare_mode_shows_three_panels_with_the_probe_mirrored() {
             "{name}: button and heading"
         );
     }
+}
+
+#[test]
+fn dragging_moves_the_light_handle_and_orbits_the_camera() {
+    let mut h = harness(ShadelabApp::new(edit::default_diagram(), None));
+    let rect = h.state().view_rects()[0];
+    let figure = panels(h.state())[0].figure.clone();
+    let light = glam::DVec3::from(h.state().document().lights[1].position.unwrap()).as_vec3();
+    let handle = figure.world_to_screen(light).expect("the light is in view");
+    let from = rect.min + egui::vec2(handle.x, handle.y);
+    let to = from + egui::vec2(-60.0, 40.0);
+    h.hover_at(from);
+    h.step();
+    h.drag_at(from);
+    h.step();
+    h.hover_at(from + egui::vec2(-30.0, 20.0));
+    h.step();
+    h.hover_at(to);
+    h.step();
+    h.drop_at(to);
+    settle(&mut h);
+    let moved = glam::DVec3::from(h.state().document().lights[1].position.unwrap()).as_vec3();
+    assert_ne!(moved, light);
+    let landed = figure.world_to_screen(moved).unwrap();
+    let wanted = to - rect.min;
+    assert!(
+        (landed - glam::vec2(wanted.x, wanted.y)).length() < 0.5,
+        "the handle follows the pointer: {landed} vs {wanted:?}"
+    );
+    assert_eq!(h.state().document().camera.eye, [0.0, 0.0, 6.0], "no orbit");
+
+    let start = rect.min + egui::vec2(40.0, 40.0);
+    h.hover_at(start);
+    h.step();
+    h.drag_at(start);
+    h.step();
+    h.hover_at(start + egui::vec2(50.0, 0.0));
+    h.step();
+    h.drop_at(start + egui::vec2(50.0, 0.0));
+    settle(&mut h);
+    let eye = glam::DVec3::from(h.state().document().camera.eye);
+    assert!(
+        eye.x < -0.1,
+        "dragging right turns the eye around the target: {eye}"
+    );
+    assert!((eye.length() - 6.0).abs() < 1e-9);
+    let drawn = panels(h.state())[0].figure.camera.eye;
+    assert_eq!(
+        drawn,
+        eye.as_vec3(),
+        "the view re-rendered from the new eye"
+    );
 }

@@ -13,12 +13,13 @@ use crate::diagram::{
 use crate::lighting::{Material, PRESETS};
 
 /// The scene the app opens with when there is no file and nothing remembered: a gold
-/// sphere under an ambient and a point light, with a probe on the highlight's side.
+/// sphere under an ambient and a point light whose handle is in view, with a probe on
+/// the highlight's side.
 pub fn default_diagram() -> Diagram {
     let mut ambient = LightSpec::new(LightType::Ambient);
     ambient.intensity = Some([0.3, 0.3, 0.3]);
     let mut point = LightSpec::new(LightType::Point);
-    point.position = Some([3.0, 3.0, 5.0]);
+    point.position = Some([1.5, 1.1, 2.0]);
     let mut sphere = ObjectSpec::new(MeshSpec::Sphere {
         stacks: 32,
         slices: 64,
@@ -26,15 +27,19 @@ pub fn default_diagram() -> Diagram {
     sphere.material = MaterialSpec::Preset("gold".to_owned());
     Diagram {
         canvas: crate::diagram::Canvas {
-            width: 560.0,
+            width: 600.0,
             height: 440.0,
             background: "#ffffff".to_owned(),
         },
-        camera: CameraSpec::default(),
+        camera: CameraSpec {
+            eye: [0.0, 0.0, 6.0],
+            fov_y: 40.0,
+            ..CameraSpec::default()
+        },
         lights: vec![ambient, point],
         objects: vec![sphere],
         probes: vec![ProbeSpec {
-            at: [310.0, 190.0],
+            at: [330.0, 190.0],
             vectors: None,
             light: None,
             length: None,

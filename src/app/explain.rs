@@ -1,18 +1,15 @@
 //! The explanation panels: the probe's equation with the core's numbers, and the polar
 //! plot of the reflection lobe at the probe's angle of incidence.
 //!
-//! Every number shown is a field of a [`ProbeReadout`] (from `Lowered::probes`) or of
-//! [`light_terms`]; nothing here evaluates the lighting model itself.
+//! Every number shown is a field of a [`ProbeReadout`] (from `Lowered::probes`); the lobe
+//! is [`crate::explain::reflection_lobes`]. Nothing here evaluates the lighting model.
 
-use eframe::egui::{self, Color32, Pos2, Sense, Stroke, Vec2, pos2, vec2};
+use eframe::egui::{self, Color32, Sense, Stroke, Vec2, vec2};
 use glam::Vec3;
 
 use crate::Figure;
-use crate::figure::Vector;
-use crate::lighting::{
-    Illumination, Light, LightKind, LightTerms, Material, Reflection, SurfacePoint, light_terms,
-    to_rgb8,
-};
+use crate::explain::{LobeParams, LobeSeries, reflection_lobes};
+use crate::lighting::{Illumination, Light, LightKind, LightTerms, Material, Reflection, to_rgb8};
 use crate::shading::ProbeReadout;
 
 /// An egui colour from a display colour.
@@ -228,96 +225,56 @@ fn light_block(
         });
 }
 
-/// The lobe panel: specular reflection intensity `ks·(R·V)^n` (Phong) and `ks·(N·H)^n`
-/// (Blinn-Phong) for every viewing direction in the plane of N and L, at the probe's angle
-/// of incidence, computed with [`light_terms`] for the probed material.
-pub fn lobe(ui: &mut egui::Ui, material: &Material, incidence_deg: f32) {
-    let size = vec2(ui.available_width().min(340.0), 190.0);
-    let (rect, response) = ui.allocate_exact_size(size, Sense::hover());
-    response
-        .widget_info(|| egui::WidgetInfo::labeled(egui::Role::Image, true, "Reflection lobe plot"));
-    let painter = ui.painter_at(rect);
-    painter.rect_filled(rect, 4.0, Color32::from_gray(250));
-    let origin = pos2(rect.center().x, rect.bottom() - 14.0);
-    let radius = (rect.height() - 30.0).min(rect.width() * 0.5 - 10.0);
-    painter.line_segment(
-        [
-            pos2(rect.left() + 6.0, origin.y),
-            pos2(rect.right() - 6.0, origin.y),
-        ],
-        Stroke::new(1.0, Color32::DARK_GRAY),
-    );
-    let theta = incidence_deg.to_radians();
-    let to_light = Vec3::new(-theta.sin(), theta.cos(), 0.0);
-    let white = Material {
-        ambient: Vec3::ZERO,
-        diffuse: Vec3::ZERO,
-        specular: Vec3::ONE,
-        shininess: material.shininess,
-    };
-    let light = Light::directional(-to_light).with_colors(Vec3::ZERO, Vec3::ONE, Vec3::ONE);
-    let screen = |dir: Vec3, r: f32| origin + Vec2::new(dir.x, -dir.y) * (r * radius);
-    let curves = [
-        (Reflection::Phong, Color32::from_gray(0x22), "Phong (R·V)^n"),
-        (
-            Reflection::BlinnPhong,
-            color32(Vector::H.color()),
-            "Blinn-Phong (N·H)^n",
-        ),
-    ];
-    for (reflection, color, _) in curves {
-        let points: Vec<Pos2> = (0..=180)
-            .map(|step| {
-                let phi = (step as f32 - 90.0).to_radians();
-                let view = Vec3::new(phi.sin(), phi.cos(), 0.0);
-                let point = SurfacePoint {
-                    position: Vec3::ZERO,
-                    normal: Vec3::Y,
-                    to_viewer: view,
-                };
-                let terms = light_terms(&light, &white, Illumination::Phong(reflection), &point);
-                screen(view, terms.specular.x)
-            })
-            .collect();
-        painter.add(egui::Shape::line(points, Stroke::new(2.0, color)));
+/// The lobe panel's picture, redrawn only when what it shows changes.
+#[derive(Default)]
+pub struct LobeView {
+    key: Option<(f32, f32, u32)>,
+    texture: Option<egui::TextureHandle>,
+}
+
+/// Canvas size of the lobe plot (the lecture figure's proportions).
+const LOBE_CANVAS: Vec2 = vec2(600.0, 420.0);
+
+/// The lobe panel: [`crate::explain::reflection_lobes`] for the probed material's exponent
+/// (Phong solid, Blinn-Phong dashed, and the diffuse half-disc) at the probe's angle of
+/// incidence, drawn by [`crate::backend::png`] like every figure.
+pub fn lobe(ui: &mut egui::Ui, view: &mut LobeView, material: &Material, incidence_deg: f32) {
+    let width = ui.available_width().clamp(200.0, 420.0);
+    let ppp = ui.ctx().pixels_per_point();
+    let scale = width / LOBE_CANVAS.x * ppp;
+    let key = (incidence_deg, material.shininess, (scale * 1000.0) as u32);
+    if view.key != Some(key) {
+        let params = LobeParams {
+            incidence_deg,
+            series: vec![
+                LobeSeries::phong(material.shininess),
+                LobeSeries::blinn_phong(material.shininess),
+            ],
+            diffuse: true,
+            background: Some(crate::display::Color::WHITE),
+        };
+        let list = reflection_lobes(&params, glam::Vec2::new(LOBE_CANVAS.x, LOBE_CANVAS.y));
+        if let Some(pixmap) = crate::backend::png::render(&list, scale) {
+            let size = [pixmap.width() as usize, pixmap.height() as usize];
+            let image = egui::ColorImage::from_rgba_premultiplied(size, pixmap.data());
+            match &mut view.texture {
+                Some(texture) => texture.set(image, egui::TextureOptions::NEAREST),
+                None => {
+                    view.texture = Some(ui.ctx().load_texture(
+                        "shadelab-lobe",
+                        image,
+                        egui::TextureOptions::NEAREST,
+                    ));
+                }
+            }
+            view.key = Some(key);
+        }
     }
-    let arrow = |dir: Vec3, vector: Vector| {
-        let tip = screen(dir, 1.0);
-        painter.arrow(
-            origin,
-            tip - origin,
-            Stroke::new(1.5, color32(vector.color())),
-        );
-        painter.text(
-            tip,
-            egui::Align2::CENTER_BOTTOM,
-            vector.letter(),
-            egui::FontId::proportional(13.0),
-            color32(vector.color()),
-        );
-    };
-    arrow(Vec3::Y, Vector::N);
-    arrow(to_light, Vector::L);
-    arrow(Vec3::new(-to_light.x, to_light.y, 0.0), Vector::R);
-    let mut y = rect.top() + 6.0;
-    for (_, color, name) in curves {
-        painter.text(
-            pos2(rect.left() + 8.0, y),
-            egui::Align2::LEFT_TOP,
-            name,
-            egui::FontId::proportional(12.0),
-            color,
-        );
-        y += 15.0;
-    }
-    painter.text(
-        pos2(rect.right() - 8.0, rect.top() + 6.0),
-        egui::Align2::RIGHT_TOP,
-        format!(
-            "incidence {incidence_deg:.1}°, n = {:.1}",
+    if let Some(texture) = &view.texture {
+        let size = texture.size_vec2() / ppp;
+        ui.add(egui::Image::new((texture.id(), size)).alt_text(format!(
+            "Reflection lobes at incidence {incidence_deg:.1}° for n = {:.1}",
             material.shininess
-        ),
-        egui::FontId::proportional(12.0),
-        Color32::DARK_GRAY,
-    );
+        )));
+    }
 }

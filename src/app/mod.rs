@@ -60,6 +60,7 @@ pub struct ShadelabApp {
     layout: Vec<egui::Rect>,
     screenshot: Option<Screenshot>,
     remember: bool,
+    lobe: explain::LobeView,
 }
 
 impl ShadelabApp {
@@ -81,6 +82,7 @@ impl ShadelabApp {
             layout: Vec::new(),
             screenshot: None,
             remember: false,
+            lobe: explain::LobeView::default(),
         }
     }
 
@@ -330,7 +332,8 @@ impl ShadelabApp {
 
     fn explanation(&mut self, ui: &mut egui::Ui) {
         let light = edit::probe_light(&self.doc);
-        let Some(frame) = self.frame() else {
+        let lobe = &mut self.lobe;
+        let Some(frame) = self.renderer.as_ref().and_then(Renderer::frame) else {
             ui.label("Rendering…");
             return;
         };
@@ -372,7 +375,7 @@ impl ShadelabApp {
                     match (terms, material) {
                         (Some(t), Some(m)) if t.n_dot_l > 0.0 => {
                             let incidence = t.n_dot_l.min(1.0).acos().to_degrees();
-                            explain::lobe(ui, &m, incidence);
+                            explain::lobe(ui, lobe, &m, incidence);
                         }
                         _ => {
                             ui.label("The probed light is behind the surface here: no lobe.");

@@ -95,6 +95,12 @@ pub fn describe(error: &ResolveError) -> String {
                 }
                 path.push_str(name);
             }
+            Key::Text(name) => {
+                if !path.is_empty() {
+                    path.push('.');
+                }
+                path.push_str(name);
+            }
             Key::Index(i) => path.push_str(&format!("[{i}]")),
         }
     }

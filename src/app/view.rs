@@ -140,7 +140,9 @@ impl ShadelabApp {
         self.layout = rects;
 
         if response.drag_started()
-            && let Some(pos) = response.interact_pointer_pos()
+            && let Some(pos) = ui
+                .input(|i| i.pointer.press_origin())
+                .or(response.interact_pointer_pos())
         {
             let near = handles
                 .iter()
