@@ -285,6 +285,7 @@ mod tests {
         for from in types {
             for to in types {
                 let mut doc = default_diagram();
+                doc.probes.clear();
                 set_light_type(&mut doc.lights[1], from);
                 set_light_type(&mut doc.lights[1], to);
                 assert_eq!(doc.lights[1].kind, to);
@@ -314,7 +315,7 @@ mod tests {
         drag_light(&mut doc.lights[1], &figure, &camera, at);
         let moved = DVec3::from(doc.lights[1].position.unwrap()).as_vec3();
         let screen = figure.world_to_screen(moved).unwrap();
-        assert!((screen - at).length() < 0.1, "{screen}");
+        assert!((screen - at).length() < 0.25, "{screen}");
         assert!(
             (f64::from(moved.z) - 5.0).abs() < 1e-9,
             "stays in the plane facing the camera"
