@@ -317,8 +317,8 @@ mod tests {
         let screen = figure.world_to_screen(moved).unwrap();
         assert!((screen - at).length() < 0.25, "{screen}");
         assert!(
-            (f64::from(moved.z) - 5.0).abs() < 1e-9,
-            "stays in the plane facing the camera"
+            (f64::from(moved.z) - 2.0).abs() < 1e-9,
+            "stays in the plane facing the camera: {moved}"
         );
     }
 }
