@@ -337,7 +337,9 @@ impl ShadelabApp {
             ui.label("Rendering…");
             return;
         };
-        ui.label(format!("Last frame: {:.1} ms", frame.millis));
+        if let Some(millis) = frame.millis {
+            ui.label(format!("Last frame: {millis:.1} ms"));
+        }
         let Ok(panels) = &frame.panels else { return };
         let names = if panels.len() == 3 {
             vec!["Flat", "Gouraud", "Phong"]

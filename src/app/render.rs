@@ -6,7 +6,6 @@
 //! frame meanwhile. On wasm32 there are no threads and requests render synchronously.
 
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 use eframe::egui;
 
@@ -50,13 +49,14 @@ pub struct Frame {
     pub scale: f32,
     /// The panels, or why the document cannot be drawn.
     pub panels: Result<Vec<Panel>, String>,
-    /// Time spent resolving, lowering and rasterizing, in milliseconds.
-    pub millis: f32,
+    /// Time spent resolving, lowering and rasterizing, in milliseconds (`None` where
+    /// the platform has no clock: wasm32).
+    pub millis: Option<f32>,
 }
 
 /// Renders a request with the CLI's pipeline (see the module docs).
 pub fn render(request: &Request) -> Frame {
-    let start = Instant::now();
+    let elapsed = stopwatch();
     let panels = request
         .documents
         .iter()
@@ -66,8 +66,21 @@ pub fn render(request: &Request) -> Frame {
         generation: request.generation,
         scale: request.scale,
         panels,
-        millis: start.elapsed().as_secs_f32() * 1000.0,
+        millis: elapsed(),
     }
+}
+
+/// Starts timing; the closure returns the milliseconds since.
+#[cfg(not(target_arch = "wasm32"))]
+fn stopwatch() -> impl Fn() -> Option<f32> {
+    let start = std::time::Instant::now();
+    move || Some(start.elapsed().as_secs_f32() * 1000.0)
+}
+
+/// `std::time::Instant` panics on wasm32-unknown-unknown: no timing there.
+#[cfg(target_arch = "wasm32")]
+fn stopwatch() -> impl Fn() -> Option<f32> {
+    || None
 }
 
 fn render_panel(doc: &Diagram, base_dir: &Path, scale: f32) -> Result<Panel, String> {

@@ -71,7 +71,7 @@ pub fn glsl(figure: &Figure, object: usize) -> Option<(String, String)> {
         let _ = writeln!(values, "// This shader lights with light {} only.", i + 1);
     }
     if let Illumination::ToonBands { levels } = obj.illumination {
-        let _ = writeln!(values, "//   levels = {levels:.1}");
+        let _ = writeln!(values, "//   levels = {levels}.0");
     }
     if let Illumination::ToonTwoTone {
         threshold,
@@ -260,4 +260,46 @@ void main() {
 }
 "#
     .to_owned()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::glsl;
+    use crate::app::edit::{default_diagram, set_shading};
+    use crate::diagram::{Disk, ReflectionSpec, ShadingSpec, resolve};
+
+    fn shaders(shading: ShadingSpec, reflection: ReflectionSpec) -> (String, String) {
+        let mut doc = default_diagram();
+        set_shading(&mut doc.objects[0], shading);
+        doc.objects[0].reflection = reflection;
+        let figure = resolve(&doc, std::path::Path::new("."), &Disk).unwrap();
+        glsl(&figure, 0).unwrap()
+    }
+
+    #[test]
+    fn phong_shading_lights_per_fragment_with_the_current_values() {
+        let (vertex, fragment) = shaders(ShadingSpec::Phong, ReflectionSpec::Phong);
+        assert!(vertex.contains("out vec3 Position, N;"));
+        assert!(fragment.contains("//   Ka = vec4(0.2473, 0.1995, 0.0745, 1.0)"));
+        assert!(fragment.contains("//   alfa = 51.2000"));
+        assert!(fragment.contains("//   light 2: Lp = vec4(1.5000, 1.1000, -4.0000, 1.0)"));
+        assert!(fragment.contains("vec3  R       = reflect(-L, N);"));
+        assert!(fragment.contains("fragmentColor = phong(n, L, V);"));
+    }
+
+    #[test]
+    fn each_mode_gets_its_own_pair() {
+        let (_, blinn) = shaders(ShadingSpec::Phong, ReflectionSpec::BlinnPhong);
+        assert!(blinn.contains("vec3  H       = normalize(L + V);"));
+        let (vertex, fragment) = shaders(ShadingSpec::Gouraud, ReflectionSpec::Phong);
+        assert!(vertex.contains("myColor = phong(N, L, V);"));
+        assert!(fragment.contains("fragmentColor = myColor;"));
+        let (_, flat) = shaders(ShadingSpec::Flat, ReflectionSpec::Phong);
+        assert!(flat.contains("cross(dFdx(Position), dFdy(Position))"));
+        let (_, toon) = shaders(ShadingSpec::Toon, ReflectionSpec::Phong);
+        assert!(toon.contains("ceil(max(0.0, dot(n, L)) * levels) / levels"));
+        assert!(toon.contains("//   levels = 3.0"));
+        let (_, two_tone) = shaders(ShadingSpec::TwoTone, ReflectionSpec::Phong);
+        assert!(two_tone.contains("dot(n, L) > threshold ? litColor : unlitColor"));
+    }
 }

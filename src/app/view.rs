@@ -96,11 +96,7 @@ impl ShadelabApp {
                 if !rect.contains(at) {
                     continue;
                 }
-                let colour = panel
-                    .figure
-                    .lights
-                    .get(i)
-                    .map_or(Color32::WHITE, |l| explain::swatch_color(l.diffuse));
+                let colour = explain::color32(crate::figure::Vector::L.color());
                 let active = self.drag == Some(Drag::Light(i));
                 painter.circle(
                     at,
