@@ -1,7 +1,7 @@
 //! A real window: `shadelab app --screenshot FILE` under Xvfb opens the app, renders a few
 //! frames, saves a screenshot and exits; the screenshot must contain the default scene's
-//! figure exactly as `backend::png` draws it (up to egui's ±1 dithering), not a blank
-//! window. Needs `Xvfb` and Mesa's GL; without Xvfb the test says so and passes, except
+//! figure exactly as `backend::png` draws it (up to egui's ±1 dithering; the light handle
+//! drawn over it is left out), not a blank window. Needs `Xvfb` and Mesa's GL; without Xvfb the test says so and passes, except
 //! under CI (env `CI` set), where it fails.
 
 use std::path::{Path, PathBuf};
@@ -38,7 +38,14 @@ fn start_xvfb(xvfb: &Path) -> (Reaped, String) {
         }
         let mut child = Reaped(
             Command::new(xvfb)
-                .args([&format!(":{number}"), "-screen", "0", "1600x900x24", "-nolisten", "tcp"])
+                .args([
+                    &format!(":{number}"),
+                    "-screen",
+                    "0",
+                    "1600x900x24",
+                    "-nolisten",
+                    "tcp",
+                ])
                 .stdout(Stdio::null())
                 .stderr(Stdio::null())
                 .spawn()
@@ -108,13 +115,23 @@ fn the_app_window_shows_the_scene() {
         use std::io::Read;
         let _ = pipe.read_to_string(&mut stderr);
     }
-    assert!(status.success(), "shadelab app --screenshot failed: {stderr}");
+    assert!(
+        status.success(),
+        "shadelab app --screenshot failed: {stderr}"
+    );
 
     let png = std::fs::read(&shot).unwrap();
     let screen = tiny_skia::Pixmap::decode_png(&png).unwrap();
     let figure = resolve(&default_diagram(), Path::new("."), &Disk).unwrap();
     let expected = shadelab::backend::png::render(&figure.display_list(), 1.0).unwrap();
-    let found = locate(&screen, &expected);
+    // The light's handle and its name are drawn over the figure; leave that box out.
+    let light = glam::DVec3::from(default_diagram().lights[1].position.unwrap()).as_vec3();
+    let handle = figure.world_to_screen(light).expect("the light is in view");
+    let overlay = |x: u32, y: u32| {
+        let (dx, dy) = (x as f32 - handle.x, y as f32 - handle.y);
+        (-32.0..=32.0).contains(&dx) && (-12.0..=32.0).contains(&dy)
+    };
+    let found = locate(&screen, &expected, overlay);
     let (x, y) = found.unwrap_or_else(|| {
         panic!(
             "the {}×{} screenshot does not contain the {}×{} figure (saved at {})",
@@ -125,7 +142,11 @@ fn the_app_window_shows_the_scene() {
             shot.display()
         )
     });
-    eprintln!("figure found at ({x}, {y}) in the {}×{} window", screen.width(), screen.height());
+    eprintln!(
+        "figure found at ({x}, {y}) in the {}×{} window",
+        screen.width(),
+        screen.height()
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -138,9 +159,14 @@ fn close(a: [u8; 3], b: [u8; 3]) -> bool {
     a.iter().zip(b).all(|(&a, b)| a.abs_diff(b) <= 2)
 }
 
-/// Where `figure` appears in `screen` with every pixel within ±2 per channel (egui
-/// dithers its output by up to one level), searching from a distinctive pixel.
-fn locate(screen: &tiny_skia::Pixmap, figure: &tiny_skia::Pixmap) -> Option<(u32, u32)> {
+/// Where `figure` appears in `screen` with every pixel outside `skip` within ±2 per
+/// channel (egui dithers its output by up to one level), searching from a distinctive
+/// pixel.
+fn locate(
+    screen: &tiny_skia::Pixmap,
+    figure: &tiny_skia::Pixmap,
+    skip: impl Fn(u32, u32) -> bool,
+) -> Option<(u32, u32)> {
     let (fw, fh) = (figure.width(), figure.height());
     let (cx, cy) = (fw / 2, fh / 2);
     let key = rgb(figure, cx, cy);
@@ -150,9 +176,9 @@ fn locate(screen: &tiny_skia::Pixmap, figure: &tiny_skia::Pixmap) -> Option<(u32
                 continue;
             }
             let (ox, oy) = (sx - cx, sy - cy);
-            let matches = (0..fh)
-                .step_by(1)
-                .all(|y| (0..fw).all(|x| close(rgb(screen, ox + x, oy + y), rgb(figure, x, y))));
+            let matches = (0..fh).all(|y| {
+                (0..fw).all(|x| skip(x, y) || close(rgb(screen, ox + x, oy + y), rgb(figure, x, y)))
+            });
             if matches {
                 return Some((ox, oy));
             }

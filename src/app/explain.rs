@@ -132,6 +132,56 @@ pub fn readout(ui: &mut egui::Ui, figure: &Figure, readout: &ProbeReadout, light
     }
 }
 
+/// Compare mode's summary: for the flat, Gouraud and Phong panels, the colour the pixel
+/// at the probe shows and the model's colour at that point, side by side.
+pub fn compare_readouts(ui: &mut egui::Ui, panels: &[super::render::Panel]) {
+    egui::Grid::new("compare-readouts")
+        .num_columns(4)
+        .striped(true)
+        .show(ui, |ui| {
+            ui.label("");
+            ui.label("pixel shows");
+            ui.label("model at the point");
+            ui.label("N·L");
+            ui.end_row();
+            for (panel, name) in panels.iter().zip(["Flat", "Gouraud", "Phong"]) {
+                ui.strong(name);
+                match panel.probes.first().and_then(Option::as_ref) {
+                    Some(r) => {
+                        let [red, green, blue] = to_rgb8(r.displayed);
+                        ui.horizontal(|ui| {
+                            swatch(ui, r.displayed, "the pixel's colour");
+                            ui.label(format!("({red}, {green}, {blue})"));
+                        });
+                        let [red, green, blue] = to_rgb8(r.explanation.color);
+                        ui.horizontal(|ui| {
+                            swatch(ui, r.explanation.color, "the model evaluated for this mode");
+                            ui.label(format!("({red}, {green}, {blue})"));
+                        });
+                        let lit = r
+                            .explanation
+                            .lights
+                            .iter()
+                            .find(|t| t.to_light != Vec3::ZERO)
+                            .map_or(String::new(), |t| num(t.n_dot_l));
+                        ui.label(lit);
+                    }
+                    None => {
+                        ui.label("missed");
+                        ui.label("");
+                        ui.label("");
+                    }
+                }
+                ui.end_row();
+            }
+        });
+    ui.label(
+        "Flat evaluates the model at the face centre; Gouraud interpolates vertex colours; \
+         Phong evaluates at this pixel. The equation below is the Phong panel's.",
+    );
+    ui.separator();
+}
+
 fn light_block(
     ui: &mut egui::Ui,
     i: usize,

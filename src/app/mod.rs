@@ -209,6 +209,7 @@ impl ShadelabApp {
         egui::Panel::top("toolbar").show(ui, |ui| self.toolbar(ui));
         egui::Panel::left("controls")
             .default_size(320.0)
+            .size_range(240.0..=480.0)
             .resizable(true)
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| {
@@ -217,6 +218,7 @@ impl ShadelabApp {
             });
         egui::Panel::right("explanation")
             .default_size(400.0)
+            .size_range(280.0..=640.0)
             .resizable(true)
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| self.explanation(ui));
@@ -341,29 +343,23 @@ impl ShadelabApp {
             ui.label(format!("Last frame: {millis:.1} ms"));
         }
         let Ok(panels) = &frame.panels else { return };
-        let names = if panels.len() == 3 {
-            vec!["Flat", "Gouraud", "Phong"]
-        } else {
-            vec![""]
-        };
         egui::CollapsingHeader::new("Probe readout")
             .default_open(true)
             .show(ui, |ui| {
-                for (i, (panel, name)) in panels.iter().zip(&names).enumerate() {
-                    if !name.is_empty() {
-                        ui.heading(*name);
+                if panels.len() == 3 {
+                    explain::compare_readouts(ui, panels);
+                }
+                let shown = panels.last().map(|p| (&p.figure, p.probes.first()));
+                match shown {
+                    Some((figure, Some(Some(readout)))) => {
+                        explain::readout(ui, figure, readout, light);
                     }
-                    ui.push_id(i, |ui| match panel.probes.first() {
-                        Some(Some(readout)) => {
-                            explain::readout(ui, &panel.figure, readout, light);
-                        }
-                        Some(None) => {
-                            ui.label("The probe misses every object; click on the object.");
-                        }
-                        None => {
-                            ui.label("Click the object in the view to probe a point.");
-                        }
-                    });
+                    Some((_, Some(None))) => {
+                        ui.label("The probe misses every object; click on the object.");
+                    }
+                    _ => {
+                        ui.label("Click the object in the view to probe a point.");
+                    }
                 }
             });
         let first = &panels[0];

@@ -20,10 +20,23 @@ pub fn glsl(figure: &Figure, object: usize) -> Option<(String, String)> {
     let _ = writeln!(values, "//   Kd = {}", v4(m.diffuse));
     let _ = writeln!(values, "//   Ks = {}", v4(m.specular));
     let _ = writeln!(values, "//   alfa = {:.4}", m.shininess);
-    for (i, light) in figure.lights.iter().enumerate() {
-        let eye = light.to_eye(viewport.view);
+    let eye_lights: Vec<_> = figure
+        .lights
+        .iter()
+        .map(|l| l.to_eye(viewport.view))
+        .collect();
+    let ambient: glam::Vec3 = eye_lights.iter().map(|l| l.ambient).sum();
+    let _ = writeln!(
+        values,
+        "//   La = {}  (the ambient parts of all lights)",
+        v4(ambient)
+    );
+    let shaded = eye_lights
+        .iter()
+        .position(|l| !matches!(l.kind, LightKind::Ambient));
+    if let Some(i) = shaded {
+        let eye = &eye_lights[i];
         let lp = match eye.kind {
-            LightKind::Ambient => "ambient light: only La".to_owned(),
             LightKind::Directional { direction } => format!(
                 "vec4({:.4}, {:.4}, {:.4}, 0.0)  // w = 0: towards the light",
                 -direction.x, -direction.y, -direction.z
@@ -32,25 +45,20 @@ pub fn glsl(figure: &Figure, object: usize) -> Option<(String, String)> {
                 "vec4({:.4}, {:.4}, {:.4}, 1.0)",
                 position.x, position.y, position.z
             ),
+            LightKind::Ambient => String::new(),
         };
-        let _ = writeln!(values, "//   light {}: Lp = {lp}", i + 1);
-        let _ = writeln!(
-            values,
-            "//            La = {}, Ld = {}, Ls = {}",
-            v4(eye.ambient),
-            v4(eye.diffuse),
-            v4(eye.specular)
-        );
+        let _ = writeln!(values, "//   Lp = {lp}  (light {})", i + 1);
+        let _ = writeln!(values, "//   Ld = {}", v4(eye.diffuse));
+        let _ = writeln!(values, "//   Ls = {}", v4(eye.specular));
         let a = eye.attenuation;
         if (a.constant, a.linear, a.quadratic) != (1.0, 0.0, 0.0) {
             let _ = writeln!(
                 values,
-                "//            attenuation kc = {:.4}, kl = {:.4}, kq = {:.4} (not in this shader)",
+                "//   not in this shader: attenuation kc = {:.4}, kl = {:.4}, kq = {:.4}",
                 a.constant, a.linear, a.quadratic
             );
         }
         if let LightKind::Spot {
-            direction,
             exponent,
             cos_cutoff,
             ..
@@ -58,17 +66,22 @@ pub fn glsl(figure: &Figure, object: usize) -> Option<(String, String)> {
         {
             let _ = writeln!(
                 values,
-                "//            spot direction ({:.4}, {:.4}, {:.4}), exponent {:.2}, cos cutoff {:.4} (not in this shader)",
-                direction.x, direction.y, direction.z, exponent, cos_cutoff
+                "//   not in this shader: spot exponent {exponent:.2}, cos cutoff {cos_cutoff:.4}"
             );
         }
     }
-    let first = figure
-        .lights
+    let others: Vec<String> = eye_lights
         .iter()
-        .position(|l| !matches!(l.kind, LightKind::Ambient));
-    if let Some(i) = first {
-        let _ = writeln!(values, "// This shader lights with light {} only.", i + 1);
+        .enumerate()
+        .filter(|&(i, l)| Some(i) != shaded && !matches!(l.kind, LightKind::Ambient))
+        .map(|(i, _)| (i + 1).to_string())
+        .collect();
+    if !others.is_empty() {
+        let _ = writeln!(
+            values,
+            "// Lights {} add their own phong() terms the same way.",
+            others.join(", ")
+        );
     }
     if let Illumination::ToonBands { levels } = obj.illumination {
         let _ = writeln!(values, "//   levels = {levels}.0");
@@ -282,7 +295,8 @@ mod tests {
         assert!(vertex.contains("out vec3 Position, N;"));
         assert!(fragment.contains("//   Ka = vec4(0.2473, 0.1995, 0.0745, 1.0)"));
         assert!(fragment.contains("//   alfa = 51.2000"));
-        assert!(fragment.contains("//   light 2: Lp = vec4(1.5000, 1.1000, -4.0000, 1.0)"));
+        assert!(fragment.contains("//   Lp = vec4(1.5000, 1.1000, -4.0000, 1.0)  (light 2)"));
+        assert!(fragment.contains("//   La = vec4(0.3000, 0.3000, 0.3000, 1.0)"));
         assert!(fragment.contains("vec3  R       = reflect(-L, N);"));
         assert!(fragment.contains("fragmentColor = phong(n, L, V);"));
     }

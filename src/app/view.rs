@@ -18,8 +18,12 @@ impl ShadelabApp {
         let documents = self.documents();
         let count = documents.len() as f32;
         let canvas = egui::vec2(self.doc.canvas.width as f32, self.doc.canvas.height as f32);
-        let cell = vec2((area.width() - GAP * (count - 1.0)) / count, area.height());
-        let fit = (cell.x / canvas.x).min(cell.y / canvas.y).clamp(0.05, 1.0);
+        let fit_in = |cell: egui::Vec2| (cell.x / canvas.x).min(cell.y / canvas.y);
+        let gaps = GAP * (count - 1.0);
+        let in_row = fit_in(vec2((area.width() - gaps) / count, area.height()));
+        let in_column = fit_in(vec2(area.width(), (area.height() - gaps) / count));
+        let column = in_column > in_row;
+        let fit = in_row.max(in_column).clamp(0.05, 1.0);
         let ppp = ctx.pixels_per_point();
         let scale = fit * ppp;
         let base_dir = self.base_dir();
@@ -52,19 +56,22 @@ impl ShadelabApp {
         };
         let Ok(panels) = &frame.panels else { return };
         let mut rects = Vec::new();
-        let total = panels
+        let sizes: Vec<egui::Vec2> = panels
             .iter()
-            .map(|p| p.image.size[0] as f32 / ppp)
-            .sum::<f32>()
-            + GAP * (panels.len() as f32 - 1.0);
-        let mut x = area.center().x - total * 0.5;
-        for (i, panel) in panels.iter().enumerate() {
-            let size = vec2(panel.image.size[0] as f32, panel.image.size[1] as f32) / ppp;
-            let rect = Rect::from_min_size(
-                pos2(x.round(), (area.center().y - size.y * 0.5).round()),
-                size,
-            );
-            x += size.x + GAP;
+            .map(|p| vec2(p.image.size[0] as f32, p.image.size[1] as f32) / ppp)
+            .collect();
+        let along = |v: egui::Vec2| if column { v.y } else { v.x };
+        let total = sizes.iter().map(|&v| along(v)).sum::<f32>() + GAP * (sizes.len() as f32 - 1.0);
+        let mut offset = -total * 0.5;
+        for (i, &size) in sizes.iter().enumerate() {
+            let centre = if column {
+                pos2(area.center().x, area.center().y + offset + size.y * 0.5)
+            } else {
+                pos2(area.center().x + offset + size.x * 0.5, area.center().y)
+            };
+            let min = centre - size * 0.5;
+            let rect = Rect::from_min_size(pos2(min.x.round(), min.y.round()), size);
+            offset += along(size) + GAP;
             if let Some(texture) = renderer.texture(i) {
                 painter.image(
                     texture.id(),
@@ -105,8 +112,8 @@ impl ShadelabApp {
                     Stroke::new(if active { 3.0 } else { 1.5 }, Color32::from_gray(40)),
                 );
                 painter.text(
-                    at + vec2(HANDLE_RADIUS + 2.0, -HANDLE_RADIUS),
-                    egui::Align2::LEFT_BOTTOM,
+                    at + vec2(0.0, HANDLE_RADIUS + 2.0),
+                    egui::Align2::CENTER_TOP,
                     format!("light {}", i + 1),
                     egui::FontId::proportional(12.0),
                     Color32::from_gray(40),
