@@ -291,3 +291,62 @@ fn dragging_moves_the_light_handle_and_orbits_the_camera() {
         "the view re-rendered from the new eye"
     );
 }
+
+#[test]
+fn the_wheel_zooms_the_camera() {
+    let mut h = harness(ShadelabApp::new(edit::default_diagram(), None));
+    let centre = h.state().view_rects()[0].center();
+    h.hover_at(centre);
+    h.step();
+    h.event(egui::Event::MouseWheel {
+        unit: egui::MouseWheelUnit::Point,
+        delta: egui::vec2(0.0, 100.0),
+        phase: egui::TouchPhase::Move,
+        source: egui::MouseWheelSource::Unknown,
+        modifiers: egui::Modifiers::NONE,
+    });
+    for _ in 0..10 {
+        h.step();
+    }
+    settle(&mut h);
+    let eye = glam::DVec3::from(h.state().document().camera.eye);
+    assert!(
+        eye.z < 5.9 && eye.z > 2.0,
+        "scrolling up moves the eye closer: {eye}"
+    );
+    assert_eq!((eye.x, eye.y), (0.0, 0.0), "along the line of sight");
+    assert_eq!(panels(h.state())[0].figure.camera.eye, eye.as_vec3());
+}
+
+/// eframe's storage kept in memory.
+#[derive(Default)]
+struct Memory(std::collections::HashMap<String, String>);
+
+impl eframe::Storage for Memory {
+    fn get_string(&self, key: &str) -> Option<String> {
+        self.0.get(key).cloned()
+    }
+
+    fn set_string(&mut self, key: &str, value: String) {
+        self.0.insert(key.to_owned(), value);
+    }
+
+    fn remove_string(&mut self, key: &str) {
+        self.0.remove(key);
+    }
+
+    fn flush(&mut self) {}
+}
+
+#[test]
+fn the_document_is_remembered_between_runs() {
+    let fresh = ShadelabApp::restore(None);
+    assert_eq!(fresh.document(), &edit::default_diagram());
+    let mut app = ShadelabApp::restore(Some(&Memory::default()));
+    app.document_mut().objects[0].material = MaterialSpec::Preset("ruby".to_owned());
+    app.document_mut().camera.eye = [1.0, 2.0, 5.0];
+    let mut storage = Memory::default();
+    eframe::App::save(&mut app, &mut storage);
+    let again = ShadelabApp::restore(Some(&storage));
+    assert_eq!(again.document(), app.document());
+}

@@ -86,6 +86,27 @@ impl ShadelabApp {
         }
     }
 
+    /// The app as the last session left it (document and file, from eframe's storage), or
+    /// [`edit::default_diagram`] when nothing readable was remembered. It remembers its
+    /// own state when it closes.
+    pub fn restore(storage: Option<&dyn eframe::Storage>) -> Self {
+        let remembered = storage.and_then(|s| {
+            let text = s.get_string(STORAGE_DIAGRAM)?;
+            let file = s
+                .get_string(STORAGE_FILE)
+                .filter(|f| !f.is_empty())
+                .map(PathBuf::from);
+            let name = file
+                .clone()
+                .unwrap_or_else(|| PathBuf::from("remembered.toml"));
+            let doc = diagram::parse(&text, &name).ok()?;
+            Some(Self::new(doc, file))
+        });
+        let mut app = remembered.unwrap_or_else(|| Self::new(edit::default_diagram(), None));
+        app.remember = true;
+        app
+    }
+
     /// An app with the diagram file at `path` open.
     pub fn open(path: &Path) -> Result<Self, String> {
         let doc = read_diagram(path)?;
@@ -524,22 +545,8 @@ pub fn run(file: Option<PathBuf>, screenshot: Option<PathBuf>) -> Result<(), Str
             cc.egui_ctx.set_theme(egui::Theme::Light);
             let mut app = match first {
                 Some(app) => app,
-                None => {
-                    let remembered = cc
-                        .storage
-                        .filter(|_| remember)
-                        .and_then(|s| {
-                            let doc = s.get_string(STORAGE_DIAGRAM)?;
-                            let file = s.get_string(STORAGE_FILE).filter(|f| !f.is_empty());
-                            Some((doc, file))
-                        })
-                        .and_then(|(text, file)| {
-                            let path = PathBuf::from(file.clone().unwrap_or_default());
-                            let doc = diagram::parse(&text, &path).ok()?;
-                            Some(ShadelabApp::new(doc, file.map(PathBuf::from)))
-                        });
-                    remembered.unwrap_or_else(|| ShadelabApp::new(edit::default_diagram(), None))
-                }
+                None if remember => ShadelabApp::restore(cc.storage),
+                None => ShadelabApp::new(edit::default_diagram(), None),
             };
             app.remember = remember;
             app.screenshot = shot;
