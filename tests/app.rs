@@ -350,3 +350,41 @@ fn the_document_is_remembered_between_runs() {
     let again = ShadelabApp::restore(Some(&storage));
     assert_eq!(again.document(), app.document());
 }
+
+/// A file dropped on the window, as the native integration hands it over.
+#[derive(Debug)]
+struct Dropped(std::path::PathBuf);
+
+impl egui::DroppedFile for Dropped {
+    fn path(&self) -> &Path {
+        &self.0
+    }
+
+    fn bytes(&self) -> Result<Vec<u8>, String> {
+        std::fs::read(&self.0).map_err(|e| e.to_string())
+    }
+}
+
+#[test]
+fn dropping_a_diagram_file_opens_it() {
+    let dir = std::env::temp_dir().join(format!("shadelab-drop-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("dropped.toml");
+    let mut doc = edit::default_diagram();
+    doc.objects[0].mesh = shadelab::diagram::MeshSpec::Torus {
+        major: 0.7,
+        minor: 0.3,
+        rings: 24,
+        sides: 12,
+    };
+    std::fs::write(&file, diagram::to_toml(&doc)).unwrap();
+    let mut h = harness(ShadelabApp::new(edit::default_diagram(), None));
+    h.input_mut()
+        .dropped_files
+        .push(std::sync::Arc::new(Dropped(file.clone())));
+    settle(&mut h);
+    assert_eq!(h.state().document(), &doc);
+    assert_eq!(h.state().base_dir(), dir);
+    assert_eq!(h.state().status(), format!("opened {}", file.display()));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
