@@ -168,7 +168,10 @@ fn scene(ui: &mut Ui, doc: &mut Diagram) {
             )
             .on_hover_text("How many world units the orthographic view shows from bottom to top."),
     };
-    ui.label("Drag the view to orbit, scroll to zoom, drag a light's circle to move it.");
+    ui.label(
+        "Drag the view to orbit, scroll to zoom, drag a light's circle to move it, click to probe.",
+    );
+    ui.label("Keys: F G P T W shading modes · B Phong/Blinn · C compare · Ctrl+S save · Ctrl+E export PNG");
 }
 
 fn mesh_name(mesh: &MeshSpec) -> &'static str {

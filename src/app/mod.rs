@@ -55,7 +55,7 @@ pub struct ShadelabApp {
     compare: bool,
     status: String,
     renderer: Option<Renderer>,
-    requested: Option<(Vec<Diagram>, f32)>,
+    requested: Option<(Vec<Diagram>, f32, PathBuf)>,
     drag: Option<Drag>,
     layout: Vec<egui::Rect>,
     screenshot: Option<Screenshot>,

@@ -30,9 +30,9 @@ impl ShadelabApp {
         let Some(renderer) = &mut self.renderer else {
             return;
         };
-        let wanted = (documents, scale);
+        let wanted = (documents, scale, base_dir);
         if self.requested.as_ref() != Some(&wanted) {
-            renderer.request(wanted.0.clone(), &base_dir, scale);
+            renderer.request(wanted.0.clone(), &wanted.2, scale);
             self.requested = Some(wanted);
         }
         renderer.poll(&ctx);
