@@ -617,7 +617,9 @@ fn light_controls(ui: &mut Ui, light: &mut LightSpec) {
 }
 
 fn probe(ui: &mut Ui, doc: &mut Diagram) {
-    let lights = doc.lights.len();
+    let lit: Vec<usize> = (0..doc.lights.len())
+        .filter(|&i| doc.lights[i].kind != LightType::Ambient)
+        .collect();
     let Some(probe) = doc.probes.first_mut() else {
         ui.label("Click the object in the view to probe a point.");
         return;
@@ -656,7 +658,7 @@ fn probe(ui: &mut Ui, doc: &mut Diagram) {
             probe.vectors = (shown.len() != Vector::ALL.len()).then_some(shown);
         }
     });
-    if lights > 1 {
+    if lit.len() > 1 {
         let mut chosen = probe.light.unwrap_or(usize::MAX);
         egui::ComboBox::from_label("Arrows of light")
             .selected_text(
@@ -666,7 +668,7 @@ fn probe(ui: &mut Ui, doc: &mut Diagram) {
             )
             .show_ui(ui, |ui| {
                 ui.selectable_value(&mut chosen, usize::MAX, "first lit");
-                for i in 0..lights {
+                for &i in &lit {
                     ui.selectable_value(&mut chosen, i, format!("light {}", i + 1));
                 }
             })
