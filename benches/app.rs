@@ -1,6 +1,7 @@
 //! The app's frame time: one `app::render::render` call (resolve the document, lower,
 //! rasterize with `backend::png::render`, convert to an egui image) for the default
-//! scene at 800×800 in each shading mode. 33 ms is the budget for 30 frames per second.
+//! scene at 800×800 in each shading mode, at full resolution and as the half-resolution
+//! preview drawn while dragging. 33 ms is the budget for 30 frames per second.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use shadelab::app::edit::{default_diagram, set_shading};
@@ -22,10 +23,19 @@ fn benches(c: &mut Criterion) {
             documents: vec![doc],
             base_dir: ".".into(),
             scale: 1.0,
+            preview: false,
         };
         assert!(render(&request).panels.is_ok());
         c.bench_function(&format!("app_frame/{name}/800"), |b| {
             b.iter(|| render(&request))
+        });
+        let preview = Request {
+            scale: 0.5,
+            preview: true,
+            ..request
+        };
+        c.bench_function(&format!("app_preview/{name}/800"), |b| {
+            b.iter(|| render(&preview))
         });
     }
 }

@@ -25,6 +25,9 @@ pub struct Request {
     pub base_dir: PathBuf,
     /// Pixels per canvas unit.
     pub scale: f32,
+    /// A reduced-resolution frame while the user drags (shown smoothed, replaced by a
+    /// full-resolution frame when the drag ends).
+    pub preview: bool,
 }
 
 /// One rendered panel: the resolved figure, what its probes found and its pixels.
@@ -47,6 +50,8 @@ pub struct Frame {
     pub generation: u64,
     /// The request's scale.
     pub scale: f32,
+    /// Whether the request was a preview.
+    pub preview: bool,
     /// The panels, or why the document cannot be drawn.
     pub panels: Result<Vec<Panel>, String>,
     /// Time spent resolving, lowering and rasterizing, in milliseconds (`None` where
@@ -65,6 +70,7 @@ pub fn render(request: &Request) -> Frame {
     Frame {
         generation: request.generation,
         scale: request.scale,
+        preview: request.preview,
         panels,
         millis: elapsed(),
     }
@@ -149,14 +155,22 @@ impl Renderer {
         }
     }
 
-    /// Asks for `documents` to be drawn; returns the request's generation.
-    pub fn request(&mut self, documents: Vec<Diagram>, base_dir: &Path, scale: f32) -> u64 {
+    /// Asks for `documents` to be drawn at `scale` (a `preview` while dragging); returns
+    /// the request's generation.
+    pub fn request(
+        &mut self,
+        documents: Vec<Diagram>,
+        base_dir: &Path,
+        scale: f32,
+        preview: bool,
+    ) -> u64 {
         self.sent += 1;
         let request = Request {
             generation: self.sent,
             documents,
             base_dir: base_dir.to_owned(),
             scale,
+            preview,
         };
         if let Some(frame) = self.backend.submit(request) {
             self.accept(frame);
@@ -225,15 +239,21 @@ impl Renderer {
         let Ok(panels) = &frame.panels else {
             return false;
         };
+        // Full frames are shown 1:1, texel for pixel; previews are stretched, smoothly.
+        let options = if frame.preview {
+            egui::TextureOptions::LINEAR
+        } else {
+            egui::TextureOptions::NEAREST
+        };
         self.textures.truncate(panels.len());
         for (i, panel) in panels.iter().enumerate() {
             let image = panel.image.clone();
             match self.textures.get_mut(i) {
-                Some(texture) => texture.set(image, egui::TextureOptions::NEAREST),
+                Some(texture) => texture.set(image, options),
                 None => self.textures.push(ctx.load_texture(
                     format!("shadelab-view-{i}"),
                     image,
-                    egui::TextureOptions::NEAREST,
+                    options,
                 )),
             }
         }

@@ -10,6 +10,9 @@ use super::{Drag, ShadelabApp, edit, explain};
 const HANDLE_RADIUS: f32 = 8.0;
 /// Gap between compare panels in points.
 const GAP: f32 = 8.0;
+/// Resolution factor of the frames drawn while a drag is going on (a quarter of the
+/// pixels), so that orbiting, moving a light or a slider keeps up with the pointer.
+const PREVIEW: f32 = 0.5;
 
 impl ShadelabApp {
     pub(super) fn view(&mut self, ui: &mut egui::Ui) {
@@ -25,14 +28,15 @@ impl ShadelabApp {
         let column = in_column > in_row;
         let fit = in_row.max(in_column).clamp(0.05, 1.0);
         let ppp = ctx.pixels_per_point();
-        let scale = fit * ppp;
+        let preview = self.drag.is_some() || ctx.dragged_id().is_some();
+        let scale = fit * ppp * if preview { PREVIEW } else { 1.0 };
         let base_dir = self.base_dir();
         let Some(renderer) = &mut self.renderer else {
             return;
         };
         let wanted = (documents, scale, base_dir);
         if self.requested.as_ref() != Some(&wanted) {
-            renderer.request(wanted.0.clone(), &wanted.2, scale);
+            renderer.request(wanted.0.clone(), &wanted.2, scale, preview);
             self.requested = Some(wanted);
         }
         renderer.poll(&ctx);
@@ -56,9 +60,11 @@ impl ShadelabApp {
         };
         let Ok(panels) = &frame.panels else { return };
         let mut rects = Vec::new();
+        // Shown at the current fit: 1:1 for full frames, stretched for previews. Sizes
+        // are whole pixels, as `backend::png::render` rounds them.
         let sizes: Vec<egui::Vec2> = panels
             .iter()
-            .map(|p| vec2(p.image.size[0] as f32, p.image.size[1] as f32) / ppp)
+            .map(|p| (vec2(p.figure.size.x, p.figure.size.y) * fit * ppp).round() / ppp)
             .collect();
         let along = |v: egui::Vec2| if column { v.y } else { v.x };
         let total = sizes.iter().map(|&v| along(v)).sum::<f32>() + GAP * (sizes.len() as f32 - 1.0);
