@@ -5,7 +5,8 @@
 //! The state is a [`Diagram`] document plus UI state. After every change the document is
 //! resolved to a [`crate::Figure`], lowered and rasterized by [`crate::backend::png`] (off
 //! the UI thread natively, see [`render`]); the pixels become an egui texture shown 1:1
-//! when it fits. Probe readouts come from `Lowered::probes`, never from a second formula.
+//! when it fits (while a drag is going on, half-resolution previews keep up with the
+//! pointer). Probe readouts come from `Lowered::probes`, never from a second formula.
 
 pub mod controls;
 pub mod edit;
