@@ -232,8 +232,9 @@ fn light_block(
                     num(light.ambient[c]),
                     num(t.ambient[c])
                 ));
+                let directed = !matches!(light.kind, LightKind::Ambient);
                 let diffuse = match illumination {
-                    Illumination::ToonBands { .. } => {
+                    Illumination::ToonBands { .. } if directed => {
                         format!(
                             "{}·{}·band = {}",
                             num(m.diffuse[c]),
