@@ -9,7 +9,7 @@ use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use shadelab::app::explain::num;
-use shadelab::app::{ShadelabApp, edit};
+use shadelab::app::{ExportFormat, ShadelabApp, edit};
 use shadelab::diagram::{self, Disk, MaterialSpec, ShadingSpec};
 use shadelab::display::ShadingMode;
 use shadelab::lighting::{Illumination, to_rgb8};
@@ -156,7 +156,7 @@ fn clicking_the_view_shows_the_cores_numbers_for_that_point() {
 }
 
 #[test]
-fn save_load_round_trip_and_the_cli_draws_the_export_byte_for_byte() {
+fn save_load_round_trip_and_the_cli_draws_the_exports_byte_for_byte() {
     let dir = std::env::temp_dir().join(format!("shadelab-app-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let mut h = harness(ShadelabApp::new(edit::default_diagram(), None));
@@ -165,10 +165,7 @@ fn save_load_round_trip_and_the_cli_draws_the_export_byte_for_byte() {
         .set_value_accesskit(20.0);
     settle(&mut h);
     let saved = dir.join("figure.toml");
-    let exported = dir.join("export.png");
     h.state_mut().save_to(&saved).unwrap();
-    h.state_mut().export_png_to(&exported).unwrap();
-
     let reopened = ShadelabApp::open(&saved).unwrap();
     assert_eq!(reopened.document(), h.state().document());
 
@@ -181,15 +178,20 @@ fn save_load_round_trip_and_the_cli_draws_the_export_byte_for_byte() {
         .status()
         .unwrap();
     assert!(status.success());
-    let cli = std::fs::read(out.join("figure.png")).unwrap();
-    let app_png = std::fs::read(&exported).unwrap();
-    assert_eq!(
-        cli, app_png,
-        "shadelab render of the saved file = the app's export"
-    );
+    for format in ExportFormat::ALL {
+        let exported = dir.join("export").with_extension(format.extension());
+        h.state_mut().export_to(format, &exported).unwrap();
+        let cli = std::fs::read(out.join("figure").with_extension(format.extension())).unwrap();
+        let app = std::fs::read(&exported).unwrap();
+        assert!(
+            cli == app,
+            "{format:?}: shadelab render of the saved file = the app's export"
+        );
+    }
 
     // The view shows the same pixels (drawn 1:1 at one pixel per point).
-    let decoded = tiny_skia::Pixmap::decode_png(&cli).unwrap();
+    let png = std::fs::read(out.join("figure.png")).unwrap();
+    let decoded = tiny_skia::Pixmap::decode_png(&png).unwrap();
     let view = &panels(h.state())[0].image;
     assert_eq!(
         view.size,

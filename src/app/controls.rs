@@ -171,7 +171,7 @@ fn scene(ui: &mut Ui, doc: &mut Diagram) {
     ui.label(
         "Drag the view to orbit, scroll to zoom, drag a light's circle to move it, click to probe.",
     );
-    ui.label("Keys: F G P T W shading modes · B Phong/Blinn · C compare · Ctrl+S save · Ctrl+E export PNG");
+    ui.label("Keys: F G P T W shading modes · B Phong/Blinn · C compare · Ctrl+S save · Ctrl+E export PNG, SVG, PDF");
 }
 
 fn mesh_name(mesh: &MeshSpec) -> &'static str {

@@ -29,6 +29,31 @@ const STORAGE_DIAGRAM: &str = "shadelab.diagram";
 /// The key under which the open file's path is remembered.
 const STORAGE_FILE: &str = "shadelab.file";
 
+/// A figure file format the app exports, as `shadelab render --format` names them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ExportFormat {
+    /// Raster image at scale 1.
+    Png,
+    /// Scalable vector graphics.
+    Svg,
+    /// Portable document format.
+    Pdf,
+}
+
+impl ExportFormat {
+    /// The formats `shadelab render` writes by default, in its order.
+    pub const ALL: [ExportFormat; 3] = [ExportFormat::Png, ExportFormat::Svg, ExportFormat::Pdf];
+
+    /// The file name extension.
+    pub fn extension(self) -> &'static str {
+        match self {
+            ExportFormat::Png => "png",
+            ExportFormat::Svg => "svg",
+            ExportFormat::Pdf => "pdf",
+        }
+    }
+}
+
 /// What a drag in the view is doing.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Drag {
@@ -189,17 +214,29 @@ impl ShadelabApp {
         result
     }
 
-    /// The PNG `shadelab render` writes for the document: resolve, lower, draw at scale 1.
-    pub fn export_png(&self) -> Result<Vec<u8>, String> {
-        let figure = diagram::resolve(&self.doc, &self.base_dir(), &diagram::Disk)
-            .map_err(|e| render::describe(&e))?;
-        crate::backend::png::encode(&figure.display_list(), 1.0)
-            .ok_or_else(|| "the figure is too large to draw".to_owned())
+    /// The figure file `shadelab render` writes for the document in `format`: the same
+    /// resolution (as a sheet), display list and encoder, PNG at scale 1 and SVG/PDF with
+    /// the default vector options.
+    pub fn export(&self, format: ExportFormat) -> Result<Vec<u8>, String> {
+        let source = diagram::to_toml(&self.doc);
+        let name = self.target_path("toml");
+        let base = self.base_dir();
+        let path = base.join(name.file_name().unwrap_or_default());
+        let sheet = diagram::resolve_sheet(&self.doc, &source, &path, &diagram::Disk)
+            .map_err(|e| e.to_string())?;
+        let list = sheet.display_list();
+        let options = crate::backend::VectorOptions::default();
+        match format {
+            ExportFormat::Png => crate::backend::png::encode(&list, 1.0)
+                .ok_or_else(|| "the figure is too large to draw".to_owned()),
+            ExportFormat::Svg => Ok(crate::backend::svg::encode(&list, &options).into_bytes()),
+            ExportFormat::Pdf => Ok(crate::backend::pdf::encode(&list, &options)),
+        }
     }
 
-    /// Writes [`Self::export_png`] to `path`.
-    pub fn export_png_to(&mut self, path: &Path) -> Result<(), String> {
-        let result = self.export_png().and_then(|bytes| {
+    /// Writes [`Self::export`] in `format` to `path`.
+    pub fn export_to(&mut self, format: ExportFormat, path: &Path) -> Result<(), String> {
+        let result = self.export(format).and_then(|bytes| {
             std::fs::write(path, bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))
         });
         self.status = match &result {
@@ -273,8 +310,8 @@ impl ShadelabApp {
                 self.save_action();
             }
             if ui
-                .button("Export PNG")
-                .on_hover_text("Write the figure as PNG next to the diagram file, exactly as `shadelab render` would (Ctrl+E).")
+                .button("Export")
+                .on_hover_text("Write the figure as PNG, SVG and PDF next to the diagram file, exactly as `shadelab render` would (Ctrl+E).")
                 .clicked()
             {
                 self.export_action();
@@ -295,9 +332,17 @@ impl ShadelabApp {
         }
     }
 
+    /// Exports PNG, SVG and PDF next to the diagram file, as `shadelab render` does.
     fn export_action(&mut self) {
-        let path = self.target_path("png");
-        let _ = self.export_png_to(&path);
+        let mut written = Vec::new();
+        for format in ExportFormat::ALL {
+            let path = self.target_path(format.extension());
+            if self.export_to(format, &path).is_err() {
+                return;
+            }
+            written.push(path.display().to_string());
+        }
+        self.status = format!("exported {}", written.join(", "));
     }
 
     fn dropped_files(&mut self, ctx: &egui::Context) {
