@@ -163,7 +163,7 @@ pub fn light_type(params: &LightTypeParams, size: Vec2) -> DisplayList {
                     source + canvas_dir(d) * frame.scale * 0.3
                 };
                 if (end - start).length() > 20.0 {
-                    list.shapes.extend(crate::shading::arrow(
+                    list.shapes.extend(crate::display::arrow(
                         start,
                         end,
                         ray_color.with_alpha(170),
@@ -212,7 +212,7 @@ pub fn light_type(params: &LightTypeParams, size: Vec2) -> DisplayList {
                 }
                 let spot = terms_at(x).spot;
                 let alpha = (40.0 + 215.0 * spot).round() as u8;
-                list.shapes.extend(crate::shading::arrow(
+                list.shapes.extend(crate::display::arrow(
                     source + canvas_dir(d) * LABEL_SIZE * 1.1,
                     floor_at(x),
                     ray_color.with_alpha(alpha),
@@ -253,7 +253,7 @@ pub fn light_type(params: &LightTypeParams, size: Vec2) -> DisplayList {
                     t = t.min((edge + x * d.x.signum()) / d.x.abs());
                 }
                 let hit = Vec2::new(x, 0.0);
-                list.shapes.extend(crate::shading::arrow(
+                list.shapes.extend(crate::display::arrow(
                     frame.to_canvas(hit - d * t),
                     floor_at(x),
                     ray_color,
@@ -280,7 +280,7 @@ pub fn light_type(params: &LightTypeParams, size: Vec2) -> DisplayList {
                 for a in [-55.0f32, -27.5, 0.0, 27.5, 55.0] {
                     let d = Vec2::new(a.to_radians().sin(), a.to_radians().cos());
                     let hit = Vec2::new(x, 0.0);
-                    list.shapes.extend(crate::shading::arrow(
+                    list.shapes.extend(crate::display::arrow(
                         frame.to_canvas(hit + d * 0.25),
                         frame.to_canvas(hit + d * 0.02),
                         ray_color.with_alpha(220),
@@ -332,14 +332,14 @@ pub fn light_type(params: &LightTypeParams, size: Vec2) -> DisplayList {
         let c = Vec2::new(size.x * 0.5, y);
         match params.light {
             ShownLight::Point => {
-                caption_with_law(&mut list, "Point light", "I/d²", c);
+                caption_with_law(&mut list, "Point light", "", "I/d²", c);
             }
             ShownLight::Spot { exponent, .. } => {
-                let law = format!(
-                    "cos{} φ",
+                let cos = format!(
+                    "cos{} ",
                     superscript(&super::draw::format_number(exponent, 1))
                 );
-                caption_with_law(&mut list, "Spot light", &law, c);
+                caption_with_law(&mut list, "Spot light", &cos, "φ", c);
             }
             ShownLight::Directional { .. } => text(
                 &mut list,
@@ -364,29 +364,31 @@ pub fn light_type(params: &LightTypeParams, size: Vec2) -> DisplayList {
     list
 }
 
-fn caption_with_law(list: &mut DisplayList, name: &str, law: &str, at: Vec2) {
+/// "name   law", centred at `at`: the law's function names (`upright`, e.g. "cos⁸ ") in
+/// the sans face as in print, its variables (`italic`) in math italic.
+fn caption_with_law(list: &mut DisplayList, name: &str, upright: &str, italic: &str, at: Vec2) {
     let name = format!("{name}   ");
-    let w_name = crate::display::text_width(&name, FontStyle::Sans, CAPTION_SIZE);
-    let w_law = crate::display::text_width(law, FontStyle::MathItalic, CAPTION_SIZE);
-    let left = at.x - (w_name + w_law) * 0.5;
-    text(
-        list,
-        &name,
-        FontStyle::Sans,
-        CAPTION_SIZE,
-        INK,
-        Vec2::new(left, at.y),
-        Anchor::BaselineLeft,
-    );
-    text(
-        list,
-        law,
-        FontStyle::MathItalic,
-        CAPTION_SIZE,
-        INK,
-        Vec2::new(left + w_name, at.y),
-        Anchor::BaselineLeft,
-    );
+    let parts = [
+        (name.as_str(), FontStyle::Sans),
+        (upright, FontStyle::Sans),
+        (italic, FontStyle::MathItalic),
+    ];
+    let widths = parts.map(|(t, f)| crate::display::text_width(t, f, CAPTION_SIZE));
+    let mut x = at.x - widths.iter().sum::<f32>() * 0.5;
+    for ((t, font), w) in parts.into_iter().zip(widths) {
+        if !t.is_empty() {
+            text(
+                list,
+                t,
+                font,
+                CAPTION_SIZE,
+                INK,
+                Vec2::new(x, at.y),
+                Anchor::BaselineLeft,
+            );
+        }
+        x += w;
+    }
 }
 
 /// `digits` in Unicode superscript characters (digits, `.` and `-`).
