@@ -174,12 +174,21 @@ struct Target {
     depth: Vec<f32>,
 }
 
-/// A screen position in fixed point (1/256 pixel).
+/// The largest distance from the origin, in pixels, that a snapped coordinate keeps.
+/// Clipping keeps lowered surfaces within a few canvas widths; the limit only matters for
+/// surfaces built by hand. At 2²¹ pixels a fixed-point coordinate stays below 2²⁹, so the
+/// edge products stay below 2⁶² and cannot overflow `i64`.
+const SNAP_LIMIT: f32 = (1 << 21) as f32;
+
+/// A screen position in fixed point (1/256 pixel), clamped to ±[`SNAP_LIMIT`] pixels
+/// (NaN snaps to 0).
 fn snap(p: Vec2, scale: f32) -> [i64; 2] {
-    [
-        (p.x * scale * SUBPIXEL).round() as i64,
-        (p.y * scale * SUBPIXEL).round() as i64,
-    ]
+    let fixed = |v: f32| {
+        (v * scale * SUBPIXEL)
+            .round()
+            .clamp(-SNAP_LIMIT * SUBPIXEL, SNAP_LIMIT * SUBPIXEL) as i64
+    };
+    [fixed(p.x), fixed(p.y)]
 }
 
 /// The pixel column or row holding a fixed-point coordinate.
@@ -390,6 +399,32 @@ mod tests {
             t
         };
         assert_eq!(covered_region(&off_canvas, 120, 90, 1.0), None);
+    }
+
+    #[test]
+    fn absurd_coordinates_do_not_overflow() {
+        let mut s = surface();
+        let far = [f32::MAX, -f32::MAX, 1e30, -1e30, f32::INFINITY, f32::NAN];
+        for (i, v) in s.vertices.iter_mut().enumerate() {
+            v.screen = glam::vec2(far[i % far.len()], far[(i + 1) % far.len()]);
+        }
+        let image = rasterize(&s, 64, 48, 1.0);
+        assert_eq!(image.pixels.len(), 64 * 48);
+        // A triangle far larger than the clamp still covers the whole image once clamped.
+        let mut huge = surface();
+        huge.triangles.truncate(1);
+        let [a, b, c] = huge.triangles[0].vertices.map(|i| i as usize);
+        huge.vertices[a].screen = glam::vec2(-1e12, -1e12);
+        huge.vertices[b].screen = glam::vec2(1e12, 100.0);
+        huge.vertices[c].screen = glam::vec2(-1e12, 1e12);
+        if huge.signed_area(&huge.triangles[0]) < 0.0 {
+            huge.triangles[0].vertices.swap(1, 2);
+        }
+        let image = rasterize(&huge, 64, 48, 1.0);
+        assert!(
+            image.pixels.iter().all(|p| p[3] == 255),
+            "the image is covered"
+        );
     }
 
     #[test]
