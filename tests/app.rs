@@ -250,12 +250,12 @@ fn dragging_moves_the_light_handle_and_orbits_the_camera() {
     let light = glam::DVec3::from(h.state().document().lights[1].position.unwrap()).as_vec3();
     let handle = figure.world_to_screen(light).expect("the light is in view");
     let from = rect.min + egui::vec2(handle.x, handle.y);
-    let to = from + egui::vec2(-60.0, 40.0);
+    let to = from + egui::vec2(60.0, 40.0);
     h.hover_at(from);
     h.step();
     h.drag_at(from);
     h.step();
-    h.hover_at(from + egui::vec2(-30.0, 20.0));
+    h.hover_at(from + egui::vec2(30.0, 20.0));
     h.step();
     h.hover_at(to);
     h.step();
@@ -269,9 +269,11 @@ fn dragging_moves_the_light_handle_and_orbits_the_camera() {
         (landed - glam::vec2(wanted.x, wanted.y)).length() < 0.5,
         "the handle follows the pointer: {landed} vs {wanted:?}"
     );
-    assert_eq!(h.state().document().camera.eye, [0.0, 0.0, 6.0], "no orbit");
+    let camera = edit::default_diagram().camera;
+    assert_eq!(h.state().document().camera.eye, camera.eye, "no orbit");
 
-    let start = rect.min + egui::vec2(40.0, 40.0);
+    // Bottom left: background, away from the light's handle.
+    let start = rect.left_bottom() + egui::vec2(40.0, -40.0);
     h.hover_at(start);
     h.step();
     h.drag_at(start);
@@ -281,11 +283,13 @@ fn dragging_moves_the_light_handle_and_orbits_the_camera() {
     h.drop_at(start + egui::vec2(50.0, 0.0));
     settle(&mut h);
     let eye = glam::DVec3::from(h.state().document().camera.eye);
+    let target = glam::DVec3::from(camera.target);
     assert!(
         eye.x < -0.1,
         "dragging right turns the eye around the target: {eye}"
     );
-    assert!((eye.length() - 6.0).abs() < 1e-9);
+    let distance = (glam::DVec3::from(camera.eye) - target).length();
+    assert!(((eye - target).length() - distance).abs() < 1e-9);
     let drawn = panels(h.state())[0].figure.camera.eye;
     assert_eq!(
         drawn,
@@ -311,12 +315,21 @@ fn the_wheel_zooms_the_camera() {
         h.step();
     }
     settle(&mut h);
+    let camera = edit::default_diagram().camera;
+    let (start, target) = (
+        glam::DVec3::from(camera.eye),
+        glam::DVec3::from(camera.target),
+    );
     let eye = glam::DVec3::from(h.state().document().camera.eye);
+    let (before, after) = ((start - target).length(), (eye - target).length());
     assert!(
-        eye.z < 5.9 && eye.z > 2.0,
+        after < 0.98 * before && after > 0.3 * before,
         "scrolling up moves the eye closer: {eye}"
     );
-    assert_eq!((eye.x, eye.y), (0.0, 0.0), "along the line of sight");
+    assert!(
+        (eye - target).normalize().dot((start - target).normalize()) > 1.0 - 1e-12,
+        "along the line of sight: {eye}"
+    );
     assert_eq!(panels(h.state())[0].figure.camera.eye, eye.as_vec3());
 }
 

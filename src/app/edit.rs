@@ -19,7 +19,7 @@ pub fn default_diagram() -> Diagram {
     let mut ambient = LightSpec::new(LightType::Ambient);
     ambient.intensity = Some([0.3, 0.3, 0.3]);
     let mut point = LightSpec::new(LightType::Point);
-    point.position = Some([1.5, 1.1, 2.0]);
+    point.position = Some([-1.5, 1.4, 1.0]);
     let mut sphere = ObjectSpec::new(MeshSpec::Sphere {
         stacks: 32,
         slices: 64,
@@ -32,14 +32,15 @@ pub fn default_diagram() -> Diagram {
             background: "#ffffff".to_owned(),
         },
         camera: CameraSpec {
-            eye: [0.0, 0.0, 6.0],
+            eye: [0.0, 0.0, 4.5],
+            target: [0.0, 0.35, 0.0],
             fov_y: 40.0,
             ..CameraSpec::default()
         },
         lights: vec![ambient, point],
         objects: vec![sphere],
         probes: vec![ProbeSpec {
-            at: [330.0, 190.0],
+            at: [265.0, 150.0],
             vectors: None,
             light: None,
             length: None,

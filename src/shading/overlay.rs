@@ -41,6 +41,10 @@ pub fn probe_shapes(
     let light = probe.light.min(lights.len().saturating_sub(1));
     let mut placed: Vec<(Vec2, f32)> = vec![(start, 6.0)];
     let mut labels = Vec::new();
+    // Each vector's marks with the length of its projection. H lies in the plane of L and
+    // V, and V nearly faces the viewer, so H's arrow tends to lie along L's: drawing the
+    // longer arrows first keeps the shorter ones on top, and both visible.
+    let mut marks: Vec<(f32, Vec<Shape>)> = Vec::new();
     for &vector in &probe.vectors {
         let Some(dir) = vector_direction(vector, readout, light) else {
             continue;
@@ -52,6 +56,7 @@ pub fn probe_shapes(
             (start, 0.0)
         };
         let color = vector.color();
+        let mut shapes = Vec::new();
         let out = if (tip - start).length() < MIN_ARROW {
             // The vector points (almost) straight at the viewer: draw the "out of the
             // page" symbol, a ring with a dot, as in printed diagrams.
@@ -74,6 +79,7 @@ pub fn probe_shapes(
             placed.extend((1..=steps).map(|k| (start.lerp(tip, k as f32 / steps as f32), 3.0)));
             (tip - start).normalize()
         };
+        marks.push(((tip - start).length(), shapes));
         let anchor = if (tip - start).length() < MIN_ARROW {
             start + out * 9.0
         } else {
@@ -81,6 +87,8 @@ pub fn probe_shapes(
         };
         labels.push((vector, anchor, out));
     }
+    marks.sort_by(|a, b| b.0.total_cmp(&a.0));
+    shapes.extend(marks.into_iter().flat_map(|(_, marks)| marks));
     for (vector, anchor, out) in labels {
         let position = place_label(anchor, out, &mut placed);
         let text = TextShape::new(
