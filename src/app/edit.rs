@@ -313,12 +313,16 @@ mod tests {
         let figure = resolve(&doc, std::path::Path::new("."), &Disk).unwrap();
         let at = Vec2::new(100.0, 80.0);
         let camera = doc.camera.clone();
+        let before = DVec3::from(doc.lights[1].position.unwrap());
         drag_light(&mut doc.lights[1], &figure, &camera, at);
-        let moved = DVec3::from(doc.lights[1].position.unwrap()).as_vec3();
-        let screen = figure.world_to_screen(moved).unwrap();
+        let moved = DVec3::from(doc.lights[1].position.unwrap());
+        let screen = figure.world_to_screen(moved.as_vec3()).unwrap();
         assert!((screen - at).length() < 0.25, "{screen}");
+        let (eye, target) = (DVec3::from(camera.eye), DVec3::from(camera.target));
+        let forward = (target - eye).normalize();
         assert!(
-            (f64::from(moved.z) - 2.0).abs() < 1e-9,
+            // Positions are rounded to 1/1000 for the document.
+            ((moved - eye).dot(forward) - (before - eye).dot(forward)).abs() < 2e-3,
             "stays in the plane facing the camera: {moved}"
         );
     }

@@ -295,7 +295,8 @@ mod tests {
         assert!(vertex.contains("out vec3 Position, N;"));
         assert!(fragment.contains("//   Ka = vec4(0.2473, 0.1995, 0.0745, 1.0)"));
         assert!(fragment.contains("//   alfa = 51.2000"));
-        assert!(fragment.contains("//   Lp = vec4(1.5000, 1.1000, -4.0000, 1.0)  (light 2)"));
+        // The light at (-1.5, 1.4, 1.0) seen from (0, 0, 4.5) looking at (0, 0.35, 0).
+        assert!(fragment.contains("//   Lp = vec4(-1.5000, 1.1244, -3.5980, 1.0)  (light 2)"));
         assert!(fragment.contains("//   La = vec4(0.3000, 0.3000, 0.3000, 1.0)"));
         assert!(fragment.contains("vec3  R       = reflect(-L, N);"));
         assert!(fragment.contains("fragmentColor = phong(n, L, V);"));
