@@ -5,7 +5,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use shadelab::backend::{SurfaceMode, VectorOptions};
+use shadelab::backend::{AUTO_MAX_SVG_BYTES, SurfaceMode, VectorOptions};
 use shadelab::diagram::{self, Diagnostic};
 use shadelab::lighting::PRESETS;
 
@@ -51,12 +51,12 @@ struct RenderArgs {
     /// Output formats, comma-separated.
     #[arg(long, value_delimiter = ',', default_value = "png,svg,pdf")]
     format: Vec<Format>,
-    /// How SVG and PDF draw lit surfaces: as vector shapes, or as an embedded raster image
-    /// under vector overlays.
-    #[arg(long, value_enum, default_value_t = SurfaceArg::Vector)]
+    /// How SVG and PDF draw lit surfaces: as vector shapes, as an embedded raster image
+    /// under vector overlays, or (auto) as vectors unless an SVG would pass 2 MB.
+    #[arg(long, value_enum, default_value_t = SurfaceArg::Auto)]
     surface: SurfaceArg,
-    /// Resolution of the embedded image with `--surface image`, in pixels per inch
-    /// (one canvas unit is one point).
+    /// Resolution of embedded images (`--surface image`, and `auto` when it falls back), in
+    /// pixels per inch (one canvas unit is one point).
     #[arg(long, default_value_t = 288.0)]
     dpi: f32,
 }
@@ -75,6 +75,8 @@ enum Format {
 /// How vector formats draw surfaces.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 enum SurfaceArg {
+    /// Vector, except SVG documents that would be over 2 MB: their surfaces become images.
+    Auto,
     /// Vector triangles and gradients.
     Vector,
     /// An embedded raster image.
@@ -84,6 +86,10 @@ enum SurfaceArg {
 impl RenderArgs {
     fn vector_options(&self) -> VectorOptions {
         let surface = match self.surface {
+            SurfaceArg::Auto => SurfaceMode::Auto {
+                dpi: self.dpi,
+                max_svg_bytes: AUTO_MAX_SVG_BYTES,
+            },
             SurfaceArg::Vector => SurfaceMode::Vector,
             SurfaceArg::Image => SurfaceMode::Image { dpi: self.dpi },
         };
@@ -167,8 +173,11 @@ fn render(args: RenderArgs) -> ExitCode {
     for file in &files {
         match render_file(file, &args) {
             Ok(written) => {
-                for path in written {
-                    println!("wrote {}", path.display());
+                for (path, note) in written {
+                    match note {
+                        Some(note) => println!("wrote {} ({note})", path.display()),
+                        None => println!("wrote {}", path.display()),
+                    }
                 }
             }
             Err(e) => {
@@ -207,7 +216,12 @@ fn collect_diagrams(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, Diagnostic> {
     Ok(files)
 }
 
-fn render_file(file: &Path, args: &RenderArgs) -> Result<Vec<PathBuf>, Diagnostic> {
+/// Renders one diagram in every requested format; returns each file written, with a note
+/// for the user when its surfaces were drawn differently than asked.
+fn render_file(
+    file: &Path,
+    args: &RenderArgs,
+) -> Result<Vec<(PathBuf, Option<String>)>, Diagnostic> {
     let sheet = diagram::load_sheet(file)?;
     let list = sheet.display_list();
     let stem = file.file_stem().unwrap_or_default();
@@ -215,6 +229,7 @@ fn render_file(file: &Path, args: &RenderArgs) -> Result<Vec<PathBuf>, Diagnosti
     formats.dedup();
     let mut written = Vec::new();
     for format in formats {
+        let mut note = None;
         let (extension, bytes) = match format {
             Format::Png => {
                 let bytes = shadelab::backend::png::encode(&list, args.scale).ok_or_else(|| {
@@ -225,10 +240,18 @@ fn render_file(file: &Path, args: &RenderArgs) -> Result<Vec<PathBuf>, Diagnosti
                 })?;
                 ("png", bytes)
             }
-            Format::Svg => (
-                "svg",
-                shadelab::backend::svg::encode(&list, &args.vector_options()).into_bytes(),
-            ),
+            Format::Svg => {
+                let svg = shadelab::backend::svg::encode_with_report(&list, &args.vector_options());
+                if let Some(bytes) = svg.vector_bytes_over_limit {
+                    note = Some(format!(
+                        "surfaces as {} dpi images: as vectors it would be {:.1} MB; \
+                         --surface vector keeps them",
+                        args.dpi,
+                        bytes as f64 / 1e6
+                    ));
+                }
+                ("svg", svg.text.into_bytes())
+            }
             Format::Pdf => (
                 "pdf",
                 shadelab::backend::pdf::encode(&list, &args.vector_options()),
@@ -237,7 +260,7 @@ fn render_file(file: &Path, args: &RenderArgs) -> Result<Vec<PathBuf>, Diagnosti
         let target = args.output.join(stem).with_extension(extension);
         write_atomically(&target, &bytes)
             .map_err(|e| Diagnostic::whole_file(&target, format!("cannot write: {e}")))?;
-        written.push(target);
+        written.push((target, note));
     }
     Ok(written)
 }

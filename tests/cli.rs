@@ -190,3 +190,39 @@ fn materials_prints_the_preset_table() {
     );
     assert_eq!(text.lines().count(), 25, "header + 24 presets");
 }
+
+/// By default an SVG whose vector form would pass 2 MB gets image surfaces, and the CLI
+/// says so; `--surface vector` keeps the vectors.
+#[test]
+fn large_svgs_get_image_surfaces_unless_asked_for_vectors() {
+    let dir = scratch("auto");
+    let diagram = Path::new(env!("CARGO_MANIFEST_DIR")).join("diagrams/multiple-lights.toml");
+    let render = |surface: Option<&str>, out: &Path| {
+        let mut command = shadelab();
+        command
+            .arg("render")
+            .arg(&diagram)
+            .args(["--format", "svg", "-o"])
+            .arg(out);
+        if let Some(surface) = surface {
+            command.args(["--surface", surface]);
+        }
+        let run = command.output().unwrap();
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        let svg = std::fs::read_to_string(out.join("multiple-lights.svg")).unwrap();
+        (String::from_utf8_lossy(&run.stdout).into_owned(), svg)
+    };
+    let (said, svg) = render(None, &dir.join("auto"));
+    assert!(
+        said.contains("surfaces as 288 dpi images") && said.contains("--surface vector"),
+        "{said}"
+    );
+    assert!(svg.contains("data:image/png;base64,") && svg.len() < 2_000_000);
+    let (said, svg) = render(Some("vector"), &dir.join("vector"));
+    assert!(!said.contains("images"), "{said}");
+    assert!(!svg.contains("<image") && svg.len() > 2_000_000);
+}

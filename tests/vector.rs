@@ -64,6 +64,15 @@ fn render_svg(text: &str, size: Vec2) -> Pixmap {
     pixmap
 }
 
+/// Surfaces as vectors always, whatever their size (the default, `SurfaceMode::Auto`,
+/// turns large SVGs into images).
+fn all_vector() -> VectorOptions {
+    VectorOptions {
+        surface: SurfaceMode::Vector,
+        ..VectorOptions::default()
+    }
+}
+
 /// Whether poppler may be used; panics with instructions when it is missing and the
 /// skip variable is not set.
 fn poppler() -> bool {
@@ -272,10 +281,7 @@ fn small_figure(shading: ShadingMode) -> Figure {
 #[test]
 fn golden_svg_of_a_small_flat_sphere() {
     let list = small_figure(ShadingMode::Flat).display_list();
-    golden(
-        "small_flat_sphere.svg",
-        &svg::encode(&list, &VectorOptions::default()),
-    );
+    golden("small_flat_sphere.svg", &svg::encode(&list, &all_vector()));
 }
 
 #[test]
@@ -283,7 +289,7 @@ fn golden_svg_of_a_small_gouraud_sphere() {
     let list = small_figure(ShadingMode::Gouraud).display_list();
     golden(
         "small_gouraud_sphere.svg",
-        &svg::encode(&list, &VectorOptions::default()),
+        &svg::encode(&list, &all_vector()),
     );
 }
 
@@ -300,7 +306,7 @@ fn svg_render_back_matches_png() {
     ] {
         let list = with_overlays(sphere_figure(24, shading, illumination)).display_list();
         let reference = png::render(&list, 1.0).expect("png");
-        let text = svg::encode(&list, &VectorOptions::default());
+        let text = svg::encode(&list, &all_vector());
         let back = render_svg(&text, list.size);
         let mut mask = interior(&list);
         if shading == ShadingMode::Flat {
@@ -334,7 +340,7 @@ fn svg_toon_bands_are_exact_and_crisp() {
     )
     .display_list();
     let reference = png::render(&list, 1.0).expect("png");
-    let text = svg::encode(&list, &VectorOptions::default());
+    let text = svg::encode(&list, &all_vector());
     let back = render_svg(&text, list.size);
     let mask = interior(&list);
     let inside = compare(&reference, &back, Some(&mask));
@@ -385,7 +391,7 @@ fn pdf_render_back_matches_png() {
         let list =
             with_overlays(sphere_figure(24, shading, Illumination::default())).display_list();
         let reference = png::render(&list, 1.0).expect("png");
-        let bytes = pdf::encode(&list, &VectorOptions::default());
+        let bytes = pdf::encode(&list, &all_vector());
         let back = render_pdf(&bytes, &format!("{shading:?}"));
         let mut mask = interior(&list);
         if shading == ShadingMode::Flat {
@@ -423,7 +429,7 @@ fn image_mode_embeds_the_raster() {
     let reference = png::render(&list, 1.0).expect("png");
     let options = VectorOptions {
         surface: SurfaceMode::Image { dpi: 72.0 },
-        ..VectorOptions::default()
+        ..all_vector()
     };
     let mask = interior(&list);
     let text = svg::encode(&list, &options);
@@ -437,6 +443,51 @@ fn image_mode_embeds_the_raster() {
         eprintln!("PDF image mode: {} bytes, interior {inside:?}", bytes.len());
         assert!(inside.max <= 1, "{inside:?}");
     }
+}
+
+/// `SurfaceMode::Auto` keeps an SVG within its limit all vector, and draws one over it
+/// with images, saying how large the vector form was; a PDF stays vector.
+#[test]
+fn auto_mode_turns_large_svgs_into_images() {
+    let list = with_overlays(sphere_figure(
+        24,
+        ShadingMode::Phong,
+        Illumination::default(),
+    ))
+    .display_list();
+    let vector_text = svg::encode(&list, &all_vector());
+    let auto = |max_svg_bytes| VectorOptions {
+        surface: SurfaceMode::Auto {
+            dpi: 144.0,
+            max_svg_bytes,
+        },
+        ..all_vector()
+    };
+    let within = svg::encode_with_report(&list, &auto(vector_text.len()));
+    assert_eq!(within.vector_bytes_over_limit, None);
+    assert_eq!(within.text, vector_text);
+
+    let over = svg::encode_with_report(&list, &auto(vector_text.len() - 1));
+    assert_eq!(over.vector_bytes_over_limit, Some(vector_text.len()));
+    let images = VectorOptions {
+        surface: SurfaceMode::Image { dpi: 144.0 },
+        ..all_vector()
+    };
+    assert_eq!(over.text, svg::encode(&list, &images));
+    assert!(
+        over.text.len() < vector_text.len() / 2,
+        "images are smaller"
+    );
+
+    assert_eq!(
+        pdf::encode(&list, &auto(0)),
+        pdf::encode(&list, &all_vector()),
+        "a PDF stays vector"
+    );
+    assert!(matches!(
+        VectorOptions::default().surface,
+        SurfaceMode::Auto { .. }
+    ));
 }
 
 /// A dense grid of `n × n` cells (two triangles each) over the canvas with Gouraud vertex
@@ -497,10 +548,7 @@ fn grid(n: u32, size: f32, color: impl Fn(Vec2) -> Vec3) -> DisplayList {
 #[test]
 fn svg_dense_meshes_have_no_seams() {
     let uniform = grid(50, 300.0, |_| Vec3::splat(0.5));
-    let back = render_svg(
-        &svg::encode(&uniform, &VectorOptions::default()),
-        uniform.size,
-    );
+    let back = render_svg(&svg::encode(&uniform, &all_vector()), uniform.size);
     let mask = interior(&uniform);
     let grey = back.pixel(150, 150).expect("pixel").demultiply();
     assert_eq!((grey.red(), grey.green(), grey.blue()), (128, 128, 128));
@@ -513,10 +561,7 @@ fn svg_dense_meshes_have_no_seams() {
 
     let shaded = grid(50, 300.0, |p| vec3(0.2 + 0.6 * p.x, 0.3 + 0.4 * p.y, 0.5));
     let reference = png::render(&shaded, 1.0).expect("png");
-    let back = render_svg(
-        &svg::encode(&shaded, &VectorOptions::default()),
-        shaded.size,
-    );
+    let back = render_svg(&svg::encode(&shaded, &all_vector()), shaded.size);
     let stats = compare(&reference, &back, Some(&interior(&shaded)));
     eprintln!("dense gradient grid: {stats:?}");
     assert!(stats.max <= 1, "{stats:?}");
@@ -579,13 +624,13 @@ fn phong_sphere() -> DisplayList {
 fn output_is_deterministic() {
     let toon = sphere_figure(8, ShadingMode::Phong, Illumination::ToonBands { levels: 3 });
     for list in [phong_sphere(), with_overlays(toon).display_list()] {
-        let options = VectorOptions::default();
+        let options = all_vector();
         assert_eq!(svg::encode(&list, &options), svg::encode(&list, &options));
         assert_eq!(pdf::encode(&list, &options), pdf::encode(&list, &options));
     }
     // Lowering the same figure twice gives the same bytes too.
     let (a, b) = (phong_sphere(), phong_sphere());
-    let options = VectorOptions::default();
+    let options = all_vector();
     assert_eq!(svg::encode(&a, &options), svg::encode(&b, &options));
     assert_eq!(pdf::encode(&a, &options), pdf::encode(&b, &options));
 }
@@ -595,7 +640,7 @@ fn output_is_deterministic() {
 fn gouraud_sphere_sizes() {
     let list = sphere_figure(38, ShadingMode::Gouraud, Illumination::default()).display_list();
     let triangles = surface(&list).triangles.len();
-    let options = VectorOptions::default();
+    let options = all_vector();
     let (svg_bytes, pdf_bytes) = (
         svg::encode(&list, &options).len(),
         pdf::encode(&list, &options).len(),
@@ -615,7 +660,7 @@ fn phong_sphere_in_vector_form() {
     let list = phong_sphere();
     let surface = surface(&list);
     let vector = vectorize(surface, 2.0 / 255.0);
-    let options = VectorOptions::default();
+    let options = all_vector();
     let text = svg::encode(&list, &options);
     let bytes = pdf::encode(&list, &options);
     let reference = png::render(&list, 1.0).expect("png");
@@ -670,6 +715,6 @@ fn degenerate_surfaces_still_encode() {
         assert!(pdf::encode(&list, &options).starts_with(b"%PDF-"));
     }
     let empty = DisplayList::new(Vec2::new(10.0, 10.0), None);
-    let text = svg::encode(&empty, &VectorOptions::default());
+    let text = svg::encode(&empty, &all_vector());
     assert!(text.ends_with("</svg>\n") && !text.contains("<rect"));
 }

@@ -10,12 +10,11 @@ pub mod svg;
 pub mod vector;
 
 /// How the vector backends draw lit surfaces.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum SurfaceMode {
     /// Pure vector triangles: flat fills, affine gradients (SVG) or Type 4 shading (PDF),
     /// with per-pixel modes subdivided until they are within
     /// [`VectorOptions::max_color_error`].
-    #[default]
     Vector,
     /// The rasterized surface embedded as an image at `dpi` (one canvas unit is one point,
     /// 1/72 inch), clipped to the vector silhouette; overlays stay vector.
@@ -23,6 +22,31 @@ pub enum SurfaceMode {
         /// Image resolution in pixels per inch.
         dpi: f32,
     },
+    /// Vector while that stays small, images otherwise. A PDF is always vector: its Type 4
+    /// meshes are compressed and stay small (tens of kilobytes a sphere). An SVG is vector
+    /// when the whole document stays within `max_svg_bytes`; otherwise every surface is
+    /// an image at `dpi` (an SVG writes each vector triangle as text, about 400 bytes of
+    /// gradients and paths, so a sheet of Phong panels runs to tens of megabytes).
+    Auto {
+        /// Resolution of the images, in pixels per inch.
+        dpi: f32,
+        /// The largest all-vector SVG document, in bytes.
+        max_svg_bytes: usize,
+    },
+}
+
+/// The default limit of an all-vector SVG document under [`SurfaceMode::Auto`]: a single
+/// Phong sphere (about 1 MB) stays vector, sheets of Phong panels become images.
+pub const AUTO_MAX_SVG_BYTES: usize = 2_000_000;
+
+impl Default for SurfaceMode {
+    /// [`SurfaceMode::Auto`] at 288 dpi (4 pixels per point) and [`AUTO_MAX_SVG_BYTES`].
+    fn default() -> Self {
+        SurfaceMode::Auto {
+            dpi: 288.0,
+            max_svg_bytes: AUTO_MAX_SVG_BYTES,
+        }
+    }
 }
 
 /// Settings of the SVG and PDF backends.
@@ -38,7 +62,7 @@ pub struct VectorOptions {
 impl Default for VectorOptions {
     fn default() -> Self {
         Self {
-            surface: SurfaceMode::Vector,
+            surface: SurfaceMode::default(),
             max_color_error: 2.0 / 255.0,
         }
     }

@@ -48,7 +48,7 @@ pub fn encode(list: &DisplayList, options: &VectorOptions) -> Vec<u8> {
     for shape in &list.shapes {
         match shape {
             Shape::Surface(surface) => match options.surface {
-                SurfaceMode::Vector => {
+                SurfaceMode::Vector | SurfaceMode::Auto { .. } => {
                     doc.vector_surface(&vectorize(surface, options.max_color_error))
                 }
                 SurfaceMode::Image { dpi } => doc.image_surface(surface, list.size, dpi),

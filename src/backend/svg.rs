@@ -16,6 +16,8 @@
 //!   extended to where the channel reaches whole steps.
 //! - [`SurfaceMode::Image`] embeds the rasterized surface as a PNG `<image>` under the
 //!   same clip.
+//! - [`SurfaceMode::Auto`] (the default) writes the all-vector document and keeps it when
+//!   it is within its byte limit; otherwise it writes the document again with images.
 //!
 //! Output is deterministic: numbers are written with at most two decimals, ids count up.
 
@@ -33,6 +35,55 @@ const MAX_IMAGE_SIDE: u32 = 16_384;
 
 /// Writes `list` as an SVG document; one canvas unit is one SVG user unit.
 pub fn encode(list: &DisplayList, options: &VectorOptions) -> String {
+    encode_with_report(list, options).text
+}
+
+/// An SVG document and how its surfaces were drawn.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Encoded {
+    /// The document.
+    pub text: String,
+    /// With [`SurfaceMode::Auto`], the size in bytes of the all-vector document when it
+    /// was over the limit and the surfaces became images instead; `None` otherwise.
+    pub vector_bytes_over_limit: Option<usize>,
+}
+
+/// [`encode`], also saying whether [`SurfaceMode::Auto`] turned the surfaces into images.
+pub fn encode_with_report(list: &DisplayList, options: &VectorOptions) -> Encoded {
+    let SurfaceMode::Auto { dpi, max_svg_bytes } = options.surface else {
+        return Encoded {
+            text: encode_document(list, options),
+            vector_bytes_over_limit: None,
+        };
+    };
+    let vector = encode_document(
+        list,
+        &VectorOptions {
+            surface: SurfaceMode::Vector,
+            ..*options
+        },
+    );
+    if vector.len() <= max_svg_bytes {
+        return Encoded {
+            text: vector,
+            vector_bytes_over_limit: None,
+        };
+    }
+    Encoded {
+        text: encode_document(
+            list,
+            &VectorOptions {
+                surface: SurfaceMode::Image { dpi },
+                ..*options
+            },
+        ),
+        vector_bytes_over_limit: Some(vector.len()),
+    }
+}
+
+/// The document with surfaces drawn as `options` says ([`SurfaceMode::Auto`] is decided
+/// by the caller and counts as vector here).
+fn encode_document(list: &DisplayList, options: &VectorOptions) -> String {
     let mut svg = Svg::default();
     let (w, h) = (list.size.x, list.size.y);
     svg.out
@@ -57,7 +108,7 @@ pub fn encode(list: &DisplayList, options: &VectorOptions) -> String {
     for shape in &list.shapes {
         match shape {
             Shape::Surface(surface) => match options.surface {
-                SurfaceMode::Vector => {
+                SurfaceMode::Vector | SurfaceMode::Auto { .. } => {
                     svg.vector_surface(&vectorize(surface, options.max_color_error))
                 }
                 SurfaceMode::Image { dpi } => svg.image_surface(surface, list.size, dpi),
