@@ -10,7 +10,7 @@
 //!
 //! Pure: no I/O, no threads, no backend types.
 
-use glam::{Vec2, Vec3};
+use glam::{DVec2, Vec2, Vec3};
 
 use crate::display::{Surface, SurfaceTriangle, TriangleShading, perspective_correct};
 use crate::lighting::to_rgb8;
@@ -167,6 +167,176 @@ pub fn covered_region(surface: &Surface, width: u32, height: u32, scale: f32) ->
     (rect.width() > 0 && rect.height() > 0).then_some(rect)
 }
 
+/// The largest region [`Visibility`] samples, in pixels.
+const MAX_VISIBILITY_SAMPLES: u64 = 1 << 24;
+
+/// How much of a triangle (or a piece of one) the depth buffer shows, judged at the pixel
+/// centres it covers.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Shown {
+    /// At every one.
+    All,
+    /// At some but not all.
+    Part,
+    /// At none.
+    None,
+    /// It covers no pixel centre (or lies outside the sampled region): nothing is known.
+    Unsampled,
+}
+
+/// Which triangle of a surface the depth buffer shows at each pixel centre of the canvas
+/// at scale 1: what the PNG backend draws. The vector backends paint back to front instead
+/// of testing depth, and use this to leave out what the depth buffer hides. Nothing is
+/// sampled when the surface spans more than 2²⁴ pixels or has 2²⁴ triangles or more.
+pub struct Visibility {
+    region: PixelRect,
+    /// The triangle shown at each pixel of `region`, as its index plus one (0: none).
+    owners: Vec<u32>,
+    /// Per triangle.
+    shown: Vec<Shown>,
+}
+
+impl Visibility {
+    /// Rasterizes the depth of `surface` and records the winner at every pixel centre.
+    pub fn new(surface: &Surface) -> Self {
+        let mut visibility = Visibility {
+            region: PixelRect::image(0, 0),
+            owners: Vec::new(),
+            shown: vec![Shown::Unsampled; surface.triangles.len()],
+        };
+        let extent = surface
+            .vertices
+            .iter()
+            .fold(Vec2::ZERO, |m, v| m.max(v.screen));
+        let side = |v: f32| {
+            if v.is_finite() {
+                v.clamp(0.0, 65_536.0) as u32 + 1
+            } else {
+                0
+            }
+        };
+        let Some(region) = covered_region(surface, side(extent.x), side(extent.y), 1.0) else {
+            return visibility;
+        };
+        let too_many = surface.triangles.len() >= 1 << 24;
+        if too_many
+            || u64::from(region.width()) * u64::from(region.height()) > MAX_VISIBILITY_SAMPLES
+        {
+            return visibility;
+        }
+        let count = region.width() as usize * region.height() as usize;
+        let mut target = Target {
+            region,
+            pixels: vec![[0; 4]; count],
+            depth: vec![f32::INFINITY; count],
+        };
+        let setups: Vec<Option<Setup>> = surface
+            .triangles
+            .iter()
+            .map(|t| Setup::new(surface, t, 1.0, region))
+            .collect();
+        // Each pixel's winner, as its index plus one in the colour bytes (24 bits).
+        for (index, setup) in setups.iter().enumerate() {
+            if let Some(setup) = setup {
+                let [_, r, g, b] = (index as u32 + 1).to_be_bytes();
+                setup.scan(&mut target, |_| [r, g, b]);
+            }
+        }
+        let owners: Vec<u32> = target
+            .pixels
+            .iter()
+            .map(|&[r, g, b, _]| u32::from_be_bytes([0, r, g, b]))
+            .collect();
+        let mut wins = vec![0usize; surface.triangles.len()];
+        for &owner in &owners {
+            if owner > 0 {
+                wins[owner as usize - 1] += 1;
+            }
+        }
+        for (index, setup) in setups.iter().enumerate() {
+            let covered = setup.as_ref().map_or(0, Setup::covered_pixel_centres);
+            visibility.shown[index] = match (wins[index], covered) {
+                (_, 0) => Shown::Unsampled,
+                (0, _) => Shown::None,
+                (w, c) if w == c => Shown::All,
+                _ => Shown::Part,
+            };
+        }
+        visibility.region = region;
+        visibility.owners = owners;
+        visibility
+    }
+
+    /// How much of triangle `index` the depth buffer shows.
+    pub fn triangle(&self, index: usize) -> Shown {
+        self.shown.get(index).copied().unwrap_or(Shown::Unsampled)
+    }
+
+    /// How much of the piece `corners` of triangle `index` (whose corners are `whole`;
+    /// canvas units) the depth buffer shows as that triangle, judged at the pixel centres
+    /// inside the whole triangle and within half a pixel of the piece (so that a sliver
+    /// between pixel centres is judged by its neighbours too).
+    pub fn piece(&self, index: usize, corners: [DVec2; 3], whole: [DVec2; 3]) -> Shown {
+        const REACH: f64 = 0.5;
+        let id = index as u32 + 1;
+        let lo = corners[0].min(corners[1]).min(corners[2]) - REACH;
+        let hi = corners[0].max(corners[1]).max(corners[2]) + REACH;
+        let (x0, y0) = (self.region.x0 as f64, self.region.y0 as f64);
+        let (x1, y1) = (self.region.x1 as f64, self.region.y1 as f64);
+        if !(lo.x < x1 && lo.y < y1 && hi.x > x0 && hi.y > y0) {
+            return Shown::Unsampled;
+        }
+        let sign = (corners[1] - corners[0])
+            .perp_dot(corners[2] - corners[0])
+            .signum();
+        let within = |t: [DVec2; 3], p: DVec2, reach: f64| {
+            (0..3).all(|k| {
+                let (a, b) = (t[k], t[(k + 1) % 3]);
+                let length = (b - a).length();
+                length > 0.0 && (b - a).perp_dot(p - a) * sign > -reach * length
+            })
+        };
+        let near = |p: DVec2| within(corners, p, REACH) && within(whole, p, 1e-9);
+        let (mut owned, mut other) = (false, false);
+        let columns =
+            (lo.x - 0.5).ceil().max(x0) as u32..=((hi.x - 0.5).floor().min(x1 - 1.0)) as u32;
+        for y in (lo.y - 0.5).ceil().max(y0) as u32..=((hi.y - 0.5).floor().min(y1 - 1.0)) as u32 {
+            for x in columns.clone() {
+                if !near(DVec2::new(x as f64 + 0.5, y as f64 + 0.5)) {
+                    continue;
+                }
+                let i = (y - self.region.y0) as usize * self.region.width() as usize
+                    + (x - self.region.x0) as usize;
+                if self.owners[i] == id {
+                    owned = true;
+                } else {
+                    other = true;
+                }
+                if owned && other {
+                    return Shown::Part;
+                }
+            }
+        }
+        match (owned, other) {
+            (true, _) => Shown::All,
+            (false, true) => Shown::None,
+            (false, false) => Shown::Unsampled,
+        }
+    }
+
+    /// Whether the pixel holding `p` (canvas units) shows triangle `index`; `None` outside
+    /// the sampled region.
+    pub fn shows_at(&self, index: usize, p: DVec2) -> Option<bool> {
+        let (x, y) = (p.x.floor(), p.y.floor());
+        let r = &self.region;
+        if !(x >= r.x0 as f64 && y >= r.y0 as f64 && x < r.x1 as f64 && y < r.y1 as f64) {
+            return None;
+        }
+        let i = (y as u32 - r.y0) as usize * r.width() as usize + (x as u32 - r.x0) as usize;
+        Some(self.owners[i] == index as u32 + 1)
+    }
+}
+
 /// The pixels being rasterized, with their depth buffer.
 struct Target {
     region: PixelRect,
@@ -213,6 +383,9 @@ struct Setup {
 }
 
 impl Setup {
+    // Inlined into its callers: with [`Visibility`] calling it too, the compiler stopped
+    // doing so, which cost 1–2 % of the instructions of a frame.
+    #[inline(always)]
     fn new(
         surface: &Surface,
         triangle: &SurfaceTriangle,
@@ -307,6 +480,22 @@ impl Setup {
                 }
             }
         }
+    }
+
+    /// How many pixel centres within the bounds the triangle covers (by the tie rule).
+    fn covered_pixel_centres(&self) -> usize {
+        let sub = SUBPIXEL as i64;
+        let half = sub / 2;
+        (self.y[0]..=self.y[1])
+            .map(|y| {
+                (self.x[0]..=self.x[1])
+                    .filter(|&x| {
+                        let (px, py) = (x * sub + half, y * sub + half);
+                        (0..3).all(|i| self.a[i] * px + self.b[i] * py + self.c[i] >= 0)
+                    })
+                    .count()
+            })
+            .sum()
     }
 
     /// Perspective-correct weights from screen-space ones.

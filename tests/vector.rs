@@ -718,3 +718,56 @@ fn degenerate_surfaces_still_encode() {
     let text = svg::encode(&empty, &all_vector());
     assert!(text.ends_with("</svg>\n") && !text.contains("<rect"));
 }
+
+/// Two spheres that pass through each other, in different materials: painted back to
+/// front, triangles of one would land on the other where they interpenetrate. The vector
+/// surface leaves out what the depth buffer hides and cuts partly hidden triangles along
+/// the edge of what it shows, so the SVG shows the same surface as the PNG at every
+/// interior pixel but a few along the intersection curve.
+#[test]
+fn interpenetrating_meshes_show_what_the_depth_buffer_shows() {
+    let sphere = |x: f32, material: &str| {
+        Object::new(geometry::sphere(12, 24))
+            .material(Material::preset(material).unwrap())
+            .shading(ShadingMode::Gouraud)
+            .transform(shadelab::geometry::Transform {
+                translate: vec3(x, 0.0, 0.0),
+                ..Default::default()
+            })
+    };
+    let list = Figure::new(400.0, 300.0)
+        .camera(Camera {
+            eye: vec3(0.0, 1.5, 6.0),
+            ..Camera::default()
+        })
+        .light(shadelab::lighting::Light::point(vec3(2.0, 4.0, 5.0)))
+        .object(sphere(-0.55, "gold"))
+        .object(sphere(0.55, "jade"))
+        .display_list();
+    let reference = png::render(&list, 1.0).expect("png");
+    let mask = interior(&list);
+    let back = render_svg(&svg::encode(&list, &all_vector()), list.size);
+    let wrong = reference
+        .pixels()
+        .iter()
+        .zip(back.pixels())
+        .zip(&mask)
+        .filter(|((p, q), inside)| {
+            **inside
+                && [
+                    p.red().abs_diff(q.red()),
+                    p.green().abs_diff(q.green()),
+                    p.blue().abs_diff(q.blue()),
+                ]
+                .into_iter()
+                .max()
+                .unwrap_or(0)
+                    > 24
+        })
+        .count();
+    let inside = mask.iter().filter(|&&m| m).count();
+    eprintln!(
+        "interpenetrating spheres: {wrong} of {inside} interior pixels show the other surface"
+    );
+    assert!(wrong <= 40, "{wrong} pixels show the wrong surface");
+}

@@ -27,10 +27,11 @@
 //!   triangles are painted flat.
 //!
 //! Triangles are returned back to front (painter's algorithm on the mean depth of each
-//! projected triangle). This replaces the PNG's z-buffer and is exact when projected
-//! triangles do not overlap or are ordered by depth (convex objects, separate objects
-//! that do not interpenetrate); interpenetrating or cyclically overlapping triangles can
-//! be drawn in the wrong order.
+//! projected triangle), leaving out those that the z-buffer hides at every pixel centre
+//! they cover ([`hidden_triangles`]). This replaces the PNG's z-buffer and is exact when
+//! projected triangles do not overlap or are ordered by depth (convex objects, separate
+//! objects that do not interpenetrate); partly hidden triangles where meshes
+//! interpenetrate, or cyclically overlapping ones, can be drawn in the wrong order.
 
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -38,7 +39,7 @@ use glam::{DMat2, DVec2, Vec2, Vec3};
 
 use crate::display::{Color, Path, Surface, SurfaceTriangle};
 use crate::lighting::Rgb;
-use crate::raster::rasterize;
+use crate::raster::{Shown, Visibility, rasterize};
 use crate::triangulate::refine_convex;
 
 /// Segments and triangles shorter than this (canvas units) are not split further.
@@ -55,6 +56,10 @@ const MIN_HEIGHT: f64 = 0.05;
 const JUMP_HEIGHT: f64 = 0.2;
 /// The share of the tolerance allowed along edges; interiors can then converge next to them.
 const EDGE_SHARE: f32 = 0.75;
+/// Pieces of a partly hidden triangle are cut along the edge of what the depth buffer
+/// shows until they are this short (canvas units); then the pixel under the centroid
+/// decides whether a piece is drawn.
+const VISIBILITY_EDGE: f64 = 0.7;
 /// The most points inserted into one projected triangle.
 const MAX_POINTS_PER_TRIANGLE: usize = 4096;
 /// Width of the skirt around the silhouette, in canvas units.
@@ -118,10 +123,19 @@ pub fn vectorize(surface: &Surface, max_color_error: f32) -> VectorSurface {
     // Vertices that coincide up to 1/256 unit (duplicates along a mesh's seams, whose
     // projections differ in the last bits) get one position, so shared edges match exactly.
     let mut canonical: BTreeMap<[i64; 2], DVec2> = BTreeMap::new();
+    // Painted in depth order, a triangle could land on top of one in front of it (where
+    // meshes interpenetrate, as the teapot's spout does the body). So triangles the depth
+    // buffer hides are left out, and those it shows in part are cut along the boundary of
+    // what it shows, to the pixel.
+    let visibility = Visibility::new(surface);
     let parents: Vec<Option<Parent>> = surface
         .triangles
         .iter()
-        .map(|t| {
+        .enumerate()
+        .map(|(index, t)| {
+            if visibility.triangle(index) == Shown::None {
+                return None;
+            }
             let corners = t.vertices.map(|i| {
                 let p = surface.vertices[i as usize].screen.as_dvec2();
                 *canonical.entry(snap(p)).or_insert(p)
@@ -200,20 +214,38 @@ pub fn vectorize(surface: &Surface, max_color_error: f32) -> VectorSurface {
         // across a jump, or off at their centroid) are painted flat in their centroid's
         // colour: across a band edge that keeps the edge crisp instead of a ramp.
         let curves = parent.trace_jumps(&boundary, tolerance);
+        let partly_shown = visibility.triangle(index) == Shown::Part;
         let mut unresolved = BTreeSet::new();
-        let mut split = |t: [DVec2; 3]| match parent.split(t, tolerance, &curves) {
-            Verdict::Within => None,
-            Verdict::Unresolved => {
-                unresolved.insert(face_key(&t));
-                None
+        let mut split = |t: [DVec2; 3]| {
+            if partly_shown
+                && visibility.piece(index, t, parent.corners) == Shown::Part
+                && longest_edge(t) > VISIBILITY_EDGE
+            {
+                return Some((t[0] + t[1] + t[2]) / 3.0);
             }
-            Verdict::Insert(p) => Some(p),
+            match parent.split(t, tolerance, &curves) {
+                Verdict::Within => None,
+                Verdict::Unresolved => {
+                    unresolved.insert(face_key(&t));
+                    None
+                }
+                Verdict::Insert(p) => Some(p),
+            }
         };
-        let pieces = if boundary.len() == 3 && split(parent.corners).is_none() {
+        let mut pieces = if boundary.len() == 3 && split(parent.corners).is_none() {
             vec![parent.corners]
         } else {
             refine_convex(&boundary, &curves, MARGIN, MAX_POINTS_PER_TRIANGLE, split)
         };
+        if partly_shown {
+            pieces.retain(|&t| match visibility.piece(index, t, parent.corners) {
+                Shown::All => true,
+                Shown::None => false,
+                Shown::Part | Shown::Unsampled => visibility
+                    .shows_at(index, (t[0] + t[1] + t[2]) / 3.0)
+                    .unwrap_or(true),
+            });
+        }
         triangles.extend(pieces.into_iter().map(|t| {
             let centre = parent.color((t[0] + t[1] + t[2]) / 3.0);
             let corners = parent.corner_colors(t, tolerance);
@@ -498,9 +530,7 @@ impl<'a> Parent<'a> {
         let Some((_, sample, truth)) = worst else {
             return Verdict::Within;
         };
-        let longest = (0..3)
-            .map(|k| (t[(k + 1) % 3] - t[k]).length())
-            .fold(0.0, f64::max);
+        let longest = longest_edge(t);
         let height = (t[1] - t[0]).perp_dot(t[2] - t[0]).abs() / longest.max(1e-12);
         if longest < MIN_EDGE || height < MIN_HEIGHT {
             return Verdict::Unresolved;
@@ -556,6 +586,12 @@ fn face_key(t: &[DVec2; 3]) -> [(u64, u64); 3] {
 }
 
 /// The distance from `p` to the segment from `a` to `b`.
+fn longest_edge(t: [DVec2; 3]) -> f64 {
+    (0..3)
+        .map(|k| (t[(k + 1) % 3] - t[k]).length())
+        .fold(0.0, f64::max)
+}
+
 fn distance_to_segment(p: DVec2, a: DVec2, b: DVec2) -> f64 {
     let d = b - a;
     let t = ((p - a).dot(d) / d.length_squared().max(1e-300)).clamp(0.0, 1.0);
