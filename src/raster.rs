@@ -5,8 +5,10 @@
 //! 1/256 pixel, with a tie-breaking rule that gives every pixel centre on a shared edge
 //! to exactly one of the two triangles: no pixel is written twice and none is skipped, so
 //! interiors have no seams. A depth buffer resolves visibility. Barycentric weights are
-//! perspective-corrected before interpolation, as OpenGL does. The result has no
-//! anti-aliasing; backends add an anti-aliased silhouette (see [`Surface::outline`]).
+//! perspective-corrected before interpolation, as OpenGL does. Pixels keep the exact
+//! value at their centre, except along occlusion edges inside the surface (one part in
+//! front of another), which are anti-aliased with 4 × 4 sub-samples. The outer
+//! silhouette is not: backends add an anti-aliased outline (see [`Surface::outline`]).
 //!
 //! Pure: no I/O, no threads, no backend types.
 
@@ -126,21 +128,39 @@ pub fn rasterize(surface: &Surface, width: u32, height: u32, scale: f32) -> Rast
 /// [`covered_region`]) agree exactly with [`rasterize`]'s image.
 pub fn rasterize_region(surface: &Surface, scale: f32, region: PixelRect) -> RasterImage {
     let (width, height) = (region.width(), region.height());
-    let count = width as usize * height as usize;
-    let mut target = Target {
-        region,
-        pixels: vec![[0; 4]; count],
-        depth: vec![f32::INFINITY; count],
+    if width == 0 || height == 0 {
+        return RasterImage {
+            width,
+            height,
+            pixels: Vec::new(),
+        };
+    }
+    // One more pixel on every side, so that the occlusion-edge pass sees each pixel's
+    // neighbours whichever way the image is split into regions.
+    let grown = PixelRect {
+        x0: region.x0.saturating_sub(1),
+        y0: region.y0.saturating_sub(1),
+        x1: region.x1.saturating_add(1),
+        y1: region.y1.saturating_add(1),
     };
-    if count > 0 {
-        for triangle in &surface.triangles {
-            fill_triangle(surface, triangle, scale, &mut target);
-        }
+    let mut target = Target::new(grown);
+    let setups: Vec<Option<Setup>> = surface
+        .triangles
+        .iter()
+        .enumerate()
+        .map(|(index, triangle)| fill_triangle(surface, triangle, index, scale, &mut target))
+        .collect();
+    smooth_occlusion_edges(surface, &setups, &mut target, region);
+    let stride = grown.width() as usize;
+    let mut pixels = Vec::with_capacity(width as usize * height as usize);
+    for y in region.y0..region.y1 {
+        let start = (y - grown.y0) as usize * stride + (region.x0 - grown.x0) as usize;
+        pixels.extend_from_slice(&target.pixels[start..start + width as usize]);
     }
     RasterImage {
         width,
         height,
-        pixels: target.pixels,
+        pixels,
     }
 }
 
@@ -187,7 +207,7 @@ pub enum Shown {
 /// Which triangle of a surface the depth buffer shows at each pixel centre of the canvas
 /// at scale 1: what the PNG backend draws. The vector backends paint back to front instead
 /// of testing depth, and use this to leave out what the depth buffer hides. Nothing is
-/// sampled when the surface spans more than 2²⁴ pixels or has 2²⁴ triangles or more.
+/// sampled when the surface spans more than 2²⁴ pixels.
 pub struct Visibility {
     region: PixelRect,
     /// The triangle shown at each pixel of `region`, as its index plus one (0: none).
@@ -224,29 +244,18 @@ impl Visibility {
         {
             return visibility;
         }
-        let count = region.width() as usize * region.height() as usize;
-        let mut target = Target {
-            region,
-            pixels: vec![[0; 4]; count],
-            depth: vec![f32::INFINITY; count],
-        };
+        let mut target = Target::new(region);
         let setups: Vec<Option<Setup>> = surface
             .triangles
             .iter()
             .map(|t| Setup::new(surface, t, 1.0, region))
             .collect();
-        // Each pixel's winner, as its index plus one in the colour bytes (24 bits).
         for (index, setup) in setups.iter().enumerate() {
             if let Some(setup) = setup {
-                let [_, r, g, b] = (index as u32 + 1).to_be_bytes();
-                setup.scan(&mut target, |_| [r, g, b]);
+                setup.scan(&mut target, index as u32 + 1, |_| [0; 3]);
             }
         }
-        let owners: Vec<u32> = target
-            .pixels
-            .iter()
-            .map(|&[r, g, b, _]| u32::from_be_bytes([0, r, g, b]))
-            .collect();
+        let owners = target.owners;
         let mut wins = vec![0usize; surface.triangles.len()];
         for &owner in &owners {
             if owner > 0 {
@@ -337,11 +346,33 @@ impl Visibility {
     }
 }
 
-/// The pixels being rasterized, with their depth buffer.
+/// The pixels being rasterized, with their depth buffer and the triangle each shows.
 struct Target {
     region: PixelRect,
     pixels: Vec<[u8; 4]>,
     depth: Vec<f32>,
+    /// Per pixel, the index plus one of the triangle shown (0: none).
+    owners: Vec<u32>,
+    /// Whether a triangle covered a pixel centre another had covered: without that,
+    /// no part of the surface is in front of another.
+    overlapped: bool,
+}
+
+impl Target {
+    fn new(region: PixelRect) -> Self {
+        let count = region.width() as usize * region.height() as usize;
+        Target {
+            region,
+            pixels: vec![[0; 4]; count],
+            depth: vec![f32::INFINITY; count],
+            owners: vec![0; count],
+            overlapped: false,
+        }
+    }
+
+    fn index(&self, x: u32, y: u32) -> usize {
+        (y - self.region.y0) as usize * self.region.width() as usize + (x - self.region.x0) as usize
+    }
 }
 
 /// The largest distance from the origin, in pixels, that a snapped coordinate keeps.
@@ -446,7 +477,8 @@ impl Setup {
 
     /// Visits every pixel whose centre the triangle covers and that passes the depth
     /// test, writing `color(screen-space barycentric weights)` there.
-    fn scan(&self, target: &mut Target, mut color: impl FnMut(Vec3) -> [u8; 3]) {
+    fn scan(&self, target: &mut Target, id: u32, mut color: impl FnMut(Vec3) -> [u8; 3]) {
+        let mut overlapped = false;
         let sub = SUBPIXEL as i64;
         let half = sub / 2;
         let step = self.a.map(|a| a * sub);
@@ -461,18 +493,21 @@ impl Setup {
             let row = (y - target.region.y0 as i64) as usize * width;
             let range = row + columns.start()..=row + columns.end();
             let pixels = &mut target.pixels[range.clone()];
-            let depth = &mut target.depth[range];
-            for (pixel, stored) in pixels.iter_mut().zip(depth) {
+            let depth = &mut target.depth[range.clone()];
+            let owners = &mut target.owners[range];
+            for ((pixel, stored), owner) in pixels.iter_mut().zip(depth).zip(owners) {
                 if (e[0] | e[1] | e[2]) >= 0 {
                     // e/area in f64, rounded once: f32 arithmetic (two roundings) tips
                     // exact ties such as a uniform 0.5 (byte 127.5) either way. The f64
                     // product costs about one instruction per weight.
                     let screen_bary = Vec3::from(e.map(|e| (e as f64 * self.inverse_area) as f32));
                     let z = self.depths.dot(screen_bary);
+                    overlapped |= *owner != 0;
                     if z < *stored {
                         *stored = z;
                         let [red, green, blue] = color(screen_bary);
                         *pixel = [red, green, blue, 255];
+                        *owner = id;
                     }
                 }
                 for i in 0..3 {
@@ -480,6 +515,7 @@ impl Setup {
                 }
             }
         }
+        target.overlapped |= overlapped;
     }
 
     /// How many pixel centres within the bounds the triangle covers (by the tie rule).
@@ -498,28 +534,196 @@ impl Setup {
             .sum()
     }
 
+    /// Screen-space barycentric weights at the fixed-point point `p` (anywhere: outside
+    /// the triangle some are negative).
+    fn screen_bary(&self, p: [i64; 2]) -> Vec3 {
+        Vec3::from(std::array::from_fn::<f32, 3, _>(|i| {
+            ((self.a[i] * p[0] + self.b[i] * p[1] + self.c[i]) as f64 * self.inverse_area) as f32
+        }))
+    }
+
+    /// The depth of the triangle's plane at the fixed-point point `p`.
+    fn depth_at(&self, p: [i64; 2]) -> f32 {
+        self.depths.dot(self.screen_bary(p))
+    }
+
+    /// How much the depth changes across one pixel, along x plus along y.
+    fn depth_step(&self) -> f32 {
+        let sub = SUBPIXEL as f64;
+        let along = |w: [i64; 3]| {
+            (0..3)
+                .map(|i| f64::from(self.depths[i]) * w[i] as f64 * sub * self.inverse_area)
+                .sum::<f64>()
+                .abs()
+        };
+        (along(self.a) + along(self.b)) as f32
+    }
+
+    /// Whether the fixed-point point `p` is inside, by the same rule as the scan.
+    fn covers(&self, p: [i64; 2]) -> bool {
+        (0..3).all(|i| self.a[i] * p[0] + self.b[i] * p[1] + self.c[i] >= 0)
+    }
+
     /// Perspective-correct weights from screen-space ones.
     fn perspective(&self, screen_bary: Vec3) -> Vec3 {
         perspective_correct(screen_bary, self.inv_w)
     }
 }
 
-fn fill_triangle(surface: &Surface, triangle: &SurfaceTriangle, scale: f32, target: &mut Target) {
-    let Some(setup) = Setup::new(surface, triangle, scale, target.region) else {
-        return;
-    };
+/// Scans triangle `index` into `target`; returns its setup for the occlusion-edge pass.
+fn fill_triangle(
+    surface: &Surface,
+    triangle: &SurfaceTriangle,
+    index: usize,
+    scale: f32,
+    target: &mut Target,
+) -> Option<Setup> {
+    let setup = Setup::new(surface, triangle, scale, target.region)?;
+    let id = index as u32 + 1;
     // One scan loop per shading mode, so the pixel loop does not branch on the mode.
     match surface.triangle_shading(triangle) {
         TriangleShading::Flat(color) => {
             let rgb = to_rgb8(color);
-            setup.scan(target, |_| rgb);
+            setup.scan(target, id, |_| rgb);
         }
-        TriangleShading::Gouraud(gouraud) => setup.scan(target, |screen_bary| {
+        TriangleShading::Gouraud(gouraud) => setup.scan(target, id, |screen_bary| {
             to_rgb8(gouraud.color_at(setup.perspective(screen_bary)))
         }),
-        TriangleShading::Phong(phong) => setup.scan(target, |screen_bary| {
+        TriangleShading::Phong(phong) => setup.scan(target, id, |screen_bary| {
             to_rgb8(phong.color_at(setup.perspective(screen_bary)))
         }),
+    }
+    Some(setup)
+}
+
+/// Sub-samples per side of a pixel on an occlusion edge (16 per pixel).
+const EDGE_SAMPLES: i64 = 4;
+
+/// Anti-aliases the edges where one part of the surface passes in front of another (a
+/// teapot's handle over its body): pixels of `region` whose neighbours show a triangle
+/// that shares no corner with theirs and lies at a clearly different depth there. Each
+/// such pixel becomes the mean of 4 × 4 sub-samples, each the colour of the nearest of
+/// the triangles shown around it. Every other pixel keeps its exact centre value, and
+/// the outer silhouette is left to the backend's anti-aliased outline.
+fn smooth_occlusion_edges(
+    surface: &Surface,
+    setups: &[Option<Setup>],
+    target: &mut Target,
+    region: PixelRect,
+) {
+    if !target.overlapped {
+        return;
+    }
+    let grown = target.region;
+    let sub = SUBPIXEL as i64;
+    let triangle = |owner: u32| &surface.triangles[owner as usize - 1];
+    let share_a_corner = |a: u32, b: u32| {
+        let (a, b) = (triangle(a).vertices, triangle(b).vertices);
+        if a.iter().any(|i| b.contains(i)) {
+            return true;
+        }
+        // Meshes repeat vertices along seams: the same corner under another index.
+        let screen = |i: &u32| surface.vertices[*i as usize].screen;
+        a.iter().any(|i| b.iter().any(|j| screen(i) == screen(j)))
+    };
+    let setup = |owner: u32| setups[owner as usize - 1].as_ref();
+    // Neighbouring pixels (to the right and below) that show different triangles, which
+    // share no corner and whose planes are clearly apart between the two pixel centres.
+    let (width, height) = (grown.width() as usize, grown.height() as usize);
+    let owners = &target.owners;
+    let mut marked = vec![false; width * height];
+    let mut check = |i: usize, j: usize, dx: i64, dy: i64| {
+        let (owner, other) = (owners[i], owners[j]);
+        if other == 0 || other == owner || share_a_corner(owner, other) {
+            return;
+        }
+        let (Some(a), Some(b)) = (setup(owner), setup(other)) else {
+            return;
+        };
+        let x = grown.x0 as i64 + (i % width) as i64;
+        let y = grown.y0 as i64 + (i / width) as i64;
+        let midpoint = [
+            x * sub + sub / 2 + dx * sub / 2,
+            y * sub + sub / 2 + dy * sub / 2,
+        ];
+        let gap = (a.depth_at(midpoint) - b.depth_at(midpoint)).abs();
+        if gap > a.depth_step().min(b.depth_step()) {
+            marked[i] = true;
+            marked[j] = true;
+        }
+    };
+    for row in 0..height {
+        let start = row * width;
+        let below = start + width < owners.len();
+        for i in start..start + width {
+            let owner = owners[i];
+            if owner == 0 {
+                continue;
+            }
+            if i + 1 < start + width && owners[i + 1] != owner {
+                check(i, i + 1, 1, 0);
+            }
+            if below && owners[i + width] != owner {
+                check(i, i + width, 0, 1);
+            }
+        }
+    }
+    let mut edges = Vec::new();
+    for y in region.y0..region.y1 {
+        for x in region.x0..region.x1 {
+            if !marked[target.index(x, y)]
+                || x == grown.x0
+                || y == grown.y0
+                || x + 1 >= grown.x1
+                || y + 1 >= grown.y1
+            {
+                continue;
+            }
+            let mut around = Vec::with_capacity(9);
+            for ny in y - 1..=y + 1 {
+                for nx in x - 1..=x + 1 {
+                    let o = target.owners[target.index(nx, ny)];
+                    if !around.contains(&o) {
+                        around.push(o);
+                    }
+                }
+            }
+            // Next to the background the outline's anti-aliasing takes over.
+            if !around.contains(&0) {
+                edges.push((x, y, around));
+            }
+        }
+    }
+    for (x, y, around) in edges {
+        let i = target.index(x, y);
+        let [r0, g0, b0, _] = target.pixels[i];
+        let mut sum = [0u32; 3];
+        for sy in 0..EDGE_SAMPLES {
+            for sx in 0..EDGE_SAMPLES {
+                let p = [
+                    x as i64 * sub + (2 * sx + 1) * sub / (2 * EDGE_SAMPLES),
+                    y as i64 * sub + (2 * sy + 1) * sub / (2 * EDGE_SAMPLES),
+                ];
+                let nearest = around
+                    .iter()
+                    .filter_map(|&o| setup(o).map(|s| (o, s)))
+                    .filter(|(_, s)| s.covers(p))
+                    .min_by(|a, b| a.1.depth_at(p).total_cmp(&b.1.depth_at(p)));
+                let rgb = match nearest {
+                    Some((o, s)) => {
+                        let bary = s.perspective(s.screen_bary(p));
+                        to_rgb8(surface.triangle_shading(triangle(o)).color_at(bary))
+                    }
+                    None => [r0, g0, b0],
+                };
+                for k in 0..3 {
+                    sum[k] += u32::from(rgb[k]);
+                }
+            }
+        }
+        let n = (EDGE_SAMPLES * EDGE_SAMPLES) as u32;
+        let mean = sum.map(|v| ((v + n / 2) / n) as u8);
+        target.pixels[i] = [mean[0], mean[1], mean[2], 255];
     }
 }
 

@@ -568,3 +568,58 @@ fn faces_cut_by_the_near_plane_are_clipped_not_dropped() {
         }
     }
 }
+
+/// Where one part of the surface passes in front of another, the edge is anti-aliased like
+/// the outer silhouette: a red disc in front of a larger blue one (ambient only, so each
+/// is one uniform colour) gives pure red and pure blue pixels away from the red disc's
+/// rim, and along it pixels that mix the two in proportion (red + blue = 255, no green).
+#[test]
+fn occlusion_edges_inside_the_silhouette_are_anti_aliased() {
+    let disc = |colour: Vec3, radius: f32, z: f32| {
+        Object::new(geometry::sphere(48, 96))
+            .material(Material {
+                ambient: colour,
+                diffuse: Vec3::ZERO,
+                specular: Vec3::ZERO,
+                shininess: 1.0,
+            })
+            .shading(ShadingMode::Flat)
+            .transform(Transform {
+                translate: vec3(0.0, 0.0, z),
+                scale: Vec3::splat(radius),
+                ..Transform::default()
+            })
+    };
+    let figure = Figure::new(SIZE, SIZE)
+        .camera(ortho_camera())
+        .light(Light::ambient(Vec3::ONE))
+        .object(disc(vec3(0.0, 0.0, 1.0), 0.9, 0.0))
+        .object(disc(vec3(1.0, 0.0, 0.0), 0.45, 1.0));
+    let pixmap = render(&figure);
+    let mut blends = 0;
+    for y in 0..100 {
+        for x in 0..100 {
+            let p = world_at(x, y);
+            let r = (p.x * p.x + p.y * p.y).sqrt();
+            let [red, green, blue] = pixel(&pixmap, x, y);
+            if r > 0.85 {
+                continue; // the outer silhouette and the background
+            }
+            assert_eq!(green, 0, "{x},{y}");
+            if (r - 0.45).abs() > 0.03 {
+                let pure = if r < 0.45 { [255, 0, 0] } else { [0, 0, 255] };
+                assert_eq!([red, green, blue], pure, "{x},{y} at r = {r:.3}");
+            } else {
+                assert!(
+                    (i32::from(red) + i32::from(blue) - 255).abs() <= 2,
+                    "{x},{y}: {red} + {blue}"
+                );
+                if red > 16 && blue > 16 {
+                    blends += 1;
+                }
+            }
+        }
+    }
+    // The rim is about 2π · 22.5 ≈ 141 pixels long; without anti-aliasing none blends.
+    assert!(blends > 50, "{blends} blended pixels along the rim");
+}

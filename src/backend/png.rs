@@ -3,7 +3,8 @@
 //! Surfaces are rasterized by [`crate::raster`] (exact, seam-free interiors) into a scratch
 //! pixmap the size of their bounding box, which is then painted through the surface's
 //! anti-aliased silhouette path as a pattern: interior pixels keep their exact values and
-//! only the outline is blended.
+//! only the outline is blended. Edges where one part of a surface passes in front of
+//! another, inside the outline, are anti-aliased by the rasterizer itself.
 
 use tiny_skia::{
     FillRule, IntSize, LineCap as SkiaCap, LineJoin, Paint, PathBuilder, Pattern, Pixmap,
