@@ -7,8 +7,9 @@
 //! interiors have no seams. A depth buffer resolves visibility. Barycentric weights are
 //! perspective-corrected before interpolation, as OpenGL does. Pixels keep the exact
 //! value at their centre, except along occlusion edges inside the surface (one part in
-//! front of another), which are anti-aliased with 4 × 4 sub-samples. The outer
-//! silhouette is not: backends add an anti-aliased outline (see [`Surface::outline`]).
+//! front of another), which are anti-aliased with 4 × 4 sub-samples when any pixel
+//! centre was covered twice. The outer silhouette is not: backends add an anti-aliased
+//! outline (see [`Surface::outline`]).
 //!
 //! Pure: no I/O, no threads, no backend types.
 
@@ -144,13 +145,20 @@ pub fn rasterize_region(surface: &Surface, scale: f32, region: PixelRect) -> Ras
         y1: region.y1.saturating_add(1),
     };
     let mut target = Target::new(grown);
-    let setups: Vec<Option<Setup>> = surface
-        .triangles
-        .iter()
-        .enumerate()
-        .map(|(index, triangle)| fill_triangle(surface, triangle, index, scale, &mut target))
-        .collect();
-    smooth_occlusion_edges(surface, &setups, &mut target, region);
+    let mut setups = Vec::with_capacity(surface.triangles.len());
+    let mut covered = 0;
+    for triangle in &surface.triangles {
+        let (setup, count) = fill_triangle(surface, triangle, scale, &mut target);
+        setups.push(setup);
+        covered += count;
+    }
+    // Where no pixel centre was covered twice, no part of the surface is in front of
+    // another and there is no occlusion edge to smooth.
+    let shown = target.pixels.iter().filter(|p| p[3] == 255).count();
+    if covered > shown && surface.triangles.len() < 1 << 24 {
+        let owners = owners(&setups, grown);
+        smooth_occlusion_edges(surface, &setups, &owners, &mut target, region);
+    }
     let stride = grown.width() as usize;
     let mut pixels = Vec::with_capacity(width as usize * height as usize);
     for y in region.y0..region.y1 {
@@ -207,7 +215,7 @@ pub enum Shown {
 /// Which triangle of a surface the depth buffer shows at each pixel centre of the canvas
 /// at scale 1: what the PNG backend draws. The vector backends paint back to front instead
 /// of testing depth, and use this to leave out what the depth buffer hides. Nothing is
-/// sampled when the surface spans more than 2²⁴ pixels.
+/// sampled when the surface spans more than 2²⁴ pixels or has 2²⁴ triangles or more.
 pub struct Visibility {
     region: PixelRect,
     /// The triangle shown at each pixel of `region`, as its index plus one (0: none).
@@ -244,18 +252,12 @@ impl Visibility {
         {
             return visibility;
         }
-        let mut target = Target::new(region);
         let setups: Vec<Option<Setup>> = surface
             .triangles
             .iter()
             .map(|t| Setup::new(surface, t, 1.0, region))
             .collect();
-        for (index, setup) in setups.iter().enumerate() {
-            if let Some(setup) = setup {
-                setup.scan(&mut target, index as u32 + 1, |_| [0; 3]);
-            }
-        }
-        let owners = target.owners;
+        let owners = owners(&setups, region);
         let mut wins = vec![0usize; surface.triangles.len()];
         for &owner in &owners {
             if owner > 0 {
@@ -346,16 +348,11 @@ impl Visibility {
     }
 }
 
-/// The pixels being rasterized, with their depth buffer and the triangle each shows.
+/// The pixels being rasterized, with their depth buffer.
 struct Target {
     region: PixelRect,
     pixels: Vec<[u8; 4]>,
     depth: Vec<f32>,
-    /// Per pixel, the index plus one of the triangle shown (0: none).
-    owners: Vec<u32>,
-    /// Whether a triangle covered a pixel centre another had covered: without that,
-    /// no part of the surface is in front of another.
-    overlapped: bool,
 }
 
 impl Target {
@@ -365,8 +362,6 @@ impl Target {
             region,
             pixels: vec![[0; 4]; count],
             depth: vec![f32::INFINITY; count],
-            owners: vec![0; count],
-            overlapped: false,
         }
     }
 
@@ -477,8 +472,9 @@ impl Setup {
 
     /// Visits every pixel whose centre the triangle covers and that passes the depth
     /// test, writing `color(screen-space barycentric weights)` there.
-    fn scan(&self, target: &mut Target, id: u32, mut color: impl FnMut(Vec3) -> [u8; 3]) {
-        let mut overlapped = false;
+    /// Returns how many pixel centres it covers, drawn or not.
+    fn scan(&self, target: &mut Target, mut color: impl FnMut(Vec3) -> [u8; 3]) -> usize {
+        let mut covered = 0;
         let sub = SUBPIXEL as i64;
         let half = sub / 2;
         let step = self.a.map(|a| a * sub);
@@ -493,21 +489,19 @@ impl Setup {
             let row = (y - target.region.y0 as i64) as usize * width;
             let range = row + columns.start()..=row + columns.end();
             let pixels = &mut target.pixels[range.clone()];
-            let depth = &mut target.depth[range.clone()];
-            let owners = &mut target.owners[range];
-            for ((pixel, stored), owner) in pixels.iter_mut().zip(depth).zip(owners) {
+            let depth = &mut target.depth[range];
+            for (pixel, stored) in pixels.iter_mut().zip(depth) {
                 if (e[0] | e[1] | e[2]) >= 0 {
                     // e/area in f64, rounded once: f32 arithmetic (two roundings) tips
                     // exact ties such as a uniform 0.5 (byte 127.5) either way. The f64
                     // product costs about one instruction per weight.
                     let screen_bary = Vec3::from(e.map(|e| (e as f64 * self.inverse_area) as f32));
                     let z = self.depths.dot(screen_bary);
-                    overlapped |= *owner != 0;
+                    covered += 1;
                     if z < *stored {
                         *stored = z;
                         let [red, green, blue] = color(screen_bary);
                         *pixel = [red, green, blue, 255];
-                        *owner = id;
                     }
                 }
                 for i in 0..3 {
@@ -515,7 +509,7 @@ impl Setup {
                 }
             }
         }
-        target.overlapped |= overlapped;
+        covered
     }
 
     /// How many pixel centres within the bounds the triangle covers (by the tie rule).
@@ -574,26 +568,43 @@ impl Setup {
 fn fill_triangle(
     surface: &Surface,
     triangle: &SurfaceTriangle,
-    index: usize,
     scale: f32,
     target: &mut Target,
-) -> Option<Setup> {
-    let setup = Setup::new(surface, triangle, scale, target.region)?;
-    let id = index as u32 + 1;
+) -> (Option<Setup>, usize) {
+    let Some(setup) = Setup::new(surface, triangle, scale, target.region) else {
+        return (None, 0);
+    };
     // One scan loop per shading mode, so the pixel loop does not branch on the mode.
-    match surface.triangle_shading(triangle) {
+    let covered = match surface.triangle_shading(triangle) {
         TriangleShading::Flat(color) => {
             let rgb = to_rgb8(color);
-            setup.scan(target, id, |_| rgb);
+            setup.scan(target, |_| rgb)
         }
-        TriangleShading::Gouraud(gouraud) => setup.scan(target, id, |screen_bary| {
+        TriangleShading::Gouraud(gouraud) => setup.scan(target, |screen_bary| {
             to_rgb8(gouraud.color_at(setup.perspective(screen_bary)))
         }),
-        TriangleShading::Phong(phong) => setup.scan(target, id, |screen_bary| {
+        TriangleShading::Phong(phong) => setup.scan(target, |screen_bary| {
             to_rgb8(phong.color_at(setup.perspective(screen_bary)))
         }),
+    };
+    (Some(setup), covered)
+}
+
+/// The triangle each pixel of `region` shows, as its index plus one (0: none), found by
+/// scanning `setups` again with their indices as colours (24 bits).
+fn owners(setups: &[Option<Setup>], region: PixelRect) -> Vec<u32> {
+    let mut target = Target::new(region);
+    for (index, setup) in setups.iter().enumerate() {
+        if let Some(setup) = setup {
+            let [_, r, g, b] = (index as u32 + 1).to_be_bytes();
+            setup.scan(&mut target, |_| [r, g, b]);
+        }
     }
-    Some(setup)
+    target
+        .pixels
+        .iter()
+        .map(|&[r, g, b, _]| u32::from_be_bytes([0, r, g, b]))
+        .collect()
 }
 
 /// Sub-samples per side of a pixel on an occlusion edge (16 per pixel).
@@ -608,12 +619,10 @@ const EDGE_SAMPLES: i64 = 4;
 fn smooth_occlusion_edges(
     surface: &Surface,
     setups: &[Option<Setup>],
+    owners: &[u32],
     target: &mut Target,
     region: PixelRect,
 ) {
-    if !target.overlapped {
-        return;
-    }
     let grown = target.region;
     let sub = SUBPIXEL as i64;
     let triangle = |owner: u32| &surface.triangles[owner as usize - 1];
@@ -630,7 +639,6 @@ fn smooth_occlusion_edges(
     // Neighbouring pixels (to the right and below) that show different triangles, which
     // share no corner and whose planes are clearly apart between the two pixel centres.
     let (width, height) = (grown.width() as usize, grown.height() as usize);
-    let owners = &target.owners;
     let mut marked = vec![false; width * height];
     let mut check = |i: usize, j: usize, dx: i64, dy: i64| {
         let (owner, other) = (owners[i], owners[j]);
@@ -682,7 +690,7 @@ fn smooth_occlusion_edges(
             let mut around = Vec::with_capacity(9);
             for ny in y - 1..=y + 1 {
                 for nx in x - 1..=x + 1 {
-                    let o = target.owners[target.index(nx, ny)];
+                    let o = owners[target.index(nx, ny)];
                     if !around.contains(&o) {
                         around.push(o);
                     }
