@@ -156,7 +156,7 @@ pub fn rasterize_region(surface: &Surface, scale: f32, region: PixelRect) -> Ras
     // another and there is no occlusion edge to smooth.
     let shown = target.pixels.iter().filter(|p| p[3] == 255).count();
     if covered > shown && surface.triangles.len() < 1 << 24 {
-        let owners = owners(&setups, grown);
+        let (owners, _) = owners(&setups, grown);
         smooth_occlusion_edges(surface, &setups, &owners, &mut target, region);
     }
     let stride = grown.width() as usize;
@@ -257,15 +257,14 @@ impl Visibility {
             .iter()
             .map(|t| Setup::new(surface, t, 1.0, region))
             .collect();
-        let owners = owners(&setups, region);
+        let (owners, covered) = owners(&setups, region);
         let mut wins = vec![0usize; surface.triangles.len()];
         for &owner in &owners {
             if owner > 0 {
                 wins[owner as usize - 1] += 1;
             }
         }
-        for (index, setup) in setups.iter().enumerate() {
-            let covered = setup.as_ref().map_or(0, Setup::covered_pixel_centres);
+        for (index, &covered) in covered.iter().enumerate() {
             visibility.shown[index] = match (wins[index], covered) {
                 (_, 0) => Shown::Unsampled,
                 (0, _) => Shown::None,
@@ -512,22 +511,6 @@ impl Setup {
         covered
     }
 
-    /// How many pixel centres within the bounds the triangle covers (by the tie rule).
-    fn covered_pixel_centres(&self) -> usize {
-        let sub = SUBPIXEL as i64;
-        let half = sub / 2;
-        (self.y[0]..=self.y[1])
-            .map(|y| {
-                (self.x[0]..=self.x[1])
-                    .filter(|&x| {
-                        let (px, py) = (x * sub + half, y * sub + half);
-                        (0..3).all(|i| self.a[i] * px + self.b[i] * py + self.c[i] >= 0)
-                    })
-                    .count()
-            })
-            .sum()
-    }
-
     /// Screen-space barycentric weights at the fixed-point point `p` (anywhere: outside
     /// the triangle some are negative).
     fn screen_bary(&self, p: [i64; 2]) -> Vec3 {
@@ -564,7 +547,8 @@ impl Setup {
     }
 }
 
-/// Scans triangle `index` into `target`; returns its setup for the occlusion-edge pass.
+/// Scans `triangle` into `target`; returns its setup (for the occlusion-edge pass) and
+/// how many pixel centres it covers, drawn or hidden.
 fn fill_triangle(
     surface: &Surface,
     triangle: &SurfaceTriangle,
@@ -592,19 +576,25 @@ fn fill_triangle(
 
 /// The triangle each pixel of `region` shows, as its index plus one (0: none), found by
 /// scanning `setups` again with their indices as colours (24 bits).
-fn owners(setups: &[Option<Setup>], region: PixelRect) -> Vec<u32> {
+/// Also returns, per triangle, how many pixel centres of `region` it covers.
+fn owners(setups: &[Option<Setup>], region: PixelRect) -> (Vec<u32>, Vec<usize>) {
     let mut target = Target::new(region);
-    for (index, setup) in setups.iter().enumerate() {
-        if let Some(setup) = setup {
+    let covered = setups
+        .iter()
+        .enumerate()
+        .map(|(index, setup)| {
             let [_, r, g, b] = (index as u32 + 1).to_be_bytes();
-            setup.scan(&mut target, |_| [r, g, b]);
-        }
-    }
-    target
+            setup
+                .as_ref()
+                .map_or(0, |setup| setup.scan(&mut target, |_| [r, g, b]))
+        })
+        .collect();
+    let owners = target
         .pixels
         .iter()
         .map(|&[r, g, b, _]| u32::from_be_bytes([0, r, g, b]))
-        .collect()
+        .collect();
+    (owners, covered)
 }
 
 /// Sub-samples per side of a pixel on an occlusion edge (16 per pixel).

@@ -27,11 +27,11 @@
 //!   triangles are painted flat.
 //!
 //! Triangles are returned back to front (painter's algorithm on the mean depth of each
-//! projected triangle), leaving out those that the z-buffer hides at every pixel centre
-//! they cover ([`hidden_triangles`]). This replaces the PNG's z-buffer and is exact when
-//! projected triangles do not overlap or are ordered by depth (convex objects, separate
-//! objects that do not interpenetrate); partly hidden triangles where meshes
-//! interpenetrate, or cyclically overlapping ones, can be drawn in the wrong order.
+//! projected triangle). On its own that is exact only when projected triangles do not
+//! overlap or are ordered by depth, so the PNG's depth buffer ([`Visibility`]) decides
+//! too: triangles it hides at every pixel centre they cover are left out, and triangles
+//! it shows in part are cut along the edge of what it shows, to the pixel (where meshes
+//! interpenetrate, or overlap cyclically).
 
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -585,13 +585,14 @@ fn face_key(t: &[DVec2; 3]) -> [(u64, u64); 3] {
     k
 }
 
-/// The distance from `p` to the segment from `a` to `b`.
+/// The length of the longest side of `t`.
 fn longest_edge(t: [DVec2; 3]) -> f64 {
     (0..3)
         .map(|k| (t[(k + 1) % 3] - t[k]).length())
         .fold(0.0, f64::max)
 }
 
+/// The distance from `p` to the segment from `a` to `b`.
 fn distance_to_segment(p: DVec2, a: DVec2, b: DVec2) -> f64 {
     let d = b - a;
     let t = ((p - a).dot(d) / d.length_squared().max(1e-300)).clamp(0.0, 1.0);
