@@ -44,6 +44,7 @@ pub mod display;
 pub mod explain;
 pub mod figure;
 pub mod geometry;
+pub mod lanes;
 pub mod lighting;
 pub mod obj;
 pub mod raster;

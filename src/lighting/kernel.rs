@@ -1,0 +1,622 @@
+//! The reflection model for [`LANES`](crate::lanes::LANES) points at once: the per-pixel kernel of the
+//! rasterizer.
+//!
+//! [`light_terms`](super::light_terms) stays the definition; this is the same model
+//! arranged for throughput, and a test holds it to the scalar [`shade`](super::shade)
+//! within 1/255 on random scenes. What differs is only how it is computed:
+//!
+//! - everything per light and material that does not depend on the point (`kd·Ld`,
+//!   `ks·Ls`, the sum of the ambient terms, whether attenuation is the identity) is taken
+//!   once per object, in [`LaneShader::new`];
+//! - `x^n` is `2^(n·log2 x)` with short polynomials (relative error below 4·10⁻⁶, far below
+//!   what an 8-bit channel shows) instead of `powf`;
+//! - lanes that are not lit compute the same formulas and are masked off, so there is no
+//!   branch per point, only per light.
+
+use glam::Vec3;
+
+use super::{Attenuation, Illumination, Light, LightKind, Material, Reflection, Rgb};
+use crate::lanes::{F32s, I32s, Isa, Lanes, Mask, Vec3s};
+
+/// [`LANES`](crate::lanes::LANES) points being lit, in eye space (the lanes of a
+/// [`SurfacePoint`](super::SurfacePoint)).
+#[derive(Clone, Copy, Debug)]
+pub struct SurfacePoints<S: Isa> {
+    /// Positions `p`.
+    pub position: Vec3s<S>,
+    /// Unit normals `N`.
+    pub normal: Vec3s<S>,
+    /// Unit vectors `V` towards the viewer.
+    pub to_viewer: Vec3s<S>,
+}
+
+/// The model's settings for one object, prepared for [`LaneShader::shade`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct LaneShader {
+    /// `Σ ka·La` over all lights: the ambient terms do not depend on the point.
+    ambient: Rgb,
+    /// The lights that have a direction (ambient lights only add to `ambient`).
+    lights: Vec<LaneLight>,
+    form: Form,
+}
+
+/// What the object's formula needs per point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Form {
+    Phong {
+        blinn: bool,
+        shininess: f32,
+    },
+    ToonBands {
+        levels: f32,
+    },
+    TwoTone {
+        threshold: f32,
+        lit: Rgb,
+        unlit: Rgb,
+    },
+}
+
+/// One light with the material's coefficients multiplied in.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct LaneLight {
+    kind: LaneLightKind,
+    /// `kd·Ld`.
+    diffuse: Rgb,
+    /// `ks·Ls`.
+    specular: Rgb,
+    /// `None` when the factor is 1 at every distance.
+    attenuation: Option<Attenuation>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum LaneLightKind {
+    Directional {
+        to_light: Vec3,
+    },
+    Point {
+        position: Vec3,
+    },
+    Spot {
+        position: Vec3,
+        direction: Vec3,
+        exponent: f32,
+        cos_cutoff: f32,
+    },
+}
+
+impl LaneShader {
+    /// Prepares `material` under `lights` with `illumination`.
+    pub fn new(material: &Material, lights: &[Light], illumination: Illumination) -> Self {
+        let mut shader = Self {
+            ambient: Rgb::ZERO,
+            lights: Vec::with_capacity(lights.len()),
+            form: Form::ToonBands { levels: 1.0 },
+        };
+        shader.prepare(material, lights, illumination);
+        shader
+    }
+
+    /// [`LaneShader::new`] in place, reusing this shader's storage.
+    pub fn prepare(&mut self, material: &Material, lights: &[Light], illumination: Illumination) {
+        self.ambient = lights.iter().fold(Rgb::ZERO, |sum, light| {
+            sum + material.ambient * light.ambient
+        });
+        self.lights.clear();
+        self.lights.extend(lights.iter().filter_map(|light| {
+            let kind = match light.kind {
+                LightKind::Ambient => return None,
+                LightKind::Directional { direction } => LaneLightKind::Directional {
+                    to_light: -direction,
+                },
+                LightKind::Point { position } => LaneLightKind::Point { position },
+                LightKind::Spot {
+                    position,
+                    direction,
+                    exponent,
+                    cos_cutoff,
+                } => LaneLightKind::Spot {
+                    position,
+                    direction,
+                    exponent,
+                    cos_cutoff,
+                },
+            };
+            Some(LaneLight {
+                kind,
+                diffuse: material.diffuse * light.diffuse,
+                specular: material.specular * light.specular,
+                attenuation: (light.attenuation != Attenuation::NONE).then_some(light.attenuation),
+            })
+        }));
+        self.form = match illumination {
+            Illumination::Phong(reflection) => Form::Phong {
+                blinn: reflection == Reflection::BlinnPhong,
+                shininess: material.shininess,
+            },
+            // Beyond 2²⁰ bands are finer than any 8-bit step (and the lane `ceil` needs
+            // values below 2²²).
+            Illumination::ToonBands { levels } => Form::ToonBands {
+                levels: levels.clamp(1, 1 << 20) as f32,
+            },
+            Illumination::ToonTwoTone {
+                threshold,
+                lit,
+                unlit,
+            } => Form::TwoTone {
+                threshold,
+                lit,
+                unlit,
+            },
+        };
+    }
+
+    /// The colours at `points`, clamped to [0, 1] per channel, as [`shade`](super::shade)
+    /// computes them one point at a time.
+    #[inline(always)]
+    pub fn shade<S: Isa>(&self, points: &SurfacePoints<S>) -> Vec3s<S> {
+        let n = points.normal;
+        let v = points.to_viewer;
+        let p = points.position;
+        let isa = p.x.isa();
+        let mut sum = isa.vec3(self.ambient);
+        let mut any_lit = isa.f(0.0);
+        for light in &self.lights {
+            let (l, distance_factor, spot) = match light.kind {
+                LaneLightKind::Directional { to_light } => (isa.vec3(to_light), isa.f(1.0), None),
+                LaneLightKind::Point { position } => {
+                    let (l, distance) = direction_and_length(isa.vec3(position) - p);
+                    (l, attenuation(light.attenuation, distance), None)
+                }
+                LaneLightKind::Spot {
+                    position,
+                    direction,
+                    exponent,
+                    cos_cutoff,
+                } => {
+                    let (l, distance) = direction_and_length(isa.vec3(position) - p);
+                    let cos_phi = (-l).dot(isa.vec3(direction));
+                    let inside = cos_phi.ge(isa.f(cos_cutoff));
+                    let cone = pow_unit(cos_phi.max(isa.f(0.0)), exponent);
+                    let spot = inside.select(cone, isa.f(0.0));
+                    (l, attenuation(light.attenuation, distance), Some(spot))
+                }
+            };
+            let falloff = match spot {
+                Some(spot) => distance_factor * spot,
+                None => distance_factor,
+            };
+            let n_dot_l = n.dot(l);
+            match self.form {
+                Form::Phong { blinn, shininess } => {
+                    let closeness = if blinn {
+                        n.dot(direction_or_zero(l + v))
+                    } else {
+                        let reflected = n.scale(n_dot_l * 2.0) - l;
+                        reflected.dot(v)
+                    };
+                    // The model's condition is `N·L > 0` and a positive falloff; the
+                    // falloff is never negative or NaN, and where it is 0 both terms
+                    // below are 0 anyway. (One compare: LLVM handles masks combined with
+                    // `&` badly, through 16-bit lanes.)
+                    let lit = n_dot_l.gt(isa.f(0.0));
+                    let highlight = pow_unit(closeness.max(isa.f(0.0)), shininess);
+                    let zero = isa.f(0.0);
+                    let diffuse = lit.select(n_dot_l * falloff, zero);
+                    let specular = lit.select(highlight * falloff, zero);
+                    sum = sum
+                        + isa.vec3(light.diffuse).scale(diffuse)
+                        + isa.vec3(light.specular).scale(specular);
+                }
+                Form::ToonBands { levels } => {
+                    let band = (n_dot_l.max(isa.f(0.0)) * levels).ceil() / isa.f(levels);
+                    sum = sum + isa.vec3(light.diffuse).scale(band * falloff);
+                }
+                Form::TwoTone { threshold, .. } => {
+                    // Lit where `N·L > threshold` with a positive falloff: the largest
+                    // such falloff is positive.
+                    let lit = n_dot_l.gt(isa.f(threshold));
+                    any_lit = any_lit.max(lit.select(falloff, isa.f(0.0)));
+                }
+            }
+        }
+        let color = match self.form {
+            Form::TwoTone { lit, unlit, .. } => {
+                Vec3s::select(any_lit.gt(isa.f(0.0)), isa.vec3(lit), isa.vec3(unlit))
+            }
+            _ => sum,
+        };
+        Vec3s {
+            x: color.x.clamp(0.0, 1.0),
+            y: color.y.clamp(0.0, 1.0),
+            z: color.z.clamp(0.0, 1.0),
+        }
+    }
+}
+
+/// `v / |v|` and `|v|`; the direction is zero where `|v|` is zero or not finite (as the
+/// scalar model's `direction_and_length`).
+#[inline(always)]
+fn direction_and_length<S: Isa>(v: Vec3s<S>) -> (Vec3s<S>, F32s<S>) {
+    let isa = v.x.isa();
+    let squared = v.dot(v);
+    let length = squared.sqrt();
+    let unit = v.scale(isa.f(1.0) / length);
+    (
+        Vec3s::select(finite_positive(squared), unit, isa.vec3(Vec3::ZERO)),
+        length,
+    )
+}
+
+/// `v / |v|`, zero where `|v|` is zero or not finite.
+#[inline(always)]
+fn direction_or_zero<S: Isa>(v: Vec3s<S>) -> Vec3s<S> {
+    direction_or(v, v.x.isa().vec3(Vec3::ZERO))
+}
+
+/// `v / |v|`, `fallback` where `|v|` is zero or not finite.
+#[inline(always)]
+pub(crate) fn direction_or<S: Isa>(v: Vec3s<S>, fallback: Vec3s<S>) -> Vec3s<S> {
+    let isa = v.x.isa();
+    let squared = v.dot(v);
+    let unit = v.scale(isa.f(1.0) / squared.sqrt());
+    Vec3s::select(finite_positive(squared), unit, fallback)
+}
+
+/// Lanes strictly between 0 and infinity (NaN is neither): positive finite floats are
+/// exactly the bit patterns 1 ..= 0x7f7f_ffff, one unsigned comparison (as the scalar
+/// model tests them).
+#[inline(always)]
+fn finite_positive<S: Isa>(x: F32s<S>) -> Mask<S> {
+    let isa = x.isa();
+    let flip = isa.i(i32::MIN);
+    let shifted = (x.to_bits() - isa.i(1)) ^ flip;
+    isa.i(f32::MAX.to_bits() as i32 ^ i32::MIN).gt(shifted)
+}
+
+/// `1 / (kc + kl·d + kq·d²)`, 0 where the denominator is not positive.
+#[inline(always)]
+fn attenuation<S: Isa>(attenuation: Option<Attenuation>, d: F32s<S>) -> F32s<S> {
+    let isa = d.isa();
+    let Some(a) = attenuation else {
+        return isa.f(1.0);
+    };
+    let denominator = isa.f(a.constant) + d * a.linear + d * a.quadratic * d;
+    let positive = denominator.gt(isa.f(0.0));
+    positive.select(isa.f(1.0) / denominator, isa.f(0.0))
+}
+
+/// `x^n` for `x` in [0, 1] (slightly above 1 is fine) and `n ≥ 0`, as `x.powf(n)` there:
+/// `2^(n·log2 x)`, with `0^n = 0` for `n > 0` and `x^0 = 1`. Relative error below 4·10⁻⁶
+/// where the result is above 10⁻⁶.
+#[inline(always)]
+fn pow_unit<S: Isa>(x: F32s<S>, n: f32) -> F32s<S> {
+    let isa = x.isa();
+    if n == 0.0 {
+        return isa.f(1.0);
+    }
+    let result = exp2(log2(x) * n);
+    // log2 is not evaluated for zero (and subnormals, whose powers vanish for any n worth
+    // drawing); x^n is 0 there for n > 0 and infinite for n < 0.
+    let zero_power = if n > 0.0 { 0.0 } else { f32::INFINITY };
+    x.ge(isa.f(f32::MIN_POSITIVE))
+        .select(result, isa.f(zero_power))
+}
+
+/// `log2 x` for normal positive `x`: the exponent plus `log2 m` of the mantissa, scaled
+/// into [√½, √2), from the series `log m = 2·atanh((m−1)/(m+1))` (five terms; the next is
+/// below 10⁻⁹).
+#[inline(always)]
+fn log2<S: Isa>(x: F32s<S>) -> F32s<S> {
+    const C1: f32 = 2.0 * std::f32::consts::LOG2_E;
+    let isa = x.isa();
+    let bits = x.to_bits();
+    let exponent = (bits.shr::<23>() & isa.i(0xff)) - isa.i(127);
+    let mantissa = ((bits & isa.i(0x007f_ffff)) | isa.i(0x3f80_0000)).to_float_bits();
+    let big = mantissa.gt(isa.f(std::f32::consts::SQRT_2));
+    let mantissa = big.select(mantissa * 0.5, mantissa);
+    let exponent = exponent.to_f32() + big.select(isa.f(1.0), isa.f(0.0));
+    let t = (mantissa + -1.0) / (mantissa + 1.0);
+    let t2 = t * t;
+    let series = isa.f(C1 / 9.0) * t2 + C1 / 7.0;
+    let series = series * t2 + C1 / 5.0;
+    let series = series * t2 + C1 / 3.0;
+    let series = series * t2 + C1;
+    exponent + t * series
+}
+
+/// `2^y`: an integer power set in the exponent bits times `e^(f·ln 2)` for the remaining
+/// `f` in [−½, ½], by its Taylor series to the sixth power (error below 1.3·10⁻⁷). Below
+/// 2⁻¹²⁵ the result is 0, above 2¹²⁷ infinite.
+#[inline(always)]
+fn exp2<S: Isa>(y: F32s<S>) -> F32s<S> {
+    let isa = y.isa();
+    let clamped = y.clamp(-126.0, 127.0);
+    let whole = clamped.round_even();
+    let u = (clamped - whole) * std::f32::consts::LN_2;
+    let series = isa.f(1.0 / 720.0) * u + 1.0 / 120.0;
+    let series = series * u + 1.0 / 24.0;
+    let series = series * u + 1.0 / 6.0;
+    let series = series * u + 0.5;
+    let series = series * u + 1.0;
+    let series = series * u + 1.0;
+    let scaled = (series.to_bits() + clamped.round_even_i32().shl::<23>()).to_float_bits();
+    let tiny = y.lt(isa.f(-125.0));
+    let huge = y.gt(isa.f(127.0));
+    let result = tiny.select(isa.f(0.0), scaled);
+    huge.select(isa.f(f32::INFINITY), result)
+}
+
+/// The 8-bit values of clamped colours, `round(255·c)` per channel exactly as
+/// [`to_rgb8`](super::to_rgb8) (the same operations, lane by lane), packed as
+/// little-endian RGBA words with alpha 255.
+#[inline(always)]
+pub(crate) fn to_rgba8<S: Isa>(color: Vec3s<S>) -> I32s<S> {
+    const BIAS: f32 = 8_388_608.0;
+    let isa = color.x.isa();
+    let channel = |c: F32s<S>| {
+        let scaled = c.clamp(0.0, 1.0) * 255.0;
+        let even = (scaled + BIAS) - isa.f(BIAS);
+        let tie = (scaled - even).eq(isa.f(0.5));
+        let rounded = even + tie.select(isa.f(1.0), isa.f(0.0));
+        (rounded + BIAS).to_bits() & isa.i(0xff)
+    };
+    let (r, g, b) = (channel(color.x), channel(color.y), channel(color.z));
+    r | g.shl::<8>() | b.shl::<16>() | isa.i(0xff00_0000_u32 as i32)
+}
+
+/// Random lights, materials and formulas for the tests that hold the lane kernel (and the
+/// rasterizer built on it) to the scalar model.
+#[cfg(test)]
+pub(crate) mod random {
+    use glam::{Vec3, vec3};
+
+    use crate::lighting::{Illumination, Light, Material, PRESETS, Reflection, Rgb};
+
+    /// A small deterministic generator (xorshift64*), so failures reproduce.
+    pub struct Rng(u64);
+
+    impl Rng {
+        pub fn new(seed: u64) -> Self {
+            Self(seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1)
+        }
+
+        pub fn next(&mut self) -> u64 {
+            self.0 ^= self.0 >> 12;
+            self.0 ^= self.0 << 25;
+            self.0 ^= self.0 >> 27;
+            self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
+        }
+
+        /// Uniform in [lo, hi).
+        pub fn range(&mut self, lo: f32, hi: f32) -> f32 {
+            lo + (hi - lo) * ((self.next() >> 40) as f32 / (1u64 << 24) as f32)
+        }
+
+        /// Uniform in 0..n.
+        pub fn below(&mut self, n: usize) -> usize {
+            (self.next() % n as u64) as usize
+        }
+
+        pub fn color(&mut self, hi: f32) -> Rgb {
+            vec3(
+                self.range(0.0, hi),
+                self.range(0.0, hi),
+                self.range(0.0, hi),
+            )
+        }
+
+        /// A unit vector, uniform on the sphere.
+        pub fn direction(&mut self) -> Vec3 {
+            loop {
+                let v = vec3(
+                    self.range(-1.0, 1.0),
+                    self.range(-1.0, 1.0),
+                    self.range(-1.0, 1.0),
+                );
+                let length = v.length();
+                if (0.1..=1.0).contains(&length) {
+                    return v / length;
+                }
+            }
+        }
+    }
+
+    /// A light of kind `kind % 4` (ambient, directional, point, spot), near `centre`, with
+    /// random colours and, for point and spot lights, attenuation half of the time.
+    pub fn light(rng: &mut Rng, kind: usize, centre: Vec3) -> Light {
+        let position = centre + rng.direction() * rng.range(1.5, 6.0);
+        let light = match kind % 4 {
+            0 => return Light::ambient(rng.color(0.6)),
+            1 => Light::directional(rng.direction()),
+            2 => Light::point(position),
+            _ => {
+                let aim = (centre + rng.direction() * rng.range(0.0, 0.8) - position)
+                    .normalize_or(Vec3::NEG_Z);
+                let exponent = [0.0, 1.0, rng.range(0.0, 64.0)][rng.below(3)];
+                Light::spot(position, aim, exponent, rng.range(5.0, 90.0))
+            }
+        };
+        let light = light.with_colors(rng.color(0.3), rng.color(1.0), rng.color(1.0));
+        if kind % 4 >= 2 && rng.below(2) == 0 {
+            light.with_attenuation(
+                rng.range(0.0, 1.0),
+                rng.range(0.0, 0.5),
+                rng.range(0.0, 0.3),
+            )
+        } else {
+            light
+        }
+    }
+
+    /// One of the presets, or random coefficients (shininess 0 to 1000).
+    pub fn material(rng: &mut Rng) -> Material {
+        if rng.below(2) == 0 {
+            return PRESETS[rng.below(PRESETS.len())].material;
+        }
+        Material {
+            ambient: rng.color(1.0),
+            diffuse: rng.color(1.0),
+            specular: rng.color(1.0),
+            shininess: [0.0, 1.0, rng.range(0.0, 200.0), rng.range(0.0, 1000.0)][rng.below(4)],
+        }
+    }
+
+    /// Formula `kind % 4`: Phong, Blinn-Phong, toon bands, two-tone toon.
+    pub fn illumination(rng: &mut Rng, kind: usize) -> Illumination {
+        match kind % 4 {
+            0 => Illumination::Phong(Reflection::Phong),
+            1 => Illumination::Phong(Reflection::BlinnPhong),
+            2 => Illumination::ToonBands {
+                levels: 1 + rng.below(6) as u32,
+            },
+            _ => Illumination::ToonTwoTone {
+                threshold: rng.range(-0.2, 0.8),
+                lit: rng.color(1.0),
+                unlit: rng.color(0.5),
+            },
+        }
+    }
+
+    /// Up to four lights of random kinds, always including one of kind `kind`.
+    pub fn lights(rng: &mut Rng, kind: usize, centre: Vec3) -> Vec<Light> {
+        let mut lights = vec![light(rng, kind, centre)];
+        for _ in 0..rng.below(4) {
+            let other = rng.below(4);
+            lights.push(light(rng, other, centre));
+        }
+        lights
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::random::{self, Rng};
+    use super::*;
+
+    use crate::lanes::{LANES, Portable};
+    use crate::lighting::{SurfacePoint, shade, to_rgb8};
+
+    /// Random points around the origin, seen from a camera at +z (or orthographically).
+    fn points(rng: &mut Rng, orthographic: bool) -> [SurfacePoint; LANES] {
+        std::array::from_fn(|_| {
+            let position = rng.direction() * rng.range(0.0, 1.5) - Vec3::Z * rng.range(2.0, 8.0);
+            let to_viewer = if orthographic {
+                Vec3::Z
+            } else {
+                (-position).normalize()
+            };
+            // Mostly facing the viewer, some facing away.
+            let normal = (rng.direction() + to_viewer * rng.range(0.0, 1.5)).normalize();
+            SurfacePoint {
+                position,
+                normal,
+                to_viewer,
+            }
+        })
+    }
+
+    fn lanes<S: Isa>(isa: S, points: &[SurfacePoint; LANES]) -> SurfacePoints<S> {
+        let vectors = |f: fn(&SurfacePoint) -> Vec3| Vec3s {
+            x: isa.f_array(points.each_ref().map(|p| f(p).x)),
+            y: isa.f_array(points.each_ref().map(|p| f(p).y)),
+            z: isa.f_array(points.each_ref().map(|p| f(p).z)),
+        };
+        SurfacePoints {
+            position: vectors(|p| p.position),
+            normal: vectors(|p| p.normal),
+            to_viewer: vectors(|p| p.to_viewer),
+        }
+    }
+
+    /// The packed colours the lane kernel gives with every instruction set the CPU has;
+    /// they must agree bit for bit.
+    fn kernel_colors(shader: &LaneShader, points: &[SurfacePoint; LANES]) -> [i32; LANES] {
+        let portable = to_rgba8(shader.shade(&lanes(Portable, points))).to_array();
+        #[cfg(target_arch = "x86_64")]
+        if let Some(isa) = crate::lanes::Avx2::detect() {
+            struct Shade<'a>(&'a LaneShader, &'a [SurfacePoint; LANES]);
+            impl crate::lanes::Avx2Kernel for Shade<'_> {
+                type Output = [i32; LANES];
+                #[inline(always)]
+                fn run(self, isa: crate::lanes::Avx2) -> [i32; LANES] {
+                    to_rgba8(self.0.shade(&lanes(isa, self.1))).to_array()
+                }
+            }
+            assert_eq!(
+                isa.run(Shade(shader, points)),
+                portable,
+                "AVX2 and portable"
+            );
+        }
+        portable
+    }
+
+    #[test]
+    fn lanes_agree_with_the_scalar_model_within_one_step() {
+        let mut rng = Rng::new(11);
+        let mut worst = 0;
+        let mut lit = 0;
+        for scene in 0..4000 {
+            let lights = random::lights(&mut rng, scene, Vec3::NEG_Z * 5.0);
+            let material = random::material(&mut rng);
+            let illumination = random::illumination(&mut rng, scene / 4);
+            let shader = LaneShader::new(&material, &lights, illumination);
+            let points = points(&mut rng, scene % 3 == 0);
+            let colors = kernel_colors(&shader, &points);
+            for (point, color) in points.iter().zip(colors) {
+                let [r, g, b] = to_rgb8(shade(&material, &lights, illumination, point));
+                let lanes = (color as u32).to_le_bytes();
+                assert_eq!(lanes[3], 255);
+                for (lane, scalar) in lanes.into_iter().zip([r, g, b]) {
+                    let difference = lane.abs_diff(scalar);
+                    assert!(
+                        difference <= 1,
+                        "scene {scene}: {lanes:?} for {:?}\n{lights:?}\n{material:?}\n\
+                         {illumination:?}\n{point:?}",
+                        [r, g, b]
+                    );
+                    worst = worst.max(difference);
+                }
+                lit += usize::from([r, g, b] != [0; 3]);
+            }
+        }
+        // The scenes are not all black.
+        assert!(lit > 20_000, "{lit} lit points");
+        assert!(worst <= 1);
+    }
+
+    #[test]
+    fn pow_unit_follows_powf() {
+        let mut worst: f32 = 0.0;
+        for n in [0.5f32, 1.0, 2.0, 10.0, 32.0, 51.2, 128.0, 1000.0] {
+            for k in 0..=4096 {
+                let x = k as f32 / 4096.0;
+                let lanes = pow_unit(Portable.f(x), n).to_array()[0];
+                let exact = (x as f64).powf(n as f64) as f32;
+                if exact > 1e-6 {
+                    worst = worst.max(((lanes - exact) / exact).abs());
+                } else {
+                    assert!(lanes <= 2e-6, "{x}^{n}: {lanes} for {exact}");
+                }
+            }
+        }
+        assert!(worst < 4e-6, "worst relative error {worst:e}");
+        assert_eq!(pow_unit(Portable.f(0.0), 0.0).to_array()[0], 1.0);
+        assert_eq!(pow_unit(Portable.f(0.0), 3.0).to_array()[0], 0.0);
+        assert_eq!(pow_unit(Portable.f(1.0), 1e4).to_array()[0], 1.0);
+    }
+
+    #[test]
+    fn to_rgba8_is_to_rgb8_lane_by_lane() {
+        for k in -20..=2600 {
+            let c = k as f32 / 2550.0 + 1e-7 * (k % 7) as f32;
+            let lanes =
+                to_rgba8(Portable.vec3(Vec3::new(c, 1.0 - c, c * 0.5))).to_array()[3] as u32;
+            let [r, g, b] = super::super::to_rgb8(Vec3::new(c, 1.0 - c, c * 0.5));
+            assert_eq!(lanes.to_le_bytes(), [r, g, b, 255], "{c}");
+        }
+        let nan = to_rgba8(Portable.vec3(Vec3::NAN)).to_array()[0] as u32;
+        assert_eq!(nan.to_le_bytes(), [0, 0, 0, 255]);
+    }
+}

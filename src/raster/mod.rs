@@ -1,0 +1,598 @@
+//! The software rasterizer: a [`Surface`] becomes pixels, each coloured by the lighting
+//! core at its centre.
+//!
+//! Triangles are scan-converted with integer edge functions on coordinates snapped to
+//! 1/256 pixel, with a tie-breaking rule that gives every pixel centre on a shared edge
+//! to exactly one of the two triangles: no pixel is written twice and none is skipped, so
+//! interiors have no seams. Visibility comes first: a depth buffer keeps, per pixel, the
+//! nearest triangle and its depth ([`depth_buffer`] returns it); then every visible pixel
+//! is shaded exactly once, several at a time ([`crate::lanes`], [`LaneShader`]), with
+//! attributes interpolated perspective-correctly, as OpenGL does. Pixels keep the exact
+//! value at their centre, except along occlusion edges inside the surface (one part in
+//! front of another), which are anti-aliased with 4 × 4 sub-samples. The outer
+//! silhouette is not: backends add an anti-aliased outline (see [`Surface::outline`]).
+//!
+//! [`Rasterizer`] keeps its buffers from frame to frame and splits a frame into jobs that
+//! may run on several threads (the PNG backend does); every split gives the same bytes.
+//!
+//! Pure: no I/O, no threads, no backend types.
+
+mod edges;
+mod setup;
+mod strip;
+mod visibility;
+
+use crate::display::Surface;
+use crate::lighting::LaneShader;
+use setup::{pixel_of, snap};
+use strip::{Frame, STRIP_ROWS, Worker};
+pub use visibility::{DepthBuffer, Shown, Visibility, depth_buffer};
+
+/// A rasterized surface: straight RGBA8 pixels, row 0 at the top; alpha is 255 where a
+/// triangle covers the pixel centre and 0 elsewhere.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RasterImage {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// `width × height` pixels, row by row.
+    pub pixels: Vec<[u8; 4]>,
+}
+
+impl RasterImage {
+    /// The pixel at column `x`, row `y`.
+    pub fn pixel(&self, x: u32, y: u32) -> [u8; 4] {
+        self.pixels[(y * self.width + x) as usize]
+    }
+
+    /// Gives every uncovered pixel next to a covered one (8-neighbourhood) the colour of
+    /// its first covered neighbour in row order, keeping alpha 0. Anti-aliased silhouette
+    /// pixels whose centre lies just outside the surface then blend a sensible colour
+    /// instead of transparent black.
+    pub fn dilate(&mut self) {
+        let (w, h) = (self.width as usize, self.height as usize);
+        for y in 0..h {
+            let rows = y.saturating_sub(1)..(y + 2).min(h);
+            for x in 0..w {
+                if self.pixels[y * w + x][3] != 0 {
+                    continue;
+                }
+                // The first covered neighbour in row order gives its colour; dilated pixels
+                // keep alpha 0, so they never count as covered.
+                let columns = x.saturating_sub(1)..(x + 2).min(w);
+                let mut source = None;
+                'search: for ny in rows.clone() {
+                    for nx in columns.clone() {
+                        if self.pixels[ny * w + nx][3] != 0 {
+                            source = Some(ny * w + nx);
+                            break 'search;
+                        }
+                    }
+                }
+                if let Some(source) = source {
+                    let [r, g, b, _] = self.pixels[source];
+                    self.pixels[y * w + x] = [r, g, b, 0];
+                }
+            }
+        }
+    }
+}
+
+/// A rectangle of whole pixels: columns `x0..x1` and rows `y0..y1`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PixelRect {
+    /// First column.
+    pub x0: u32,
+    /// First row.
+    pub y0: u32,
+    /// One past the last column.
+    pub x1: u32,
+    /// One past the last row.
+    pub y1: u32,
+}
+
+impl PixelRect {
+    /// The whole image `width × height`.
+    pub fn image(width: u32, height: u32) -> Self {
+        Self {
+            x0: 0,
+            y0: 0,
+            x1: width,
+            y1: height,
+        }
+    }
+
+    /// Number of columns.
+    pub fn width(&self) -> u32 {
+        self.x1.saturating_sub(self.x0)
+    }
+
+    /// Number of rows.
+    pub fn height(&self) -> u32 {
+        self.y1.saturating_sub(self.y0)
+    }
+
+    /// The rectangle grown by `margin` pixels on every side, kept inside `bounds`.
+    pub fn expand(&self, margin: u32, bounds: PixelRect) -> Self {
+        Self {
+            x0: self.x0.saturating_sub(margin).max(bounds.x0),
+            y0: self.y0.saturating_sub(margin).max(bounds.y0),
+            x1: self.x1.saturating_add(margin).min(bounds.x1),
+            y1: self.y1.saturating_add(margin).min(bounds.y1),
+        }
+    }
+}
+
+/// Rasterizes `surface` into an image of `width × height` pixels, where one canvas unit
+/// is `scale` pixels.
+pub fn rasterize(surface: &Surface, width: u32, height: u32, scale: f32) -> RasterImage {
+    rasterize_region(surface, scale, PixelRect::image(width, height))
+}
+
+/// Rasterizes only the pixels of `region`: pixel (x, y) of the result is pixel
+/// (`region.x0 + x`, `region.y0 + y`) of the whole image. Every pixel depends only on the
+/// surface, so regions rasterized separately (e.g. bands on several threads, or only the
+/// [`covered_region`]) agree exactly with [`rasterize`]'s image.
+pub fn rasterize_region(surface: &Surface, scale: f32, region: PixelRect) -> RasterImage {
+    let mut pixels = vec![[0; 4]; region.width() as usize * region.height() as usize];
+    Rasterizer::new().rasterize_into(surface, scale, region, &mut pixels);
+    RasterImage {
+        width: region.width(),
+        height: region.height(),
+        pixels,
+    }
+}
+
+/// Which instructions the rasterizer's hot loops use. Every choice gives the same bytes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Simd {
+    /// The best the CPU has (AVX2, SSE4.1 or the baseline on x86-64), detected once.
+    #[default]
+    Best,
+    /// The target's baseline only (SSE2 on x86-64; `simd128` on wasm32 when the build
+    /// enables it): for tests, benchmarks and tools that cannot run AVX2 (valgrind 3.19).
+    Baseline,
+}
+
+/// A rasterizer that keeps its buffers (visibility buffers, triangle setups, the lighting
+/// kernels) from one call to the next, so that drawing frame after frame allocates
+/// nothing once the buffers have grown to the frame's size. Hold one per drawing thread
+/// of control (the app's renderer, a benchmark loop).
+#[derive(Clone, Debug, Default)]
+pub struct Rasterizer {
+    /// One prepared kernel per object of the surface being drawn.
+    shaders: Vec<LaneShader>,
+    /// One set of buffers per job.
+    workers: Vec<Worker>,
+    simd: Simd,
+}
+
+impl Rasterizer {
+    /// A rasterizer with no buffers yet, using the best instructions the CPU has.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The same rasterizer using `simd`.
+    pub fn with_simd(mut self, simd: Simd) -> Self {
+        self.simd = simd;
+        self
+    }
+
+    /// Rasterizes `region` of `surface` at `scale` into `out`, which holds
+    /// `region.width() × region.height()` pixels row by row (straight RGBA8, alpha 255
+    /// where a triangle covers the pixel centre and 0 elsewhere): the pixels of
+    /// [`rasterize_region`].
+    ///
+    /// # Panics
+    /// If `out` does not hold exactly the region's pixels.
+    pub fn rasterize_into(
+        &mut self,
+        surface: &Surface,
+        scale: f32,
+        region: PixelRect,
+        out: &mut [[u8; 4]],
+    ) {
+        for job in self.jobs(surface, scale, region, out, 1) {
+            job.run();
+        }
+    }
+
+    /// The work of [`Rasterizer::rasterize_into`] as `parts` independent jobs (at least
+    /// one; strips of rows dealt out in turn), to be run on as many threads, in any order.
+    /// The pixels are the same whatever `parts` is.
+    ///
+    /// # Panics
+    /// If `out` does not hold exactly the region's pixels.
+    pub fn jobs<'a>(
+        &'a mut self,
+        surface: &'a Surface,
+        scale: f32,
+        region: PixelRect,
+        out: &'a mut [[u8; 4]],
+        parts: usize,
+    ) -> Vec<RasterJob<'a>> {
+        let width = region.width() as usize;
+        assert_eq!(
+            out.len(),
+            width * region.height() as usize,
+            "the output holds the region"
+        );
+        let parts = parts.clamp(1, region.height().div_ceil(STRIP_ROWS).max(1) as usize);
+        self.shaders.truncate(surface.objects.len());
+        for (i, object) in surface.objects.iter().enumerate() {
+            match self.shaders.get_mut(i) {
+                Some(shader) => {
+                    shader.prepare(&object.material, &surface.lights, object.illumination)
+                }
+                None => self.shaders.push(LaneShader::new(
+                    &object.material,
+                    &surface.lights,
+                    object.illumination,
+                )),
+            }
+        }
+        if self.workers.len() < parts {
+            self.workers.resize_with(parts, Worker::default);
+        }
+        let frame = Frame {
+            surface,
+            scale,
+            region,
+            shaders: &self.shaders,
+            simd: self.simd,
+        };
+        let mut jobs: Vec<RasterJob<'a>> = self
+            .workers
+            .iter_mut()
+            .take(parts)
+            .enumerate()
+            .map(|(part, worker)| RasterJob {
+                frame,
+                worker,
+                part: part as u32,
+                parts: parts as u32,
+                strips: Vec::new(),
+            })
+            .collect();
+        if width > 0 {
+            for (strip, rows) in out.chunks_mut(STRIP_ROWS as usize * width).enumerate() {
+                jobs[strip % parts].strips.push((strip as u32, rows));
+            }
+        }
+        jobs
+    }
+}
+
+/// One part of a frame from [`Rasterizer::jobs`]: some strips of its rows.
+pub struct RasterJob<'a> {
+    frame: Frame<'a>,
+    worker: &'a mut Worker,
+    part: u32,
+    parts: u32,
+    strips: Vec<(u32, &'a mut [[u8; 4]])>,
+}
+
+impl RasterJob<'_> {
+    /// Rasterizes this job's strips into their rows of the output.
+    pub fn run(self) {
+        let RasterJob {
+            frame,
+            worker,
+            part,
+            parts,
+            strips,
+        } = self;
+        worker.bin(&frame, part, parts);
+        for (local, (strip, rows)) in strips.into_iter().enumerate() {
+            worker.strip(&frame, strip, local, rows);
+        }
+    }
+}
+
+/// The smallest rectangle of a `width × height` image holding every pixel that `surface`
+/// can cover at `scale` (the pixels under its triangles' bounding box); `None` when the
+/// surface covers no pixel of the image.
+pub fn covered_region(surface: &Surface, width: u32, height: u32, scale: f32) -> Option<PixelRect> {
+    let mut bounds: Option<[i64; 4]> = None;
+    for triangle in &surface.triangles {
+        for &i in &triangle.vertices {
+            let [x, y] = snap(surface.vertices[i as usize].screen, scale).map(pixel_of);
+            let b = bounds.get_or_insert([x, y, x, y]);
+            *b = [b[0].min(x), b[1].min(y), b[2].max(x), b[3].max(y)];
+        }
+    }
+    let [x0, y0, x1, y1] = bounds?;
+    let clamp = |v: i64, size: u32| v.clamp(0, size as i64) as u32;
+    let rect = PixelRect {
+        x0: clamp(x0, width),
+        y0: clamp(y0, height),
+        x1: clamp(x1 + 1, width),
+        y1: clamp(y1 + 1, height),
+    };
+    (rect.width() > 0 && rect.height() > 0).then_some(rect)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::camera::{Camera, Projection};
+    use crate::display::ShadingMode;
+    use crate::geometry::Transform;
+    use crate::lighting::random::{self, Rng};
+    use crate::lighting::{Light, Material, to_rgb8};
+    use crate::{Figure, Object, geometry};
+
+    fn surface() -> Surface {
+        let figure = Figure::new(120.0, 90.0)
+            .light(Light::point(glam::vec3(2.0, 3.0, 4.0)))
+            .object(Object::new(geometry::torus(0.7, 0.3, 24, 12)).material(Material::DEFAULT));
+        match figure.display_list().shapes.into_iter().next() {
+            Some(crate::display::Shape::Surface(s)) => *s,
+            _ => panic!("the figure has a surface"),
+        }
+    }
+
+    /// What the scalar model gives at each pixel centre of a `width × height` image:
+    /// the triangle the depth buffer shows, its perspective-correct barycentric weights
+    /// from exact edge values, and [`crate::display::TriangleShading::color_at`] (through
+    /// `light_terms`), then the same occlusion-edge anti-aliasing (which samples the
+    /// scalar model too).
+    fn scalar_reference(surface: &Surface, width: u32, height: u32) -> Vec<[u8; 4]> {
+        use setup::{ExactTriangle, SUBPIXEL};
+        // With the border the strips have: a row and a column past the image.
+        let grown = PixelRect::image(width + 1, height + 1);
+        let depth = depth_buffer(surface, 1.0, grown);
+        let mut out = vec![[0; 4]; width as usize * height as usize];
+        for y in 0..height {
+            for x in 0..width {
+                let Some((index, _)) = depth.at(x, y) else {
+                    continue;
+                };
+                let triangle = &surface.triangles[index];
+                let exact = ExactTriangle::new(surface, triangle, 1.0).expect("it has area");
+                let centre = [x, y].map(|v| i64::from(v) * SUBPIXEL + SUBPIXEL / 2);
+                let bary = exact.perspective(exact.screen_bary(centre));
+                let [r, g, b] = to_rgb8(surface.triangle_shading(triangle).color_at(bary));
+                out[(y * width + x) as usize] = [r, g, b, 255];
+            }
+        }
+        let image = PixelRect::image(width, height);
+        edges::smooth_occlusion_edges(surface, 1.0, &depth.triangles, grown, image, &mut out);
+        out
+    }
+
+    /// A random figure: up to three meshes with random placements, materials, shading
+    /// modes and formulas, lights of every kind, a perspective or orthographic camera.
+    fn random_figure(rng: &mut Rng, scene: usize) -> Figure {
+        let projection = if scene % 3 == 2 {
+            Projection::Orthographic {
+                height: rng.range(2.5, 5.0),
+            }
+        } else {
+            Projection::Perspective {
+                fov_y_deg: rng.range(20.0, 60.0),
+            }
+        };
+        let camera = Camera {
+            eye: rng.direction() * rng.range(4.0, 8.0),
+            projection,
+            ..Camera::default()
+        };
+        let mut figure = Figure::new(rng.range(60.0, 200.0), rng.range(60.0, 160.0)).camera(camera);
+        for light in random::lights(rng, scene, glam::Vec3::ZERO) {
+            figure = figure.light(light);
+        }
+        for k in 0..1 + rng.below(3) {
+            let mesh = match rng.below(5) {
+                0 => geometry::sphere(8 + rng.below(40) as u32, 8 + rng.below(60) as u32),
+                1 => geometry::torus(0.7, 0.3, 24, 12),
+                2 => geometry::cube(),
+                3 => geometry::icosphere(rng.below(4) as u32),
+                _ => geometry::cylinder(6 + rng.below(30) as u32),
+            };
+            // Mostly per-pixel shading, the subject of the comparison.
+            let shading = [
+                ShadingMode::Phong,
+                ShadingMode::Phong,
+                ShadingMode::Gouraud,
+                ShadingMode::Flat,
+            ][rng.below(4)];
+            let transform = Transform {
+                translate: rng.direction() * rng.range(0.0, 1.2),
+                rotate_deg: glam::vec3(
+                    rng.range(0.0, 360.0),
+                    rng.range(0.0, 360.0),
+                    rng.range(0.0, 360.0),
+                ),
+                scale: glam::vec3(
+                    rng.range(0.4, 1.3),
+                    rng.range(0.4, 1.3),
+                    rng.range(0.4, 1.3),
+                ),
+            };
+            figure = figure.object(
+                Object::new(mesh)
+                    .material(random::material(rng))
+                    .shading(shading)
+                    .illumination(random::illumination(rng, scene / 4 + k))
+                    .transform(transform),
+            );
+        }
+        figure
+    }
+
+    #[test]
+    fn lanes_agree_with_the_scalar_model_at_every_pixel_of_random_scenes() {
+        let mut rng = Rng::new(7);
+        let (mut shaded, mut worst) = (0usize, 0u8);
+        for scene in 0..96 {
+            let figure = random_figure(&mut rng, scene);
+            let (width, height) = (figure.size.x.ceil() as u32, figure.size.y.ceil() as u32);
+            for shape in figure.display_list().shapes {
+                let crate::display::Shape::Surface(surface) = shape else {
+                    continue;
+                };
+                let image = rasterize(&surface, width, height, 1.0);
+                let baseline = Rasterizer::new().with_simd(Simd::Baseline);
+                let mut portable = vec![[0; 4]; image.pixels.len()];
+                let mut threads = baseline.clone();
+                baseline.clone().rasterize_into(
+                    &surface,
+                    1.0,
+                    PixelRect::image(width, height),
+                    &mut portable,
+                );
+                assert_eq!(
+                    portable, image.pixels,
+                    "scene {scene}: baseline and best lanes"
+                );
+                let mut split = vec![[0; 4]; image.pixels.len()];
+                for job in threads.jobs(
+                    &surface,
+                    1.0,
+                    PixelRect::image(width, height),
+                    &mut split,
+                    3,
+                ) {
+                    job.run();
+                }
+                assert_eq!(split, image.pixels, "scene {scene}: three jobs");
+                let reference = scalar_reference(&surface, width, height);
+                for (i, (lanes, scalar)) in image.pixels.iter().zip(&reference).enumerate() {
+                    let (x, y) = (i as u32 % width, i as u32 / width);
+                    assert_eq!(lanes[3], scalar[3], "scene {scene}: coverage at ({x}, {y})");
+                    for c in 0..3 {
+                        let difference = lanes[c].abs_diff(scalar[c]);
+                        worst = worst.max(difference);
+                        assert!(
+                            difference <= 1,
+                            "scene {scene}: ({x}, {y}) is {lanes:?}, the scalar model gives {scalar:?}"
+                        );
+                    }
+                    shaded += usize::from(scalar[3] == 255);
+                }
+            }
+        }
+        assert!(shaded > 300_000, "only {shaded} pixels were covered");
+        assert!(worst <= 1);
+    }
+
+    #[test]
+    fn bands_join_into_the_whole_image() {
+        let s = surface();
+        let whole = rasterize(&s, 120, 90, 1.0);
+        let joined: Vec<[u8; 4]> = [0..17, 17..50, 50..90]
+            .into_iter()
+            .flat_map(|rows| {
+                let band = PixelRect {
+                    x0: 0,
+                    y0: rows.start,
+                    x1: 120,
+                    y1: rows.end,
+                };
+                rasterize_region(&s, 1.0, band).pixels
+            })
+            .collect();
+        assert_eq!(joined, whole.pixels);
+        assert!(whole.pixels.iter().filter(|p| p[3] == 255).count() > 1000);
+    }
+
+    #[test]
+    fn the_covered_region_rasterized_alone_is_the_crop_of_the_whole_image() {
+        let s = surface();
+        let whole = rasterize(&s, 120, 90, 1.0);
+        let region = covered_region(&s, 120, 90, 1.0).expect("the torus is on the canvas");
+        assert!(region.width() < 120 && region.height() < 90);
+        let crop = rasterize_region(&s, 1.0, region);
+        for y in 0..90 {
+            for x in 0..120 {
+                let inside =
+                    (region.x0..region.x1).contains(&x) && (region.y0..region.y1).contains(&y);
+                let expected = whole.pixel(x, y);
+                if inside {
+                    assert_eq!(
+                        crop.pixel(x - region.x0, y - region.y0),
+                        expected,
+                        "({x}, {y})"
+                    );
+                } else {
+                    assert_eq!(expected, [0; 4], "({x}, {y}) is covered outside the region");
+                }
+            }
+        }
+        let off_canvas = {
+            let mut t = s.clone();
+            t.translate(glam::vec2(500.0, 0.0));
+            t
+        };
+        assert_eq!(covered_region(&off_canvas, 120, 90, 1.0), None);
+    }
+
+    #[test]
+    fn absurd_coordinates_do_not_overflow() {
+        let mut s = surface();
+        let far = [f32::MAX, -f32::MAX, 1e30, -1e30, f32::INFINITY, f32::NAN];
+        for (i, v) in s.vertices.iter_mut().enumerate() {
+            v.screen = glam::vec2(far[i % far.len()], far[(i + 1) % far.len()]);
+        }
+        let image = rasterize(&s, 64, 48, 1.0);
+        assert_eq!(image.pixels.len(), 64 * 48);
+        // A triangle far larger than the clamp still covers the whole image once clamped.
+        let mut huge = surface();
+        huge.triangles.truncate(1);
+        let [a, b, c] = huge.triangles[0].vertices.map(|i| i as usize);
+        huge.vertices[a].screen = glam::vec2(-1e12, -1e12);
+        huge.vertices[b].screen = glam::vec2(1e12, 100.0);
+        huge.vertices[c].screen = glam::vec2(-1e12, 1e12);
+        if huge.signed_area(&huge.triangles[0]) < 0.0 {
+            huge.triangles[0].vertices.swap(1, 2);
+        }
+        let image = rasterize(&huge, 64, 48, 1.0);
+        assert!(
+            image.pixels.iter().all(|p| p[3] == 255),
+            "the image is covered"
+        );
+    }
+
+    #[test]
+    fn dilation_takes_the_first_covered_neighbour_in_row_order() {
+        let mut image = RasterImage {
+            width: 4,
+            height: 3,
+            pixels: vec![[0; 4]; 12],
+        };
+        // Covered: (1, 0) red and (2, 2) blue; (1, 1) and (2, 1) touch both.
+        image.pixels[1] = [255, 0, 0, 255];
+        image.pixels[10] = [0, 0, 255, 255];
+        image.dilate();
+        let red = [255, 0, 0, 0];
+        let blue = [0, 0, 255, 0];
+        assert_eq!(image.pixel(1, 1), red);
+        assert_eq!(image.pixel(2, 1), red);
+        assert_eq!(image.pixel(3, 1), blue);
+        assert_eq!(image.pixel(3, 0), [0; 4]);
+        assert_eq!(image.pixel(0, 2), [0; 4]);
+        assert_eq!(image.pixel(1, 2), blue);
+    }
+
+    #[test]
+    fn dilation_fills_only_the_ring_around_coverage() {
+        let mut image = RasterImage {
+            width: 5,
+            height: 5,
+            pixels: vec![[0; 4]; 25],
+        };
+        image.pixels[12] = [10, 20, 30, 255];
+        image.dilate();
+        let ring = image
+            .pixels
+            .iter()
+            .filter(|p| **p == [10, 20, 30, 0])
+            .count();
+        assert_eq!(ring, 8);
+        assert_eq!(image.pixels[0], [0; 4]);
+        assert_eq!(image.pixels[12], [10, 20, 30, 255]);
+    }
+}

@@ -1,0 +1,630 @@
+//! The strip rasterizer: visibility first, shading second, [`LANES`] pixels at a time.
+//!
+//! The image is cut into strips of [`STRIP_ROWS`] rows (their buffers stay in the L2
+//! cache). For each strip:
+//!
+//! 1. Every triangle overlapping it is set up ([`Triangle`]).
+//! 2. **Visibility**: each triangle's covered pixel centres are found row by row (small
+//!    triangles test their bounding-box row [`LANES`] pixels at a time; larger ones get
+//!    the exact span of each row from their edge functions, so slivers cost what they
+//!    cover) and depth-tested, leaving the nearest triangle's id and depth per pixel.
+//! 3. **Shading**: each pixel is shaded exactly once, whatever the overdraw: runs of
+//!    [`LANES`] pixels of a row, whose lanes take the attributes of the triangle they show
+//!    (a run crossing several triangles evaluates each one's planes and selects per lane),
+//!    then one call of the lane kernel ([`LaneShader`]) per object in the run.
+//! 4. Where a pixel centre was covered twice in the strip (one part of the surface in
+//!    front of another), occlusion edges are anti-aliased ([`super::edges`]).
+//!
+//! Each pixel's value depends only on the surface: planes are relative to a point fixed
+//! per triangle and evaluated per lane the same way wherever the run starts, so strips,
+//! regions and threads give identical bytes. The hot loops run with AVX2 where the CPU has
+//! it, portable lanes elsewhere ([`crate::lanes`]), with identical results.
+
+use glam::Vec3;
+
+use super::edges::smooth_occlusion_edges;
+use super::setup::{Fill, Triangle, pixel_of, snap_coordinate};
+use super::{PixelRect, Simd};
+use crate::display::Surface;
+use crate::lanes::{F32s, I32s, Isa, LANES, Lanes, Mask, Portable, Vec3s};
+use crate::lighting::{LaneShader, SurfacePoints, direction_or, to_rgba8};
+
+/// Rows per strip.
+pub(super) const STRIP_ROWS: u32 = 32;
+
+/// What every worker of one frame reads.
+#[derive(Clone, Copy)]
+pub(super) struct Frame<'a> {
+    pub surface: &'a Surface,
+    pub scale: f32,
+    /// The pixels being rasterized.
+    pub region: PixelRect,
+    /// One prepared kernel per object of the surface.
+    pub shaders: &'a [LaneShader],
+    pub simd: Simd,
+}
+
+impl Frame<'_> {
+    /// How many strips the region has.
+    pub fn strips(&self) -> u32 {
+        self.region.height().div_ceil(STRIP_ROWS)
+    }
+
+    /// The rows of strip `strip`.
+    pub fn strip_rows(&self, strip: u32) -> (u32, u32) {
+        let y0 = self.region.y0 + strip * STRIP_ROWS;
+        (y0, (y0 + STRIP_ROWS).min(self.region.y1))
+    }
+}
+
+/// One worker's buffers, kept from frame to frame.
+#[derive(Clone, Debug, Default)]
+pub(super) struct Worker {
+    /// Per strip the worker owns, the triangles overlapping it (in surface order).
+    bins: Vec<Vec<u32>>,
+    /// The current strip's set-up triangles.
+    triangles: Vec<Triangle>,
+    /// Visibility buffer of the current strip, with a border of one pixel: depth, and the
+    /// index in `triangles` plus one (0: nothing).
+    depth: Vec<f32>,
+    ids: Vec<i32>,
+    /// Surface triangle plus one per pixel, for the occlusion-edge pass.
+    owners: Vec<u32>,
+    lookup: Lookup,
+}
+
+/// A strip's visibility buffer: `stride` values per row (the row plus [`LANES`] of slack
+/// for the last run), rows of `bounds`.
+struct Buffer<'a> {
+    bounds: PixelRect,
+    stride: usize,
+    depth: &'a mut [f32],
+    ids: &'a mut [i32],
+}
+
+impl Worker {
+    /// Distributes the triangles of `frame` over the strips `part`, `part + parts`, …
+    /// that this worker renders.
+    pub fn bin(&mut self, frame: &Frame, part: u32, parts: u32) {
+        let strips = frame.strips();
+        let owned = strips.saturating_sub(part).div_ceil(parts) as usize;
+        self.bins.resize_with(owned.max(self.bins.len()), Vec::new);
+        for bin in &mut self.bins {
+            bin.clear();
+        }
+        if owned == 0 {
+            return;
+        }
+        let (y0, last) = (i64::from(frame.region.y0), i64::from(strips) - 1);
+        let rows = STRIP_ROWS as i64;
+        let surface = frame.surface;
+        for (index, triangle) in surface.triangles.iter().enumerate() {
+            let [a, b, c] = triangle
+                .vertices
+                .map(|i| snap_coordinate(surface.vertices[i as usize].screen.y, frame.scale));
+            let (top, bottom) = (pixel_of(a.min(b).min(c)), pixel_of(a.max(b).max(c)));
+            // Strips whose rows, with a border row on each side, meet the triangle's.
+            let first = (top - y0 - 1).div_euclid(rows).max(0);
+            let end = (bottom + 1 - y0).div_euclid(rows).min(last);
+            let parts = i64::from(parts);
+            let mut strip = first + (i64::from(part) - first).rem_euclid(parts);
+            while strip <= end {
+                self.bins[(strip / parts) as usize].push(index as u32);
+                strip += parts;
+            }
+        }
+    }
+
+    /// Rasterizes strip `strip` (the `local`-th this worker owns) into `out`, its rows of
+    /// the region.
+    pub fn strip(&mut self, frame: &Frame, strip: u32, local: usize, out: &mut [[u8; 4]]) {
+        let (y0, y1) = frame.strip_rows(strip);
+        let region = frame.region;
+        let bounds = PixelRect {
+            x0: region.x0.saturating_sub(1),
+            y0: y0.saturating_sub(1),
+            x1: region.x1.saturating_add(1),
+            y1: y1.saturating_add(1),
+        };
+        self.triangles.clear();
+        let setups = self.bins[local]
+            .iter()
+            .filter_map(|&t| Triangle::new(frame.surface, t, frame.scale, bounds));
+        self.triangles.extend(setups);
+        let stride = bounds.width() as usize + LANES;
+        let size = stride * bounds.height() as usize;
+        self.depth.clear();
+        self.depth.resize(size, f32::INFINITY);
+        self.ids.clear();
+        self.ids.resize(size, 0);
+        let mut buffer = Buffer {
+            bounds,
+            stride,
+            depth: &mut self.depth,
+            ids: &mut self.ids,
+        };
+        let rows = PixelRect { y0, y1, ..region };
+        self.lookup.fill(&self.triangles);
+        let overlap = rasterize_strip(frame, &self.triangles, &self.lookup, &mut buffer, rows, out);
+        if overlap {
+            self.owners.clear();
+            for y in 0..bounds.height() as usize {
+                let row = &self.ids[y * stride..y * stride + bounds.width() as usize];
+                self.owners.extend(row.iter().map(|&id| {
+                    if id > 0 {
+                        self.triangles[id as usize - 1].index + 1
+                    } else {
+                        0
+                    }
+                }));
+            }
+            smooth_occlusion_edges(frame.surface, frame.scale, &self.owners, bounds, rows, out);
+        }
+    }
+
+    /// The depth buffer of `rows` (no border) of strip `local`: for each pixel the
+    /// surface triangle plus one (0: none) and, if asked, its depth; adds each triangle's
+    /// covered pixel centres to `covered`, if given.
+    pub fn depth_rows(
+        &mut self,
+        frame: &Frame,
+        local: usize,
+        rows: PixelRect,
+        ids: &mut [u32],
+        mut depths: Option<&mut [f32]>,
+        covered: Option<&mut [u32]>,
+    ) {
+        self.triangles.clear();
+        let setups = self.bins[local]
+            .iter()
+            .filter_map(|&t| Triangle::new(frame.surface, t, frame.scale, rows));
+        self.triangles.extend(setups);
+        let stride = rows.width() as usize + LANES;
+        let size = stride * rows.height() as usize;
+        self.depth.clear();
+        self.depth.resize(size, f32::INFINITY);
+        self.ids.clear();
+        self.ids.resize(size, 0);
+        let mut buffer = Buffer {
+            bounds: rows,
+            stride,
+            depth: &mut self.depth,
+            ids: &mut self.ids,
+        };
+        depth_only(frame.simd, &self.triangles, &mut buffer, covered);
+        let width = rows.width() as usize;
+        for y in 0..rows.height() as usize {
+            for x in 0..width {
+                let id = self.ids[y * stride + x];
+                ids[y * width + x] = if id > 0 {
+                    self.triangles[id as usize - 1].index + 1
+                } else {
+                    0
+                };
+                if let Some(depths) = depths.as_deref_mut() {
+                    depths[y * width + x] = self.depth[y * stride + x];
+                }
+            }
+        }
+    }
+}
+
+/// Visibility and shading of one strip; returns whether some pixel centre of its buffer
+/// was covered twice. With AVX2 where [`Simd::Best`] allows it, else portable lanes.
+fn rasterize_strip(
+    frame: &Frame,
+    triangles: &[Triangle],
+    lookup: &Lookup,
+    buffer: &mut Buffer,
+    rows: PixelRect,
+    out: &mut [[u8; 4]],
+) -> bool {
+    let strip = Strip {
+        frame,
+        triangles,
+        lookup,
+        buffer,
+        rows,
+        out,
+    };
+    #[cfg(target_arch = "x86_64")]
+    if frame.simd == Simd::Best
+        && let Some(isa) = crate::lanes::Avx2::detect()
+    {
+        return isa.run(strip);
+    }
+    strip.run_with(Portable)
+}
+
+/// The arguments of [`rasterize_strip`].
+struct Strip<'a, 'b> {
+    frame: &'a Frame<'a>,
+    triangles: &'a [Triangle],
+    lookup: &'a Lookup,
+    buffer: &'a mut Buffer<'b>,
+    rows: PixelRect,
+    out: &'a mut [[u8; 4]],
+}
+
+impl Strip<'_, '_> {
+    #[inline(always)]
+    fn run_with<S: Isa>(self, isa: S) -> bool {
+        let overlap = visibility::<S, false>(isa, self.triangles, self.buffer, &mut []);
+        shade(
+            isa,
+            self.frame,
+            self.triangles,
+            self.lookup,
+            self.buffer,
+            self.rows,
+            self.out,
+        );
+        overlap
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+impl crate::lanes::Avx2Kernel for Strip<'_, '_> {
+    type Output = bool;
+    #[inline(always)]
+    fn run(self, isa: crate::lanes::Avx2) -> bool {
+        self.run_with(isa)
+    }
+}
+
+/// Per triangle of a strip, indexed by its id in the visibility buffer (entry 0 for no
+/// triangle): what the shading pass looks up per lane, in arrays small enough to stay in
+/// the L1 cache.
+#[derive(Clone, Debug, Default)]
+struct Lookup {
+    /// The object, or `u32::MAX`.
+    objects: Vec<u32>,
+    /// The packed colour of flat triangles (0 for others).
+    flat: Vec<u32>,
+}
+
+impl Lookup {
+    fn fill(&mut self, triangles: &[Triangle]) {
+        self.objects.clear();
+        self.flat.clear();
+        self.objects.push(u32::MAX);
+        self.flat.push(0);
+        for t in triangles {
+            self.objects.push(t.object);
+            self.flat.push(match t.fill {
+                Fill::Flat(rgba) => rgba,
+                _ => 0,
+            });
+        }
+    }
+}
+
+/// The depth buffer alone (see [`Worker::depth_rows`]).
+fn depth_only(
+    simd: Simd,
+    triangles: &[Triangle],
+    buffer: &mut Buffer,
+    covered: Option<&mut [u32]>,
+) {
+    let depth = Depth {
+        triangles,
+        buffer,
+        covered,
+    };
+    #[cfg(target_arch = "x86_64")]
+    if simd == Simd::Best
+        && let Some(isa) = crate::lanes::Avx2::detect()
+    {
+        return isa.run(depth);
+    }
+    depth.run_with(Portable)
+}
+
+/// The arguments of [`depth_only`].
+struct Depth<'a, 'b> {
+    triangles: &'a [Triangle],
+    buffer: &'a mut Buffer<'b>,
+    covered: Option<&'a mut [u32]>,
+}
+
+impl Depth<'_, '_> {
+    #[inline(always)]
+    fn run_with<S: Isa>(self, isa: S) {
+        match self.covered {
+            Some(covered) => visibility::<S, true>(isa, self.triangles, self.buffer, covered),
+            None => visibility::<S, false>(isa, self.triangles, self.buffer, &mut []),
+        };
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+impl crate::lanes::Avx2Kernel for Depth<'_, '_> {
+    type Output = ();
+    #[inline(always)]
+    fn run(self, isa: crate::lanes::Avx2) {
+        self.run_with(isa)
+    }
+}
+
+/// Depth-tests every triangle's covered pixel centres into `buffer`; with `COUNT`, adds
+/// to `covered[i]` how many centres surface triangle `i` covers. Returns whether a centre
+/// was covered twice.
+#[inline(always)]
+fn visibility<S: Isa, const COUNT: bool>(
+    isa: S,
+    triangles: &[Triangle],
+    buffer: &mut Buffer,
+    covered: &mut [u32],
+) -> bool {
+    // The ids found under covered lanes, or-ed together: non-zero once a centre was
+    // covered twice. (A vector accumulator, and no branch on a mask.)
+    let mut overlap = isa.i(0);
+    let lane = isa.ramp(0);
+    for (k, t) in triangles.iter().enumerate() {
+        let id = k as i32 + 1;
+        let mut count = 0;
+        if t.small {
+            let [s0, s1, s2] = t.lane_steps().map(|s| isa.i_array(s));
+            let run = t.step_x.map(|s| (s * LANES as i64) as i32);
+            let mut row = t.e0.map(|e| e as i32);
+            for y in t.y0..=t.y1 {
+                let mut e = row;
+                let mut x = t.x0;
+                while x <= t.x1 {
+                    // Lane k is inside when its three edge values and `x1 − x − k` are all
+                    // ≥ 0: one sign test of their bitwise or.
+                    let values = (isa.i(e[0]) + s0)
+                        | (isa.i(e[1]) + s1)
+                        | (isa.i(e[2]) + s2)
+                        | (isa.i(t.x1 - x) - lane);
+                    let inside = values.gt(isa.i(-1));
+                    overlap = overlap | depth_test(isa, t, id, buffer, x, y, inside);
+                    if COUNT {
+                        count += inside.bits().count_ones();
+                    }
+                    x += LANES as i32;
+                    for (e, run) in e.iter_mut().zip(run) {
+                        *e = e.wrapping_add(run);
+                    }
+                }
+                for (row, step) in row.iter_mut().zip(t.step_y) {
+                    *row = row.wrapping_add(step as i32);
+                }
+            }
+        } else {
+            for y in t.y0..=t.y1 {
+                let (first, last) = t.row_span(y);
+                let mut offset = first;
+                while offset <= last {
+                    let inside = (isa.i(last - offset) - lane).gt(isa.i(-1));
+                    overlap = overlap | depth_test(isa, t, id, buffer, t.x0 + offset, y, inside);
+                    if COUNT {
+                        count += (last - offset + 1).min(LANES as i32) as u32;
+                    }
+                    offset += LANES as i32;
+                }
+            }
+        }
+        if COUNT {
+            covered[t.index as usize] += count;
+        }
+    }
+    overlap.gt(isa.i(0)).any()
+}
+
+/// Depth-tests the `inside` lanes of a run of triangle `t` (id `id` in the buffer) at
+/// columns `x …` of row `y`; returns the ids that were there under `inside` lanes (0
+/// elsewhere).
+#[inline(always)]
+fn depth_test<S: Isa>(
+    isa: S,
+    t: &Triangle,
+    id: i32,
+    buffer: &mut Buffer,
+    x: i32,
+    y: i32,
+    inside: Mask<S>,
+) -> I32s<S> {
+    let (zc, zdx, zdy) = (t.planes.c[0], t.planes.dx[0], t.planes.dy[0]);
+    let z_row = zc + zdy * (y - t.origin[1]) as f32;
+    let offsets = (isa.i(x - t.origin[0]) + isa.ramp(0)).to_f32();
+    let z = isa.f(z_row) + offsets * zdx;
+    let i = (y - buffer.bounds.y0 as i32) as usize * buffer.stride
+        + (x - buffer.bounds.x0 as i32) as usize;
+    let depth: &mut [f32; LANES] = (&mut buffer.depth[i..i + LANES]).try_into().unwrap();
+    let ids: &mut [i32; LANES] = (&mut buffer.ids[i..i + LANES]).try_into().unwrap();
+    let (stored, stored_id) = (isa.f_array(*depth), isa.i_array(*ids));
+    // Lanes outside get an infinite depth, which never passes.
+    let z = inside.select(z, isa.f(f32::INFINITY));
+    let pass = z.lt(stored);
+    *depth = pass.select(z, stored).to_array();
+    *ids = pass.select_i32(isa.i(id), stored_id).to_array();
+    inside.select_i32(stored_id, isa.i(0))
+}
+
+/// The first `N` attribute planes after the depth (planes 1 ..= N) of triangle `t` in the
+/// lanes of a run at columns `x …` of row `y` (see [`super::setup::Planes`]).
+#[inline(always)]
+fn attributes<S: Isa, const N: usize>(isa: S, t: &Triangle, x: i32, y: i32) -> [F32s<S>; N] {
+    let dy = (y - t.origin[1]) as f32;
+    let offsets = (isa.i(x - t.origin[0]) + isa.ramp(0)).to_f32();
+    std::array::from_fn(|j| {
+        let base = t.planes.c[j + 1] + t.planes.dy[j + 1] * dy;
+        isa.f(base) + offsets * t.planes.dx[j + 1]
+    })
+}
+
+/// Shades the pixels of `rows` from the visibility buffer into `out`.
+#[inline(always)]
+fn shade<S: Isa>(
+    isa: S,
+    frame: &Frame,
+    triangles: &[Triangle],
+    lookup: &Lookup,
+    buffer: &Buffer,
+    rows: PixelRect,
+    out: &mut [[u8; 4]],
+) {
+    let width = rows.width() as usize;
+    for y in rows.y0..rows.y1 {
+        let out_row = &mut out[(y - rows.y0) as usize * width..][..width];
+        let start =
+            (y - buffer.bounds.y0) as usize * buffer.stride + (rows.x0 - buffer.bounds.x0) as usize;
+        for (run, pixels) in out_row.chunks_mut(LANES).enumerate() {
+            let i = start + run * LANES;
+            // The buffer holds a border column and slack past the row: lanes past the
+            // region are shaded too, and not copied.
+            let ids: [i32; LANES] = buffer.ids[i..i + LANES].try_into().unwrap();
+            let lanes = isa.i_array(ids);
+            let top = lanes.max_lane();
+            if top == 0 {
+                pixels.fill([0; 4]);
+                continue;
+            }
+            let x = (rows.x0 as usize + run * LANES) as i32;
+            let shown = lanes.gt(isa.i(0));
+            // Every id is 0 or `top` exactly where min(id, top − id) is 0 in every lane
+            // (ids are never negative).
+            let colors = if lanes.min(isa.i(top) - lanes).max_lane() == 0 {
+                let t = &triangles[top as usize - 1];
+                shown.select_i32(one_triangle(isa, frame, t, x, y as i32), isa.i(0))
+            } else {
+                several_triangles(isa, frame, triangles, lookup, ids, x, y as i32)
+            };
+            let bytes = colors.to_array().map(|c| (c as u32).to_le_bytes());
+            pixels.copy_from_slice(&bytes[..pixels.len()]);
+        }
+    }
+}
+
+/// The packed colours of a run at columns `x …` of row `y`, every lane inside `t`.
+#[inline(always)]
+fn one_triangle<S: Isa>(isa: S, frame: &Frame, t: &Triangle, x: i32, y: i32) -> I32s<S> {
+    match t.fill {
+        Fill::Flat(rgba) => isa.i(rgba as i32),
+        Fill::Gouraud => gouraud(attributes::<S, 4>(isa, t, x, y)),
+        Fill::Phong { face_normal } => phong(
+            frame,
+            t.object,
+            attributes::<S, 7>(isa, t, x, y),
+            isa.vec3(face_normal),
+        ),
+    }
+}
+
+/// The packed colours of a run whose lanes show several triangles (`ids`, 0 for none):
+/// per object, each triangle's planes are evaluated and selected into its lanes, then
+/// the object's colours are computed once.
+#[inline(always)]
+fn several_triangles<S: Isa>(
+    isa: S,
+    frame: &Frame,
+    triangles: &[Triangle],
+    lookup: &Lookup,
+    ids: [i32; LANES],
+    x: i32,
+    y: i32,
+) -> I32s<S> {
+    let objects = ids.map(|id| lookup.objects[id as usize]);
+    let lanes = isa.i_array(ids);
+    let mut colors = isa.i(0);
+    let mut todo: u32 = (0..LANES).fold(0, |bits, k| bits | (u32::from(ids[k] > 0) << k));
+    while todo != 0 {
+        let first = todo.trailing_zeros() as usize;
+        let object = objects[first];
+        let group = (0..LANES).fold(0u32, |bits, k| {
+            bits | (u32::from(objects[k] == object) << k)
+        });
+        todo &= !group;
+        let shaded = match triangles[ids[first] as usize - 1].fill {
+            Fill::Flat(_) => isa.i_array(ids.map(|id| lookup.flat[id as usize] as i32)),
+            Fill::Gouraud => {
+                let mut values = [isa.f(0.0); 4];
+                let (distinct, count) = distinct_ids(ids, group);
+                for &id in &distinct[..count] {
+                    let own = attributes::<S, 4>(isa, &triangles[id as usize - 1], x, y);
+                    let mask = lanes.eq(isa.i(id));
+                    for j in 0..4 {
+                        values[j] = mask.select(own[j], values[j]);
+                    }
+                }
+                gouraud(values)
+            }
+            Fill::Phong { .. } => {
+                let mut values = [isa.f(0.0); 7];
+                let mut fallback = isa.vec3(Vec3::Z);
+                let (distinct, count) = distinct_ids(ids, group);
+                for &id in &distinct[..count] {
+                    let t = &triangles[id as usize - 1];
+                    let own = attributes::<S, 7>(isa, t, x, y);
+                    let mask = lanes.eq(isa.i(id));
+                    for j in 0..7 {
+                        values[j] = mask.select(own[j], values[j]);
+                    }
+                    if let Fill::Phong { face_normal } = t.fill {
+                        fallback = Vec3s::select(mask, isa.vec3(face_normal), fallback);
+                    }
+                }
+                phong(frame, object, values, fallback)
+            }
+        };
+        colors = isa.mask_bits(group).select_i32(shaded, colors);
+    }
+    colors
+}
+
+/// The distinct ids among the lanes of `group`, and how many there are.
+#[inline(always)]
+fn distinct_ids(ids: [i32; LANES], mut group: u32) -> ([i32; LANES], usize) {
+    let mut distinct = [0; LANES];
+    let mut count = 0;
+    while group != 0 {
+        let id = ids[group.trailing_zeros() as usize];
+        distinct[count] = id;
+        count += 1;
+        group &= !(0..LANES).fold(0u32, |bits, k| bits | (u32::from(ids[k] == id) << k));
+    }
+    (distinct, count)
+}
+
+/// Gouraud colours from planes `1/w` and `colour/w`.
+#[inline(always)]
+fn gouraud<S: Isa>(values: [F32s<S>; 4]) -> I32s<S> {
+    let inv = values[0].isa().f(1.0) / values[0];
+    to_rgba8(Vec3s {
+        x: values[1] * inv,
+        y: values[2] * inv,
+        z: values[3] * inv,
+    })
+}
+
+/// Phong colours of `object` from planes `1/w`, `position/w` and `normal/w`, with
+/// `fallback` normals where the interpolated one vanishes.
+#[inline(always)]
+fn phong<S: Isa>(frame: &Frame, object: u32, values: [F32s<S>; 7], fallback: Vec3s<S>) -> I32s<S> {
+    let isa = values[0].isa();
+    let inv = isa.f(1.0) / values[0];
+    let position = Vec3s {
+        x: values[1] * inv,
+        y: values[2] * inv,
+        z: values[3] * inv,
+    };
+    let normal = direction_or(
+        Vec3s {
+            x: values[4],
+            y: values[5],
+            z: values[6],
+        },
+        fallback,
+    );
+    let to_viewer = if frame.surface.orthographic {
+        isa.vec3(Vec3::Z)
+    } else {
+        direction_or(-position, isa.vec3(Vec3::Z))
+    };
+    to_rgba8(frame.shaders[object as usize].shade(&SurfacePoints {
+        position,
+        normal,
+        to_viewer,
+    }))
+}
