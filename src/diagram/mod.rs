@@ -4,8 +4,10 @@
 //! [`Diagnostic`]s naming the file, line and column. A figure that resolved renders
 //! without errors.
 
+pub mod bundled;
 mod error;
 mod format;
+pub mod link;
 mod panels;
 mod resolve;
 
