@@ -5,6 +5,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use shadelab::app::edit::{default_diagram, set_shading};
+use shadelab::app::files::Files;
 use shadelab::app::render::{Request, render};
 use shadelab::diagram::ShadingSpec;
 
@@ -22,6 +23,7 @@ fn benches(c: &mut Criterion) {
             generation: 1,
             documents: vec![doc],
             base_dir: ".".into(),
+            files: Files::platform(),
             scale: 1.0,
             preview: false,
         };

@@ -11,9 +11,12 @@
 pub mod controls;
 pub mod edit;
 pub mod explain;
+pub mod files;
 pub mod render;
 pub mod shader;
 mod view;
+#[cfg(target_arch = "wasm32")]
+pub mod web;
 
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
@@ -22,6 +25,7 @@ use eframe::egui::{self, Key, KeyboardShortcut, Modifiers};
 
 use crate::diagram::{self, Diagram, ReflectionSpec};
 use controls::{SHADING_MODES, Selection};
+use files::Files;
 use render::Renderer;
 
 /// The key under which the document is remembered between runs.
@@ -77,16 +81,19 @@ pub struct ShadelabApp {
     doc: Diagram,
     file: Option<PathBuf>,
     file_text: String,
+    files: Files,
     selection: Selection,
     compare: bool,
     status: String,
     renderer: Option<Renderer>,
-    requested: Option<(Vec<Diagram>, f32, PathBuf)>,
+    requested: Option<(Vec<Diagram>, f32, PathBuf, Files)>,
     drag: Option<Drag>,
     layout: Vec<egui::Rect>,
     screenshot: Option<Screenshot>,
     remember: bool,
     lobe: explain::LobeView,
+    #[cfg(target_arch = "wasm32")]
+    web: web::WebState,
 }
 
 impl ShadelabApp {
@@ -99,6 +106,7 @@ impl ShadelabApp {
                 .as_ref()
                 .map_or(String::new(), |f| f.display().to_string()),
             file,
+            files: Files::platform(),
             selection: Selection::default(),
             compare: false,
             status: String::new(),
@@ -109,6 +117,8 @@ impl ShadelabApp {
             screenshot: None,
             remember: false,
             lobe: explain::LobeView::default(),
+            #[cfg(target_arch = "wasm32")]
+            web: web::WebState::default(),
         }
     }
 
@@ -135,7 +145,8 @@ impl ShadelabApp {
 
     /// An app with the diagram file at `path` open.
     pub fn open(path: &Path) -> Result<Self, String> {
-        let doc = read_diagram(path)?;
+        let text = diagram::read(path).map_err(|e| e.to_string())?;
+        let doc = diagram::parse(&text, path).map_err(|e| e.to_string())?;
         Ok(Self::new(doc, Some(path.to_owned())))
     }
 
@@ -191,16 +202,89 @@ impl ShadelabApp {
 
     /// Opens the diagram file at `path`, replacing the document.
     pub fn open_file(&mut self, path: &Path) {
-        match read_diagram(path) {
-            Ok(doc) => {
-                self.doc = doc;
-                self.file = Some(path.to_owned());
-                self.file_text = path.display().to_string();
-                self.selection = Selection::default();
-                self.status = format!("opened {}", path.display());
-            }
+        match self.files.read_diagram(path) {
+            Ok(text) => self.open_text(path, &text),
             Err(e) => self.status = e,
         }
+    }
+
+    /// Opens `text` as the diagram file at `path` (a file read in the browser).
+    pub fn open_text(&mut self, path: &Path, text: &str) {
+        match diagram::parse(text, path) {
+            Ok(doc) => {
+                self.show_document(doc, path);
+                self.status = format!("opened {}", path.display());
+            }
+            Err(e) => self.status = e.to_string(),
+        }
+    }
+
+    /// Opens files read in the browser, picked or dropped together, as `(file name,
+    /// text)`: the last diagram (`.toml`) among them becomes the document, and OBJ files
+    /// go where it refers to them. OBJ files without a diagram: the last one becomes the
+    /// selected object's mesh ([`Self::open_obj_text`]).
+    pub fn open_texts(&mut self, texts: Vec<(String, String)>) {
+        let has = |name: &str, extension: &str| {
+            Path::new(name)
+                .extension()
+                .is_some_and(|e| e.eq_ignore_ascii_case(extension))
+        };
+        let (models, rest): (Vec<_>, Vec<_>) = texts.into_iter().partition(|(n, _)| has(n, "obj"));
+        let (diagrams, others): (Vec<_>, Vec<_>) =
+            rest.into_iter().partition(|(n, _)| has(n, "toml"));
+        if let Some((name, text)) = diagrams.last() {
+            self.open_text(Path::new(name), text);
+            let path = self.document_path();
+            for (at, text) in files::place_models(&self.doc, &path, &self.files, &models) {
+                self.files.insert(at, text);
+            }
+        } else if let Some((name, text)) = models.last() {
+            self.open_obj_text(name, text.clone());
+        }
+        if let Some((name, _)) = others.first() {
+            self.status =
+                format!("cannot open {name}: only diagram (.toml) and OBJ (.obj) files open here");
+        }
+    }
+
+    /// Holds `text` as the OBJ file `name` next to the diagram and makes it the selected
+    /// object's mesh (an OBJ opened or dropped in the browser).
+    pub fn open_obj_text(&mut self, name: &str, text: String) {
+        let path = self.base_dir().join(name);
+        let Some(object) = self.doc.objects.get_mut(self.selection.object) else {
+            self.status = "there is no object to give the mesh to".to_owned();
+            return;
+        };
+        self.files.insert(path, text);
+        object.mesh = diagram::MeshSpec::Obj(name.to_owned());
+        self.status = format!("mesh {name}");
+    }
+
+    /// The URL fragment (without `#`) of a scene link that reopens the document exactly:
+    /// see [`files::link_fragment`].
+    pub fn link_fragment(&self) -> String {
+        files::link_fragment(&self.doc, &self.document_path(), &self.files)
+    }
+
+    /// Opens the scene a URL fragment carries; `Ok(false)` when it asks for none. A link
+    /// that cannot be opened changes nothing and returns the message to show.
+    pub fn open_link(&mut self, fragment: &str) -> Result<bool, String> {
+        let Some(scene) = files::open_fragment(fragment)? else {
+            return Ok(false);
+        };
+        for (path, text) in scene.files {
+            self.files.insert(path, text);
+        }
+        self.show_document(scene.doc, &scene.name);
+        self.status = format!("opened the linked scene {}", scene.name.display());
+        Ok(true)
+    }
+
+    fn show_document(&mut self, doc: Diagram, path: &Path) {
+        self.doc = doc;
+        self.file = Some(path.to_owned());
+        self.file_text = path.display().to_string();
+        self.selection = Selection::default();
     }
 
     /// Saves the document as a diagram file.
@@ -219,10 +303,8 @@ impl ShadelabApp {
     /// the default vector options.
     pub fn export(&self, format: ExportFormat) -> Result<Vec<u8>, String> {
         let source = diagram::to_toml(&self.doc);
-        let name = self.target_path("toml");
-        let base = self.base_dir();
-        let path = base.join(name.file_name().unwrap_or_default());
-        let sheet = diagram::resolve_sheet(&self.doc, &source, &path, &diagram::Disk)
+        let path = self.document_path();
+        let sheet = diagram::resolve_sheet(&self.doc, &source, &path, &self.files)
             .map_err(|e| e.to_string())?;
         let list = sheet.display_list();
         let options = crate::backend::VectorOptions::default();
@@ -244,6 +326,12 @@ impl ShadelabApp {
             Err(e) => e.clone(),
         };
         result
+    }
+
+    /// The path the document resolves under: its file name in [`Self::base_dir`].
+    fn document_path(&self) -> PathBuf {
+        let name = self.target_path("toml");
+        self.base_dir().join(name.file_name().unwrap_or_default())
     }
 
     fn target_path(&self, extension: &str) -> PathBuf {
@@ -283,6 +371,8 @@ impl ShadelabApp {
                 egui::ScrollArea::vertical().show(ui, |ui| self.explanation(ui));
             });
         egui::CentralPanel::default().show(ui, |ui| self.view(ui));
+        #[cfg(target_arch = "wasm32")]
+        self.web_frame(&ctx);
         if self.rendering() {
             ctx.request_repaint();
         }
@@ -291,39 +381,50 @@ impl ShadelabApp {
 
     fn toolbar(&mut self, ui: &mut egui::Ui) {
         ui.horizontal(|ui| {
-            ui.label("File");
-            ui.add(egui::TextEdit::singleline(&mut self.file_text).desired_width(260.0))
-                .on_hover_text("The diagram file to open or save; exports go next to it.");
-            if ui
-                .button("Open")
-                .on_hover_text("Open the diagram file named on the left (or drop one on the window).")
-                .clicked()
-            {
-                let path = PathBuf::from(self.file_text.trim());
-                self.open_file(&path);
-            }
-            if ui
-                .button("Save")
-                .on_hover_text("Save the figure as a diagram file that `shadelab render` draws identically (Ctrl+S).")
-                .clicked()
-            {
-                self.save_action();
-            }
-            if ui
-                .button("Export")
-                .on_hover_text("Write the figure as PNG, SVG and PDF next to the diagram file, exactly as `shadelab render` would (Ctrl+E).")
-                .clicked()
-            {
-                self.export_action();
-            }
+            #[cfg(target_arch = "wasm32")]
+            self.web_file_row(ui);
+            #[cfg(not(target_arch = "wasm32"))]
+            self.file_row(ui);
             ui.separator();
-            ui.toggle_value(&mut self.compare, "Compare")
-                .on_hover_text("Show flat, Gouraud and Phong shading side by side with the same settings (key C).");
+            ui.toggle_value(&mut self.compare, "Compare").on_hover_text(
+                "Show flat, Gouraud and Phong shading side by side with the same settings (key C).",
+            );
             ui.separator();
             ui.label(&self.status);
         });
     }
 
+    /// The path box and its buttons (natively; the browser has its own in `web`).
+    #[cfg(not(target_arch = "wasm32"))]
+    fn file_row(&mut self, ui: &mut egui::Ui) {
+        ui.label("File");
+        ui.add(egui::TextEdit::singleline(&mut self.file_text).desired_width(260.0))
+            .on_hover_text("The diagram file to open or save; exports go next to it.");
+        if ui
+            .button("Open")
+            .on_hover_text("Open the diagram file named on the left (or drop one on the window).")
+            .clicked()
+        {
+            let path = PathBuf::from(self.file_text.trim());
+            self.open_file(&path);
+        }
+        if ui
+            .button("Save")
+            .on_hover_text("Save the figure as a diagram file that `shadelab render` draws identically (Ctrl+S).")
+            .clicked()
+        {
+            self.save_action();
+        }
+        if ui
+            .button("Export")
+            .on_hover_text("Write the figure as PNG, SVG and PDF next to the diagram file, exactly as `shadelab render` would (Ctrl+E).")
+            .clicked()
+        {
+            self.export_action();
+        }
+    }
+
+    #[cfg(not(target_arch = "wasm32"))]
     fn save_action(&mut self) {
         let path = self.target_path("toml");
         if self.save_to(&path).is_ok() {
@@ -333,6 +434,7 @@ impl ShadelabApp {
     }
 
     /// Exports PNG, SVG and PDF next to the diagram file, as `shadelab render` does.
+    #[cfg(not(target_arch = "wasm32"))]
     fn export_action(&mut self) {
         let mut written = Vec::new();
         for format in ExportFormat::ALL {
@@ -345,6 +447,7 @@ impl ShadelabApp {
         self.status = format!("exported {}", written.join(", "));
     }
 
+    #[cfg(not(target_arch = "wasm32"))]
     fn dropped_files(&mut self, ctx: &egui::Context) {
         let dropped = ctx.input(|i| i.raw.dropped_files.clone());
         for file in dropped {
@@ -406,9 +509,7 @@ impl ShadelabApp {
             ui.label("Rendering…");
             return;
         };
-        if let Some(millis) = frame.millis {
-            ui.label(format!("Last frame: {millis:.1} ms"));
-        }
+        ui.label(format!("Last frame: {:.1} ms", frame.millis));
         let Ok(panels) = &frame.panels else { return };
         egui::CollapsingHeader::new("Probe readout")
             .default_open(true)
@@ -522,12 +623,6 @@ impl ShadelabApp {
     }
 }
 
-/// Reads and parses a diagram file (resolution errors show in the view instead).
-fn read_diagram(path: &Path) -> Result<Diagram, String> {
-    let source = diagram::read(path).map_err(|e| e.to_string())?;
-    diagram::parse(&source, path).map_err(|e| e.to_string())
-}
-
 /// Writes an egui image (premultiplied RGBA) as PNG.
 fn save_color_image(image: &egui::ColorImage, path: &Path) -> Result<(), String> {
     let [w, h] = image.size;
@@ -542,6 +637,8 @@ fn save_color_image(image: &egui::ColorImage, path: &Path) -> Result<(), String>
 
 impl eframe::App for ShadelabApp {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        #[cfg(target_arch = "wasm32")]
+        self.web_frame_time(_frame);
         self.show(ui);
     }
 

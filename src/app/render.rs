@@ -9,8 +9,9 @@ use std::path::{Path, PathBuf};
 
 use eframe::egui;
 
+use super::files::Files;
 use crate::Figure;
-use crate::diagram::{self, Diagram, Disk, Key, ResolveError};
+use crate::diagram::{self, Diagram, Key, ResolveError};
 use crate::display::DisplayList;
 use crate::shading::ProbeReadout;
 
@@ -23,6 +24,8 @@ pub struct Request {
     pub documents: Vec<Diagram>,
     /// Folder that relative OBJ paths start from.
     pub base_dir: PathBuf,
+    /// Where OBJ files are read.
+    pub files: Files,
     /// Pixels per canvas unit.
     pub scale: f32,
     /// A reduced-resolution frame while the user drags (shown smoothed, replaced by a
@@ -54,9 +57,8 @@ pub struct Frame {
     pub preview: bool,
     /// The panels, or why the document cannot be drawn.
     pub panels: Result<Vec<Panel>, String>,
-    /// Time spent resolving, lowering and rasterizing, in milliseconds (`None` where
-    /// the platform has no clock: wasm32).
-    pub millis: Option<f32>,
+    /// Time spent resolving, lowering and rasterizing, in milliseconds.
+    pub millis: f32,
 }
 
 /// Renders a request with the CLI's pipeline (see the module docs).
@@ -65,7 +67,7 @@ pub fn render(request: &Request) -> Frame {
     let panels = request
         .documents
         .iter()
-        .map(|doc| render_panel(doc, &request.base_dir, request.scale))
+        .map(|doc| render_panel(doc, &request.base_dir, &request.files, request.scale))
         .collect();
     Frame {
         generation: request.generation,
@@ -76,21 +78,21 @@ pub fn render(request: &Request) -> Frame {
     }
 }
 
-/// Starts timing; the closure returns the milliseconds since.
-#[cfg(not(target_arch = "wasm32"))]
-fn stopwatch() -> impl Fn() -> Option<f32> {
-    let start = std::time::Instant::now();
-    move || Some(start.elapsed().as_secs_f32() * 1000.0)
+/// Starts timing; the closure returns the milliseconds since. (`std::time::Instant`
+/// panics on wasm32-unknown-unknown; `web_time` is it natively and `performance.now()`
+/// in the browser.)
+fn stopwatch() -> impl Fn() -> f32 {
+    let start = web_time::Instant::now();
+    move || start.elapsed().as_secs_f32() * 1000.0
 }
 
-/// `std::time::Instant` panics on wasm32-unknown-unknown: no timing there.
-#[cfg(target_arch = "wasm32")]
-fn stopwatch() -> impl Fn() -> Option<f32> {
-    || None
-}
-
-fn render_panel(doc: &Diagram, base_dir: &Path, scale: f32) -> Result<Panel, String> {
-    let figure = diagram::resolve(doc, base_dir, &Disk).map_err(|e| describe(&e))?;
+fn render_panel(
+    doc: &Diagram,
+    base_dir: &Path,
+    files: &Files,
+    scale: f32,
+) -> Result<Panel, String> {
+    let figure = diagram::resolve(doc, base_dir, files).map_err(|e| describe(&e))?;
     let lowered = figure.lower();
     let pixmap = crate::backend::png::render(&lowered.display_list, scale)
         .ok_or_else(|| format!("the view at scale {scale:.2} is too large to draw"))?;
@@ -155,12 +157,14 @@ impl Renderer {
         }
     }
 
-    /// Asks for `documents` to be drawn at `scale` (a `preview` while dragging); returns
-    /// the request's generation.
+    /// Asks for `documents` to be drawn at `scale` (a `preview` while dragging), with
+    /// OBJ paths relative to `base_dir` read from `files`; returns the request's
+    /// generation.
     pub fn request(
         &mut self,
         documents: Vec<Diagram>,
         base_dir: &Path,
+        files: &Files,
         scale: f32,
         preview: bool,
     ) -> u64 {
@@ -169,6 +173,7 @@ impl Renderer {
             generation: self.sent,
             documents,
             base_dir: base_dir.to_owned(),
+            files: files.clone(),
             scale,
             preview,
         };

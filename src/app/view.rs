@@ -34,9 +34,9 @@ impl ShadelabApp {
         let Some(renderer) = &mut self.renderer else {
             return;
         };
-        let wanted = (documents, scale, base_dir);
+        let wanted = (documents, scale, base_dir, self.files.clone());
         if self.requested.as_ref() != Some(&wanted) {
-            renderer.request(wanted.0.clone(), &wanted.2, scale, preview);
+            renderer.request(wanted.0.clone(), &wanted.2, &wanted.3, scale, preview);
             self.requested = Some(wanted);
         }
         renderer.poll(&ctx);

@@ -81,7 +81,7 @@ impl fmt::Display for LinkError {
             LinkError::Empty => write!(f, "the link names no scene (nothing after `=`)"),
             LinkError::BadCharacter { index, character } => write!(
                 f,
-                "the link's scene data has {character:?} at character {}, which a scene \
+                "the link's scene data has `{character}` at character {}, which a scene \
                  link never contains",
                 index + 1
             ),
