@@ -162,9 +162,10 @@ impl FileSource for ByName<'_> {
                 .iter()
                 .find(|(n, _)| Path::new(n).file_name() == Some(name))
                 .ok_or(error)?;
-            self.placed
-                .borrow_mut()
-                .push((path.to_owned(), text.clone()));
+            let mut placed = self.placed.borrow_mut();
+            if !placed.iter().any(|(p, _)| p == path) {
+                placed.push((path.to_owned(), text.clone()));
+            }
             Ok(text.clone())
         })
     }
