@@ -45,6 +45,7 @@ pub mod explain;
 pub mod figure;
 pub mod geometry;
 pub mod lighting;
+pub mod math;
 pub mod obj;
 pub mod raster;
 pub mod shading;

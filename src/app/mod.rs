@@ -28,6 +28,9 @@ use controls::{SHADING_MODES, Selection};
 use files::Files;
 use render::Renderer;
 
+/// Below this width (points) the side panels move below the view (phones).
+const NARROW: f32 = 720.0;
+
 /// The key under which the document is remembered between runs.
 const STORAGE_DIAGRAM: &str = "shadelab.diagram";
 /// The key under which the open file's path is remembered.
@@ -92,6 +95,9 @@ pub struct ShadelabApp {
     screenshot: Option<Screenshot>,
     remember: bool,
     lobe: explain::LobeView,
+    /// The window is too narrow for side panels: one panel below the view instead.
+    narrow: bool,
+    panels_open: bool,
     #[cfg(target_arch = "wasm32")]
     web: web::WebState,
 }
@@ -117,6 +123,8 @@ impl ShadelabApp {
             screenshot: None,
             remember: false,
             lobe: explain::LobeView::default(),
+            narrow: false,
+            panels_open: true,
             #[cfg(target_arch = "wasm32")]
             web: web::WebState::default(),
         }
@@ -353,7 +361,24 @@ impl ShadelabApp {
         }
         self.dropped_files(&ctx);
         self.shortcuts(&ctx);
+        self.narrow = ui.available_width() < NARROW;
         egui::Panel::top("toolbar").show(ui, |ui| self.toolbar(ui));
+        if self.narrow {
+            self.narrow_panels(ui);
+        } else {
+            self.side_panels(ui);
+        }
+        egui::CentralPanel::default().show(ui, |ui| self.view(ui));
+        #[cfg(target_arch = "wasm32")]
+        self.web_frame(&ctx);
+        if self.rendering() {
+            ctx.request_repaint();
+        }
+        self.screenshot_step(&ctx);
+    }
+
+    /// The controls on the left and the explanation on the right.
+    fn side_panels(&mut self, ui: &mut egui::Ui) {
         egui::Panel::left("controls")
             .default_size(320.0)
             .size_range(240.0..=480.0)
@@ -370,17 +395,30 @@ impl ShadelabApp {
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| self.explanation(ui));
             });
-        egui::CentralPanel::default().show(ui, |ui| self.view(ui));
-        #[cfg(target_arch = "wasm32")]
-        self.web_frame(&ctx);
-        if self.rendering() {
-            ctx.request_repaint();
+    }
+
+    /// On a narrow screen (a phone): the controls and the explanation below the view, in
+    /// one scrolling panel that the toolbar's "Panels" toggle hides.
+    fn narrow_panels(&mut self, ui: &mut egui::Ui) {
+        if !self.panels_open {
+            return;
         }
-        self.screenshot_step(&ctx);
+        let height = ui.available_height();
+        egui::Panel::bottom("panels")
+            .default_size(height * 0.45)
+            .size_range(height * 0.2..=height * 0.8)
+            .resizable(true)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    controls::controls(ui, &mut self.doc, &mut self.selection);
+                    ui.separator();
+                    self.explanation(ui);
+                });
+            });
     }
 
     fn toolbar(&mut self, ui: &mut egui::Ui) {
-        ui.horizontal(|ui| {
+        ui.horizontal_wrapped(|ui| {
             #[cfg(target_arch = "wasm32")]
             self.web_file_row(ui);
             #[cfg(not(target_arch = "wasm32"))]
@@ -389,6 +427,10 @@ impl ShadelabApp {
             ui.toggle_value(&mut self.compare, "Compare").on_hover_text(
                 "Show flat, Gouraud and Phong shading side by side with the same settings (key C).",
             );
+            if self.narrow {
+                ui.toggle_value(&mut self.panels_open, "Panels")
+                    .on_hover_text("Show the controls and the explanation below the view.");
+            }
             ui.separator();
             ui.label(&self.status);
         });

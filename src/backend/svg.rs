@@ -373,8 +373,7 @@ fn channel_gradient(points: [Vec2; 3], values: [f32; 3]) -> Option<ChannelGradie
         return None;
     }
     // Rounding a point by 0.5·10^−d changes the value by up to |g|·0.71·10^−d.
-    let decimals = (g2.sqrt() * 0.71 * 255.0 / 0.1)
-        .log10()
+    let decimals = crate::math::log10_f64(g2.sqrt() * 0.71 * 255.0 / 0.1)
         .ceil()
         .clamp(1.0, 5.0) as u32;
     Some(ChannelGradient {

@@ -317,7 +317,7 @@ impl Resolver<'_> {
                     position,
                     direction,
                     exponent: exponent as f32,
-                    cos_cutoff: (cutoff as f32).to_radians().cos(),
+                    cos_cutoff: crate::math::cos((cutoff as f32).to_radians()),
                 }
             }
         };

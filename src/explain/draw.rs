@@ -8,6 +8,7 @@ use crate::display::{
     text_width,
 };
 use crate::figure::Vector;
+use crate::math;
 
 /// Series colours, in order: the five vector colours of [`Vector::color`] (so a curve of
 /// R·V can share R's colour) followed by the rest of the Okabe–Ito palette.
@@ -72,7 +73,7 @@ pub(crate) fn canvas_dir(d: Vec2) -> Vec2 {
 
 /// The unit plane vector at `angle` radians counter-clockwise from +x.
 pub(crate) fn polar(angle: f32) -> Vec2 {
-    Vec2::new(angle.cos(), angle.sin())
+    Vec2::new(math::cos(angle), math::sin(angle))
 }
 
 pub(crate) fn text(

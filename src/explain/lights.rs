@@ -14,6 +14,7 @@ use crate::figure::Vector;
 use crate::lighting::{
     Illumination, Light, LightKind, Material, Reflection, Rgb, SurfacePoint, light_terms,
 };
+use crate::math;
 
 /// Which light [`light_type`] shows.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -87,7 +88,7 @@ pub fn shown_light(params: &LightTypeParams) -> Light {
         ),
         ShownLight::Directional { angle_deg } => {
             let a = angle_deg.to_radians();
-            Light::directional(Vec3::new(a.sin(), -a.cos(), 0.0)).with_colors(
+            Light::directional(Vec3::new(math::sin(a), -math::cos(a), 0.0)).with_colors(
                 Rgb::ZERO,
                 Rgb::splat(0.85),
                 Rgb::ZERO,
@@ -188,9 +189,9 @@ pub fn light_type(params: &LightTypeParams, size: Vec2) -> DisplayList {
             );
         }
         LightKind::Spot { cos_cutoff, .. } => {
-            let cutoff = cos_cutoff.clamp(-1.0, 1.0).acos();
+            let cutoff = math::acos(cos_cutoff.clamp(-1.0, 1.0));
             let edge = |s: f32| {
-                let d = Vec2::new(s * cutoff.sin(), -cutoff.cos());
+                let d = Vec2::new(s * math::sin(cutoff), -math::cos(cutoff));
                 let t = (h / -d.y).min(1.6 / d.x.abs().max(1e-3));
                 frame.to_canvas(Vec2::new(0.0, h) + d * t)
             };
@@ -205,7 +206,7 @@ pub fn light_type(params: &LightTypeParams, size: Vec2) -> DisplayList {
             // Rays inside the cone, as opaque as the core's spot factor where they land.
             for k in -4..=4 {
                 let phi = cutoff * k as f32 / 4.5;
-                let d = Vec2::new(phi.sin(), -phi.cos());
+                let d = Vec2::new(math::sin(phi), -math::cos(phi));
                 let x = d.x * h / -d.y;
                 if x.abs() > 1.0 {
                     continue;
@@ -278,7 +279,7 @@ pub fn light_type(params: &LightTypeParams, size: Vec2) -> DisplayList {
             for k in 0..4 {
                 let x = -0.66 + k as f32 * 0.44;
                 for a in [-55.0f32, -27.5, 0.0, 27.5, 55.0] {
-                    let d = Vec2::new(a.to_radians().sin(), a.to_radians().cos());
+                    let d = Vec2::new(math::sin(a.to_radians()), math::cos(a.to_radians()));
                     let hit = Vec2::new(x, 0.0);
                     list.shapes.extend(crate::display::arrow(
                         frame.to_canvas(hit + d * 0.25),

@@ -16,6 +16,7 @@ use crate::figure::Vector;
 use crate::lighting::{
     Illumination, Light, LightTerms, Material, Reflection, SurfacePoint, light_terms,
 };
+use crate::math;
 
 /// One lobe of [`reflection_lobes`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -97,12 +98,12 @@ impl Default for LobeParams {
 /// The incoming light of a lobe plot: from the upper left at `incidence_deg`.
 fn incoming(incidence_deg: f32) -> Light {
     let i = incidence_deg.to_radians();
-    Light::directional(Vec3::new(i.sin(), -i.cos(), 0.0))
+    Light::directional(Vec3::new(math::sin(i), -math::cos(i), 0.0))
 }
 
 /// The outgoing direction at `phi` radians from the normal (+y), positive to the right.
 pub(crate) fn outgoing(phi: f32) -> Vec3 {
-    Vec3::new(phi.sin(), phi.cos(), 0.0)
+    Vec3::new(math::sin(phi), math::cos(phi), 0.0)
 }
 
 /// The core's terms for light at `incidence_deg` and a viewer at `phi` radians.

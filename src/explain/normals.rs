@@ -10,6 +10,7 @@ use super::draw::{
 use crate::display::{Anchor, Color, DisplayList, FontStyle, Path, text_width};
 use crate::figure::Vector;
 use crate::geometry::{NormalWeighting, face_normal, normal_matrix, vertex_normals};
+use crate::math;
 
 /// Colour of tangent lines.
 const TANGENT: Color = Color::rgb(0x55, 0x55, 0x55);
@@ -164,8 +165,8 @@ pub fn normal_transform(params: &NormalTransformParams, size: Vec2) -> DisplayLi
         let tip = o + canvas_dir(n) * arrow;
         vector_arrow(&mut list, o, tip, Vector::N.color());
         // The angle between the tangent and the arrow.
-        let tangent_angle = vectors.tangent.y.atan2(vectors.tangent.x);
-        let normal_angle = n.y.atan2(n.x);
+        let tangent_angle = math::atan2(vectors.tangent.y, vectors.tangent.x);
+        let normal_angle = math::atan2(n.y, n.x);
         let mut sweep = normal_angle - tangent_angle;
         while sweep > std::f32::consts::PI {
             sweep -= std::f32::consts::TAU;

@@ -11,6 +11,7 @@ use crate::display::{
     text_width,
 };
 use crate::lighting::{Illumination, Light, Material, Reflection, SurfacePoint, light_terms};
+use crate::math;
 
 /// One curve.
 #[derive(Clone, Debug, PartialEq)]
@@ -147,12 +148,12 @@ pub fn nice_ticks(lo: f32, hi: f32, count: usize) -> (Vec<f32>, usize) {
     let first = (lo / step - 1e-4).ceil() as i64;
     let last = (hi / step + 1e-4).floor() as i64;
     let ticks = (first..=last).map(|k| k as f32 * step).collect();
-    let decimals = (-step.log10().floor()).max(0.0) as usize;
+    let decimals = (-math::log10(step).floor()).max(0.0) as usize;
     (ticks, decimals)
 }
 
 fn nice_step(raw: f32) -> f32 {
-    let power = 10f32.powf(raw.log10().floor());
+    let power = math::powf(10.0, math::log10(raw).floor());
     let f = raw / power;
     let nice = if f <= 1.0 {
         1.0
@@ -545,7 +546,11 @@ pub fn cos_lobe_series(exponents: &[f32], reflection: Reflection) -> Vec<Series>
             let points = (0..=180)
                 .map(|i| {
                     let alpha = i as f32 * 0.5;
-                    let v = Vec3::new(alpha.to_radians().sin(), alpha.to_radians().cos(), 0.0);
+                    let v = Vec3::new(
+                        math::sin(alpha.to_radians()),
+                        math::cos(alpha.to_radians()),
+                        0.0,
+                    );
                     let point = SurfacePoint {
                         position: Vec3::ZERO,
                         normal: Vec3::Y,
@@ -604,7 +609,7 @@ pub fn spot_falloff_series(exponents: &[f32], cutoff_deg: f32) -> Vec<Series> {
                     let phi = i as f32 * 0.5;
                     let r = phi.to_radians();
                     let point = SurfacePoint {
-                        position: Vec3::new(r.sin(), 1.0 - r.cos(), 0.0),
+                        position: Vec3::new(math::sin(r), 1.0 - math::cos(r), 0.0),
                         ..up_point()
                     };
                     let t =

@@ -9,6 +9,7 @@ use super::draw::{
 use crate::display::{Anchor, Color, DisplayList, FontStyle, Path, text_width};
 use crate::figure::Vector;
 use crate::lighting::{Illumination, Light, LightTerms, Material, SurfacePoint, light_terms};
+use crate::math;
 
 /// The cross-section the vectors stand on.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -131,7 +132,7 @@ pub fn vector_diagram(params: &VectorDiagramParams, size: Vec2) -> DisplayList {
     draw_surface(&mut list, params.surface, frame, size);
 
     let dir = |v: Vector| vector_direction(v, &point, &terms);
-    let angle = |v: Vector| dir(v).map(|d| d.y.atan2(d.x));
+    let angle = |v: Vector| dir(v).map(|d| math::atan2(d.y, d.x));
     let shows = |v: Vector| params.vectors.contains(&v);
     let drawn: Vec<f32> = params.vectors.iter().filter_map(|&v| angle(v)).collect();
 
@@ -219,7 +220,7 @@ pub fn vector_diagram(params: &VectorDiagramParams, size: Vec2) -> DisplayList {
     super::draw::dot(&mut list, o, 4.0, INK);
 
     if params.values {
-        let deg = |c: f32| c.clamp(-1.0, 1.0).acos().to_degrees();
+        let deg = |c: f32| math::acos(c.clamp(-1.0, 1.0)).to_degrees();
         let mut items = Vec::new();
         if params.theta {
             items.push(("θ", deg(terms.n_dot_l)));
@@ -272,8 +273,8 @@ fn draw_surface(list: &mut DisplayList, surface: VectorSurface, frame: Frame, si
             // The angle from the top at which the arc leaves the canvas: through a side
             // `d` away, or through the bottom edge, whichever comes first.
             let below = (size.y - o.y).max(0.0);
-            let bottom = (1.0 - below / r).clamp(-1.0, 1.0).acos();
-            let reach = |d: f32| (d.max(0.0) / r).min(1.0).asin().min(bottom);
+            let bottom = math::acos((1.0 - below / r).clamp(-1.0, 1.0));
+            let reach = |d: f32| math::asin((d.max(0.0) / r).min(1.0)).min(bottom);
             let top = std::f32::consts::FRAC_PI_2;
             arc(centre, r, top + reach(o.x), top - reach(size.x - o.x))
         }

@@ -9,6 +9,7 @@ use std::f32::consts::{PI, TAU};
 use glam::{Vec3, vec3};
 
 use super::Mesh;
+use crate::math;
 
 /// A UV sphere of radius 1: `stacks` bands from pole to pole, `slices` around the axis
 /// (y up). Each band cell is one face, so flat shading shows the classic quads.
@@ -20,9 +21,9 @@ pub fn sphere(stacks: u32, slices: u32) -> Mesh {
         for j in 0..=slices {
             let azimuth = TAU * j as f32 / slices as f32;
             let n = vec3(
-                polar.sin() * azimuth.sin(),
-                polar.cos(),
-                polar.sin() * azimuth.cos(),
+                math::sin(polar) * math::sin(azimuth),
+                math::cos(polar),
+                math::sin(polar) * math::cos(azimuth),
             );
             mesh.push_vertex(n, n);
         }
@@ -122,10 +123,10 @@ pub fn torus(major: f32, minor: f32, rings: u32, sides: u32) -> Mesh {
     let mut mesh = Mesh::default();
     for i in 0..=rings {
         let u = TAU * i as f32 / rings as f32;
-        let centre_dir = vec3(u.sin(), 0.0, u.cos());
+        let centre_dir = vec3(math::sin(u), 0.0, math::cos(u));
         for j in 0..=sides {
             let v = TAU * j as f32 / sides as f32;
-            let n = centre_dir * v.cos() + Vec3::Y * v.sin();
+            let n = centre_dir * math::cos(v) + Vec3::Y * math::sin(v);
             mesh.push_vertex(centre_dir * major + n * minor, n);
         }
     }
@@ -145,7 +146,7 @@ pub fn cylinder(slices: u32) -> Mesh {
     let mut mesh = Mesh::default();
     let ring = |j: u32| {
         let a = TAU * j as f32 / slices as f32;
-        vec3(a.sin(), 0.0, a.cos())
+        vec3(math::sin(a), 0.0, math::cos(a))
     };
     let base = mesh.positions.len() as u32;
     for j in 0..=slices {

@@ -3,6 +3,7 @@
 use glam::{Mat4, Vec3};
 
 use super::Rgb;
+use crate::math;
 
 /// Where a light is and which way it shines. Positions and directions are in the space of
 /// the light's owner: world space in a figure, eye space once [`Light::to_eye`] has run.
@@ -119,7 +120,7 @@ impl Light {
                 position,
                 direction: direction.normalize_or(Vec3::NEG_Z),
                 exponent,
-                cos_cutoff: cutoff_deg.to_radians().cos(),
+                cos_cutoff: math::cos(cutoff_deg.to_radians()),
             },
             ..Self::point(Vec3::ZERO)
         }

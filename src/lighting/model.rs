@@ -4,6 +4,7 @@
 use glam::{Vec3, Vec3A};
 
 use super::{Light, LightKind, Material, Rgb};
+use crate::math;
 
 /// How the specular term measures closeness to the mirror direction.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -137,7 +138,7 @@ pub fn light_terms(
             let (l, distance) = direction_and_length(Vec3A::from(position) - p);
             let cos_phi = (-l).dot(direction.into());
             let spot = if cos_phi >= cos_cutoff {
-                cos_phi.max(0.0).powf(exponent)
+                math::powf(cos_phi.max(0.0), exponent)
             } else {
                 0.0
             };
@@ -156,7 +157,7 @@ pub fn light_terms(
                 Reflection::Phong => r_dot_v,
                 Reflection::BlinnPhong => n_dot_h,
             };
-            let highlight = closeness.max(0.0).powf(material.shininess);
+            let highlight = math::powf(closeness.max(0.0), material.shininess);
             (
                 material.diffuse * light.diffuse * (n_dot_l * falloff),
                 material.specular * light.specular * (highlight * falloff),
