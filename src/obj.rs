@@ -422,6 +422,19 @@ impl Kind {
             Kind::Normal => "normal",
         }
     }
+
+    fn plural(self) -> &'static str {
+        match self {
+            Kind::Position => "vertices",
+            Kind::Texture => "texture coordinates",
+            Kind::Normal => "normals",
+        }
+    }
+
+    /// `1 vertex`, `3 vertices`.
+    fn count(self, n: usize) -> String {
+        format!("{n} {}", if n == 1 { self.name() } else { self.plural() })
+    }
 }
 
 /// How many of each element have been defined so far.
@@ -440,7 +453,7 @@ impl Counts {
             return Err(ObjError {
                 line,
                 column,
-                message: format!("the file has more than {MAX_VERTICES} {}s", kind.name()),
+                message: format!("the file has more than {MAX_VERTICES} {}", kind.plural()),
             });
         }
         Ok(())
@@ -485,9 +498,10 @@ fn check_corner(corner: Word, counts: &Counts, line: usize) -> Result<bool, ObjE
                 return Err(err(
                     column,
                     format!(
-                        "{} index {index} is out of range: {count} {}s are defined so far",
+                        "{} index {index} is out of range: only {} {} defined so far",
                         kind.name(),
-                        kind.name()
+                        kind.count(count as usize),
+                        if count == 1 { "is" } else { "are" }
                     ),
                 ));
             }

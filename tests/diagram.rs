@@ -86,7 +86,7 @@ fn out_of_range_values_point_at_the_value() {
     let e = error(&ISSUE_EXAMPLE.replace("stacks = 32", "stacks = 1"));
     assert_eq!(e.line, 22, "{e}");
     assert!(
-        e.message.contains("stacks") && e.message.contains("between 2"),
+        e.to_string().contains("stacks") && e.message.contains("between 2"),
         "{e}"
     );
     let e = error(&ISSUE_EXAMPLE.replace("fov_y = 30.0", "fov_y = nan"));
@@ -119,11 +119,9 @@ fn unknown_materials_list_the_presets() {
     let e = error(&ISSUE_EXAMPLE.replace("\"gold\"", "\"unobtainium\""));
     assert_eq!(e.line, 24, "{e}");
     assert!(
-        e.message.contains("unobtainium") && e.message.contains("copper"),
+        e.message.contains("unobtainium") && e.to_string().contains("copper"),
         "{e}"
     );
-    let e = error(&ISSUE_EXAMPLE.replace("\"gold\"", "{ ambient = [1, 1, 1] }"));
-    assert!(e.message.contains("material preset name"), "{e}");
 }
 
 #[test]
@@ -212,7 +210,7 @@ fn a_bad_replacement_points_at_the_panel_that_wrote_it() {
     let e = sheet(&text).expect_err("zero scale");
     assert_eq!(e.line, 19, "{e}");
     assert!(
-        e.message.contains("in this panel") && e.message.contains("non-zero"),
+        e.to_string().contains("set by panel 2") && e.message.contains("non-zero"),
         "{e}"
     );
     let text = PANELS.replace(
@@ -220,7 +218,7 @@ fn a_bad_replacement_points_at_the_panel_that_wrote_it() {
         "\"objects.3.shading\" = \"flat\"",
     );
     let e = sheet(&text).expect_err("no such object");
-    assert!(e.message.contains("only 1 entries"), "{e}");
+    assert!(e.message.contains("has 1 object"), "{e}");
 }
 
 #[test]
@@ -263,4 +261,462 @@ fn absurd_sizes_are_refused_before_rendering() {
     let many = PANELS.to_owned() + &"[[panels]]\n".repeat(300);
     let e = sheet(&many).expect_err("too many panels");
     assert!(e.message.contains("the limit is 256"), "{e}");
+}
+
+// ---- Issue 10: defects found writing figures by hand. Each test failed before its fix.
+
+/// A sweep base: one object with a preset material, one light.
+const SWEEP_BASE: &str = r##"[canvas]
+width = 120
+height = 90
+[[lights]]
+type = "point"
+position = [3, 3, 5]
+[[objects]]
+mesh = { sphere = { stacks = 8, slices = 12 } }
+material = "gold"
+"##;
+
+fn sweep(axes: &str) -> Result<shadelab::Sheet, Diagnostic> {
+    sheet(&format!("{SWEEP_BASE}[sweep]\n{axes}"))
+}
+
+/// The line (1-based) of `needle` in `text`.
+fn line_of(text: &str, needle: &str) -> usize {
+    text.lines()
+        .position(|l| l.contains(needle))
+        .unwrap_or_else(|| panic!("`{needle}` not in the text"))
+        + 1
+}
+
+#[test]
+fn an_axis_that_replaces_what_the_other_sets_is_an_error_naming_both() {
+    let axes = "columns = { set = \"objects.0.material.shininess\", values = [5, 30, 150], label = \"n = {}\" }\n\
+                rows = { set = \"objects.0\", values = [{ mesh = \"cube\" }, { mesh = \"teapot\" }] }\n";
+    let e = sweep(axes).expect_err("the rows would throw the columns' shininess away");
+    let text = format!("{SWEEP_BASE}[sweep]\n{axes}");
+    assert_eq!(e.line, line_of(&text, "rows ="), "{e}");
+    let shown = e.to_string();
+    assert!(
+        shown.contains("objects.0.material.shininess") && shown.contains("`objects.0`"),
+        "names both keys: {shown}"
+    );
+    assert!(
+        shown.contains(&format!("panels.toml:{}:", line_of(&text, "columns ="))),
+        "points at the other axis too: {shown}"
+    );
+    // The other way round, and the same key on both axes.
+    let e = sweep(
+        "columns = { set = \"objects.0\", values = [{ mesh = \"cube\" }] }\n\
+         rows = { set = \"objects.0.shading\", values = [\"flat\", \"phong\"] }\n",
+    )
+    .expect_err("the columns' object is partly replaced by the rows");
+    assert!(e.to_string().contains("objects.0.shading"), "{e}");
+    let e = sweep(
+        "columns = { set = \"objects.0.shading\", values = [\"flat\", \"phong\"] }\n\
+         rows = { set = \"objects.0.shading\", values = [\"gouraud\"] }\n",
+    )
+    .expect_err("the same key on both axes");
+    assert!(e.message.contains("both"), "{e}");
+}
+
+#[test]
+fn a_panel_that_sets_a_key_and_a_key_inside_it_is_an_error() {
+    let text = format!(
+        "{SWEEP_BASE}[[panels]]\nset = {{ \"objects.0\" = {{ mesh = \"cube\" }}, \"objects.0.material.shininess\" = 9 }}\n"
+    );
+    let e = sheet(&text).expect_err("one replacement hides the other");
+    assert!(
+        e.to_string().contains("objects.0.material.shininess"),
+        "{e}"
+    );
+}
+
+#[test]
+fn an_error_in_the_rows_points_at_the_rows() {
+    let axes = "columns = { set = \"objects.0.shading\", values = [\"flat\", \"phong\"] }\n\
+                rows = { set = \"objects.0.reflection\", values = [\"phong\", \"blin-phong\"] }\n";
+    let text = format!("{SWEEP_BASE}[sweep]\n{axes}");
+    let e = sweep(axes).expect_err("unknown reflection");
+    assert_eq!(e.line, line_of(&text, "rows ="), "{e}");
+    let column = text
+        .lines()
+        .nth(e.line - 1)
+        .unwrap()
+        .find("\"blin-phong\"")
+        .unwrap()
+        + 1;
+    assert_eq!(e.column, column, "points at the bad value: {e}");
+    assert!(
+        e.to_string().contains("blinn-phong"),
+        "suggests the value: {e}"
+    );
+}
+
+#[test]
+fn an_axis_may_set_several_keys_at_once() {
+    let s = sweep(
+        "rows = { set = [\"objects.0.shading\", \"objects.0.reflection\"], \
+         values = [[\"phong\", \"phong\"], [\"phong\", \"blinn-phong\"], [\"flat\", \"phong\"]], \
+         labels = [\"Phong\", \"Blinn-Phong\", \"flat\"] }\n",
+    )
+    .expect("valid");
+    assert_eq!(s.panels.len(), 3);
+    use shadelab::display::ShadingMode;
+    use shadelab::lighting::{Illumination, Reflection};
+    let modes: Vec<_> = s
+        .panels
+        .iter()
+        .map(|p| {
+            (
+                p.figure.objects[0].shading,
+                p.figure.objects[0].illumination,
+            )
+        })
+        .collect();
+    assert_eq!(
+        modes,
+        [
+            (ShadingMode::Phong, Illumination::Phong(Reflection::Phong)),
+            (
+                ShadingMode::Phong,
+                Illumination::Phong(Reflection::BlinnPhong)
+            ),
+            (ShadingMode::Flat, Illumination::Phong(Reflection::Phong)),
+        ]
+    );
+    let texts: Vec<&str> = s.labels.iter().map(|l| l.text.as_str()).collect();
+    assert_eq!(texts, ["Phong", "Blinn-Phong", "flat"]);
+    let e = sweep(
+        "rows = { set = [\"objects.0.shading\", \"objects.0.reflection\"], values = [[\"phong\"]] }\n",
+    )
+    .expect_err("one value for two keys");
+    assert!(
+        e.message.contains("a list of 2 values") && e.message.contains("1"),
+        "{e}"
+    );
+}
+
+#[test]
+fn panel_grids_get_row_and_column_headers() {
+    let text = format!(
+        "{SWEEP_BASE}[layout]\ncolumns = 2\ncolumn_headers = [\"flat\", \"smooth\"]\nrow_headers = [\"cube\", \"sphere\"]\n\
+         [[panels]]\nset = {{ \"objects.0.shading\" = \"flat\", \"objects.0.mesh\" = \"cube\" }}\n\
+         [[panels]]\nset = {{ \"objects.0.mesh\" = \"cube\" }}\n\
+         [[panels]]\nset = {{ \"objects.0.shading\" = \"flat\" }}\n\
+         [[panels]]\n"
+    );
+    let s = sheet(&text).expect("valid");
+    let texts: Vec<&str> = s.labels.iter().map(|l| l.text.as_str()).collect();
+    assert_eq!(texts, ["flat", "smooth", "cube", "sphere"]);
+    let e = sheet(&text.replace("[\"cube\", \"sphere\"]", "[\"a\", \"b\", \"c\"]"))
+        .expect_err("three row headers for two rows");
+    assert!(
+        e.message.contains("3") && e.message.contains("2 rows"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_preset_takes_overrides() {
+    let gold = shadelab::lighting::Material::preset("gold").unwrap();
+    let text = SWEEP_BASE.replace(
+        "material = \"gold\"",
+        "material = { preset = \"gold\", shininess = 10 }",
+    );
+    let f = load(&text).expect("valid");
+    assert_eq!(
+        f.objects[0].material,
+        shadelab::lighting::Material {
+            shininess: 10.0,
+            ..gold
+        }
+    );
+    // Dotted paths reach into a preset given by name.
+    let s = sweep("columns = { set = \"objects.0.material.shininess\", values = [5, 30, 150] }\n")
+        .expect("a preset's field can be swept");
+    let shininess: Vec<f32> = s
+        .panels
+        .iter()
+        .map(|p| p.figure.objects[0].material.shininess)
+        .collect();
+    assert_eq!(shininess, [5.0, 30.0, 150.0]);
+    assert!(
+        s.panels
+            .iter()
+            .all(|p| p.figure.objects[0].material.diffuse == gold.diffuse)
+    );
+    let e = error(&SWEEP_BASE.replace(
+        "material = \"gold\"",
+        "material = { preset = \"golld\", shininess = 10 }",
+    ));
+    assert!(e.to_string().contains("did you mean `gold`"), "{e}");
+    // The document keeps the overrides through the app's save.
+    let d = diagram::parse(&text, Path::new("a.toml")).unwrap();
+    assert_eq!(
+        diagram::parse(&diagram::to_toml(&d), Path::new("b.toml")).unwrap(),
+        d
+    );
+}
+
+#[test]
+fn a_material_table_without_a_field_names_it() {
+    let e = error(&ISSUE_EXAMPLE.replace(
+        "\"gold\"",
+        "{ ambient = [0.1, 0.1, 0.1], diffuse = [0.5, 0.5, 0.5], specular = [1, 1, 1] }",
+    ));
+    assert!(e.message.contains("`shininess`"), "{e}");
+    assert_eq!(e.line, 24, "{e}");
+    let e = error(&ISSUE_EXAMPLE.replace("\"gold\"", "{ ambient = [1, 1, 1] }"));
+    assert!(
+        e.message.contains("`diffuse`")
+            && e.message.contains("`specular`")
+            && e.message.contains("`shininess`")
+            && e.message.contains("preset"),
+        "{e}"
+    );
+    let e = error(&ISSUE_EXAMPLE.replace("\"gold\"", "{ preset = \"gold\", shinyness = 3 }"));
+    assert!(e.to_string().contains("did you mean `shininess`"), "{e}");
+}
+
+#[test]
+fn misspelt_keys_presets_meshes_and_values_get_a_suggestion() {
+    let cases = [
+        ("position = [3.0", "positon = [3.0", "`position`"),
+        ("\"gold\"", "\"rubby\"", "`ruby`"),
+        ("shading = \"phong\"", "shading = \"gouraurd\"", "`gouraud`"),
+        (
+            "mesh = { sphere = { stacks = 32, slices = 64 } }",
+            "mesh = { shpere = { stacks = 32, slices = 64 } }",
+            "`sphere`",
+        ),
+        (
+            "mesh = { sphere = { stacks = 32, slices = 64 } }",
+            "mesh = \"teapott\"",
+            "`teapot`",
+        ),
+        ("stacks = 32", "stacks = 32, slice = 64", "`slices`"),
+    ];
+    for (from, to, suggestion) in cases {
+        let e = error(&ISSUE_EXAMPLE.replacen(from, to, 1));
+        let shown = e.to_string();
+        assert!(
+            shown.contains(&format!("did you mean {suggestion}")),
+            "{to}: {shown}"
+        );
+    }
+}
+
+#[test]
+fn messages_use_plain_words_and_numbers_as_written() {
+    let e = error(&ISSUE_EXAMPLE.replace("width = 600", "width = \"wide\""));
+    assert!(!e.message.contains("f64"), "{e}");
+    assert!(e.message.contains("a number"), "{e}");
+    assert!(
+        e.to_string().contains("canvas.width"),
+        "names the field: {e}"
+    );
+    let e = error(&ISSUE_EXAMPLE.replace("eye = [0.0, 0.0, 5.0]", "eye = [0.0, 5.0]"));
+    assert!(e.message.contains("a list of 3 numbers"), "{e}");
+    let e = error(&ISSUE_EXAMPLE.replace("stacks = 32", "stacks = -2"));
+    assert!(!e.message.contains("u32"), "{e}");
+    let spot = ISSUE_EXAMPLE.replace(
+        "type = \"point\"",
+        "type = \"spot\"\ndirection = [0, 0, -1]\ncutoff = 95",
+    );
+    let e = error(&spot);
+    assert!(
+        e.message.contains("90") && !e.message.contains("90.0000"),
+        "{e}"
+    );
+    let e = error(&ISSUE_EXAMPLE.replace("far = 100.0", "far = 0.05"));
+    assert!(
+        e.message.contains("0.1") && !e.message.contains("0.100"),
+        "{e}"
+    );
+    let e = error(&ISSUE_EXAMPLE.replace("background = \"#ffffff\"", "background = \"white\""));
+    assert!(
+        e.message.contains("#rgb"),
+        "`#fff` is accepted, so say so: {e}"
+    );
+    load(&ISSUE_EXAMPLE.replace("background = \"#ffffff\"", "background = \"#fff\"")).unwrap();
+    let text = PANELS.replace(
+        "\"objects.0.shading\" = \"flat\"",
+        "\"objects.3.shading\" = \"flat\"",
+    );
+    let e = sheet(&text).expect_err("no such object");
+    assert!(!e.message.contains("1 entries"), "{e}");
+    assert!(e.message.contains("1 object"), "{e}");
+}
+
+/// `shadelab materials` lists `default` too (tests/cli.rs checks that every name
+/// offered here is in its table).
+#[test]
+fn an_unknown_preset_points_at_the_materials_table() {
+    let e = error(&ISSUE_EXAMPLE.replace("\"gold\"", "\"unobtainium\""));
+    assert!(e.to_string().contains("`shadelab materials` lists"), "{e}");
+}
+
+#[test]
+fn a_spot_cutoff_of_180_is_opengls_point_light() {
+    let spot = ISSUE_EXAMPLE.replace(
+        "type = \"point\"",
+        "type = \"spot\"\ndirection = [0, 0, -1]\ncutoff = 180",
+    );
+    let f = load(&spot).expect("cutoff = 180 means no cone");
+    let point = load(ISSUE_EXAMPLE).unwrap();
+    assert_eq!(f.lights[0], point.lights[0], "lights like a point light");
+}
+
+#[test]
+fn an_error_in_an_obj_file_names_the_diagram_that_loads_it() {
+    let dir = std::env::temp_dir().join(format!("shadelab-obj-note-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("bad.obj"), "v 0 0 0\nv 1 x 0\n").unwrap();
+    let text = ISSUE_EXAMPLE.replace(
+        "{ sphere = { stacks = 32, slices = 64 } }",
+        "{ obj = \"bad.obj\" }",
+    );
+    let path = dir.join("figure.toml");
+    std::fs::write(&path, &text).unwrap();
+    let e = diagram::load_sheet(&path).expect_err("bad OBJ");
+    let shown = e.to_string();
+    assert!(shown.contains("bad.obj:2:5"), "{shown}");
+    assert!(
+        shown.contains(&format!("note: loaded by {}:22:", path.display())),
+        "{shown}"
+    );
+    let e = diagram::load(&path).expect_err("bad OBJ");
+    assert!(e.to_string().contains("note: loaded by"), "{e}");
+    std::fs::write(dir.join("bad.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n").unwrap();
+    let e = diagram::load(&path).expect_err("index out of range");
+    assert!(e.message.contains("3 vertices"), "{e}");
+}
+
+/// The sheet and its warnings.
+fn warnings(text: &str) -> Vec<Diagnostic> {
+    let path = Path::new("warn.toml");
+    let d = diagram::parse(text, path).unwrap_or_else(|e| panic!("{e}"));
+    let s = diagram::resolve_sheet(&d, text, path, &Disk).unwrap_or_else(|e| panic!("{e}"));
+    let found = diagram::lint(&d, &s, text, path);
+    assert!(
+        found
+            .iter()
+            .all(|w| w.severity == diagram::Severity::Warning)
+    );
+    found
+}
+
+#[test]
+fn a_probe_that_misses_every_surface_is_a_warning() {
+    assert!(
+        warnings(ISSUE_EXAMPLE).is_empty(),
+        "{:?}",
+        warnings(ISSUE_EXAMPLE)
+    );
+    let text = format!("{ISSUE_EXAMPLE}[[probes]]\nat = [300, 200]\n[[probes]]\nat = [5, 5]\n");
+    let found = warnings(&text);
+    assert_eq!(found.len(), 1, "{found:?}");
+    assert_eq!(found[0].line, line_of(&text, "at = [5, 5]"), "{}", found[0]);
+    assert!(
+        found[0].to_string().starts_with("warning: "),
+        "{}",
+        found[0]
+    );
+    assert!(found[0].message.contains("misses"), "{}", found[0]);
+}
+
+#[test]
+fn a_label_outside_the_canvas_is_a_warning() {
+    let text = format!(
+        "{ISSUE_EXAMPLE}[[labels]]\ntext = \"inside\"\nat = [300, 200]\n\
+         [[labels]]\ntext = \"far too long to fit at the right edge\"\nat = [590, 200]\nanchor = \"left\"\n"
+    );
+    let found = warnings(&text);
+    assert_eq!(found.len(), 1, "{found:?}");
+    assert_eq!(
+        found[0].line,
+        line_of(&text, "at = [590, 200]"),
+        "{}",
+        found[0]
+    );
+    assert!(
+        found[0].message.contains("outside the canvas"),
+        "{}",
+        found[0]
+    );
+}
+
+#[test]
+fn fewer_labels_than_values_is_a_warning() {
+    let text = format!(
+        "{SWEEP_BASE}[sweep]\ncolumns = {{ set = \"objects.0.material.shininess\", values = [5, 30, 150], labels = [\"low\", \"mid\"] }}\n"
+    );
+    let found = warnings(&text);
+    assert_eq!(found.len(), 1, "{found:?}");
+    assert!(
+        found[0].message.contains("2 labels") && found[0].message.contains("3 values"),
+        "{}",
+        found[0]
+    );
+}
+
+#[test]
+fn a_light_that_lights_nothing_visible_is_a_warning() {
+    // The second light is behind the sphere, seen from the eye.
+    let text = ISSUE_EXAMPLE.replace(
+        "[[objects]]",
+        "[[lights]]\ntype = \"directional\"\ndirection = [0, 0, 1]\n[[objects]]",
+    );
+    let found = warnings(&text);
+    assert_eq!(found.len(), 1, "{found:?}");
+    assert_eq!(
+        found[0].line,
+        line_of(&text, "type = \"directional\"") - 1,
+        "at the light's [[lights]]: {}",
+        found[0]
+    );
+    assert!(found[0].message.contains("lights nothing"), "{}", found[0]);
+    // A spot aimed away from everything.
+    let text = ISSUE_EXAMPLE.replace(
+        "type = \"point\"",
+        "type = \"spot\"\ndirection = [1, 1, 1]\ncutoff = 10",
+    );
+    assert_eq!(warnings(&text).len(), 1);
+    // A narrow spot in the middle of a big floor quad still lights it.
+    let floor = r##"
+[camera]
+eye = [0, 4, 4]
+[[lights]]
+type = "spot"
+position = [0, 2, 0]
+direction = [0, -1, 0]
+cutoff = 4
+[[objects]]
+mesh = { plane = { divisions = 1 } }
+transform = { scale = [3, 1, 3] }
+"##;
+    assert!(warnings(floor).is_empty(), "{:?}", warnings(floor));
+}
+
+#[test]
+fn the_bundled_diagrams_have_no_warnings() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("diagrams");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    for file in files {
+        let text = std::fs::read_to_string(&file).unwrap();
+        let d = diagram::parse(&text, &file).unwrap();
+        let s = diagram::resolve_sheet(&d, &text, &file, &Disk).unwrap();
+        let found = diagram::lint(&d, &s, &text, &file);
+        assert!(
+            found.is_empty(),
+            "{}",
+            found.iter().map(|w| format!("{w}\n")).collect::<String>()
+        );
+    }
 }

@@ -256,7 +256,7 @@ fn bad_values_point_at_the_value() {
         &at("kind = \"lobes\"\nincidence = 95.0\n"),
         7,
         13,
-        &["95", "0 to 89"],
+        &["95", "between 0 and 89"],
     );
     assert_error_at(
         &at("kind = \"lobes\"\nexponents = [8.0, -1.0]\n"),

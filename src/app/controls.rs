@@ -397,7 +397,7 @@ fn rgb_edit(ui: &mut Ui, name: &str, value: &mut [f64; 3], tip: &str) -> bool {
 fn material(ui: &mut Ui, object: &mut ObjectSpec) {
     let current = match &object.material {
         MaterialSpec::Preset(name) => name.clone(),
-        MaterialSpec::Custom(_) => "custom".to_owned(),
+        MaterialSpec::Custom(_) | MaterialSpec::PresetWith(_) => "custom".to_owned(),
     };
     egui::ComboBox::from_label("Preset")
         .selected_text(current.replace('_', " "))

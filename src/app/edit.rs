@@ -114,6 +114,15 @@ pub fn material_values(spec: &MaterialSpec) -> Material {
             specular: to_vec3(c.specular),
             shininess: c.shininess as f32,
         },
+        MaterialSpec::PresetWith(o) => {
+            let base = Material::preset(&o.preset).unwrap_or(Material::DEFAULT);
+            Material {
+                ambient: o.ambient.map_or(base.ambient, to_vec3),
+                diffuse: o.diffuse.map_or(base.diffuse, to_vec3),
+                specular: o.specular.map_or(base.specular, to_vec3),
+                shininess: o.shininess.map_or(base.shininess, |n| n as f32),
+            }
+        }
     }
 }
 
@@ -121,7 +130,7 @@ pub fn material_values(spec: &MaterialSpec) -> Material {
 pub fn custom_material(spec: &MaterialSpec) -> CustomMaterial {
     match spec {
         MaterialSpec::Custom(c) => c.clone(),
-        MaterialSpec::Preset(_) => {
+        MaterialSpec::Preset(_) | MaterialSpec::PresetWith(_) => {
             let m = material_values(spec);
             CustomMaterial {
                 ambient: to_f64(m.ambient),

@@ -4,7 +4,8 @@
 //! and saves them). [`super::resolve`] checks them and turns them into a [`crate::Figure`].
 //! Unknown keys are errors everywhere.
 
-use serde::{Deserialize, Serialize};
+use serde::de::{self, MapAccess, SeqAccess, Visitor, value::MapAccessDeserializer};
+use serde::{Deserialize, Deserializer, Serialize};
 
 /// A whole diagram file.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -57,6 +58,12 @@ pub struct Layout {
     pub gap: f64,
     /// Font size of captions and sweep headers.
     pub caption_size: f64,
+    /// `[[panels]]`: a header above each column.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub column_headers: Option<Vec<String>>,
+    /// `[[panels]]`: a header left of each row.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub row_headers: Option<Vec<String>>,
 }
 
 impl Default for Layout {
@@ -65,6 +72,8 @@ impl Default for Layout {
             columns: None,
             gap: 8.0,
             caption_size: 18.0,
+            column_headers: None,
+            row_headers: None,
         }
     }
 }
@@ -100,16 +109,69 @@ pub struct Sweep {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SweepAxis {
-    /// Dotted key path of the value that varies, e.g. `"objects.0.material.shininess"`.
-    pub set: String,
-    /// The values, one per column (or row).
+    /// Dotted key path of the value that varies, e.g. `"objects.0.material.shininess"`,
+    /// or several paths set together.
+    pub set: SweepKeys,
+    /// The values, one per column (or row); with several keys, each a list of one value
+    /// per key.
     pub values: Vec<toml::Value>,
-    /// Header text per value; `{}` is replaced by the value (default `"{}"`).
+    /// Header text per value; `{}` is replaced by the value (with several keys, `{}` is
+    /// all of them and `{0}`, `{1}`, … each one). Default `"{}"`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub label: Option<String>,
     /// Header texts, one per value (instead of `label`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub labels: Option<Vec<String>>,
+}
+
+/// The keys a sweep axis sets: `set = "objects.0.shading"` or
+/// `set = ["objects.0.shading", "objects.0.reflection"]`.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+#[serde(untagged)]
+pub enum SweepKeys {
+    /// One dotted key path.
+    One(String),
+    /// Several, set together from a list of values.
+    Many(Vec<String>),
+}
+
+impl SweepKeys {
+    /// The key paths, in order.
+    pub fn paths(&self) -> &[String] {
+        match self {
+            Self::One(key) => std::slice::from_ref(key),
+            Self::Many(keys) => keys,
+        }
+    }
+}
+
+impl From<&str> for SweepKeys {
+    fn from(key: &str) -> Self {
+        Self::One(key.to_owned())
+    }
+}
+
+impl<'de> Deserialize<'de> for SweepKeys {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Keys;
+        impl<'de> Visitor<'de> for Keys {
+            type Value = SweepKeys;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("a dotted key path such as \"objects.0.shading\", or a list of them")
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<SweepKeys, E> {
+                Ok(SweepKeys::One(v.to_owned()))
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<SweepKeys, A::Error> {
+                let mut keys = Vec::new();
+                while let Some(key) = seq.next_element::<String>()? {
+                    keys.push(key);
+                }
+                Ok(SweepKeys::Many(keys))
+            }
+        }
+        deserializer.deserialize_any(Keys)
+    }
 }
 
 /// `[canvas]`.
@@ -350,14 +412,116 @@ impl Default for TransformSpec {
     }
 }
 
-/// A material: a preset name or explicit coefficients.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// A material: a preset name, explicit coefficients, or a preset with some of them
+/// replaced.
+#[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum MaterialSpec {
     /// A name from the preset table (`shadelab materials`).
     Preset(String),
     /// Explicit coefficients.
     Custom(CustomMaterial),
+    /// `{ preset = "gold", shininess = 10 }`.
+    PresetWith(PresetOverrides),
+}
+
+/// `material = { preset, ambient, diffuse, specular, shininess }`: a preset with the
+/// coefficients that are given replaced.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PresetOverrides {
+    /// The preset to start from.
+    pub preset: String,
+    /// `ka`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ambient: Option<[f64; 3]>,
+    /// `kd`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub diffuse: Option<[f64; 3]>,
+    /// `ks`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub specular: Option<[f64; 3]>,
+    /// Exponent `n`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shininess: Option<f64>,
+}
+
+impl<'de> Deserialize<'de> for MaterialSpec {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Spec;
+        impl<'de> Visitor<'de> for Spec {
+            type Value = MaterialSpec;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("a preset name such as \"gold\", or a table of coefficients")
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<MaterialSpec, E> {
+                Ok(MaterialSpec::Preset(v.to_owned()))
+            }
+            fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<MaterialSpec, A::Error> {
+                let table = MaterialTable::deserialize(MapAccessDeserializer::new(map))?;
+                table.into_spec().map_err(de::Error::custom)
+            }
+        }
+        deserializer.deserialize_any(Spec)
+    }
+}
+
+/// A material table as written: with `preset`, any coefficients may be left out;
+/// without, all four are needed.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MaterialTable {
+    #[serde(default)]
+    preset: Option<String>,
+    #[serde(default)]
+    ambient: Option<[f64; 3]>,
+    #[serde(default)]
+    diffuse: Option<[f64; 3]>,
+    #[serde(default)]
+    specular: Option<[f64; 3]>,
+    #[serde(default)]
+    shininess: Option<f64>,
+}
+
+impl MaterialTable {
+    fn into_spec(self) -> Result<MaterialSpec, String> {
+        if let Some(preset) = self.preset {
+            return Ok(MaterialSpec::PresetWith(PresetOverrides {
+                preset,
+                ambient: self.ambient,
+                diffuse: self.diffuse,
+                specular: self.specular,
+                shininess: self.shininess,
+            }));
+        }
+        match (self.ambient, self.diffuse, self.specular, self.shininess) {
+            (Some(ambient), Some(diffuse), Some(specular), Some(shininess)) => {
+                Ok(MaterialSpec::Custom(CustomMaterial {
+                    ambient,
+                    diffuse,
+                    specular,
+                    shininess,
+                }))
+            }
+            (ambient, diffuse, specular, shininess) => {
+                let missing: Vec<String> = [
+                    (ambient.is_none(), "ambient"),
+                    (diffuse.is_none(), "diffuse"),
+                    (specular.is_none(), "specular"),
+                    (shininess.is_none(), "shininess"),
+                ]
+                .into_iter()
+                .filter(|(m, _)| *m)
+                .map(|(_, name)| format!("`{name}`"))
+                .collect();
+                Err(format!(
+                    "the material table lacks {}; give all of `ambient`, `diffuse`, `specular` \
+                     and `shininess`, or start from a preset: {{ preset = \"gold\", … }}",
+                    super::messages::and_list(&missing)
+                ))
+            }
+        }
+    }
 }
 
 impl Default for MaterialSpec {

@@ -6,16 +6,20 @@
 
 mod error;
 mod format;
+mod lint;
+mod messages;
 mod panels;
 mod resolve;
+pub mod schema;
 
 use std::ops::Range;
 use std::path::Path;
 
 use toml::de::{DeTable, DeValue};
 
-pub use error::Diagnostic;
+pub use error::{Diagnostic, Location, Note, Severity};
 pub use format::*;
+pub use lint::lint;
 pub use panels::resolve_sheet;
 pub use resolve::{Disk, FileSource, Key, MAX_CANVAS, MAX_TRIANGLES, ResolveError, resolve};
 
@@ -67,10 +71,19 @@ pub fn parse(source: &str, path: &Path) -> Result<Diagram, Diagnostic> {
             ),
         ));
     }
-    toml::from_str(source).map_err(|e| {
+    let diagram: Diagram = toml::from_str(source).map_err(|e| {
         let span = e.span().unwrap_or(0..0);
-        Diagnostic::at(path, source, span, friendly(e.message()))
-    })
+        let keys = keys_at(source, span.start);
+        let (message, help) = messages::parse_message(
+            e.message(),
+            &schema::schema_path(keys.iter().map(String::as_str)),
+        );
+        Diagnostic::at(path, source, span, message)
+            .with_field(keys.join("."))
+            .with_help(help)
+    })?;
+    check_list_lengths(&diagram, source, path)?;
+    Ok(diagram)
 }
 
 /// Resolves a parsed diagram, mapping errors to positions in `source`.
@@ -81,13 +94,37 @@ pub fn resolve_source(
     files: &dyn FileSource,
 ) -> Result<Figure, Diagnostic> {
     let base = path.parent().unwrap_or(Path::new(""));
-    resolve(diagram, base, files).map_err(|e| match e.external {
-        Some(ext) => Diagnostic::at_line(&ext.path, &ext.source, ext.line, ext.column, e.message),
-        None => {
-            let span = span_of(source, &e.path).unwrap_or(0..0);
-            Diagnostic::at(path, source, span, e.message)
-        }
-    })
+    resolve(diagram, base, files).map_err(|e| diagnostic(e, source, path))
+}
+
+/// A resolve error as a diagnostic in `source`: at the value it names, or for an error
+/// inside an OBJ file at that file's line, with a note at the diagram line that loads it.
+fn diagnostic(e: ResolveError, source: &str, path: &Path) -> Diagnostic {
+    let span = span_of(source, &e.path).unwrap_or(0..0);
+    let here = Location::at(path, source, span);
+    match e.external {
+        Some(ext) => Diagnostic::located(
+            Location::at_line(&ext.path, &ext.source, ext.line, ext.column),
+            e.message,
+        )
+        .with_help(e.help)
+        .with_note("loaded by", Some(here)),
+        None => Diagnostic::located(here, e.message)
+            .with_field(dotted(&e.path))
+            .with_help(e.help),
+    }
+}
+
+/// `objects.0.material` for a key path: the form a panel's `set` takes.
+pub(crate) fn dotted(path: &[Key]) -> String {
+    path.iter()
+        .map(|k| match k {
+            Key::Name(n) => (*n).to_owned(),
+            Key::Text(n) => n.clone(),
+            Key::Index(i) => i.to_string(),
+        })
+        .collect::<Vec<_>>()
+        .join(".")
 }
 
 /// Serializes a document as TOML (the app's "save as diagram").
@@ -95,15 +132,115 @@ pub fn to_toml(diagram: &Diagram) -> String {
     toml::to_string_pretty(diagram).unwrap_or_default()
 }
 
-/// serde's messages for our untagged and tagged enums, said in the file's terms.
-fn friendly(message: &str) -> String {
-    let message = message.trim_end();
-    if message.contains("untagged enum MaterialSpec") {
-        "expected a material preset name such as \"gold\", or a table \
-         { ambient = [..], diffuse = [..], specular = [..], shininess = .. }"
-            .to_owned()
-    } else {
-        message.replace("variant", "value")
+/// The key path (names, and indices as digits) of the innermost key or value of `source`
+/// that holds byte `offset`. Every table is searched: the span of a `[table]` covers only
+/// its header, not its keys.
+fn keys_at(source: &str, offset: usize) -> Vec<String> {
+    fn search(value: &DeValue<'_>, keys: &mut Vec<String>, offset: usize, best: &mut Vec<String>) {
+        let mut visit = |key: String,
+                         key_span: Option<Range<usize>>,
+                         v: &toml::Spanned<DeValue<'_>>| {
+            keys.push(key);
+            let holds = key_span.is_some_and(|s| s.contains(&offset)) || v.span().contains(&offset);
+            if holds && keys.len() > best.len() {
+                *best = keys.clone();
+            }
+            search(v.get_ref(), keys, offset, best);
+            keys.pop();
+        };
+        match value {
+            DeValue::Table(t) => {
+                for (k, v) in t.iter() {
+                    visit(k.get_ref().to_string(), Some(k.span()), v);
+                }
+            }
+            DeValue::Array(a) => {
+                for (i, v) in a.iter().enumerate() {
+                    visit(i.to_string(), None, v);
+                }
+            }
+            _ => {}
+        }
+    }
+    let Ok(root) = DeTable::parse(source) else {
+        return Vec::new();
+    };
+    let mut best = Vec::new();
+    search(
+        &DeValue::Table(root.get_ref().clone()),
+        &mut Vec::new(),
+        offset,
+        &mut best,
+    );
+    best
+}
+
+/// Lists longer than the type holds (`position = [1, 2, 3, 4]`) pass serde; the document
+/// read back has the shorter list, so compare each list of the source with it.
+fn check_list_lengths(diagram: &Diagram, source: &str, path: &Path) -> Result<(), Diagnostic> {
+    let (Ok(root), Ok(read)) = (DeTable::parse(source), toml::Table::try_from(diagram)) else {
+        return Ok(());
+    };
+    fn walk(
+        written: &DeValue<'_>,
+        read: &toml::Value,
+        keys: &mut Vec<String>,
+    ) -> Option<(Vec<String>, Range<usize>, usize, usize)> {
+        match (written, read) {
+            (DeValue::Table(w), toml::Value::Table(r)) => {
+                for (k, v) in w.iter() {
+                    let name = k.get_ref().to_string();
+                    if let Some(rv) = r.get(&name) {
+                        keys.push(name);
+                        if let DeValue::Array(a) = v.get_ref()
+                            && let toml::Value::Array(ra) = rv
+                            && a.len() > ra.len()
+                        {
+                            return Some((keys.clone(), a[ra.len()].span(), a.len(), ra.len()));
+                        }
+                        if let Some(found) = walk(v.get_ref(), rv, keys) {
+                            return Some(found);
+                        }
+                        keys.pop();
+                    }
+                }
+                None
+            }
+            (DeValue::Array(w), toml::Value::Array(r)) => {
+                for (i, (v, rv)) in w.iter().zip(r).enumerate() {
+                    keys.push(i.to_string());
+                    if let DeValue::Array(a) = v.get_ref()
+                        && let toml::Value::Array(ra) = rv
+                        && a.len() > ra.len()
+                    {
+                        return Some((keys.clone(), a[ra.len()].span(), a.len(), ra.len()));
+                    }
+                    if let Some(found) = walk(v.get_ref(), rv, keys) {
+                        return Some(found);
+                    }
+                    keys.pop();
+                }
+                None
+            }
+            _ => None,
+        }
+    }
+    let written = DeValue::Table(root.get_ref().clone());
+    match walk(&written, &toml::Value::Table(read), &mut Vec::new()) {
+        Some((keys, span, found, _)) => {
+            let schema_path = schema::schema_path(keys.iter().map(String::as_str));
+            let expected = schema::schema()
+                .describe(&schema_path)
+                .unwrap_or_else(|| "a shorter list".to_owned());
+            Err(Diagnostic::at(
+                path,
+                source,
+                span,
+                format!("expected {expected}, found a list of {found}"),
+            )
+            .with_field(keys.join(".")))
+        }
+        None => Ok(()),
     }
 }
 

@@ -1,16 +1,23 @@
 //! Multi-panel diagrams: `[[panels]]` and `[sweep]` expand into one document per panel
 //! (the base document with some keys replaced), each resolved into a figure and placed on
 //! a [`Sheet`] with captions and headers.
+//!
+//! A sheet cannot contradict its headers: a key that one axis (or panel) sets and another
+//! replaces, in whole or in part, is an error naming both places; and every replaced value
+//! is read back from the document each panel resolves, so what a header says is what the
+//! panel was drawn from.
 
 use std::path::Path;
 
 use glam::Vec2;
 use serde::Deserialize;
 
-use super::error::Diagnostic;
+use super::error::{Diagnostic, Location};
 use super::format::{Diagram, Layout, SweepAxis};
+use super::messages::{count, parse_message};
 use super::resolve::{FileSource, Key, resolve};
-use super::span_of;
+use super::schema::{schema, schema_path};
+use super::{dotted, span_of};
 use crate::display::{Anchor, Color, FontStyle, text_width};
 use crate::figure::Label;
 use crate::sheet::{PlacedPanel, Sheet};
@@ -18,11 +25,19 @@ use crate::sheet::{PlacedPanel, Sheet};
 /// Largest number of panels in one diagram.
 pub const MAX_PANELS: usize = 256;
 
+/// Top-level keys that belong to the whole sheet; a panel cannot replace them.
+const SHEET_KEYS: [&str; 3] = ["layout", "panels", "sweep"];
+
 /// One replaced key of a panel and where in the file it was written.
+#[derive(Clone)]
 struct Override {
     key: String,
     value: toml::Value,
+    /// The value in the file.
     written_at: Vec<Key>,
+    /// Where the key is named (`set = …`), and who names it ("the columns").
+    declared_at: Vec<Key>,
+    owner: String,
 }
 
 /// A panel to build: its replacements and texts.
@@ -32,6 +47,35 @@ struct PanelPlan {
     title: Option<String>,
 }
 
+/// The panels, the grid's width and the header texts above the columns and left of the
+/// rows.
+struct Plan {
+    panels: Vec<PanelPlan>,
+    columns: usize,
+    column_headers: Vec<String>,
+    row_headers: Vec<String>,
+}
+
+/// Places in one file, for diagnostics.
+struct Places<'a> {
+    source: &'a str,
+    path: &'a Path,
+}
+
+impl Places<'_> {
+    fn location(&self, keys: &[Key]) -> Location {
+        Location::at(
+            self.path,
+            self.source,
+            span_of(self.source, keys).unwrap_or(0..0),
+        )
+    }
+
+    fn error(&self, keys: &[Key], message: impl Into<String>) -> Diagnostic {
+        Diagnostic::located(self.location(keys), message)
+    }
+}
+
 /// Resolves a diagram with or without panels into a sheet.
 pub fn resolve_sheet(
     diagram: &Diagram,
@@ -39,22 +83,20 @@ pub fn resolve_sheet(
     path: &Path,
     files: &dyn FileSource,
 ) -> Result<Sheet, Diagnostic> {
-    let at = |keys: &[Key], message: String| {
-        Diagnostic::at(path, source, span_of(source, keys).unwrap_or(0..0), message)
-    };
+    let places = Places { source, path };
     if diagram.panels.is_empty() && diagram.sweep.is_none() {
         if diagram.layout.is_some() {
-            return Err(at(
+            return Err(places.error(
                 &[Key::Name("layout")],
-                "`[layout]` arranges panels; add `[[panels]]` or a `[sweep]`".into(),
+                "`[layout]` arranges panels; add `[[panels]]` or a `[sweep]`",
             ));
         }
         return super::resolve_source(diagram, source, path, files).map(Sheet::single);
     }
     if !diagram.panels.is_empty() && diagram.sweep.is_some() {
-        return Err(at(
+        return Err(places.error(
             &[Key::Name("sweep")],
-            "use either `[[panels]]` or `[sweep]`, not both".into(),
+            "use either `[[panels]]` or `[sweep]`, not both",
         ));
     }
     let layout = diagram.layout.clone().unwrap_or_default();
@@ -67,181 +109,402 @@ pub fn resolve_sheet(
     };
     let base_table =
         toml::Table::try_from(&base).map_err(|e| Diagnostic::whole_file(path, e.to_string()))?;
-    let (plans, columns_axis, rows_axis) = plan(diagram);
-    if plans.len() > MAX_PANELS {
+    let plan = plan(diagram, &layout, &places)?;
+    if plan.panels.len() > MAX_PANELS {
         let key = if diagram.sweep.is_some() {
             "sweep"
         } else {
             "panels"
         };
-        return Err(at(
+        return Err(places.error(
             &[Key::Name(key)],
-            format!("{} panels; the limit is {MAX_PANELS}", plans.len()),
+            format!("{} panels; the limit is {MAX_PANELS}", plan.panels.len()),
         ));
     }
+    for panel in &plan.panels {
+        check_overlaps(&panel.overrides, &places)?;
+    }
     let base_dir = path.parent().unwrap_or(Path::new(""));
-    let mut figures = Vec::with_capacity(plans.len());
-    for plan in &plans {
-        let mut table = base_table.clone();
-        for o in &plan.overrides {
-            set_dotted(&mut table, &o.key, o.value.clone()).map_err(|m| at(&o.written_at, m))?;
+    let mut figures = Vec::with_capacity(plan.panels.len());
+    for panel in &plan.panels {
+        let doc = panel_document(&base_table, &panel.overrides, &places)?;
+        let mut figure = resolve(&doc, base_dir, files)
+            .map_err(|e| panel_error(e, &panel.overrides, &places))?;
+        if panel.title.is_some() {
+            figure.title = panel.title.clone();
         }
-        let first_written = plan
-            .overrides
-            .first()
-            .map_or(&[][..], |o| &o.written_at[..]);
-        let doc = Diagram::deserialize(toml::Value::Table(table)).map_err(|e| {
-            at(
-                first_written,
-                format!("after replacing keys: {}", e.message()),
-            )
-        })?;
-        let mut figure = resolve(&doc, base_dir, files).map_err(|e| {
-            if let Some(ext) = &e.external {
-                return Diagnostic::at_line(
-                    &ext.path,
-                    &ext.source,
-                    ext.line,
-                    ext.column,
-                    e.message.clone(),
-                );
-            }
-            let dotted = dotted_path(&e.path);
-            let replaced = plan
-                .overrides
-                .iter()
-                .find(|o| dotted.starts_with(&o.key) || o.key.starts_with(&dotted));
-            match replaced {
-                Some(o) => at(&o.written_at, format!("in this panel: {}", e.message)),
-                None => at(&e.path, e.message.clone()),
-            }
-        })?;
-        figure.title = plan.title.clone();
         figures.push(figure);
     }
-    Ok(arrange(
-        diagram,
-        &layout,
-        figures,
-        &plans,
-        columns_axis,
-        rows_axis,
-    ))
+    Ok(arrange(diagram, &layout, figures, &plan))
 }
 
-/// The panels to build, and the sweep axes whose values become column and row headers.
-/// A sweep with only columns that wraps onto several rows labels each panel instead.
-fn plan(diagram: &Diagram) -> (Vec<PanelPlan>, Option<&SweepAxis>, Option<&SweepAxis>) {
-    if let Some(sweep) = &diagram.sweep {
-        let column_values = sweep.columns.as_ref().map_or(1, |a| a.values.len().max(1));
-        let row_values = sweep.rows.as_ref().map_or(1, |a| a.values.len().max(1));
-        let mut plans = Vec::new();
-        for r in 0..row_values {
-            for c in 0..column_values {
-                let mut overrides = Vec::new();
-                for (axis, index, name) in
-                    [(&sweep.columns, c, "columns"), (&sweep.rows, r, "rows")]
-                {
-                    if let Some(axis) = axis
-                        && let Some(value) = axis.values.get(index)
-                    {
-                        overrides.push(Override {
-                            key: axis.set.clone(),
-                            value: value.clone(),
-                            written_at: vec![
-                                Key::Name("sweep"),
-                                Key::Name(name),
-                                Key::Name("values"),
-                                Key::Index(index),
-                            ],
-                        });
-                    }
+/// The base document with a panel's replacements, each read back from the result.
+fn panel_document(
+    base: &toml::Table,
+    overrides: &[Override],
+    places: &Places<'_>,
+) -> Result<Diagram, Diagnostic> {
+    let mut table = base.clone();
+    for o in overrides {
+        set_dotted(&mut table, &o.key, o.value.clone())
+            .map_err(|m| places.error(&o.written_at, m).with_field(o.key.clone()))?;
+        // Each replacement is checked as it is applied, so that an error points at the
+        // value that caused it.
+        if let Err(e) = Diagram::deserialize(toml::Value::Table(table.clone())) {
+            let key_path = schema_path(o.key.split('.'));
+            let (message, help) = parse_message(e.message(), &key_path);
+            return Err(places
+                .error(&o.written_at, message)
+                .with_field(o.key.clone())
+                .with_help(help));
+        }
+    }
+    let doc = Diagram::deserialize(toml::Value::Table(table))
+        .map_err(|e| Diagnostic::whole_file(places.path, e.message().to_owned()))?;
+    let read_back = toml::Table::try_from(&doc).ok();
+    for o in overrides {
+        let found = read_back.as_ref().and_then(|t| get_dotted(t, &o.key));
+        let reaches = match found {
+            Some(found) => same_value(&o.value, found),
+            None => matches!(&o.value, toml::Value::Array(a) if a.is_empty()),
+        };
+        if !reaches {
+            return Err(places
+                .error(
+                    &o.written_at,
+                    "this value does not reach the panel's figure; another key replaces it",
+                )
+                .with_field(o.key.clone()));
+        }
+    }
+    Ok(doc)
+}
+
+/// A resolve error of one panel, at the replacement that caused it when there is one.
+fn panel_error(e: super::ResolveError, overrides: &[Override], places: &Places<'_>) -> Diagnostic {
+    let dotted_path = dotted(&e.path);
+    let replaced = overrides
+        .iter()
+        .rev()
+        .find(|o| is_within(&dotted_path, &o.key) || is_within(&o.key, &dotted_path));
+    let here = match replaced {
+        Some(o) => places.location(&o.written_at),
+        None => places.location(&e.path),
+    };
+    let diagnostic = match e.external {
+        Some(ext) => Diagnostic::located(
+            Location::at_line(&ext.path, &ext.source, ext.line, ext.column),
+            e.message,
+        )
+        .with_note("loaded by", Some(here)),
+        None => Diagnostic::located(here, e.message).with_field(dotted_path),
+    };
+    let diagnostic = diagnostic.with_help(e.help);
+    match replaced {
+        Some(o) => diagnostic.with_note(format!("the value is set by {}", o.owner), None),
+        None => diagnostic,
+    }
+}
+
+/// Whether dotted path `inner` is `outer` or lies inside it (`objects.0.shading` is
+/// within `objects.0`; `objects.10` is not within `objects.1`).
+fn is_within(inner: &str, outer: &str) -> bool {
+    inner == outer
+        || inner
+            .strip_prefix(outer)
+            .is_some_and(|rest| rest.starts_with('.'))
+}
+
+/// Two replacements of one panel where one replaces (part of) the other: the figure
+/// would not show what one of them says.
+fn check_overlaps(overrides: &[Override], places: &Places<'_>) -> Result<(), Diagnostic> {
+    for (i, a) in overrides.iter().enumerate() {
+        for b in &overrides[i + 1..] {
+            let (outer, inner) = if is_within(&b.key, &a.key) {
+                (a, b)
+            } else if is_within(&a.key, &b.key) {
+                (b, a)
+            } else {
+                continue;
+            };
+            let message = if outer.key == inner.key {
+                if outer.owner == inner.owner {
+                    format!("`{}` is set twice", outer.key)
+                } else {
+                    format!(
+                        "`{}` is set by both {} and {}; one would hide the other's values",
+                        outer.key, inner.owner, outer.owner
+                    )
                 }
-                plans.push(PanelPlan {
-                    overrides,
+            } else {
+                format!(
+                    "{} replace all of `{}`, and {} set `{}` inside it: one would throw the \
+                     other's values away, and the headers would not match the pixels",
+                    outer.owner, outer.key, inner.owner, inner.key
+                )
+            };
+            return Err(places
+                .error(&outer.declared_at, message)
+                .with_field(outer.key.clone())
+                .with_help(Some(format!(
+                    "set separate keys, such as `{}` and a sibling of it, or move both into \
+                     one axis with `set = [\"…\", \"…\"]`",
+                    inner.key
+                )))
+                .with_note(
+                    format!("`{}` is set by {} at", inner.key, inner.owner),
+                    Some(places.location(&inner.declared_at)),
+                ));
+        }
+    }
+    Ok(())
+}
+
+/// The panels to build and the headers of a grid.
+fn plan(diagram: &Diagram, layout: &Layout, places: &Places<'_>) -> Result<Plan, Diagnostic> {
+    if let Some(sweep) = &diagram.sweep {
+        for (name, present) in [
+            ("column_headers", layout.column_headers.is_some()),
+            ("row_headers", layout.row_headers.is_some()),
+        ] {
+            if present {
+                return Err(places.error(
+                    &[Key::Name("layout"), Key::Name(name)],
+                    format!(
+                        "`{name}` heads the rows and columns of `[[panels]]`; a sweep's \
+                         headers are its axes' `label` or `labels`"
+                    ),
+                ));
+            }
+        }
+        let columns = match &sweep.columns {
+            Some(axis) => axis_overrides(axis, "columns", places)?,
+            None => vec![Vec::new()],
+        };
+        let rows = match &sweep.rows {
+            Some(axis) => axis_overrides(axis, "rows", places)?,
+            None => vec![Vec::new()],
+        };
+        let mut panels = Vec::with_capacity(columns.len() * rows.len());
+        for row in &rows {
+            for column in &columns {
+                panels.push(PanelPlan {
+                    overrides: column.iter().chain(row).cloned().collect(),
                     caption: None,
                     title: None,
                 });
             }
         }
-        let wraps = sweep.rows.is_none()
-            && diagram
-                .layout
-                .as_ref()
-                .and_then(|l| l.columns)
-                .is_some_and(|c| (c as usize) < column_values);
-        if let (true, Some(axis)) = (wraps, &sweep.columns) {
-            for (plan, text) in plans.iter_mut().zip(axis_headers(axis)) {
-                plan.caption = Some(text);
+        let column_headers = sweep.columns.as_ref().map(axis_headers).unwrap_or_default();
+        let row_headers = sweep.rows.as_ref().map(axis_headers).unwrap_or_default();
+        let sweep_columns = columns.len();
+        let wanted = layout.columns.map(|c| c.max(1) as usize);
+        if sweep.rows.is_none()
+            && let Some(wanted) = wanted
+            && wanted < sweep_columns
+        {
+            // One axis wrapped onto several rows: each panel is captioned instead.
+            for (panel, text) in panels.iter_mut().zip(column_headers) {
+                panel.caption = Some(text);
             }
-            return (plans, None, None);
+            return Ok(Plan {
+                panels,
+                columns: wanted,
+                column_headers: Vec::new(),
+                row_headers: Vec::new(),
+            });
         }
-        return (plans, sweep.columns.as_ref(), sweep.rows.as_ref());
+        if sweep.rows.is_some()
+            && let Some(wanted) = wanted
+            && wanted != sweep_columns
+        {
+            return Err(places.error(
+                &[Key::Name("layout"), Key::Name("columns")],
+                format!(
+                    "the sweep has {}, so its grid is {sweep_columns} wide; `columns = \
+                     {wanted}` would put panels under the wrong headers",
+                    count(sweep_columns, "column", "columns")
+                ),
+            ));
+        }
+        return Ok(Plan {
+            panels,
+            columns: wanted.unwrap_or(sweep_columns).max(sweep_columns),
+            column_headers,
+            row_headers,
+        });
     }
-    let plans = diagram
-        .panels
-        .iter()
-        .enumerate()
-        .map(|(i, p)| PanelPlan {
-            overrides: p
-                .set
-                .iter()
-                .map(|(key, value)| Override {
-                    key: key.clone(),
-                    value: value.clone(),
-                    written_at: vec![
-                        Key::Name("panels"),
-                        Key::Index(i),
-                        Key::Name("set"),
-                        Key::Text(key.clone()),
-                    ],
-                })
-                .collect(),
+    let mut panels = Vec::with_capacity(diagram.panels.len());
+    for (i, p) in diagram.panels.iter().enumerate() {
+        let mut overrides = Vec::with_capacity(p.set.len());
+        for (key, value) in &p.set {
+            let at = vec![
+                Key::Name("panels"),
+                Key::Index(i),
+                Key::Name("set"),
+                Key::Text(key.clone()),
+            ];
+            check_key(key, places, &at)?;
+            overrides.push(Override {
+                key: key.clone(),
+                value: value.clone(),
+                written_at: at.clone(),
+                declared_at: at,
+                owner: format!("panel {}", i + 1),
+            });
+        }
+        panels.push(PanelPlan {
+            overrides,
             caption: p.caption.clone(),
             title: p.title.clone(),
-        })
-        .collect();
-    (plans, None, None)
-}
-
-/// Places the panels on a grid with the sheet title, captions and sweep headers.
-fn arrange(
-    diagram: &Diagram,
-    layout: &Layout,
-    figures: Vec<crate::Figure>,
-    plans: &[PanelPlan],
-    columns_axis: Option<&SweepAxis>,
-    rows_axis: Option<&SweepAxis>,
-) -> Sheet {
-    let panel = figures.first().map_or(Vec2::ONE, |f| f.size);
-    let background = figures.first().and_then(|f| f.background);
+        });
+    }
     let columns = layout
         .columns
-        .map(|c| c.max(1) as usize)
-        .or(columns_axis.map(|a| a.values.len().max(1)))
-        .unwrap_or(figures.len())
+        .map_or(panels.len(), |c| c.max(1) as usize)
         .max(1);
+    let rows = panels.len().div_ceil(columns);
+    let headers = |name: &'static str, texts: &Option<Vec<String>>, n: usize, what: &str| {
+        let texts = texts.clone().unwrap_or_default();
+        if texts.is_empty() || texts.len() == n {
+            Ok(texts)
+        } else {
+            Err(places.error(
+                &[Key::Name("layout"), Key::Name(name)],
+                format!(
+                    "{} for {}",
+                    count(texts.len(), "header", "headers"),
+                    count(n, what, &format!("{what}s"))
+                ),
+            ))
+        }
+    };
+    Ok(Plan {
+        columns,
+        column_headers: headers("column_headers", &layout.column_headers, columns, "column")?,
+        row_headers: headers("row_headers", &layout.row_headers, rows, "row")?,
+        panels,
+    })
+}
+
+/// A `set` key must be a dotted path into a panel's own document.
+fn check_key(key: &str, places: &Places<'_>, at: &[Key]) -> Result<(), Diagnostic> {
+    if key.is_empty() || key.split('.').any(str::is_empty) {
+        return Err(places
+            .error(at, format!("`{key}` is not a dotted key path"))
+            .with_help(Some(
+                "write the keys from the top of the file, joined by dots and with list \
+                 indices from 0: \"objects.0.material.shininess\""
+                    .to_owned(),
+            )));
+    }
+    let first = key.split('.').next().unwrap_or("");
+    if SHEET_KEYS.contains(&first) || (first == "title" && key != "title") {
+        return Err(places.error(
+            at,
+            format!("`{first}` belongs to the whole sheet; a panel cannot set it"),
+        ));
+    }
+    Ok(())
+}
+
+/// The replacements of each value of a sweep axis.
+fn axis_overrides(
+    axis: &SweepAxis,
+    name: &'static str,
+    places: &Places<'_>,
+) -> Result<Vec<Vec<Override>>, Diagnostic> {
+    let keys = axis.set.paths();
+    let set_at = |j: Option<usize>| {
+        let mut at = vec![Key::Name("sweep"), Key::Name(name), Key::Name("set")];
+        at.extend(j.map(Key::Index));
+        at
+    };
+    let several = matches!(axis.set, super::SweepKeys::Many(_));
+    if keys.is_empty() {
+        return Err(places.error(&set_at(None), "name at least one key to set"));
+    }
+    for (j, key) in keys.iter().enumerate() {
+        check_key(key, places, &set_at(several.then_some(j)))?;
+    }
+    if axis.values.is_empty() {
+        return Err(places.error(
+            &[Key::Name("sweep"), Key::Name(name), Key::Name("values")],
+            "give at least one value",
+        ));
+    }
+    let owner = format!("the {name}");
+    axis.values
+        .iter()
+        .enumerate()
+        .map(|(i, value)| {
+            let value_at = vec![
+                Key::Name("sweep"),
+                Key::Name(name),
+                Key::Name("values"),
+                Key::Index(i),
+            ];
+            if !several {
+                return Ok(vec![Override {
+                    key: keys[0].clone(),
+                    value: value.clone(),
+                    written_at: value_at,
+                    declared_at: set_at(None),
+                    owner: owner.clone(),
+                }]);
+            }
+            match value {
+                toml::Value::Array(parts) if parts.len() == keys.len() => Ok(keys
+                    .iter()
+                    .zip(parts)
+                    .enumerate()
+                    .map(|(j, (key, part))| {
+                        let mut written_at = value_at.clone();
+                        written_at.push(Key::Index(j));
+                        Override {
+                            key: key.clone(),
+                            value: part.clone(),
+                            written_at,
+                            declared_at: set_at(Some(j)),
+                            owner: owner.clone(),
+                        }
+                    })
+                    .collect()),
+                other => {
+                    let found = match other {
+                        toml::Value::Array(parts) => {
+                            format!("a list of {}", count(parts.len(), "value", "values"))
+                        }
+                        _ => "1 value".to_owned(),
+                    };
+                    Err(places
+                        .error(
+                            &value_at,
+                            format!(
+                                "`set` names {} keys, so each value is a list of {} values, \
+                                 one per key; this is {found}",
+                                keys.len(),
+                                keys.len()
+                            ),
+                        )
+                        .with_field(format!("sweep.{name}.values.{i}")))
+                }
+            }
+        })
+        .collect()
+}
+
+/// Places the panels on a grid with the sheet title, captions and headers.
+fn arrange(diagram: &Diagram, layout: &Layout, figures: Vec<crate::Figure>, plan: &Plan) -> Sheet {
+    let panel = figures.first().map_or(Vec2::ONE, |f| f.size);
+    let background = figures.first().and_then(|f| f.background);
+    let columns = plan.columns.max(1);
     let rows = figures.len().div_ceil(columns);
     let caption_size = layout.caption_size.clamp(4.0, 200.0) as f32;
     let gap = layout.gap.clamp(0.0, 1000.0) as f32;
     let text = Color::rgb(0x22, 0x22, 0x22);
-    let header = |axis: Option<&SweepAxis>| -> Vec<String> {
-        axis.map(|a| {
-            a.values
-                .iter()
-                .enumerate()
-                .map(|(i, v)| {
-                    a.labels
-                        .as_ref()
-                        .and_then(|l| l.get(i).cloned())
-                        .unwrap_or_else(|| header_text(a, v))
-                })
-                .collect()
-        })
-        .unwrap_or_default()
-    };
-    let column_headers = header(columns_axis);
-    let row_headers = header(rows_axis);
+    let column_headers = &plan.column_headers;
+    let row_headers = &plan.row_headers;
     let title_height = if diagram.title.is_some() {
         caption_size * 2.4
     } else {
@@ -261,7 +524,7 @@ fn arrange(
         } else {
             caption_size
         };
-    let caption_height = if plans.iter().any(|p| p.caption.is_some()) {
+    let caption_height = if plan.panels.iter().any(|p| p.caption.is_some()) {
         caption_size * 1.9
     } else {
         0.0
@@ -318,7 +581,7 @@ fn arrange(
         ));
     }
     let mut panels = Vec::with_capacity(figures.len());
-    for (i, (figure, plan)) in figures.into_iter().zip(plans).enumerate() {
+    for (i, (figure, plan)) in figures.into_iter().zip(&plan.panels).enumerate() {
         let origin =
             grid_origin + Vec2::new(cell.x * (i % columns) as f32, cell.y * (i / columns) as f32);
         if let Some(caption) = &plan.caption {
@@ -342,7 +605,7 @@ fn arrange(
 }
 
 /// The header of each value of an axis: its `labels` entry, or `label` with `{}` filled.
-fn axis_headers(axis: &SweepAxis) -> Vec<String> {
+pub(super) fn axis_headers(axis: &SweepAxis) -> Vec<String> {
     axis.values
         .iter()
         .enumerate()
@@ -355,49 +618,81 @@ fn axis_headers(axis: &SweepAxis) -> Vec<String> {
         .collect()
 }
 
+/// `label` with `{}` replaced by the value (all values, with several keys) and `{0}`,
+/// `{1}`, … by each value of a several-key axis.
 fn header_text(axis: &SweepAxis, value: &toml::Value) -> String {
-    let shown = match value {
+    let shown = |v: &toml::Value| match v {
         toml::Value::String(s) => s.clone(),
-        toml::Value::Float(f) => format!("{f}"),
+        toml::Value::Float(f) => super::messages::number(*f),
         other => other.to_string(),
     };
-    axis.label.as_deref().unwrap_or("{}").replace("{}", &shown)
+    let template = axis.label.as_deref().unwrap_or("{}");
+    match (&axis.set, value) {
+        (super::SweepKeys::Many(_), toml::Value::Array(parts)) => {
+            let mut text = template.replace(
+                "{}",
+                &parts.iter().map(shown).collect::<Vec<_>>().join(", "),
+            );
+            for (j, part) in parts.iter().enumerate() {
+                text = text.replace(&format!("{{{j}}}"), &shown(part));
+            }
+            text
+        }
+        _ => template.replace("{}", &shown(value)),
+    }
 }
 
-/// `objects.0.material` for a key path.
-fn dotted_path(path: &[Key]) -> String {
-    path.iter()
-        .map(|k| match k {
-            Key::Name(n) => (*n).to_owned(),
-            Key::Text(n) => n.clone(),
-            Key::Index(i) => i.to_string(),
-        })
-        .collect::<Vec<_>>()
-        .join(".")
+/// The value at a dotted path of a table, if there is one.
+fn get_dotted<'t>(table: &'t toml::Table, key: &str) -> Option<&'t toml::Value> {
+    let mut parts = key.split('.');
+    let mut current = table.get(parts.next()?)?;
+    for part in parts {
+        current = match current {
+            toml::Value::Table(t) => t.get(part)?,
+            toml::Value::Array(a) => a.get(part.parse::<usize>().ok()?)?,
+            _ => return None,
+        };
+    }
+    Some(current)
+}
+
+/// Whether the value read back is the value set: numbers by value (5 and 5.0 agree),
+/// tables by the keys that were set.
+fn same_value(set: &toml::Value, read: &toml::Value) -> bool {
+    use toml::Value::{Array, Float, Integer, Table};
+    match (set, read) {
+        (Integer(a), Float(b)) | (Float(b), Integer(a)) => (*a as f64) == *b,
+        (Float(a), Float(b)) => a == b || (a.is_nan() && b.is_nan()),
+        (Array(a), Array(b)) => {
+            a.len() == b.len() && a.iter().zip(b).all(|(x, y)| same_value(x, y))
+        }
+        (Table(a), Table(b)) => a
+            .iter()
+            .all(|(k, v)| b.get(k).is_some_and(|w| same_value(v, w))),
+        // A preset name reached into becomes `{ preset = name }`.
+        (toml::Value::String(name), Table(b)) => {
+            b.get("preset").and_then(toml::Value::as_str) == Some(name)
+        }
+        (a, b) => a == b,
+    }
 }
 
 /// Replaces the value at a dotted path (`objects.0.material.shininess`). Missing table
-/// keys are created; array elements must exist.
+/// keys are created; list elements must exist. A preset name on the way
+/// (`material = "gold"`) becomes `{ preset = "gold" }`, so its fields can be set.
 fn set_dotted(table: &mut toml::Table, key: &str, value: toml::Value) -> Result<(), String> {
     let parts: Vec<&str> = key.split('.').collect();
-    if parts.iter().any(|p| p.is_empty()) {
-        return Err(format!(
-            "`{key}` is not a dotted key path such as \"objects.0.shading\""
-        ));
-    }
     let (last, walk) = parts
         .split_last()
         .ok_or_else(|| "empty key path".to_owned())?;
     let mut current = TableOrArray::Table(table);
-    let mut so_far = String::new();
+    let mut so_far: Vec<&str> = Vec::new();
     for part in walk {
-        if !so_far.is_empty() {
-            so_far.push('.');
-        }
-        so_far.push_str(part);
+        so_far.push(part);
         current = current.child(part, &so_far)?;
     }
-    current.assign(last, value, key)
+    so_far.push(last);
+    current.assign(last, value, &so_far)
 }
 
 enum TableOrArray<'a> {
@@ -405,43 +700,68 @@ enum TableOrArray<'a> {
     Array(&'a mut Vec<toml::Value>),
 }
 
+/// The element at `part` of a list, or why there is none.
+fn element<'v>(
+    list: &'v mut [toml::Value],
+    part: &str,
+    so_far: &[&str],
+) -> Result<&'v mut toml::Value, String> {
+    let here = so_far.join(".");
+    let parent = so_far[..so_far.len() - 1].join(".");
+    let len = list.len();
+    let index: usize = part.parse().map_err(|_| {
+        format!("`{parent}` is a list: give an index from 0, such as `{parent}.0`, not `{part}`")
+    })?;
+    list.get_mut(index).ok_or_else(|| {
+        let name = parent.rsplit('.').next().unwrap_or(&parent);
+        let what = match name.strip_suffix('s') {
+            Some(one) if !one.is_empty() => count(len, one, name),
+            _ => count(len, "entry", "entries"),
+        };
+        let valid = match len {
+            0 => String::new(),
+            1 => format!(" (`{parent}.0`)"),
+            n => format!(" (`{parent}.0` to `{parent}.{}`)", n - 1),
+        };
+        format!("there is no `{here}`: `{parent}` has {what}{valid}")
+    })
+}
+
 impl<'a> TableOrArray<'a> {
-    fn child(self, part: &str, so_far: &str) -> Result<TableOrArray<'a>, String> {
+    fn child(self, part: &str, so_far: &[&str]) -> Result<TableOrArray<'a>, String> {
         let value = match self {
             Self::Table(t) => t
                 .entry(part.to_owned())
                 .or_insert_with(|| toml::Value::Table(toml::Table::new())),
-            Self::Array(a) => {
-                let len = a.len();
-                let index: usize = part
-                    .parse()
-                    .map_err(|_| format!("`{so_far}`: expected an index into a list"))?;
-                a.get_mut(index)
-                    .ok_or_else(|| format!("`{so_far}`: the list has only {len} entries"))?
-            }
+            Self::Array(a) => element(a, part, so_far)?,
         };
+        if let toml::Value::String(name) = value
+            && schema()
+                .fields(&schema_path(so_far.iter().copied()))
+                .contains(&"preset")
+        {
+            let mut table = toml::Table::new();
+            table.insert("preset".to_owned(), toml::Value::String(name.clone()));
+            *value = toml::Value::Table(table);
+        }
         match value {
             toml::Value::Table(t) => Ok(Self::Table(t)),
             toml::Value::Array(a) => Ok(Self::Array(a)),
             _ => Err(format!(
-                "`{so_far}` is a single value, not a table; replace it whole"
+                "`{}` is a single value, not a table or list; set it whole",
+                so_far.join(".")
             )),
         }
     }
 
-    fn assign(self, last: &str, value: toml::Value, key: &str) -> Result<(), String> {
+    fn assign(self, last: &str, value: toml::Value, so_far: &[&str]) -> Result<(), String> {
         match self {
             Self::Table(t) => {
                 t.insert(last.to_owned(), value);
                 Ok(())
             }
             Self::Array(a) => {
-                let len = a.len();
-                let index: usize = last
-                    .parse()
-                    .map_err(|_| format!("`{key}`: expected an index into a list"))?;
-                *a.get_mut(index)
-                    .ok_or_else(|| format!("`{key}`: the list has only {len} entries"))? = value;
+                *element(a, last, so_far)? = value;
                 Ok(())
             }
         }

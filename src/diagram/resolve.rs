@@ -10,6 +10,7 @@ use std::sync::Arc;
 use glam::{Vec2, Vec3};
 
 use super::format::*;
+use super::messages::{count, number, suggestion};
 use crate::camera::{Camera, Projection};
 use crate::display::{Anchor, Color, FontStyle, ShadingMode};
 use crate::figure::{Figure, Label, Object, Probe, Vector};
@@ -34,6 +35,8 @@ pub struct ResolveError {
     pub path: Vec<Key>,
     /// What is wrong.
     pub message: String,
+    /// How to fix it, when the message does not say (`did you mean …?`).
+    pub help: Option<String>,
     /// For errors inside a referenced file (OBJ): that file, and the 1-based line and
     /// column there, plus the file's text for the snippet.
     pub external: Option<External>,
@@ -95,9 +98,14 @@ pub fn resolve(diagram: &Diagram, base_dir: &Path, files: &dyn FileSource) -> Re
 
 impl Resolver<'_> {
     fn error<T>(&self, message: impl Into<String>) -> Result<T> {
+        self.error_with_help(message, None)
+    }
+
+    fn error_with_help<T>(&self, message: impl Into<String>, help: Option<String>) -> Result<T> {
         Err(ResolveError {
             path: self.path.clone(),
             message: message.into(),
+            help,
             external: None,
         })
     }
@@ -190,7 +198,7 @@ impl Resolver<'_> {
             if c.background == "transparent" {
                 Ok(None)
             } else {
-                r.color(&c.background).map(Some)
+                r.color(&c.background, true).map(Some)
             }
         })?;
         Ok((Vec2::new(width as f32, height as f32), background))
@@ -223,7 +231,9 @@ impl Resolver<'_> {
         if far <= near {
             return self.field("far", |r| {
                 r.error(format!(
-                    "`far` ({far}) must be greater than `near` ({near})"
+                    "`far` ({}) must be greater than `near` ({})",
+                    number(far),
+                    number(near)
                 ))
             });
         }
@@ -311,13 +321,27 @@ impl Resolver<'_> {
                     r.range(l.exponent.unwrap_or(0.0), 0.0, 10_000.0)
                 })?;
                 let cutoff = self.field("cutoff", |r| {
-                    r.open_range(l.cutoff.unwrap_or(45.0), 0.0, 90.0 + 1e-9)
+                    let cutoff = r.finite(l.cutoff.unwrap_or(45.0))?;
+                    if cutoff == 180.0 || (cutoff > 0.0 && cutoff <= 90.0) {
+                        Ok(cutoff)
+                    } else {
+                        r.error(format!(
+                            "must be more than 0 and at most 90 degrees, or 180 for a light \
+                             without a cone (as in OpenGL); it is {}",
+                            number(cutoff)
+                        ))
+                    }
                 })?;
-                LightKind::Spot {
-                    position,
-                    direction,
-                    exponent: exponent as f32,
-                    cos_cutoff: (cutoff as f32).to_radians().cos(),
+                // OpenGL's GL_SPOT_CUTOFF = 180: no cone, the light is a point light.
+                if cutoff == 180.0 {
+                    LightKind::Point { position }
+                } else {
+                    LightKind::Spot {
+                        position,
+                        direction,
+                        exponent: exponent as f32,
+                        cos_cutoff: (cutoff as f32).to_radians().cos(),
+                    }
                 }
             }
         };
@@ -386,7 +410,9 @@ impl Resolver<'_> {
                     if (1..=256).contains(&levels) {
                         Ok(levels)
                     } else {
-                        r.error("`levels` must be between 1 and 256")
+                        r.error(format!(
+                            "must be a whole number between 1 and 256; it is {levels}"
+                        ))
                     }
                 })?;
                 (ShadingMode::Phong, Illumination::ToonBands { levels })
@@ -399,7 +425,9 @@ impl Resolver<'_> {
                     Some([a, b]) => self.field("colors", |r| {
                         let to_rgb =
                             |c: Color| Vec3::new(c.r as f32, c.g as f32, c.b as f32) / 255.0;
-                        Ok([to_rgb(r.color(a)?), to_rgb(r.color(b)?)])
+                        let lit = r.at(Key::Index(0), |r| r.color(a, false))?;
+                        let unlit = r.at(Key::Index(1), |r| r.color(b, false))?;
+                        Ok([to_rgb(lit), to_rgb(unlit)])
                     })?,
                     None => [Vec3::new(1.0, 1.0, 0.0), Vec3::new(1.0, 0.0, 0.0)],
                 };
@@ -429,7 +457,9 @@ impl Resolver<'_> {
                     if (min..=max).contains(&value) {
                         Ok(value)
                     } else {
-                        r.error(format!("`{name}` must be between {min} and {max}"))
+                        r.error(format!(
+                            "must be a whole number between {min} and {max}; it is {value}"
+                        ))
                     }
                 })
             };
@@ -494,7 +524,8 @@ impl Resolver<'_> {
         };
         crate::obj::parse_obj(&source, weighting).map_err(|e| ResolveError {
             path: self.path.clone(),
-            message: format!("in OBJ file: {}", e.message),
+            message: e.message,
+            help: None,
             external: Some(External {
                 path: path.clone(),
                 source: source.clone(),
@@ -524,25 +555,52 @@ impl Resolver<'_> {
 
     fn material(&mut self, m: &MaterialSpec) -> Result<Material> {
         match m {
-            MaterialSpec::Preset(name) if name == "default" => Ok(Material::DEFAULT),
-            MaterialSpec::Preset(name) => Material::preset(name).map_or_else(
-                || {
-                    let names: Vec<&str> = PRESETS.iter().map(|p| p.name).collect();
-                    self.error(format!(
-                        "unknown material `{name}`; presets are: default, {}",
-                        names.join(", ")
-                    ))
-                },
-                Ok,
-            ),
+            MaterialSpec::Preset(name) => self.preset(name),
             MaterialSpec::Custom(c) => Ok(Material {
                 ambient: self.field("ambient", |r| r.intensity(c.ambient))?,
                 diffuse: self.field("diffuse", |r| r.intensity(c.diffuse))?,
                 specular: self.field("specular", |r| r.intensity(c.specular))?,
-                shininess: self.field("shininess", |r| r.range(c.shininess, 0.0, 100_000.0))?
-                    as f32,
+                shininess: self.field("shininess", |r| r.shininess(c.shininess))?,
             }),
+            MaterialSpec::PresetWith(o) => {
+                let base = self.field("preset", |r| r.preset(&o.preset))?;
+                let rgb = |r: &mut Self, name: &'static str, v: Option<[f64; 3]>, d: Vec3| match v {
+                    Some(v) => r.field(name, |r| r.intensity(v)),
+                    None => Ok(d),
+                };
+                Ok(Material {
+                    ambient: rgb(self, "ambient", o.ambient, base.ambient)?,
+                    diffuse: rgb(self, "diffuse", o.diffuse, base.diffuse)?,
+                    specular: rgb(self, "specular", o.specular, base.specular)?,
+                    shininess: match o.shininess {
+                        Some(n) => self.field("shininess", |r| r.shininess(n))?,
+                        None => base.shininess,
+                    },
+                })
+            }
         }
+    }
+
+    /// A preset by name: `default` or a row of [`PRESETS`].
+    fn preset(&self, name: &str) -> Result<Material> {
+        if name == "default" {
+            return Ok(Material::DEFAULT);
+        }
+        if let Some(m) = Material::preset(name) {
+            return Ok(m);
+        }
+        let names = std::iter::once("default").chain(PRESETS.iter().map(|p| p.name));
+        let help = suggestion(name, names.clone()).unwrap_or_else(|| {
+            format!(
+                "`shadelab materials` lists the presets: {}",
+                names.collect::<Vec<_>>().join(", ")
+            )
+        });
+        self.error_with_help(format!("unknown material preset `{name}`"), Some(help))
+    }
+
+    fn shininess(&self, n: f64) -> Result<f32> {
+        Ok(self.range(n, 0.0, 100_000.0)? as f32)
     }
 
     fn probe(&mut self, p: &ProbeSpec, lights: &[Light], size: Vec2) -> Result<Probe> {
@@ -580,7 +638,10 @@ impl Resolver<'_> {
             Some(i) => self.field("light", |r| match lights.get(i) {
                 Some(l) if is_directed(l) => Ok(i),
                 Some(_) => r.error(format!("light {i} is ambient and has no direction to draw")),
-                None => r.error(format!("there is no light {i} (the diagram has {})", lights.len())),
+                None => r.error(format!(
+                    "there is no light {i}; the diagram has {}",
+                    count(lights.len(), "light", "lights")
+                )),
             })?,
             None => match lights.iter().position(is_directed) {
                 Some(i) => i,
@@ -610,7 +671,7 @@ impl Resolver<'_> {
             r.open_range(l.size.unwrap_or(18.0), 0.0, 1000.0)
         })? as f32;
         let color = match &l.color {
-            Some(c) => self.field("color", |r| r.color(c))?,
+            Some(c) => self.field("color", |r| r.color(c, false))?,
             None => Color::rgb(0x22, 0x22, 0x22),
         };
         let font = match l.font {
@@ -638,36 +699,62 @@ impl Resolver<'_> {
         if v.is_finite() {
             Ok(v)
         } else {
-            self.error("the value must be a finite number")
+            self.error(format!("must be a finite number; it is {}", number(v)))
         }
     }
 
+    /// `v` in `min..=max`.
     fn range(&self, v: f64, min: f64, max: f64) -> Result<f64> {
         let v = self.finite(v)?;
         if (min..=max).contains(&v) {
             Ok(v)
         } else {
-            self.error(format!("{v} is out of range; expected {min} to {max}"))
+            self.error(format!(
+                "must be between {} and {}; it is {}",
+                number(min),
+                number(max),
+                number(v)
+            ))
         }
     }
 
+    /// `v` strictly between `min` and `max`.
     fn open_range(&self, v: f64, min: f64, max: f64) -> Result<f64> {
         let v = self.finite(v)?;
         if v > min && v < max {
             Ok(v)
         } else {
             self.error(format!(
-                "{v} is out of range; expected more than {min} and less than {max}"
+                "must be more than {} and less than {}; it is {}",
+                number(min),
+                number(max),
+                number(v)
+            ))
+        }
+    }
+
+    /// `v` above `min` and at most `max`.
+    fn above_up_to(&self, v: f64, min: f64, max: f64) -> Result<f64> {
+        let v = self.finite(v)?;
+        if v > min && v <= max {
+            Ok(v)
+        } else {
+            self.error(format!(
+                "must be more than {} and at most {}; it is {}",
+                number(min),
+                number(max),
+                number(v)
             ))
         }
     }
 
     fn vector(&self, v: [f64; 3]) -> Result<Vec3> {
-        for c in v {
-            self.finite(c)?;
-            if c.abs() > 1e6 {
+        for (i, c) in v.into_iter().enumerate() {
+            if !c.is_finite() || c.abs() > 1e6 {
                 return self.error(format!(
-                    "{c} is too large; coordinates must stay within ±1e6"
+                    "coordinates must be finite numbers within ±1000000; item {} is {}",
+                    i + 1,
+                    number(c)
                 ));
             }
         }
@@ -676,8 +763,10 @@ impl Resolver<'_> {
 
     fn direction(&self, v: [f64; 3]) -> Result<Vec3> {
         let d = self.vector(v)?;
-        d.try_normalize()
-            .map_or_else(|| self.error("a direction must not be the zero vector"), Ok)
+        d.try_normalize().map_or_else(
+            || self.error("a direction must not be the zero vector [0, 0, 0]"),
+            Ok,
+        )
     }
 
     fn intensity(&self, v: [f64; 3]) -> Result<Vec3> {
@@ -688,11 +777,18 @@ impl Resolver<'_> {
         Ok(c)
     }
 
-    fn color(&self, text: &str) -> Result<Color> {
+    /// A colour `#rgb`, `#rrggbb` or `#rrggbbaa` (or `transparent` where allowed).
+    fn color(&self, text: &str, transparent: bool) -> Result<Color> {
         Color::from_hex(text).map_or_else(
             || {
+                let also = if transparent {
+                    " or \"transparent\""
+                } else {
+                    ""
+                };
                 self.error(format!(
-                    "`{text}` is not a colour; use \"#rrggbb\", \"#rrggbbaa\" or \"transparent\""
+                    "`{text}` is not a colour; use \"#rrggbb\" (such as \"#1f77b4\"), \"#rgb\" \
+                     or \"#rrggbbaa\"{also}"
                 ))
             },
             Ok,

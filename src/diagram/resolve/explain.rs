@@ -8,6 +8,7 @@ use glam::Vec2;
 
 use super::{Key, Resolver, Result};
 use crate::diagram::format::*;
+use crate::diagram::messages::number;
 use crate::display::Color;
 use crate::explain::{
     self, LegendPosition, LightTypeParams, LobeParams, LobeSeries, NormalTransformParams, PALETTE,
@@ -108,7 +109,7 @@ impl Resolver<'_> {
                         "shininess",
                         e.shininess,
                         d.glossy_shininess,
-                        |r, v| Ok(r.open_range(v, 0.0, 10_000.0 + 1e-9)? as f32),
+                        |r, v| Ok(r.above_up_to(v, 0.0, 10_000.0)? as f32),
                     )?,
                     background,
                 })
@@ -295,7 +296,7 @@ impl Resolver<'_> {
             .map(|(i, &v)| {
                 self.at(Key::Index(i), |r| {
                     let v = if open {
-                        r.open_range(v, min, 10_000.0 + 1e-9)?
+                        r.above_up_to(v, min, 10_000.0)?
                     } else {
                         r.range(v, min, 10_000.0)?
                     };
@@ -393,7 +394,7 @@ impl Resolver<'_> {
                     Ok(r.range(v, 0.0, 10_000.0)? as f32)
                 })?,
                 cutoff_deg: self.optional("cutoff", e.cutoff, 35.0, |r, v| {
-                    Ok(r.open_range(v, 0.0, 90.0 + 1e-9)? as f32)
+                    Ok(r.above_up_to(v, 0.0, 90.0)? as f32)
                 })?,
             },
             LightType::Directional => ShownLight::Directional {
@@ -501,7 +502,11 @@ impl Resolver<'_> {
         let hi = self.at(Key::Index(1), |r| r.range(v[1], -1e6, 1e6))?;
         if hi <= lo {
             return self.at(Key::Index(1), |r| {
-                r.error(format!("the range must increase: {hi} is not above {lo}"))
+                r.error(format!(
+                    "the range must increase: {} is not above {}",
+                    number(hi),
+                    number(lo)
+                ))
             });
         }
         Ok((lo as f32, hi as f32))
@@ -586,7 +591,7 @@ impl Resolver<'_> {
                     |r, v| r.exponents(v, 0.0, false),
                 )?;
                 let cutoff = self.optional("cutoff", e.cutoff, 60.0, |r, v| {
-                    Ok(r.open_range(v, 0.0, 90.0 + 1e-9)? as f32)
+                    Ok(r.above_up_to(v, 0.0, 90.0)? as f32)
                 })?;
                 (
                     explain::spot_falloff_series(&exponents, cutoff),
