@@ -7,7 +7,7 @@ use clap::{Parser, Subcommand};
 
 use shadelab::backend::{AUTO_MAX_SVG_BYTES, SurfaceMode, VectorOptions};
 use shadelab::diagram::{self, Diagnostic};
-use shadelab::lighting::PRESETS;
+use shadelab::lighting::{Material, PRESETS};
 
 /// Correctly lit shading and illumination figures for teaching.
 #[derive(Parser)]
@@ -21,6 +21,9 @@ struct Cli {
 enum Command {
     /// Render diagram files (or folders of them) to figures.
     Render(RenderArgs),
+    /// Check diagram files (or folders of them) without rendering: errors and warnings,
+    /// for the CI of course material.
+    Check(CheckArgs),
     /// Print the material preset table.
     Materials,
     /// Open the interactive explainer app.
@@ -59,6 +62,22 @@ struct RenderArgs {
     /// pixels per inch (one canvas unit is one point).
     #[arg(long, default_value_t = 288.0)]
     dpi: f32,
+    /// Fail (exit 1, write nothing) for a diagram with warnings.
+    #[arg(long)]
+    deny_warnings: bool,
+    /// After rendering, keep running and render a diagram again whenever it or an OBJ file
+    /// it loads changes.
+    #[arg(long)]
+    watch: bool,
+}
+
+#[derive(clap::Args)]
+struct CheckArgs {
+    /// Diagram files or folders (default: `diagrams/`).
+    paths: Vec<PathBuf>,
+    /// Exit 1 when any diagram has warnings, not only for errors.
+    #[arg(long)]
+    deny_warnings: bool,
 }
 
 /// A figure file format.
@@ -108,6 +127,7 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Some(Command::Render(args)) => render(args),
+        Some(Command::Check(args)) => check(args),
         #[cfg(feature = "app")]
         Some(Command::App(args)) => match shadelab::app::run(args.diagram, args.screenshot) {
             Ok(()) => ExitCode::SUCCESS,
@@ -129,11 +149,13 @@ fn print_materials() {
         "name", "ambient (ka)", "diffuse (kd)", "specular (ks)", "shininess"
     );
     let triple = |v: glam::Vec3| format!("{:.6} {:.6} {:.6}", v.x, v.y, v.z);
-    for preset in PRESETS {
-        let m = preset.material;
+    // `default` is what an object without `material` gets; files may name it too.
+    let rows = std::iter::once(("default", Material::DEFAULT))
+        .chain(PRESETS.iter().map(|p| (p.name, p.material)));
+    for (name, m) in rows {
         println!(
             "{:<15} {:<26} {:<26} {:<26} {:>9.3}",
-            preset.name,
+            name,
             triple(m.ambient),
             triple(m.diffuse),
             triple(m.specular),
@@ -170,24 +192,95 @@ fn render(args: RenderArgs) -> ExitCode {
         return ExitCode::FAILURE;
     }
     let mut failures = 0;
-    for file in &files {
-        match render_file(file, &args) {
-            Ok(written) => {
-                for (path, note) in written {
-                    match note {
-                        Some(note) => println!("wrote {} ({note})", path.display()),
-                        None => println!("wrote {}", path.display()),
-                    }
-                }
-            }
-            Err(e) => {
-                eprintln!("{e}\n");
-                failures += 1;
-            }
-        }
+    let mut rendered = Vec::with_capacity(files.len());
+    for file in files.iter() {
+        let (ok, objs) = render_and_report(file, &args);
+        failures += usize::from(!ok);
+        rendered.push((file.clone(), objs));
+    }
+    if args.watch {
+        return watch::run(&inputs, rendered, &args);
     }
     if failures > 0 {
         eprintln!("error: {failures} of {} diagrams failed", files.len());
+        ExitCode::FAILURE
+    } else {
+        ExitCode::SUCCESS
+    }
+}
+
+/// Renders one diagram, printing what it wrote, its warnings and errors. Returns whether
+/// it succeeded, and the OBJ files it read (also when it failed).
+fn render_and_report(file: &Path, args: &RenderArgs) -> (bool, Vec<PathBuf>) {
+    let files = RecordingDisk::default();
+    let ok = match render_file(file, args, &files) {
+        Ok(written) => {
+            for (path, note) in written {
+                match note {
+                    Some(note) => println!("wrote {} ({note})", path.display()),
+                    None => println!("wrote {}", path.display()),
+                }
+            }
+            true
+        }
+        Err(e) => {
+            eprintln!("{e}\n");
+            false
+        }
+    };
+    (ok, files.read.into_inner())
+}
+
+/// Reads OBJ files from disk and remembers which (for `--watch`).
+#[derive(Default)]
+struct RecordingDisk {
+    read: std::cell::RefCell<Vec<PathBuf>>,
+}
+
+impl diagram::FileSource for RecordingDisk {
+    fn read(&self, path: &Path) -> Result<String, String> {
+        self.read.borrow_mut().push(path.to_owned());
+        diagram::Disk.read(path)
+    }
+}
+
+fn check(args: CheckArgs) -> ExitCode {
+    let inputs = if args.paths.is_empty() {
+        vec![PathBuf::from("diagrams")]
+    } else {
+        args.paths
+    };
+    let files = match collect_diagrams(&inputs) {
+        Ok(files) => files,
+        Err(e) => {
+            eprintln!("{e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    let (mut errors, mut warnings) = (0, 0);
+    for file in &files {
+        match diagram::load_checked(file, &diagram::Disk) {
+            Ok(checked) => {
+                for w in &checked.warnings {
+                    eprintln!("{w}\n");
+                }
+                warnings += checked.warnings.len();
+            }
+            Err(e) => {
+                eprintln!("{e}\n");
+                errors += 1;
+            }
+        }
+    }
+    let plural =
+        |n: usize, one: &str, many: &str| format!("{n} {}", if n == 1 { one } else { many });
+    println!(
+        "checked {}: {}, {}",
+        plural(files.len(), "diagram", "diagrams"),
+        plural(errors, "error", "errors"),
+        plural(warnings, "warning", "warnings")
+    );
+    if errors > 0 || (args.deny_warnings && warnings > 0) {
         ExitCode::FAILURE
     } else {
         ExitCode::SUCCESS
@@ -221,9 +314,26 @@ fn collect_diagrams(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, Diagnostic> {
 fn render_file(
     file: &Path,
     args: &RenderArgs,
+    files: &dyn diagram::FileSource,
 ) -> Result<Vec<(PathBuf, Option<String>)>, Diagnostic> {
-    let sheet = diagram::load_sheet(file)?;
-    let list = sheet.display_list();
+    let checked = diagram::load_checked(file, files)?;
+    for w in &checked.warnings {
+        eprintln!("{w}\n");
+    }
+    if args.deny_warnings && !checked.warnings.is_empty() {
+        return Err(Diagnostic::whole_file(
+            file,
+            format!(
+                "{} with --deny-warnings: nothing written",
+                if checked.warnings.len() == 1 {
+                    "1 warning".to_owned()
+                } else {
+                    format!("{} warnings", checked.warnings.len())
+                }
+            ),
+        ));
+    }
+    let list = checked.sheet.display_list();
     let stem = file.file_stem().unwrap_or_default();
     let mut formats = args.format.clone();
     formats.dedup();
@@ -274,4 +384,116 @@ fn write_atomically(target: &Path, bytes: &[u8]) -> std::io::Result<()> {
     std::fs::rename(&temporary, target).inspect_err(|_| {
         let _ = std::fs::remove_file(&temporary);
     })
+}
+
+/// `render --watch`: renders a diagram again when it or an OBJ file it loads changes.
+mod watch {
+    use std::collections::BTreeSet;
+    use std::io::Write as _;
+    use std::path::{Path, PathBuf};
+    use std::process::ExitCode;
+    use std::sync::mpsc;
+    use std::time::Duration;
+
+    use notify::{EventKind, RecursiveMode, Watcher as _};
+
+    use super::{RenderArgs, collect_diagrams, render_and_report};
+
+    /// How long to wait for further events after one: one save by an editor is often
+    /// several (write, rename, metadata), and they are rendered once.
+    const SETTLE: Duration = Duration::from_millis(200);
+
+    /// Watches the folders holding the diagrams and their OBJ files (editors replace a
+    /// file by renaming a new one over it, which a watch on the file itself would miss).
+    /// `rendered` holds each diagram with the OBJ files it read. Runs until interrupted.
+    pub fn run(
+        inputs: &[PathBuf],
+        rendered: Vec<(PathBuf, Vec<PathBuf>)>,
+        args: &RenderArgs,
+    ) -> ExitCode {
+        let (sender, events) = mpsc::channel();
+        let mut watcher = match notify::recommended_watcher(sender) {
+            Ok(w) => w,
+            Err(e) => {
+                eprintln!("error: cannot watch files: {e}");
+                return ExitCode::FAILURE;
+            }
+        };
+        let absolute = |p: &Path| std::path::absolute(p).unwrap_or_else(|_| p.to_owned());
+        let mut diagrams: Vec<(PathBuf, Vec<PathBuf>)> = rendered
+            .into_iter()
+            .map(|(d, objs)| (d, objs.iter().map(|o| absolute(o)).collect()))
+            .collect();
+        let mut watched: BTreeSet<PathBuf> = BTreeSet::new();
+        loop {
+            let mut folders: BTreeSet<PathBuf> = inputs
+                .iter()
+                .filter(|i| i.is_dir())
+                .map(|i| absolute(i))
+                .collect();
+            for (diagram, objs) in &diagrams {
+                for file in std::iter::once(&absolute(diagram)).chain(objs) {
+                    if let Some(parent) = file.parent() {
+                        folders.insert(parent.to_owned());
+                    }
+                }
+            }
+            for folder in folders.difference(&watched.clone()) {
+                match watcher.watch(folder, RecursiveMode::NonRecursive) {
+                    Ok(()) => {
+                        watched.insert(folder.clone());
+                    }
+                    Err(e) => eprintln!("warning: cannot watch `{}`: {e}", folder.display()),
+                }
+            }
+            let files: usize = diagrams.iter().map(|(_, objs)| 1 + objs.len()).sum();
+            println!(
+                "watching {files} file{}; save one to render again (Ctrl-C stops)",
+                if files == 1 { "" } else { "s" }
+            );
+            let _ = std::io::stdout().flush();
+            let mut changed = BTreeSet::new();
+            let mut collect = |event: notify::Result<notify::Event>| {
+                if let Ok(event) = event
+                    && matches!(
+                        event.kind,
+                        EventKind::Create(_) | EventKind::Modify(_) | EventKind::Remove(_)
+                    )
+                {
+                    changed.extend(event.paths);
+                }
+            };
+            match events.recv() {
+                Ok(event) => collect(event),
+                Err(_) => return ExitCode::FAILURE,
+            }
+            while let Ok(event) = events.recv_timeout(SETTLE) {
+                collect(event);
+            }
+            let current = match collect_diagrams(inputs) {
+                Ok(files) => files,
+                Err(e) => {
+                    eprintln!("{e}");
+                    continue;
+                }
+            };
+            let mut next = Vec::with_capacity(current.len());
+            for file in current {
+                let known = diagrams.iter().find(|(d, _)| *d == file);
+                let affected = match known {
+                    None => true,
+                    Some((d, objs)) => {
+                        changed.contains(&absolute(d)) || objs.iter().any(|o| changed.contains(o))
+                    }
+                };
+                if affected {
+                    let (_, objs) = render_and_report(&file, args);
+                    next.push((file, objs.iter().map(|o| absolute(o)).collect()));
+                } else if let Some(known) = known {
+                    next.push(known.clone());
+                }
+            }
+            diagrams = next;
+        }
+    }
 }

@@ -188,7 +188,206 @@ fn materials_prints_the_preset_table() {
         gold.contains("0.247250 0.199500 0.074500") && gold.contains("51.200"),
         "{gold}"
     );
-    assert_eq!(text.lines().count(), 25, "header + 24 presets");
+    assert_eq!(text.lines().count(), 26, "header, default and 24 presets");
+    assert!(
+        text.lines().nth(1).unwrap().starts_with("default "),
+        "{text}"
+    );
+}
+
+/// Every preset an error message offers is in `shadelab materials`.
+#[test]
+fn the_presets_an_error_offers_are_the_materials_table() {
+    let dir = scratch("presets");
+    let file = dir.join("bad.toml");
+    std::fs::write(&file, format!("{GOOD}material = \"unobtainium\"\n")).unwrap();
+    let run = shadelab().arg("check").arg(&file).output().unwrap();
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    let offered = stderr
+        .split("lists the presets: ")
+        .nth(1)
+        .unwrap_or_else(|| panic!("{stderr}"))
+        .lines()
+        .next()
+        .unwrap();
+    let table = shadelab().arg("materials").output().unwrap();
+    let names: Vec<String> = String::from_utf8_lossy(&table.stdout)
+        .lines()
+        .skip(1)
+        .map(|l| l.split_whitespace().next().unwrap().to_owned())
+        .collect();
+    let offered: Vec<&str> = offered.split(", ").collect();
+    assert_eq!(offered, names);
+}
+
+const WARNS: &str = r##"
+[canvas]
+width = 64
+height = 48
+[[lights]]
+type = "directional"
+direction = [0, 0, -1]
+[[objects]]
+mesh = "cube"
+[[probes]]
+at = [2, 2]
+"##;
+
+#[test]
+fn check_validates_without_rendering_and_counts_problems() {
+    let dir = scratch("check");
+    std::fs::write(dir.join("a.toml"), GOOD).unwrap();
+    std::fs::write(dir.join("b.toml"), GOOD.replace("\"cube\"", "\"cubee\"")).unwrap();
+    std::fs::write(dir.join("c.toml"), WARNS).unwrap();
+    let run = shadelab().arg("check").arg(&dir).output().unwrap();
+    assert_eq!(run.status.code(), Some(1), "an error fails the check");
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        stdout.contains("checked 3 diagrams: 1 error, 1 warning"),
+        "{stdout}"
+    );
+    assert!(
+        stderr.contains("b.toml:9:8") && stderr.contains("did you mean `cube`?"),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains("warning: probes.0.at") && stderr.contains("c.toml:11:6"),
+        "{stderr}"
+    );
+    assert_eq!(
+        files_in(&dir),
+        ["a.toml", "b.toml", "c.toml"],
+        "writes nothing"
+    );
+    let run = shadelab()
+        .arg("check")
+        .arg(dir.join("c.toml"))
+        .output()
+        .unwrap();
+    assert_eq!(run.status.code(), Some(0), "warnings alone pass");
+    let run = shadelab()
+        .args(["check", "--deny-warnings"])
+        .arg(dir.join("c.toml"))
+        .output()
+        .unwrap();
+    assert_eq!(run.status.code(), Some(1), "unless denied");
+}
+
+#[test]
+fn render_prints_warnings_and_deny_warnings_fails_without_writing() {
+    let dir = scratch("deny");
+    std::fs::write(dir.join("w.toml"), WARNS).unwrap();
+    let out = dir.join("out");
+    let run = shadelab()
+        .arg("render")
+        .arg(dir.join("w.toml"))
+        .arg("-o")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(run.status.success());
+    assert!(String::from_utf8_lossy(&run.stderr).contains("warning: probes.0.at"));
+    assert_eq!(files_in(&out).len(), 3);
+    let out = dir.join("denied");
+    let run = shadelab()
+        .args(["render", "--deny-warnings"])
+        .arg(dir.join("w.toml"))
+        .arg("-o")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(run.status.code(), Some(1));
+    assert!(files_in(&out).is_empty(), "{:?}", files_in(&out));
+}
+
+/// Lines a child prints, read on a thread; waiting is bounded only as a guard against a
+/// hang, never as a measure of speed.
+struct Lines(std::sync::mpsc::Receiver<String>);
+
+impl Lines {
+    fn of(child: &mut std::process::Child) -> Self {
+        use std::io::BufRead as _;
+        let stdout = child.stdout.take().unwrap();
+        let (send, receive) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            for line in std::io::BufReader::new(stdout).lines() {
+                let Ok(line) = line else { break };
+                if send.send(line).is_err() {
+                    break;
+                }
+            }
+        });
+        Self(receive)
+    }
+
+    /// Waits for a line starting with `prefix`, returning every line seen.
+    fn until(&self, prefix: &str) -> Vec<String> {
+        let mut seen = Vec::new();
+        loop {
+            match self.0.recv_timeout(std::time::Duration::from_secs(120)) {
+                Ok(line) => {
+                    let done = line.starts_with(prefix);
+                    seen.push(line);
+                    if done {
+                        return seen;
+                    }
+                }
+                Err(e) => panic!("no `{prefix}` line ({e}); saw {seen:?}"),
+            }
+        }
+    }
+}
+
+/// Replaces a file the way editors save: a new file renamed over the old one.
+fn save(path: &Path, text: &str) {
+    let temporary = path.with_extension("saving");
+    std::fs::write(&temporary, text).unwrap();
+    std::fs::rename(&temporary, path).unwrap();
+}
+
+#[test]
+fn watch_renders_again_when_the_diagram_or_its_obj_changes() {
+    let dir = scratch("watch");
+    let triangle = |z: f32| format!("v -1 -1 {z}\nv 1 -1 {z}\nv 0 1 {z}\nf 1 2 3\n");
+    save(&dir.join("shape.obj"), &triangle(0.0));
+    let diagram = GOOD.replace("\"cube\"", "{ obj = \"shape.obj\" }");
+    save(&dir.join("w.toml"), &diagram);
+    let out = dir.join("out");
+    let mut child = shadelab()
+        .args(["render", "--watch", "--format", "svg"])
+        .arg(dir.join("w.toml"))
+        .arg("-o")
+        .arg(&out)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let lines = Lines::of(&mut child);
+    let svg = || std::fs::read_to_string(out.join("w.svg")).unwrap_or_default();
+    let first = lines.until("watching");
+    assert!(first.iter().any(|l| l.starts_with("wrote")), "{first:?}");
+    assert!(
+        svg().contains("width=\"64\""),
+        "{}",
+        &svg()[..200.min(svg().len())]
+    );
+    // The diagram changes: wait until a render shows it.
+    save(
+        &dir.join("w.toml"),
+        &diagram.replace("width = 64", "width = 80"),
+    );
+    while !svg().contains("width=\"80\"") {
+        lines.until("wrote");
+    }
+    // The OBJ changes: the triangle moves, and the figure is drawn again.
+    let before = svg();
+    save(&dir.join("shape.obj"), &triangle(1.5));
+    while svg() == before {
+        lines.until("wrote");
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
 }
 
 /// By default an SVG whose vector form would pass 2 MB gets image surfaces, and the CLI

@@ -43,6 +43,25 @@ pub fn load_sheet(path: &Path) -> Result<crate::Sheet, Diagnostic> {
     resolve_sheet(&diagram, &source, path, &Disk)
 }
 
+/// A diagram file ready to draw, with what [`lint`] found in it.
+#[derive(Clone, Debug)]
+pub struct Checked {
+    /// The resolved panels.
+    pub sheet: crate::Sheet,
+    /// Warnings (the sheet draws, but probably not as meant).
+    pub warnings: Vec<Diagnostic>,
+}
+
+/// Reads, parses, resolves and lints the diagram file at `path`; OBJ files are read
+/// through `files` (relative to the diagram).
+pub fn load_checked(path: &Path, files: &dyn FileSource) -> Result<Checked, Diagnostic> {
+    let source = read(path)?;
+    let diagram = parse(&source, path)?;
+    let sheet = resolve_sheet(&diagram, &source, path, files)?;
+    let warnings = lint(&diagram, &sheet, &source, path);
+    Ok(Checked { sheet, warnings })
+}
+
 /// Reads a diagram file's text, refusing files larger than [`MAX_FILE_SIZE`].
 pub fn read(path: &Path) -> Result<String, Diagnostic> {
     let metadata = std::fs::metadata(path)
