@@ -720,3 +720,59 @@ fn the_bundled_diagrams_have_no_warnings() {
         );
     }
 }
+
+/// The README's key reference: the rows of its table, by key path.
+fn readme_reference() -> Vec<(String, String)> {
+    let readme = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md"))
+        .unwrap();
+    let section = readme
+        .split("### Every key")
+        .nth(1)
+        .expect("README has a `### Every key` reference");
+    let section = section.split("\n## ").next().unwrap();
+    section
+        .lines()
+        .filter_map(|row| {
+            let key = row.strip_prefix("| `")?.split('`').next()?;
+            Some((key.to_owned(), row.to_owned()))
+        })
+        .collect()
+}
+
+/// Every key the parser knows (read off the serde types, so new keys are included) has
+/// a row in the README reference, whose text names every value an enum key takes.
+#[test]
+fn every_key_the_parser_knows_is_in_the_readme() {
+    let rows = readme_reference();
+    let mut missing = Vec::new();
+    for (path, shape) in diagram::schema::schema().keys() {
+        if path.ends_with(".N") {
+            continue;
+        }
+        let Some((_, row)) = rows.iter().find(|(key, _)| key == path) else {
+            missing.push(format!("{path} ({shape:?})"));
+            continue;
+        };
+        // Lists of names (`models = ["phong"]`) list them on the list's row.
+        let item = diagram::schema::schema().shape(&format!("{path}.N"));
+        if let diagram::schema::Shape::OneOf(variants) = item.unwrap_or(shape) {
+            for v in variants {
+                let written = if v.unit {
+                    format!("\"{}\"", v.name)
+                } else {
+                    format!("{{ {} = ", v.name)
+                };
+                if !row.contains(&written) {
+                    missing.push(format!("{path}: value {written}"));
+                }
+            }
+        }
+    }
+    for (key, _) in &rows {
+        assert!(
+            diagram::schema::schema().shape(key).is_some(),
+            "the README documents `{key}`, which the parser does not know"
+        );
+    }
+    assert!(missing.is_empty(), "not in README.md:\n{}", missing.join("\n"));
+}
