@@ -723,8 +723,8 @@ fn the_bundled_diagrams_have_no_warnings() {
 
 /// The README's key reference: the rows of its table, by key path.
 fn readme_reference() -> Vec<(String, String)> {
-    let readme = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md"))
-        .unwrap();
+    let readme =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
     let section = readme
         .split("### Every key")
         .nth(1)
@@ -774,5 +774,9 @@ fn every_key_the_parser_knows_is_in_the_readme() {
             "the README documents `{key}`, which the parser does not know"
         );
     }
-    assert!(missing.is_empty(), "not in README.md:\n{}", missing.join("\n"));
+    assert!(
+        missing.is_empty(),
+        "not in README.md:\n{}",
+        missing.join("\n")
+    );
 }

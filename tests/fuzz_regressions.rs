@@ -5,14 +5,15 @@ mod fuzz_bodies;
 
 use std::path::Path;
 
-fn replay(target: &str, body: fn(&[u8])) -> usize {
+/// Runs `body` on every input kept for `target`.
+fn replay(target: &str, body: fn(&[u8])) {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/fuzz-regressions")
         .join(target);
     let mut inputs: Vec<_> = std::fs::read_dir(&dir)
         .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
         .map(|e| e.unwrap().path())
-        .filter(|p| p.is_file())
+        .filter(|p| p.is_file() && p.file_name().is_some_and(|n| n != "README.md"))
         .collect();
     inputs.sort();
     for input in &inputs {
@@ -21,7 +22,6 @@ fn replay(target: &str, body: fn(&[u8])) -> usize {
             panic!("{} fails again", input.display());
         }
     }
-    inputs.len()
 }
 
 #[test]

@@ -26,13 +26,20 @@ pub struct Diagnostic {
     pub line: usize,
     /// 1-based column (in characters).
     pub column: usize,
-    /// The dotted key path of the value at fault (`objects.0.material.shininess`), when
-    /// the problem belongs to one key.
-    pub field: Option<String>,
     /// What is wrong.
     pub message: String,
     /// The source line and how many characters to underline, when known.
     pub snippet: Option<(String, usize)>,
+    /// The key at fault, how to fix it and further places (boxed: errors stay small).
+    pub context: Box<Context>,
+}
+
+/// What a [`Diagnostic`] says besides its message.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Context {
+    /// The dotted key path of the value at fault (`objects.0.material.shininess`), when
+    /// the problem belongs to one key.
+    pub field: Option<String>,
     /// How to fix it, when the message alone does not say (`did you mean …?`).
     pub help: Option<String>,
     /// Further places that matter: the other key of a conflict, the diagram line that
@@ -165,19 +172,19 @@ impl Diagnostic {
     /// Names the key at fault.
     pub fn with_field(mut self, field: impl Into<String>) -> Self {
         let field = field.into();
-        self.field = (!field.is_empty()).then_some(field);
+        self.context.field = (!field.is_empty()).then_some(field);
         self
     }
 
     /// Adds how to fix it.
     pub fn with_help(mut self, help: Option<String>) -> Self {
-        self.help = help;
+        self.context.help = help;
         self
     }
 
     /// Adds a note at a place.
     pub fn with_note(mut self, message: impl Into<String>, at: Option<Location>) -> Self {
-        self.notes.push(Note {
+        self.context.notes.push(Note {
             message: message.into(),
             at,
         });
@@ -211,13 +218,15 @@ impl fmt::Display for Diagnostic {
             Severity::Error => "error",
             Severity::Warning => "warning",
         };
-        match &self.field {
+        let context = &self.context;
+        match &context.field {
             Some(field) => write!(f, "{kind}: {field}: {}", self.message)?,
             None => write!(f, "{kind}: {}", self.message)?,
         }
         let gutter = std::iter::once(self.line)
             .chain(
-                self.notes
+                context
+                    .notes
                     .iter()
                     .filter_map(|n| n.at.as_ref().map(|l| l.line)),
             )
@@ -237,10 +246,10 @@ impl fmt::Display for Diagnostic {
             )?;
             write_snippet(f, self.line, self.column, self.snippet.as_ref(), gutter)?;
         }
-        if let Some(help) = &self.help {
+        if let Some(help) = &context.help {
             write!(f, "\n{pad} = help: {help}")?;
         }
-        for note in &self.notes {
+        for note in &context.notes {
             match &note.at {
                 Some(at) => {
                     write!(

@@ -17,7 +17,7 @@ use std::path::Path;
 
 use toml::de::{DeTable, DeValue};
 
-pub use error::{Diagnostic, Location, Note, Severity};
+pub use error::{Context, Diagnostic, Location, Note, Severity};
 pub use format::*;
 pub use lint::lint;
 pub use panels::resolve_sheet;

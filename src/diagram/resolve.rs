@@ -39,7 +39,7 @@ pub struct ResolveError {
     pub help: Option<String>,
     /// For errors inside a referenced file (OBJ): that file, and the 1-based line and
     /// column there, plus the file's text for the snippet.
-    pub external: Option<External>,
+    pub external: Option<Box<External>>,
 }
 
 /// A position inside a file the diagram refers to.
@@ -526,12 +526,12 @@ impl Resolver<'_> {
             path: self.path.clone(),
             message: e.message,
             help: None,
-            external: Some(External {
+            external: Some(Box::new(External {
                 path: path.clone(),
                 source: source.clone(),
                 line: e.line,
                 column: e.column,
-            }),
+            })),
         })
     }
 

@@ -74,7 +74,7 @@ pub fn obj_text(data: &[u8]) {
         shadelab::geometry::NormalWeighting::Angle,
     ] {
         match shadelab::obj::parse_obj(text, weighting) {
-            Ok(mesh) => {
+            Ok(mut mesh) => {
                 mesh.validate()
                     .unwrap_or_else(|e| panic!("parse_obj returned an invalid mesh: {e}"));
                 assert!(mesh.normals.iter().all(|n| n.is_normalized()));
