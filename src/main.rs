@@ -343,9 +343,16 @@ fn render_file(
         let (extension, bytes) = match format {
             Format::Png => {
                 let bytes = shadelab::backend::png::encode(&list, args.scale).ok_or_else(|| {
+                    let [w, h] = [list.size.x, list.size.y].map(|side| (side * args.scale).round());
                     Diagnostic::whole_file(
                         file,
-                        format!("the image at scale {} is too large to draw", args.scale),
+                        format!(
+                            "at --scale {} the image would be {w} × {h} pixels; each side must \
+                             be 1 to {} pixels, and the whole at most {} pixels",
+                            args.scale,
+                            shadelab::backend::png::MAX_SIDE,
+                            shadelab::backend::png::MAX_PIXELS
+                        ),
                     )
                 })?;
                 ("png", bytes)

@@ -55,7 +55,8 @@ pub fn diagram_text(data: &[u8]) {
         assert!(warning.line > 0, "a warning without a position: {warning}");
     }
     let list = sheet.display_list();
-    let scale = 64.0 / sheet.size.x.max(sheet.size.y).max(1.0);
+    // At most 64 pixels on the long side, at least 1 on the short one.
+    let scale = (64.0 / sheet.size.x.max(sheet.size.y)).max(1.0 / sheet.size.x.min(sheet.size.y));
     assert!(
         shadelab::backend::png::render(&list, scale).is_some(),
         "a resolved sheet of {} × {} does not draw at scale {scale}",
