@@ -242,6 +242,10 @@ impl diagram::FileSource for RecordingDisk {
         self.read.borrow_mut().push(path.to_owned());
         diagram::Disk.read(path)
     }
+
+    fn file_names(&self, folder: &Path) -> Vec<String> {
+        diagram::Disk.file_names(folder)
+    }
 }
 
 fn check(args: CheckArgs) -> ExitCode {

@@ -132,6 +132,18 @@ fn a_missing_obj_file_is_reported_on_the_mesh_line() {
     ));
     assert_eq!(e.line, 22, "{e}");
     assert!(e.message.contains("missing.obj"), "{e}");
+    // A misspelt OBJ path gets the nearest OBJ file of its folder.
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("diagrams/x.toml");
+    let text = ISSUE_EXAMPLE.replace(
+        "{ sphere = { stacks = 32, slices = 64 } }",
+        "{ obj = \"models/tepot.obj\" }",
+    );
+    let d = diagram::parse(&text, &path).unwrap();
+    let e = diagram::resolve_source(&d, &text, &path, &Disk).expect_err("no such file");
+    assert!(
+        e.to_string().contains("did you mean `models/teapot.obj`?"),
+        "{e}"
+    );
 }
 
 #[test]

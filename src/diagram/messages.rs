@@ -103,11 +103,15 @@ pub fn suggestion<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>)
 }
 
 /// A serde or TOML parser message, rewritten for a person: the message, and help.
-/// `path` is the key path of the value the parser stopped at (the schema knows what it
-/// takes), `key` the key it stopped at when that is the problem.
+/// `path` is the schema path of the value the parser stopped at: the schema knows what
+/// it takes.
 pub fn parse_message(message: &str, path: &str) -> (String, Option<String>) {
     let message = message.trim_end();
     let described = schema().describe(path);
+    // A misspelt name that opens a table (`mesh = { shpere = … }`) is a key of its own;
+    // the names it should be are those of the table's key.
+    let parent = path.rsplit_once('.').map_or("", |(p, _)| p);
+    let described_or_parent = || described.clone().or_else(|| schema().describe(parent));
     if let Some(rest) = message.strip_prefix("unknown field `") {
         let (word, expected) = split_expected(rest);
         let names = quoted_names(expected);
@@ -135,7 +139,7 @@ pub fn parse_message(message: &str, path: &str) -> (String, Option<String>) {
         let (word, expected) = split_expected(rest);
         let names = quoted_names(expected);
         let help = suggestion(word, names.iter().map(String::as_str));
-        let takes = described.unwrap_or_else(|| or_list(&names));
+        let takes = described_or_parent().unwrap_or_else(|| or_list(&names));
         return (format!("`{word}` is not known here; use {takes}"), help);
     }
     if let Some(field) = message
@@ -154,18 +158,18 @@ pub fn parse_message(message: &str, path: &str) -> (String, Option<String>) {
     }
     if let Some(rest) = message.strip_prefix("invalid type: ") {
         let (found, _) = rest.split_once(", expected ").unwrap_or((rest, ""));
-        return (expected_found(path, described, &found_words(found)), None);
+        return (expected_found(described, &found_words(found)), None);
     }
     if let Some(rest) = message.strip_prefix("invalid value: ") {
         let (found, _) = rest.split_once(", expected ").unwrap_or((rest, ""));
-        return (expected_found(path, described, &found_words(found)), None);
+        return (expected_found(described, &found_words(found)), None);
     }
     if let Some(rest) = message.strip_prefix("invalid length ") {
         let (n, _) = rest.split_once(", expected ").unwrap_or((rest, ""));
         let found = n
             .parse::<usize>()
             .map_or_else(|_| format!("a list of {n}"), |n| list_of(n, path));
-        return (expected_found(path, described, &found), None);
+        return (expected_found(described, &found), None);
     }
     if message == "wanted string or table" || message.starts_with("wanted exactly 1 element") {
         return (
@@ -195,8 +199,7 @@ fn list_of(n: usize, path: &str) -> String {
     format!("a list of {n} {item}")
 }
 
-fn expected_found(path: &str, described: Option<String>, found: &str) -> String {
-    let _ = path;
+fn expected_found(described: Option<String>, found: &str) -> String {
     match described {
         Some(d) => format!("expected {d}, found {found}"),
         None => format!("unexpected {found}"),

@@ -64,6 +64,13 @@ type Result<T> = std::result::Result<T, ResolveError>;
 pub trait FileSource {
     /// The text of the file at `path`, or a message saying why it cannot be read.
     fn read(&self, path: &Path) -> std::result::Result<String, String>;
+
+    /// The names of the files in `folder`, for "did you mean" when a path is misspelt
+    /// (none by default).
+    fn file_names(&self, folder: &Path) -> Vec<String> {
+        let _ = folder;
+        Vec::new()
+    }
 }
 
 /// Reads referenced files from the file system.
@@ -72,6 +79,17 @@ pub struct Disk;
 impl FileSource for Disk {
     fn read(&self, path: &Path) -> std::result::Result<String, String> {
         std::fs::read_to_string(path).map_err(|e| e.to_string())
+    }
+
+    fn file_names(&self, folder: &Path) -> Vec<String> {
+        let Ok(entries) = std::fs::read_dir(folder) else {
+            return Vec::new();
+        };
+        entries
+            .filter_map(|e| e.ok())
+            .filter(|e| e.file_type().is_ok_and(|t| t.is_file()))
+            .filter_map(|e| e.file_name().into_string().ok())
+            .collect()
     }
 }
 
@@ -520,7 +538,29 @@ impl Resolver<'_> {
         let path = self.base_dir.join(file);
         let source = match self.files.read(&path) {
             Ok(s) => s,
-            Err(e) => return self.error(format!("cannot read OBJ file `{}`: {e}", path.display())),
+            Err(e) => {
+                // `models/tepot.obj` → `models/teapot.obj`, among the folder's OBJ files.
+                let (folder, name) = file.rsplit_once('/').unwrap_or(("", file));
+                let names: Vec<String> = self
+                    .files
+                    .file_names(&self.base_dir.join(folder))
+                    .into_iter()
+                    .filter(|n| n.to_ascii_lowercase().ends_with(".obj"))
+                    .collect();
+                let help = super::messages::did_you_mean(name, names.iter().map(String::as_str))
+                    .map(|n| {
+                        let written = if folder.is_empty() {
+                            n.to_owned()
+                        } else {
+                            format!("{folder}/{n}")
+                        };
+                        format!("did you mean `{written}`?")
+                    });
+                return self.error_with_help(
+                    format!("cannot read OBJ file `{}`: {e}", path.display()),
+                    help,
+                );
+            }
         };
         crate::obj::parse_obj(&source, weighting).map_err(|e| ResolveError {
             path: self.path.clone(),
