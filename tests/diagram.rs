@@ -755,6 +755,8 @@ fn readme_reference() -> Vec<(String, String)> {
 /// a row in the README reference, whose text names every value an enum key takes.
 #[test]
 fn every_key_the_parser_knows_is_in_the_readme() {
+    let traced = diagram::schema::trace().expect("the format's serde types can be traced");
+    assert!(traced.shape("objects.N.material.shininess").is_some());
     let rows = readme_reference();
     let mut missing = Vec::new();
     for (path, shape) in diagram::schema::schema().keys() {

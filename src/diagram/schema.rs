@@ -145,10 +145,11 @@ impl Schema {
     }
 }
 
-/// The schema of [`Diagram`], traced once.
+/// The schema of [`Diagram`], traced once. Should the trace fail (a format type that the
+/// tracer cannot walk; the tests trace it), messages fall back to serde's own words.
 pub fn schema() -> &'static Schema {
     static SCHEMA: OnceLock<Schema> = OnceLock::new();
-    SCHEMA.get_or_init(|| trace().unwrap_or_else(|e| panic!("tracing the diagram format: {e}")))
+    SCHEMA.get_or_init(|| trace().unwrap_or_default())
 }
 
 /// A dotted schema path for a key path (indices become `N`).
@@ -223,8 +224,12 @@ impl de::Error for TraceError {
 
 type Result<T> = std::result::Result<T, TraceError>;
 
-/// Traces until a pass walks no enum variant that was not walked before.
-fn trace() -> Result<Schema> {
+/// Traces [`Diagram`] until a pass walks no enum variant that was not walked before.
+pub fn trace() -> std::result::Result<Schema, String> {
+    trace_passes().map_err(|e| e.to_string())
+}
+
+fn trace_passes() -> Result<Schema> {
     let state = RefCell::new(State::default());
     for _ in 0..10_000 {
         state.borrow_mut().chosen.clear();
