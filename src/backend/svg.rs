@@ -19,6 +19,9 @@
 //! - [`SurfaceMode::Auto`] (the default) writes the all-vector document and keeps it when
 //!   it is within its byte limit; otherwise it writes the document again with images.
 //!
+//! References (gradients to their base, images to their data) are `xlink:href`, which SVG
+//! 1.1 consumers need (Inkscape 1.2 ignores SVG 2's bare `href`) and SVG 2 ones still read.
+//!
 //! Output is deterministic: numbers are written with at most two decimals, ids count up.
 
 use std::fmt::Write;
@@ -86,8 +89,9 @@ pub fn encode_with_report(list: &DisplayList, options: &VectorOptions) -> Encode
 fn encode_document(list: &DisplayList, options: &VectorOptions) -> String {
     let mut svg = Svg::default();
     let (w, h) = (list.size.x, list.size.y);
-    svg.out
-        .push_str(r#"<svg xmlns="http://www.w3.org/2000/svg" width=""#);
+    svg.out.push_str(
+        r#"<svg xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink" width=""#,
+    );
     num(&mut svg.out, w);
     svg.out.push_str(r#"" height=""#);
     num(&mut svg.out, h);
@@ -274,7 +278,7 @@ impl Svg {
                         let d = gradient.decimals;
                         let _ = write!(
                             self.out,
-                            "<linearGradient id=\"{id}\" href=\"#{base}\" x1=\""
+                            "<linearGradient id=\"{id}\" xlink:href=\"#{base}\" x1=\""
                         );
                         num_with(&mut self.out, gradient.start.x, d);
                         self.out.push_str("\" y1=\"");
@@ -333,7 +337,7 @@ impl Svg {
         self.out.push_str("\" height=\"");
         num(&mut self.out, image.size.y);
         self.out
-            .push_str("\" preserveAspectRatio=\"none\" href=\"data:image/png;base64,");
+            .push_str("\" preserveAspectRatio=\"none\" xlink:href=\"data:image/png;base64,");
         base64(&mut self.out, &png);
         self.out.push_str("\"/>\n</g>\n");
     }
