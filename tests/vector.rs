@@ -635,7 +635,8 @@ fn output_is_deterministic() {
     assert_eq!(pdf::encode(&a, &options), pdf::encode(&b, &options));
 }
 
-/// A Gouraud sphere of about 2000 visible triangles: SVG ≤ 1 MB, PDF ≤ 40 KB.
+/// A Gouraud sphere of about 2000 visible triangles: SVG ≤ 1.1 MB (1.08 MB measured; the
+/// underpaint's stroke paints add a tenth), PDF ≤ 40 KB.
 #[test]
 fn gouraud_sphere_sizes() {
     let list = sphere_figure(38, ShadingMode::Gouraud, Illumination::default()).display_list();
@@ -649,7 +650,7 @@ fn gouraud_sphere_sizes() {
         "Gouraud sphere: {triangles} triangles, SVG {svg_bytes} bytes, PDF {pdf_bytes} bytes"
     );
     assert!((1900..=2300).contains(&triangles), "{triangles}");
-    assert!(svg_bytes <= 1_000_000, "{svg_bytes}");
+    assert!(svg_bytes <= 1_100_000, "{svg_bytes}");
     assert!(pdf_bytes <= 40_000, "{pdf_bytes}");
 }
 

@@ -4,18 +4,22 @@
 //!   the PNG backend); text is its glyph outlines, with the string kept as `aria-label`,
 //!   so the figure needs no font.
 //! - Surfaces ([`SurfaceMode::Vector`]) become the triangles of [`vectorize`], back to
-//!   front, inside a group clipped to the anti-aliased silhouette. The triangles are drawn
-//!   with `shape-rendering="crispEdges"`: without anti-aliasing, abutting triangles tile
-//!   the plane exactly (no seams), and the clip gives the silhouette its smooth edge, as
-//!   the PNG backend does. A surface of flat triangles is drawn with one path per run of
-//!   equal colour. Any other surface is drawn as three channel layers in an isolated
-//!   group over black: the red layer holds every triangle's red channel (a flat fill or a
-//!   linear gradient that reproduces the triangle's affine colour exactly), the green and
-//!   blue layers are combined with `mix-blend-mode:lighten`; since each layer holds one
-//!   channel, `max` adds them. Gradient stops are integer bytes: the gradient line is
-//!   extended to where the channel reaches whole steps.
-//! - [`SurfaceMode::Image`] embeds the rasterized surface as a PNG `<image>` under the
-//!   same clip.
+//!   front, inside a group masked by the anti-aliased silhouette. A surface of flat
+//!   triangles is drawn as one path per batch of equal colour ([`paint_batches`]). Any
+//!   other surface is drawn as three channel layers in an isolated group over black: the
+//!   red layer holds every triangle's red channel (a flat fill or a linear gradient that
+//!   reproduces the triangle's affine colour exactly), the green and blue layers are
+//!   combined with `mix-blend-mode:lighten`; since each layer holds one channel, `max`
+//!   adds them.
+//! - Triangles tile the surface in every renderer. Those that honour
+//!   `shape-rendering="crispEdges"` (resvg, librsvg, Chromium) give each pixel to the
+//!   triangle holding its centre, so abutting triangles leave no seam, and the mask gives
+//!   the silhouette its smooth edge, as the PNG backend does. Inkscape (and what converts
+//!   through it, such as LaTeX's `svg` package) anti-aliases every shape, which would let
+//!   the background show along every edge: under the exact fills lies an underpaint, the
+//!   same triangles stroked in their own paint (see `Svg::triangle_layer`).
+//! - [`SurfaceMode::Image`] embeds the rasterized surface as a PNG `<image>`, clipped to
+//!   the silhouette.
 //! - [`SurfaceMode::Auto`] (the default) writes the all-vector document and keeps it when
 //!   it is within its byte limit; otherwise it writes the document again with images.
 //!
@@ -24,6 +28,7 @@
 //!
 //! Output is deterministic: numbers are written with at most two decimals, ids count up.
 
+use std::collections::HashMap;
 use std::fmt::Write;
 
 use glam::{DMat2, DVec2, Vec2};
@@ -35,6 +40,12 @@ use crate::display::{Color, DisplayList, LineCap, Path, PathCommand, Shape, Stro
 
 /// The largest embedded image side, in pixels.
 const MAX_IMAGE_SIDE: u32 = 16_384;
+
+/// Stroke width of a vector surface's underpaint, in canvas units (see
+/// `Svg::triangle_layer`): it reaches three quarters of a unit past every triangle edge,
+/// which covers the pixels on an edge down to half a pixel per unit (at 1.0, Inkscape's
+/// Gouraud p99 error at scale 0.5 was 3/255 instead of 1/255).
+const UNDERPAINT_WIDTH: f32 = 1.5;
 
 /// Writes `list` as an SVG document; one canvas unit is one SVG user unit.
 pub fn encode(list: &DisplayList, options: &VectorOptions) -> String {
@@ -175,7 +186,8 @@ impl Svg {
         id
     }
 
-    /// Opens a group clipped to `outline`.
+    /// Opens a group clipped to `outline` (for an embedded image: one element, so a
+    /// renderer that clips each element on its own draws it the same).
     fn open_clip(&mut self, outline: &Path) {
         let id = self.id('c');
         let _ = write!(self.out, "<clipPath id=\"{id}\"><path d=\"");
@@ -183,11 +195,23 @@ impl Svg {
         let _ = writeln!(self.out, "\"/></clipPath>\n<g clip-path=\"url(#{id})\">");
     }
 
+    /// Opens a group masked by `outline` (for vector surfaces). Chromium and librsvg apply
+    /// a clip path to each element of a group in turn, so where several overlap (the
+    /// underpaint under the triangles) the anti-aliased rim would count them all and come
+    /// out too dark; a mask applies to the group once it is drawn, in every renderer.
+    fn open_mask(&mut self, outline: &Path) {
+        let id = self.id('m');
+        let _ = write!(self.out, "<mask id=\"{id}\"><path fill=\"#fff\" d=\"");
+        path_data(&mut self.out, outline);
+        let _ = writeln!(self.out, "\"/></mask>\n<g mask=\"url(#{id})\">");
+    }
+
     fn vector_surface(&mut self, surface: &VectorSurface) {
         if surface.triangles.is_empty() || surface.outline.is_empty() {
             return;
         }
-        self.open_clip(&surface.outline);
+        self.open_mask(&surface.outline);
+        let points: Vec<[Vec2; 3]> = surface.triangles.iter().map(|t| t.points).collect();
         let flat: Option<Vec<Color>> = surface
             .triangles
             .iter()
@@ -195,31 +219,62 @@ impl Svg {
             .collect();
         match flat {
             Some(colors) => {
+                let paints: Vec<String> = colors
+                    .iter()
+                    .map(|&c| {
+                        let mut hex = String::new();
+                        color_hex(&mut hex, c);
+                        hex
+                    })
+                    .collect();
                 self.out.push_str("<g shape-rendering=\"crispEdges\">\n");
-                let mut start = 0;
-                while start < colors.len() {
-                    let color = colors[start];
-                    let end = (start..colors.len())
-                        .find(|&i| colors[i] != color)
-                        .unwrap_or(colors.len());
-                    self.out.push_str("<path d=\"");
-                    for t in &surface.triangles[start..end] {
-                        triangle_data(&mut self.out, t.points);
-                    }
-                    self.out.push('"');
-                    paint(&mut self.out, "fill", color);
-                    self.out.push_str("/>\n");
-                    start = end;
-                }
+                self.triangle_layer(&points, &paints);
                 self.out.push_str("</g>\n");
             }
-            None => self.channel_layers(surface),
+            None => self.channel_layers(surface, &points),
         }
         self.out.push_str("</g>\n");
     }
 
+    /// Triangles with their paints (`paints[i]` for `points[i]`, an SVG paint), in batches
+    /// of one paint ([`paint_batches`]): first the underpaint, each batch filled and
+    /// stroked [`UNDERPAINT_WIDTH`] wide (round joins) in its own paint, then, as a `<use>`
+    /// of the same group with `stroke-width="0"`, the exact fills.
+    ///
+    /// A renderer that anti-aliases every shape covers a pixel on an edge between two
+    /// triangles part by one and part by the other; the rest shows what lies below them.
+    /// Without the underpaint that is the background, a seam along every edge (the blend
+    /// of the two coverages is short by their product, up to a quarter of the pixel).
+    /// With it, it is the colour of a triangle within three quarters of a unit: the same
+    /// affine colour continued past its edge, or the flat colour of a neighbouring face.
+    /// The stroke covers the pixels the exact fills leave partly uncovered, and the fill
+    /// the rest (a stroke alone has an anti-aliased inner edge of its own). Pixels the
+    /// exact fills cover completely show them alone, so in renderers honouring
+    /// `crispEdges`, whose fills cover every pixel of the surface, nothing changes.
+    fn triangle_layer(&mut self, points: &[[Vec2; 3]], paints: &[String]) {
+        let id = self.id('u');
+        self.out.push_str("<g stroke-width=\"");
+        num(&mut self.out, UNDERPAINT_WIDTH);
+        let _ = writeln!(self.out, "\" stroke-linejoin=\"round\"><g id=\"{id}\">");
+        for batch in paint_batches(points, paints) {
+            self.out.push_str("<path d=\"");
+            for &i in &batch {
+                triangle_data(&mut self.out, points[i]);
+            }
+            let _ = writeln!(
+                self.out,
+                "\" fill=\"{0}\" stroke=\"{0}\"/>",
+                paints[batch[0]]
+            );
+        }
+        let _ = writeln!(
+            self.out,
+            "</g></g>\n<use xlink:href=\"#{id}\" stroke-width=\"0\"/>"
+        );
+    }
+
     /// The three lighten-combined channel layers of a shaded surface.
-    fn channel_layers(&mut self, surface: &VectorSurface) {
+    fn channel_layers(&mut self, surface: &VectorSurface, points: &[[Vec2; 3]]) {
         if !self.has_base_gradient {
             for (id, color) in [("R", "#f00"), ("G", "#0f0"), ("B", "#00f")] {
                 let _ = writeln!(
@@ -232,21 +287,23 @@ impl Svg {
             self.has_base_gradient = true;
         }
         let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
-        for t in &surface.triangles {
-            for p in t.points {
+        for t in points {
+            for &p in t {
                 lo = lo.min(p);
                 hi = hi.max(p);
             }
         }
+        // The black backdrop covers the skirt, so all of the mask.
+        let (lo, hi) = (lo.floor(), hi.ceil());
         self.out
             .push_str("<g shape-rendering=\"crispEdges\" style=\"isolation:isolate\">\n<rect x=\"");
-        num(&mut self.out, lo.x.floor());
+        num(&mut self.out, lo.x);
         self.out.push_str("\" y=\"");
-        num(&mut self.out, lo.y.floor());
+        num(&mut self.out, lo.y);
         self.out.push_str("\" width=\"");
-        num(&mut self.out, hi.x.ceil() - lo.x.floor());
+        num(&mut self.out, hi.x - lo.x);
         self.out.push_str("\" height=\"");
-        num(&mut self.out, hi.y.ceil() - lo.y.floor());
+        num(&mut self.out, hi.y - lo.y);
         self.out.push_str("\"/>\n");
         for channel in 0..3 {
             self.out.push_str(if channel == 0 {
@@ -254,58 +311,49 @@ impl Svg {
             } else {
                 "<g style=\"mix-blend-mode:lighten\">\n"
             });
-            let mut run: Option<(u8, String)> = None;
-            for t in &surface.triangles {
-                let values = t.colors.map(|c| c[channel]);
-                match channel_gradient(t.points, values) {
-                    None => {
-                        let mean = (values[0] + values[1] + values[2]) / 3.0;
-                        let byte = (mean.clamp(0.0, 1.0) * 255.0).round() as u8;
-                        match &mut run {
-                            Some((b, d)) if *b == byte => triangle_data(d, t.points),
-                            _ => {
-                                self.flush_run(run.take(), channel);
-                                let mut d = String::new();
-                                triangle_data(&mut d, t.points);
-                                run = Some((byte, d));
-                            }
+            let paints: Vec<String> = surface
+                .triangles
+                .iter()
+                .map(|t| {
+                    let values = t.colors.map(|c| c[channel]);
+                    let mut paint = String::new();
+                    match channel_gradient(t.points, values) {
+                        None => {
+                            let mean = (values[0] + values[1] + values[2]) / 3.0;
+                            let byte = (mean.clamp(0.0, 1.0) * 255.0).round() as u8;
+                            channel_hex(&mut paint, channel, byte);
+                        }
+                        Some(gradient) => {
+                            let id = self.id('g');
+                            self.channel_gradient_element(&id, channel, &gradient);
+                            let _ = write!(paint, "url(#{id})");
                         }
                     }
-                    Some(gradient) => {
-                        self.flush_run(run.take(), channel);
-                        let id = self.id('g');
-                        let base = ["R", "G", "B"][channel];
-                        let d = gradient.decimals;
-                        let _ = write!(
-                            self.out,
-                            "<linearGradient id=\"{id}\" xlink:href=\"#{base}\" x1=\""
-                        );
-                        num_with(&mut self.out, gradient.start.x, d);
-                        self.out.push_str("\" y1=\"");
-                        num_with(&mut self.out, gradient.start.y, d);
-                        self.out.push_str("\" x2=\"");
-                        num_with(&mut self.out, gradient.end.x, d);
-                        self.out.push_str("\" y2=\"");
-                        num_with(&mut self.out, gradient.end.y, d);
-                        self.out.push_str("\"/>\n<path d=\"");
-                        triangle_data(&mut self.out, t.points);
-                        let _ = writeln!(self.out, "\" fill=\"url(#{id})\"/>");
-                    }
-                }
-            }
-            self.flush_run(run.take(), channel);
+                    paint
+                })
+                .collect();
+            self.triangle_layer(points, &paints);
             self.out.push_str("</g>\n");
         }
         self.out.push_str("</g>\n");
     }
 
-    /// Writes a run of flat triangles of one channel value.
-    fn flush_run(&mut self, run: Option<(u8, String)>, channel: usize) {
-        if let Some((byte, d)) = run {
-            let _ = write!(self.out, "<path d=\"{d}\" fill=\"");
-            channel_hex(&mut self.out, channel, byte);
-            self.out.push_str("\"/>\n");
-        }
+    /// A `<linearGradient>` inheriting the stops of `channel`'s base gradient.
+    fn channel_gradient_element(&mut self, id: &str, channel: usize, gradient: &ChannelGradient) {
+        let base = ["R", "G", "B"][channel];
+        let d = gradient.decimals;
+        let _ = write!(
+            self.out,
+            "<linearGradient id=\"{id}\" xlink:href=\"#{base}\" x1=\""
+        );
+        num_with(&mut self.out, gradient.start.x, d);
+        self.out.push_str("\" y1=\"");
+        num_with(&mut self.out, gradient.start.y, d);
+        self.out.push_str("\" x2=\"");
+        num_with(&mut self.out, gradient.end.x, d);
+        self.out.push_str("\" y2=\"");
+        num_with(&mut self.out, gradient.end.y, d);
+        self.out.push_str("\"/>\n");
     }
 
     fn image_surface(&mut self, surface: &Surface, canvas: Vec2, dpi: f32) {
@@ -341,6 +389,121 @@ impl Svg {
         base64(&mut self.out, &png);
         self.out.push_str("\"/>\n</g>\n");
     }
+}
+
+/// Groups triangles (given in painting order) into batches of one paint, each batch
+/// drawn as one path, batches in painting order. A triangle joins the latest batch of its
+/// paint when no triangle in a later batch overlaps it, so moving it forward changes
+/// nothing where triangles overlap; otherwise it starts a new batch.
+///
+/// Fewer, larger paths mean fewer edges that an anti-aliasing renderer draws as two
+/// partial coverages: the two triangles of a flat quad, or all the triangles of a toon
+/// band, become one shape with no edge inside.
+fn paint_batches(points: &[[Vec2; 3]], paints: &[String]) -> Vec<Vec<usize>> {
+    /// Triangles whose bounds span more cells than this (or are not finite) are checked
+    /// against every later triangle instead of through the grid.
+    const MAX_CELLS: f32 = 64.0;
+    let extent = |t: &[Vec2; 3]| {
+        let lo = t[0].min(t[1]).min(t[2]);
+        let hi = t[0].max(t[1]).max(t[2]);
+        (lo, hi)
+    };
+    let (sum, count) = points
+        .iter()
+        .map(|t| {
+            let (lo, hi) = extent(t);
+            (hi - lo).max_element()
+        })
+        .filter(|e| e.is_finite())
+        .fold((0.0f64, 0usize), |(s, n), e| (s + e as f64, n + 1));
+    let cell = ((sum / count.max(1) as f64) as f32).clamp(1.0, 1024.0);
+    let cells = |t: &[Vec2; 3]| {
+        let (lo, hi) = extent(t);
+        let (lo, hi) = ((lo / cell).floor(), (hi / cell).floor());
+        let span = hi - lo;
+        (lo.is_finite() && hi.is_finite() && span.max_element() <= MAX_CELLS)
+            .then_some((lo.x as i64..=hi.x as i64, lo.y as i64..=hi.y as i64))
+    };
+
+    let mut batches: Vec<Vec<usize>> = Vec::new();
+    let mut batch_of = vec![0usize; points.len()];
+    let mut latest: HashMap<&str, usize> = HashMap::new();
+    let mut grid: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
+    let mut wide: Vec<usize> = Vec::new();
+    for (i, t) in points.iter().enumerate() {
+        let range = cells(t);
+        // The latest batch holding a triangle that overlaps this one.
+        let mut after: Option<usize> = None;
+        let mut consider = |j: usize| {
+            if after.is_none_or(|a| batch_of[j] > a) && overlap(t, &points[j]) {
+                after = Some(batch_of[j]);
+            }
+        };
+        match &range {
+            Some((xs, ys)) => {
+                for x in xs.clone() {
+                    for y in ys.clone() {
+                        for &j in grid.get(&(x, y)).into_iter().flatten() {
+                            consider(j);
+                        }
+                    }
+                }
+                wide.iter().for_each(|&j| consider(j));
+            }
+            None => (0..i).for_each(consider),
+        }
+        let paint = paints[i].as_str();
+        let batch = match latest.get(paint) {
+            Some(&b) if after.is_none_or(|a| b >= a) => b,
+            _ => {
+                batches.push(Vec::new());
+                latest.insert(paint, batches.len() - 1);
+                batches.len() - 1
+            }
+        };
+        batches[batch].push(i);
+        batch_of[i] = batch;
+        match range {
+            Some((xs, ys)) => {
+                for x in xs {
+                    for y in ys.clone() {
+                        grid.entry((x, y)).or_default().push(i);
+                    }
+                }
+            }
+            None => wide.push(i),
+        }
+    }
+    batches
+}
+
+/// Whether the interiors of two triangles overlap by more than a thousandth of a unit
+/// (triangles that only share an edge or a corner do not). Conservative: `true` unless
+/// one of the six edge normals separates them, and for non-finite corners.
+fn overlap(a: &[Vec2; 3], b: &[Vec2; 3]) -> bool {
+    const TOUCH: f64 = 1e-3;
+    if !a.iter().chain(b).all(|p| p.is_finite()) {
+        return true;
+    }
+    let (a, b) = (a.map(|p| p.as_dvec2()), b.map(|p| p.as_dvec2()));
+    let separated = |edges: &[DVec2; 3], other: &[DVec2; 3]| {
+        (0..3).any(|k| {
+            let normal = (edges[(k + 1) % 3] - edges[k]).perp().normalize_or_zero();
+            if normal == DVec2::ZERO {
+                return false;
+            }
+            let span = |t: &[DVec2; 3]| {
+                t.iter()
+                    .map(|p| p.dot(normal))
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                        (lo.min(v), hi.max(v))
+                    })
+            };
+            let ((lo, hi), (other_lo, other_hi)) = (span(edges), span(other));
+            hi <= other_lo + TOUCH || other_hi <= lo + TOUCH
+        })
+    };
+    !(separated(&a, &b) || separated(&b, &a))
 }
 
 /// A channel's linear gradient over a triangle: the line from `start` (where the
@@ -386,6 +549,11 @@ fn channel_gradient(points: [Vec2; 3], values: [f32; 3]) -> Option<ChannelGradie
         end: p[0] + g * ((1.0 - v[0]) / g2),
         decimals,
     })
+}
+
+/// `#rrggbb`.
+fn color_hex(out: &mut String, color: Color) {
+    let _ = write!(out, "#{:02x}{:02x}{:02x}", color.r, color.g, color.b);
 }
 
 /// `#rr0000`, `#00gg00` or `#0000bb`.
@@ -586,5 +754,85 @@ mod tests {
         }
         assert_eq!(g.decimals, 2);
         assert!(channel_gradient(points, [0.5, 0.501, 0.5]).is_none());
+    }
+
+    fn triangle(x: f32, y: f32, size: f32) -> [Vec2; 3] {
+        [
+            Vec2::new(x, y),
+            Vec2::new(x + size, y),
+            Vec2::new(x, y + size),
+        ]
+    }
+
+    #[test]
+    fn triangles_sharing_an_edge_or_corner_do_not_overlap() {
+        let a = triangle(0.0, 0.0, 4.0);
+        let across = [
+            Vec2::new(4.0, 0.0),
+            Vec2::new(4.0, 4.0),
+            Vec2::new(0.0, 4.0),
+        ];
+        assert!(!overlap(&a, &across));
+        assert!(!overlap(&a, &triangle(4.0, 0.0, 4.0)));
+        assert!(overlap(&a, &triangle(1.0, 1.0, 4.0)));
+        assert!(
+            overlap(&a, &triangle(0.5, 0.5, 1.0)),
+            "one inside the other"
+        );
+        let broken = [Vec2::new(f32::NAN, 0.0), Vec2::new(90.0, 0.0), Vec2::ZERO];
+        assert!(
+            overlap(&a, &broken),
+            "non-finite corners overlap everything"
+        );
+    }
+
+    #[test]
+    fn batches_keep_the_order_of_overlapping_triangles() {
+        let paint = |s: &str| s.to_string();
+        // The second red triangle clears the blue one, so it joins the first red batch.
+        let points = [
+            triangle(0.0, 0.0, 4.0),
+            triangle(2.0, 2.0, 4.0),
+            triangle(10.0, 0.0, 4.0),
+        ];
+        let paints = [paint("#f00"), paint("#00f"), paint("#f00")];
+        assert_eq!(paint_batches(&points, &paints), vec![vec![0, 2], vec![1]]);
+        // Here it lies on the blue one and must be painted after it.
+        let points = [points[0], points[1], triangle(3.0, 3.0, 4.0)];
+        assert_eq!(
+            paint_batches(&points, &paints),
+            vec![vec![0], vec![1], vec![2]]
+        );
+
+        // Many small triangles in three paints: every overlapping pair of different
+        // paints is drawn in its original order.
+        let mut seed = 12345u32;
+        let mut next = || {
+            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            (seed >> 8) as f32 / (1u32 << 24) as f32
+        };
+        let points: Vec<[Vec2; 3]> = (0..600)
+            .map(|_| triangle(next() * 60.0, next() * 60.0, 1.0 + next() * 6.0))
+            .collect();
+        let paints: Vec<String> = (0..600)
+            .map(|i| ["#f00", "#0f0", "#00f"][i % 3].to_string())
+            .collect();
+        let batches = paint_batches(&points, &paints);
+        assert!(batches.len() < 600, "some triangles share a batch");
+        let mut batch_of = vec![usize::MAX; points.len()];
+        for (b, batch) in batches.iter().enumerate() {
+            for &i in batch {
+                assert_eq!(batch_of[i], usize::MAX, "each triangle once");
+                assert_eq!(paints[i], paints[batch[0]]);
+                batch_of[i] = b;
+            }
+        }
+        for i in 0..points.len() {
+            for j in i + 1..points.len() {
+                if paints[i] != paints[j] && overlap(&points[i], &points[j]) {
+                    assert!(batch_of[i] < batch_of[j], "{i} must stay under {j}");
+                }
+            }
+        }
     }
 }
