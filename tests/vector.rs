@@ -1,8 +1,11 @@
 //! The SVG and PDF backends against the PNG backend: golden text, render-back with resvg
-//! and poppler (`pdftocairo`), seams, T-junctions, determinism and file sizes.
+//! (in process), Inkscape and librsvg (`rsvg-convert`) and poppler (`pdftocairo`), seams,
+//! T-junctions, determinism and file sizes.
 //!
 //! PDF render-back needs poppler-utils (`apt-get install -y poppler-utils`); without it
-//! those tests fail with a message, unless `SHADELAB_SKIP_POPPLER=1` is set.
+//! those tests fail with a message, unless `SHADELAB_SKIP_POPPLER=1` is set. The Inkscape
+//! and librsvg tests need `inkscape` and `librsvg2-bin`; without them they say so and
+//! pass, except under CI (env `CI` set), where they fail.
 //! `SHADELAB_UPDATE_GOLDEN=1` rewrites the golden files under `tests/golden/`.
 
 use std::path::PathBuf;
@@ -293,6 +296,35 @@ fn golden_svg_of_a_small_gouraud_sphere() {
     );
 }
 
+/// Every reference (a gradient to its base, the underpaint `<use>`, an embedded image) is
+/// `xlink:href` with the namespace declared on the root: Inkscape 1.2 and other SVG 1.1
+/// consumers ignore SVG 2's bare `href`.
+#[test]
+fn svg_references_are_xlink() {
+    let image = VectorOptions {
+        surface: SurfaceMode::Image { dpi: 72.0 },
+        ..all_vector()
+    };
+    for (shading, options) in [
+        (ShadingMode::Flat, all_vector()),
+        (ShadingMode::Gouraud, all_vector()),
+        (ShadingMode::Phong, image),
+    ] {
+        let text = svg::encode(&small_figure(shading).display_list(), &options);
+        let root = text.lines().next().expect("root element");
+        assert!(
+            root.contains(r#"xmlns:xlink="http://www.w3.org/1999/xlink""#),
+            "{root}"
+        );
+        assert!(text.contains("xlink:href=\""), "{shading:?}: no reference");
+        assert_eq!(
+            text.matches(" href=").count(),
+            0,
+            "{shading:?}: a bare href"
+        );
+    }
+}
+
 /// SVG rendered back with resvg: interior within 3/255 (max) and 0.5/255 (mean) of the
 /// PNG for every shading mode; everything else (silhouette, arrows, text) within AA. For
 /// flat shading, "interior" is inside faces; on face edges (where either face's colour is
@@ -327,6 +359,198 @@ fn svg_render_back_matches_png() {
         assert!(inside.channel_mean <= 0.5, "{shading:?}: {inside:?}");
         assert!(all.max <= 64 && all.mean <= 0.5, "{shading:?}: {all:?}");
     }
+}
+
+/// Whether `program` (from Debian's `package`) runs. When it does not, the test says so
+/// and passes, except under CI (env `CI` set), where `.ci/run` installs it and a missing
+/// tool fails the test.
+fn external_tool(program: &str, package: &str) -> bool {
+    let runs = Command::new(program)
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if runs {
+        return true;
+    }
+    if std::env::var_os("CI").is_some() {
+        panic!("`{program}` is needed under CI: apt-get install {package} (.ci/run does)");
+    }
+    eprintln!("SKIPPED: `{program}` is missing (apt-get install {package}); CI runs this test");
+    false
+}
+
+/// One figure for the external renderers, in one of the ways a surface is drawn.
+struct ToolCase {
+    name: &'static str,
+    list: DisplayList,
+    options: VectorOptions,
+    /// The surface is flat colours (faces, toon bands): compare inside them, and check
+    /// the edges between them for seams.
+    flat: bool,
+}
+
+/// Flat faces, Gouraud gradients, refined Phong, toon bands and an embedded image: the
+/// figures of `svg_render_back_matches_png` and `image_mode_embeds_the_raster`.
+fn tool_cases() -> Vec<ToolCase> {
+    let case = |name, shading, illumination, options, flat| ToolCase {
+        name,
+        list: with_overlays(sphere_figure(24, shading, illumination)).display_list(),
+        options,
+        flat,
+    };
+    let image = VectorOptions {
+        surface: SurfaceMode::Image { dpi: 72.0 },
+        ..all_vector()
+    };
+    let toon = Illumination::ToonBands { levels: 4 };
+    let plain = Illumination::default();
+    vec![
+        case("flat", ShadingMode::Flat, plain, all_vector(), true),
+        case("gouraud", ShadingMode::Gouraud, plain, all_vector(), false),
+        case("phong", ShadingMode::Phong, plain, all_vector(), false),
+        case("toon", ShadingMode::Phong, toon, all_vector(), true),
+        case("image", ShadingMode::Phong, plain, image, false),
+    ]
+}
+
+/// Writes the cases' SVGs into a fresh folder for `tool`; returns their paths.
+fn write_tool_cases(tool: &str, cases: &[ToolCase]) -> Vec<PathBuf> {
+    let dir = std::env::temp_dir().join(format!("shadelab-{tool}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    cases
+        .iter()
+        .map(|case| {
+            let path = dir.join(format!("{}.svg", case.name));
+            std::fs::write(&path, svg::encode(&case.list, &case.options)).expect("write svg");
+            path
+        })
+        .collect()
+}
+
+/// Compares each case rendered back by `tool` with the PNG, as the resvg tests do: the
+/// interior (inside faces and bands, for flat surfaces) within 3/255 and a mean of
+/// 0.5/255 per channel, an embedded image within 1/255, no seams between faces, and the
+/// whole figure (silhouette, arrows, text) within anti-aliasing. Reports every case
+/// before it fails.
+///
+/// The seam check allows 3/255 outside the neighbours' range, not 2 as with resvg: in
+/// Inkscape, which anti-aliases each face, a few face-edge pixels next to the silhouette
+/// (where faces are slivers) take 3/255 of a third face's colour.
+fn check_tool_render_back(tool: &str, cases: &[ToolCase], backs: &[Pixmap]) {
+    let mut failures = Vec::new();
+    for (case, back) in cases.iter().zip(backs) {
+        let reference = png::render(&case.list, 1.0).expect("png");
+        let mut mask = interior(&case.list);
+        let mut seam_pixels = 0;
+        if case.flat {
+            let (faces, edges) = split_faces(&reference, &mask);
+            seam_pixels = seams(&reference, back, &edges, 3);
+            mask = faces;
+        }
+        let inside = compare(&reference, back, Some(&mask));
+        let all = compare(&reference, back, None);
+        eprintln!(
+            "{tool} {}: interior {inside:?}, {seam_pixels} seam pixels, all {all:?}",
+            case.name
+        );
+        let max = if matches!(case.options.surface, SurfaceMode::Image { .. }) {
+            1
+        } else {
+            3
+        };
+        let within = inside.count > 30_000
+            && inside.max <= max
+            && inside.channel_mean <= 0.5
+            && seam_pixels == 0
+            && all.max <= 64
+            && all.mean <= 0.5;
+        if !within {
+            failures.push(case.name);
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "{tool} differs from the PNG in {failures:?}"
+    );
+}
+
+/// Inkscape 1.2 renders every kind of surface as resvg does. It is the editor lecturers
+/// touch figures up in, and what LaTeX's `svg` package converts SVG to PDF with; it reads
+/// only `xlink:href` references and anti-aliases every shape (`crispEdges` is ignored),
+/// so without the underpaint the triangles' edges show as a mesh of seams. All figures
+/// go through one Inkscape process (each start costs seconds), with fresh preferences.
+#[test]
+fn svg_render_back_in_inkscape() {
+    if !external_tool("inkscape", "inkscape") {
+        return;
+    }
+    let cases = tool_cases();
+    let files = write_tool_cases("inkscape", &cases);
+    let dir = files[0].parent().expect("folder").to_path_buf();
+    let size = cases[0].list.size;
+    assert!(cases.iter().all(|c| c.list.size == size), "one export size");
+    let output = Command::new("inkscape")
+        .args(&files)
+        .arg("--export-type=png")
+        .arg(format!("--export-width={}", size.x))
+        .arg(format!("--export-height={}", size.y))
+        .env("INKSCAPE_PROFILE_DIR", dir.join("profile"))
+        .output()
+        .expect("run inkscape");
+    assert!(
+        output.status.success(),
+        "inkscape failed: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let backs: Vec<Pixmap> = files
+        .iter()
+        .map(|svg| {
+            let png = svg.with_extension("png");
+            Pixmap::load_png(&png).unwrap_or_else(|e| {
+                panic!(
+                    "inkscape wrote no {} ({e}): {}",
+                    png.display(),
+                    String::from_utf8_lossy(&output.stderr)
+                )
+            })
+        })
+        .collect();
+    check_tool_render_back("inkscape", &cases, &backs);
+}
+
+/// librsvg (`rsvg-convert`, what GNOME, ImageMagick and many converters draw SVG with)
+/// renders every kind of surface as resvg does.
+#[test]
+fn svg_render_back_in_librsvg() {
+    if !external_tool("rsvg-convert", "librsvg2-bin") {
+        return;
+    }
+    let cases = tool_cases();
+    let files = write_tool_cases("rsvg", &cases);
+    let backs: Vec<Pixmap> = cases
+        .iter()
+        .zip(&files)
+        .map(|(case, svg)| {
+            let png = svg.with_extension("png");
+            let output = Command::new("rsvg-convert")
+                .arg(format!("--width={}", case.list.size.x))
+                .arg(format!("--height={}", case.list.size.y))
+                .arg("--output")
+                .arg(&png)
+                .arg(svg)
+                .output()
+                .expect("run rsvg-convert");
+            assert!(
+                output.status.success(),
+                "rsvg-convert failed on {}: {}",
+                svg.display(),
+                String::from_utf8_lossy(&output.stderr)
+            );
+            Pixmap::load_png(&png).expect("rsvg-convert wrote a PNG")
+        })
+        .collect();
+    check_tool_render_back("rsvg-convert", &cases, &backs);
 }
 
 /// Toon bands: colours on both sides of each band edge are exact, the edge itself is
