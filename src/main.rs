@@ -170,8 +170,9 @@ fn render(args: RenderArgs) -> ExitCode {
         return ExitCode::FAILURE;
     }
     let mut failures = 0;
+    let mut blended_svgs = 0;
     for file in &files {
-        match render_file(file, &args) {
+        match render_file(file, &args, &mut blended_svgs) {
             Ok(written) => {
                 for (path, note) in written {
                     match note {
@@ -185,6 +186,16 @@ fn render(args: RenderArgs) -> ExitCode {
                 failures += 1;
             }
         }
+    }
+    if blended_svgs > 0 {
+        let which = match blended_svgs {
+            1 => "1 SVG draws".to_string(),
+            n => format!("{n} SVGs draw"),
+        };
+        println!(
+            "note: {which} shaded surfaces with blend modes, which PowerPoint, Keynote and \
+             LibreOffice drop: use the PDF there, or an SVG with --surface image"
+        );
     }
     if failures > 0 {
         eprintln!("error: {failures} of {} diagrams failed", files.len());
@@ -217,10 +228,12 @@ fn collect_diagrams(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, Diagnostic> {
 }
 
 /// Renders one diagram in every requested format; returns each file written, with a note
-/// for the user when its surfaces were drawn differently than asked.
+/// for the user when its surfaces were drawn differently than asked, and counts an SVG
+/// that relies on blend modes in `blended_svgs`.
 fn render_file(
     file: &Path,
     args: &RenderArgs,
+    blended_svgs: &mut usize,
 ) -> Result<Vec<(PathBuf, Option<String>)>, Diagnostic> {
     let sheet = diagram::load_sheet(file)?;
     let list = sheet.display_list();
@@ -250,6 +263,7 @@ fn render_file(
                         bytes as f64 / 1e6
                     ));
                 }
+                *blended_svgs += svg.blend_modes as usize;
                 ("svg", svg.text.into_bytes())
             }
             Format::Pdf => (

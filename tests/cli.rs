@@ -226,3 +226,52 @@ fn large_svgs_get_image_surfaces_unless_asked_for_vectors() {
     assert!(!said.contains("images"), "{said}");
     assert!(!svg.contains("<image") && svg.len() > 2_000_000);
 }
+
+/// An SVG whose shaded surfaces rely on blend modes comes with a note naming the tools
+/// that drop them and what to use there; flat faces and `--surface image` need none.
+#[test]
+fn svgs_that_rely_on_blend_modes_come_with_a_note() {
+    let dir = scratch("blend");
+    let render = |name: &str, shading: &str, extra: &[&str]| {
+        let diagram = dir.join(format!("{name}.toml"));
+        std::fs::write(
+            &diagram,
+            GOOD.replace(
+                "mesh = \"cube\"",
+                &format!(
+                    "mesh = {{ sphere = {{ stacks = 6, slices = 12 }} }}\nshading = \"{shading}\""
+                ),
+            ),
+        )
+        .unwrap();
+        let run = shadelab()
+            .arg("render")
+            .arg(&diagram)
+            .args(["--format", "svg", "-o"])
+            .arg(dir.join("out"))
+            .args(extra)
+            .output()
+            .unwrap();
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        String::from_utf8_lossy(&run.stdout).into_owned()
+    };
+    let said = render("gouraud", "gouraud", &[]);
+    assert!(
+        said.contains("1 SVG draws shaded surfaces with blend modes")
+            && said.contains("PowerPoint, Keynote and LibreOffice")
+            && said.contains("--surface image"),
+        "{said}"
+    );
+    assert!(
+        !said.contains("blend modes") || said.lines().count() == 2,
+        "{said}"
+    );
+    let said = render("image", "gouraud", &["--surface", "image"]);
+    assert!(!said.contains("blend modes"), "{said}");
+    let said = render("flat", "flat", &[]);
+    assert!(!said.contains("blend modes"), "{said}");
+}

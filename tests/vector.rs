@@ -284,7 +284,9 @@ fn small_figure(shading: ShadingMode) -> Figure {
 #[test]
 fn golden_svg_of_a_small_flat_sphere() {
     let list = small_figure(ShadingMode::Flat).display_list();
-    golden("small_flat_sphere.svg", &svg::encode(&list, &all_vector()));
+    let encoded = svg::encode_with_report(&list, &all_vector());
+    assert!(!encoded.blend_modes, "flat faces need no blend modes");
+    golden("small_flat_sphere.svg", &encoded.text);
 }
 
 #[test]
@@ -690,9 +692,11 @@ fn auto_mode_turns_large_svgs_into_images() {
     let within = svg::encode_with_report(&list, &auto(vector_text.len()));
     assert_eq!(within.vector_bytes_over_limit, None);
     assert_eq!(within.text, vector_text);
+    assert!(within.blend_modes, "Phong surfaces are channel layers");
 
     let over = svg::encode_with_report(&list, &auto(vector_text.len() - 1));
     assert_eq!(over.vector_bytes_over_limit, Some(vector_text.len()));
+    assert!(!over.blend_modes, "images need no blend modes");
     let images = VectorOptions {
         surface: SurfaceMode::Image { dpi: 144.0 },
         ..all_vector()

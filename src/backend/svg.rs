@@ -60,15 +60,18 @@ pub struct Encoded {
     /// With [`SurfaceMode::Auto`], the size in bytes of the all-vector document when it
     /// was over the limit and the surfaces became images instead; `None` otherwise.
     pub vector_bytes_over_limit: Option<usize>,
+    /// Whether a surface is drawn as channel layers combined with `mix-blend-mode` (every
+    /// vector surface but one of flat faces or toon bands). Browsers, resvg, librsvg and
+    /// Inkscape draw them exactly; tools that convert SVG into their own shapes
+    /// (PowerPoint, Keynote, LibreOffice 7.4) drop the blend modes and show the blue layer.
+    pub blend_modes: bool,
 }
 
-/// [`encode`], also saying whether [`SurfaceMode::Auto`] turned the surfaces into images.
+/// [`encode`], also saying whether [`SurfaceMode::Auto`] turned the surfaces into images
+/// and whether the document relies on blend modes.
 pub fn encode_with_report(list: &DisplayList, options: &VectorOptions) -> Encoded {
     let SurfaceMode::Auto { dpi, max_svg_bytes } = options.surface else {
-        return Encoded {
-            text: encode_document(list, options),
-            vector_bytes_over_limit: None,
-        };
+        return encode_document(list, options);
     };
     let vector = encode_document(
         list,
@@ -77,27 +80,24 @@ pub fn encode_with_report(list: &DisplayList, options: &VectorOptions) -> Encode
             ..*options
         },
     );
-    if vector.len() <= max_svg_bytes {
-        return Encoded {
-            text: vector,
-            vector_bytes_over_limit: None,
-        };
+    if vector.text.len() <= max_svg_bytes {
+        return vector;
     }
     Encoded {
-        text: encode_document(
+        vector_bytes_over_limit: Some(vector.text.len()),
+        ..encode_document(
             list,
             &VectorOptions {
                 surface: SurfaceMode::Image { dpi },
                 ..*options
             },
-        ),
-        vector_bytes_over_limit: Some(vector.len()),
+        )
     }
 }
 
 /// The document with surfaces drawn as `options` says ([`SurfaceMode::Auto`] is decided
 /// by the caller and counts as vector here).
-fn encode_document(list: &DisplayList, options: &VectorOptions) -> String {
+fn encode_document(list: &DisplayList, options: &VectorOptions) -> Encoded {
     let mut svg = Svg::default();
     let (w, h) = (list.size.x, list.size.y);
     svg.out.push_str(
@@ -157,7 +157,11 @@ fn encode_document(list: &DisplayList, options: &VectorOptions) -> String {
         }
     }
     svg.out.push_str("</svg>\n");
-    svg.out
+    Encoded {
+        text: svg.out,
+        vector_bytes_over_limit: None,
+        blend_modes: svg.has_base_gradient,
+    }
 }
 
 /// The document being written and its id counter.
@@ -166,7 +170,8 @@ struct Svg {
     out: String,
     next_id: usize,
     /// Whether the three channel gradients (black to full red, green, blue, in user space)
-    /// that all triangle gradients inherit from are defined.
+    /// that all triangle gradients inherit from are defined: whether channel layers, and
+    /// so blend modes, are used.
     has_base_gradient: bool,
 }
 
