@@ -589,7 +589,7 @@ fn svg_toon_bands_are_exact_and_crisp() {
     // merged flat paths, and the triangle count stays near the projected one.
     let vector = vectorize(surface(&list), 2.0 / 255.0);
     assert!(vector.triangles.iter().all(|t| t.flat_color().is_some()));
-    assert!(!text.contains("mix-blend-mode"));
+    assert!(!text.contains("<linearGradient") && text.matches("mix-blend-mode").count() == 1);
     assert!(
         vector.triangles.len() < 3 * surface(&list).triangles.len(),
         "{} vector triangles for {} projected",

@@ -4,16 +4,16 @@
 //!   the PNG backend); text is its glyph outlines, with the string kept as `aria-label`,
 //!   so the figure needs no font.
 //! - Surfaces ([`SurfaceMode::Vector`]) become the triangles of [`vectorize`], back to
-//!   front, inside a group masked by the anti-aliased silhouette. A surface of flat
-//!   triangles is drawn as one path per batch of equal colour ([`paint_batches`]). Any
-//!   other surface is drawn as three channel layers in an isolated group over black: the
-//!   red layer holds every triangle's red channel (a flat fill or a linear gradient that
-//!   reproduces the triangle's affine colour exactly), the green and blue layers are
-//!   combined with `mix-blend-mode:lighten`; since each layer holds one channel, `max`
-//!   adds them.
+//!   front, inside a group clipped to the anti-aliased silhouette: an isolated group over
+//!   black (see `Svg::open_backdrop`). A surface of flat triangles is one layer, a path
+//!   per batch of equal colour ([`paint_batches`]). Any other surface is three channel
+//!   layers: the red layer holds every triangle's red channel (a flat fill or a linear
+//!   gradient that reproduces the triangle's affine colour exactly), the green and blue
+//!   layers are combined with `mix-blend-mode:lighten`; since each layer holds one
+//!   channel, `max` adds them.
 //! - Triangles tile the surface in every renderer. Those that honour
 //!   `shape-rendering="crispEdges"` (resvg, librsvg, Chromium) give each pixel to the
-//!   triangle holding its centre, so abutting triangles leave no seam, and the mask gives
+//!   triangle holding its centre, so abutting triangles leave no seam, and the clip gives
 //!   the silhouette its smooth edge, as the PNG backend does. Inkscape (and what converts
 //!   through it, such as LaTeX's `svg` package) anti-aliases every shape, which would let
 //!   the background show along every edge: under the exact fills lies an underpaint, the
@@ -61,9 +61,10 @@ pub struct Encoded {
     /// was over the limit and the surfaces became images instead; `None` otherwise.
     pub vector_bytes_over_limit: Option<usize>,
     /// Whether a surface is drawn as channel layers combined with `mix-blend-mode` (every
-    /// vector surface but one of flat faces or toon bands). Browsers, resvg, librsvg and
-    /// Inkscape draw them exactly; tools that convert SVG into their own shapes
-    /// (PowerPoint, Keynote, LibreOffice 7.4) drop the blend modes and show the blue layer.
+    /// vector surface but one of flat faces or toon bands, whose one layer comes out
+    /// right without blending). Browsers, resvg, librsvg and Inkscape draw them exactly;
+    /// tools that convert SVG into their own shapes (PowerPoint, Keynote, LibreOffice
+    /// 7.4) drop the blend modes and show the blue layer alone.
     pub blend_modes: bool,
 }
 
@@ -191,8 +192,7 @@ impl Svg {
         id
     }
 
-    /// Opens a group clipped to `outline` (for an embedded image: one element, so a
-    /// renderer that clips each element on its own draws it the same).
+    /// Opens a group clipped to `outline`.
     fn open_clip(&mut self, outline: &Path) {
         let id = self.id('c');
         let _ = write!(self.out, "<clipPath id=\"{id}\"><path d=\"");
@@ -200,23 +200,13 @@ impl Svg {
         let _ = writeln!(self.out, "\"/></clipPath>\n<g clip-path=\"url(#{id})\">");
     }
 
-    /// Opens a group masked by `outline` (for vector surfaces). Chromium and librsvg apply
-    /// a clip path to each element of a group in turn, so where several overlap (the
-    /// underpaint under the triangles) the anti-aliased rim would count them all and come
-    /// out too dark; a mask applies to the group once it is drawn, in every renderer.
-    fn open_mask(&mut self, outline: &Path) {
-        let id = self.id('m');
-        let _ = write!(self.out, "<mask id=\"{id}\"><path fill=\"#fff\" d=\"");
-        path_data(&mut self.out, outline);
-        let _ = writeln!(self.out, "\"/></mask>\n<g mask=\"url(#{id})\">");
-    }
-
     fn vector_surface(&mut self, surface: &VectorSurface) {
         if surface.triangles.is_empty() || surface.outline.is_empty() {
             return;
         }
-        self.open_mask(&surface.outline);
+        self.open_clip(&surface.outline);
         let points: Vec<[Vec2; 3]> = surface.triangles.iter().map(|t| t.points).collect();
+        self.open_backdrop(&points);
         let flat: Option<Vec<Color>> = surface
             .triangles
             .iter()
@@ -232,13 +222,43 @@ impl Svg {
                         hex
                     })
                     .collect();
-                self.out.push_str("<g shape-rendering=\"crispEdges\">\n");
+                self.out.push_str("<g style=\"mix-blend-mode:lighten\">\n");
                 self.triangle_layer(&points, &paints);
                 self.out.push_str("</g>\n");
             }
             None => self.channel_layers(surface, &points),
         }
-        self.out.push_str("</g>\n");
+        self.out.push_str("</g>\n</g>\n");
+    }
+
+    /// Opens the isolated group of a vector surface, over a black rectangle that covers
+    /// the skirt (so all of the clip). Its layers are combined with `mix-blend-mode:lighten`
+    /// (all but the red channel layer), which over black is plain painting; a flat surface
+    /// is one such layer, for Chromium's sake: Chromium applies a group's clip to each
+    /// element in turn unless the group is composited as a layer, which an isolated group
+    /// with a blended child is, and clipped one by one, the overlapping underpaint and
+    /// fills would darken the anti-aliased rim. (A mask would avoid that too, but Inkscape
+    /// turns masks into 96 dpi images when it writes a PDF.) Where blend modes are ignored,
+    /// a flat surface still comes out right: its layer is opaque over the black.
+    fn open_backdrop(&mut self, points: &[[Vec2; 3]]) {
+        let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
+        for t in points {
+            for &p in t {
+                lo = lo.min(p);
+                hi = hi.max(p);
+            }
+        }
+        let (lo, hi) = (lo.floor(), hi.ceil());
+        self.out
+            .push_str("<g shape-rendering=\"crispEdges\" style=\"isolation:isolate\">\n<rect x=\"");
+        num(&mut self.out, lo.x);
+        self.out.push_str("\" y=\"");
+        num(&mut self.out, lo.y);
+        self.out.push_str("\" width=\"");
+        num(&mut self.out, hi.x - lo.x);
+        self.out.push_str("\" height=\"");
+        num(&mut self.out, hi.y - lo.y);
+        self.out.push_str("\"/>\n");
     }
 
     /// Triangles with their paints (`paints[i]` for `points[i]`, an SVG paint), in batches
@@ -291,25 +311,6 @@ impl Svg {
             }
             self.has_base_gradient = true;
         }
-        let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
-        for t in points {
-            for &p in t {
-                lo = lo.min(p);
-                hi = hi.max(p);
-            }
-        }
-        // The black backdrop covers the skirt, so all of the mask.
-        let (lo, hi) = (lo.floor(), hi.ceil());
-        self.out
-            .push_str("<g shape-rendering=\"crispEdges\" style=\"isolation:isolate\">\n<rect x=\"");
-        num(&mut self.out, lo.x);
-        self.out.push_str("\" y=\"");
-        num(&mut self.out, lo.y);
-        self.out.push_str("\" width=\"");
-        num(&mut self.out, hi.x - lo.x);
-        self.out.push_str("\" height=\"");
-        num(&mut self.out, hi.y - lo.y);
-        self.out.push_str("\"/>\n");
         for channel in 0..3 {
             self.out.push_str(if channel == 0 {
                 "<g>\n"
@@ -340,7 +341,6 @@ impl Svg {
             self.triangle_layer(points, &paints);
             self.out.push_str("</g>\n");
         }
-        self.out.push_str("</g>\n");
     }
 
     /// A `<linearGradient>` inheriting the stops of `channel`'s base gradient.
