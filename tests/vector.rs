@@ -430,6 +430,21 @@ fn write_tool_cases(tool: &str, cases: &[ToolCase]) -> Vec<PathBuf> {
         .collect()
 }
 
+/// How far a render-back may be from the PNG beyond the fixed limits.
+#[derive(Clone, Copy)]
+struct Limits {
+    /// Mean absolute difference per channel inside the surface.
+    channel_mean: f64,
+    /// The largest difference anywhere (the silhouette and overlays included).
+    all_max: u8,
+}
+
+/// What resvg meets.
+const SVG_LIMITS: Limits = Limits {
+    channel_mean: 0.5,
+    all_max: 64,
+};
+
 /// Compares each case rendered back by `tool` with the PNG, as the resvg tests do: the
 /// interior (inside faces and bands, for flat surfaces) within 3/255 and a mean of
 /// 0.5/255 per channel, an embedded image within 1/255, no seams between faces, and the
@@ -438,8 +453,11 @@ fn write_tool_cases(tool: &str, cases: &[ToolCase]) -> Vec<PathBuf> {
 ///
 /// The seam check allows 3/255 outside the neighbours' range, not 2 as with resvg: in
 /// Inkscape, which anti-aliases each face, a few face-edge pixels next to the silhouette
-/// (where faces are slivers) take 3/255 of a third face's colour.
-fn check_tool_render_back(tool: &str, cases: &[ToolCase], backs: &[Pixmap]) {
+/// (where faces are slivers) take 3/255 of a third face's colour. `limits` loosens the
+/// mean per channel and the largest difference anywhere for a PDF in poppler, which
+/// adds its own error to gradients and anti-aliases the silhouette its own way (as in
+/// `pdf_render_back_matches_png`).
+fn check_tool_render_back(tool: &str, cases: &[ToolCase], backs: &[Pixmap], limits: Limits) {
     let mut failures = Vec::new();
     for (case, back) in cases.iter().zip(backs) {
         let reference = png::render(&case.list, 1.0).expect("png");
@@ -463,9 +481,9 @@ fn check_tool_render_back(tool: &str, cases: &[ToolCase], backs: &[Pixmap]) {
         };
         let within = inside.count > 30_000
             && inside.max <= max
-            && inside.channel_mean <= 0.5
+            && inside.channel_mean <= limits.channel_mean
             && seam_pixels == 0
-            && all.max <= 64
+            && all.max <= limits.all_max
             && all.mean <= 0.5;
         if !within {
             failures.push(case.name);
@@ -518,7 +536,71 @@ fn svg_render_back_in_inkscape() {
             })
         })
         .collect();
-    check_tool_render_back("inkscape", &cases, &backs);
+    check_tool_render_back("inkscape", &cases, &backs, SVG_LIMITS);
+}
+
+/// LaTeX's `svg` package turns an SVG into PDF with Inkscape (`--export-type=pdf`). That
+/// PDF, rendered back by poppler at 96 dpi (Inkscape's user unit is a 96 dpi pixel),
+/// agrees with the PNG as Inkscape's own PNG export does, and vector surfaces stay vector
+/// in it (Inkscape writes some constructs, masks for one, as 96 dpi images).
+#[test]
+fn svg_through_inkscape_to_pdf() {
+    if !external_tool("inkscape", "inkscape") || !poppler() {
+        return;
+    }
+    let cases = tool_cases();
+    let files = write_tool_cases("inkscape-pdf", &cases);
+    let dir = files[0].parent().expect("folder").to_path_buf();
+    let output = Command::new("inkscape")
+        .args(&files)
+        .arg("--export-type=pdf")
+        .env("INKSCAPE_PROFILE_DIR", dir.join("profile"))
+        .output()
+        .expect("run inkscape");
+    assert!(
+        output.status.success(),
+        "inkscape failed: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let backs: Vec<Pixmap> = cases
+        .iter()
+        .zip(&files)
+        .map(|(case, svg)| {
+            let pdf = svg.with_extension("pdf");
+            let images = Command::new("pdfimages")
+                .arg("-list")
+                .arg(&pdf)
+                .output()
+                .expect("run pdfimages");
+            // Two header lines, then one line per image.
+            let listed = String::from_utf8_lossy(&images.stdout).lines().count();
+            let expected = match case.options.surface {
+                SurfaceMode::Image { .. } => 1,
+                _ => 0,
+            };
+            assert_eq!(
+                listed.saturating_sub(2),
+                expected,
+                "images in {}",
+                pdf.display()
+            );
+            let stem = svg.with_extension("");
+            let status = Command::new("pdftocairo")
+                .args(["-r", "96", "-png", "-singlefile"])
+                .arg(&pdf)
+                .arg(&stem)
+                .status()
+                .expect("run pdftocairo");
+            assert!(status.success(), "pdftocairo failed on {}", pdf.display());
+            Pixmap::load_png(stem.with_extension("png")).expect("pdftocairo wrote a PNG")
+        })
+        .collect();
+    // Measured: Phong 0.59 per channel (0.31 in Inkscape's PNG), rim pixels up to 68.
+    let poppler = Limits {
+        channel_mean: 0.65,
+        all_max: 96,
+    };
+    check_tool_render_back("inkscape-pdf", &cases, &backs, poppler);
 }
 
 /// librsvg (`rsvg-convert`, what GNOME, ImageMagick and many converters draw SVG with)
@@ -552,7 +634,7 @@ fn svg_render_back_in_librsvg() {
             Pixmap::load_png(&png).expect("rsvg-convert wrote a PNG")
         })
         .collect();
-    check_tool_render_back("rsvg-convert", &cases, &backs);
+    check_tool_render_back("rsvg-convert", &cases, &backs, SVG_LIMITS);
 }
 
 /// Toon bands: colours on both sides of each band edge are exact, the edge itself is
