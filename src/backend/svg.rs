@@ -437,29 +437,22 @@ fn paint_batches(points: &[[Vec2; 3]], paints: &[String]) -> Vec<Vec<usize>> {
     let mut wide: Vec<usize> = Vec::new();
     for (i, t) in points.iter().enumerate() {
         let range = cells(t);
-        // The latest batch holding a triangle that overlaps this one.
-        let mut after: Option<usize> = None;
-        let mut consider = |j: usize| {
-            if after.is_none_or(|a| batch_of[j] > a) && overlap(t, &points[j]) {
-                after = Some(batch_of[j]);
+        // Whether a triangle in a batch after `b` overlaps this one.
+        let overlaps_after = |b: usize| {
+            let mut later = |j: &usize| batch_of[*j] > b && overlap(t, &points[*j]);
+            match &range {
+                Some((xs, ys)) => {
+                    xs.clone().any(|x| {
+                        ys.clone()
+                            .any(|y| grid.get(&(x, y)).is_some_and(|c| c.iter().any(&mut later)))
+                    }) || wide.iter().any(later)
+                }
+                None => (0..i).any(|j| later(&j)),
             }
         };
-        match &range {
-            Some((xs, ys)) => {
-                for x in xs.clone() {
-                    for y in ys.clone() {
-                        for &j in grid.get(&(x, y)).into_iter().flatten() {
-                            consider(j);
-                        }
-                    }
-                }
-                wide.iter().for_each(|&j| consider(j));
-            }
-            None => (0..i).for_each(consider),
-        }
         let paint = paints[i].as_str();
         let batch = match latest.get(paint) {
-            Some(&b) if after.is_none_or(|a| b >= a) => b,
+            Some(&b) if !overlaps_after(b) => b,
             _ => {
                 batches.push(Vec::new());
                 latest.insert(paint, batches.len() - 1);
