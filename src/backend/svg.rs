@@ -30,6 +30,7 @@
 
 use std::collections::HashMap;
 use std::fmt::Write;
+use std::ops::RangeInclusive;
 
 use glam::{DMat2, DVec2, Vec2};
 use tiny_skia::{IntSize, Pixmap};
@@ -214,14 +215,8 @@ impl Svg {
             .collect();
         match flat {
             Some(colors) => {
-                let paints: Vec<String> = colors
-                    .iter()
-                    .map(|&c| {
-                        let mut hex = String::new();
-                        color_hex(&mut hex, c);
-                        hex
-                    })
-                    .collect();
+                let paints: Vec<Paint> =
+                    colors.iter().map(|c| Paint::Rgb([c.r, c.g, c.b])).collect();
                 self.out.push_str("<g style=\"mix-blend-mode:lighten\">\n");
                 self.triangle_layer(&points, &paints);
                 self.out.push_str("</g>\n");
@@ -261,7 +256,7 @@ impl Svg {
         self.out.push_str("\"/>\n");
     }
 
-    /// Triangles with their paints (`paints[i]` for `points[i]`, an SVG paint), in batches
+    /// Triangles with their paints (`paints[i]` for `points[i]`), in batches
     /// of one paint ([`paint_batches`]): first the underpaint, each batch filled and
     /// stroked [`UNDERPAINT_WIDTH`] wide (round joins) in its own paint, then, as a `<use>`
     /// of the same group with `stroke-width="0"`, the exact fills.
@@ -276,7 +271,7 @@ impl Svg {
     /// the rest (a stroke alone has an anti-aliased inner edge of its own). Pixels the
     /// exact fills cover completely show them alone, so in renderers honouring
     /// `crispEdges`, whose fills cover every pixel of the surface, nothing changes.
-    fn triangle_layer(&mut self, points: &[[Vec2; 3]], paints: &[String]) {
+    fn triangle_layer(&mut self, points: &[[Vec2; 3]], paints: &[Paint]) {
         let id = self.id('u');
         self.out.push_str("<g stroke-width=\"");
         num(&mut self.out, UNDERPAINT_WIDTH);
@@ -286,11 +281,8 @@ impl Svg {
             for &i in &batch {
                 triangle_data(&mut self.out, points[i]);
             }
-            let _ = writeln!(
-                self.out,
-                "\" fill=\"{0}\" stroke=\"{0}\"/>",
-                paints[batch[0]]
-            );
+            let paint = &paints[batch[0]];
+            let _ = writeln!(self.out, "\" fill=\"{paint}\" stroke=\"{paint}\"/>");
         }
         let _ = writeln!(
             self.out,
@@ -317,25 +309,24 @@ impl Svg {
             } else {
                 "<g style=\"mix-blend-mode:lighten\">\n"
             });
-            let paints: Vec<String> = surface
+            let paints: Vec<Paint> = surface
                 .triangles
                 .iter()
                 .map(|t| {
                     let values = t.colors.map(|c| c[channel]);
-                    let mut paint = String::new();
                     match channel_gradient(t.points, values) {
                         None => {
                             let mean = (values[0] + values[1] + values[2]) / 3.0;
-                            let byte = (mean.clamp(0.0, 1.0) * 255.0).round() as u8;
-                            channel_hex(&mut paint, channel, byte);
+                            let mut rgb = [0; 3];
+                            rgb[channel] = (mean.clamp(0.0, 1.0) * 255.0).round() as u8;
+                            Paint::Rgb(rgb)
                         }
                         Some(gradient) => {
                             let id = self.id('g');
                             self.channel_gradient_element(&id, channel, &gradient);
-                            let _ = write!(paint, "url(#{id})");
+                            Paint::Gradient(id)
                         }
                     }
-                    paint
                 })
                 .collect();
             self.triangle_layer(points, &paints);
@@ -396,6 +387,24 @@ impl Svg {
     }
 }
 
+/// The paint of a triangle in a layer.
+#[derive(Clone, Debug, PartialEq)]
+enum Paint {
+    /// A flat colour.
+    Rgb([u8; 3]),
+    /// A gradient of its own, by id.
+    Gradient(String),
+}
+
+impl std::fmt::Display for Paint {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Paint::Rgb([r, g, b]) => write!(f, "#{r:02x}{g:02x}{b:02x}"),
+            Paint::Gradient(id) => write!(f, "url(#{id})"),
+        }
+    }
+}
+
 /// Groups triangles (given in painting order) into batches of one paint, each batch
 /// drawn as one path, batches in painting order. A triangle joins the latest batch of its
 /// paint when no triangle in a later batch overlaps it, so moving it forward changes
@@ -404,68 +413,47 @@ impl Svg {
 /// Fewer, larger paths mean fewer edges that an anti-aliasing renderer draws as two
 /// partial coverages: the two triangles of a flat quad, or all the triangles of a toon
 /// band, become one shape with no edge inside.
-fn paint_batches(points: &[[Vec2; 3]], paints: &[String]) -> Vec<Vec<usize>> {
-    /// Triangles whose bounds span more cells than this (or are not finite) are checked
-    /// against every later triangle instead of through the grid.
-    const MAX_CELLS: f32 = 64.0;
-    let extent = |t: &[Vec2; 3]| {
-        let lo = t[0].min(t[1]).min(t[2]);
-        let hi = t[0].max(t[1]).max(t[2]);
-        (lo, hi)
-    };
-    let (sum, count) = points
-        .iter()
-        .map(|t| {
-            let (lo, hi) = extent(t);
-            (hi - lo).max_element()
-        })
-        .filter(|e| e.is_finite())
-        .fold((0.0f64, 0usize), |(s, n), e| (s + e as f64, n + 1));
-    let cell = ((sum / count.max(1) as f64) as f32).clamp(1.0, 1024.0);
-    let cells = |t: &[Vec2; 3]| {
-        let (lo, hi) = extent(t);
-        let (lo, hi) = ((lo / cell).floor(), (hi / cell).floor());
-        let span = hi - lo;
-        (lo.is_finite() && hi.is_finite() && span.max_element() <= MAX_CELLS)
-            .then_some((lo.x as i64..=hi.x as i64, lo.y as i64..=hi.y as i64))
-    };
-
+fn paint_batches(points: &[[Vec2; 3]], paints: &[Paint]) -> Vec<Vec<usize>> {
+    let grid = Grid::new(points);
+    let mut cells: Vec<Vec<usize>> = vec![Vec::new(); grid.columns * grid.rows];
+    // Triangles the grid does not hold (huge or not finite): checked against every other.
+    let mut wide: Vec<usize> = Vec::new();
     let mut batches: Vec<Vec<usize>> = Vec::new();
     let mut batch_of = vec![0usize; points.len()];
-    let mut latest: HashMap<&str, usize> = HashMap::new();
-    let mut grid: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
-    let mut wide: Vec<usize> = Vec::new();
+    let mut latest: HashMap<[u8; 3], usize> = HashMap::new();
     for (i, t) in points.iter().enumerate() {
-        let range = cells(t);
+        let range = grid.cells(t);
         // Whether a triangle in a batch after `b` overlaps this one.
         let overlaps_after = |b: usize| {
-            let mut later = |j: &usize| batch_of[*j] > b && overlap(t, &points[*j]);
+            let later = |j: &usize| batch_of[*j] > b && overlap(t, &points[*j]);
             match &range {
                 Some((xs, ys)) => {
-                    xs.clone().any(|x| {
-                        ys.clone()
-                            .any(|y| grid.get(&(x, y)).is_some_and(|c| c.iter().any(&mut later)))
+                    ys.clone().any(|y| {
+                        xs.clone()
+                            .any(|x| cells[y * grid.columns + x].iter().any(later))
                     }) || wide.iter().any(later)
                 }
                 None => (0..i).any(|j| later(&j)),
             }
         };
-        let paint = paints[i].as_str();
-        let batch = match latest.get(paint) {
-            Some(&b) if !overlaps_after(b) => b,
-            _ => {
-                batches.push(Vec::new());
-                latest.insert(paint, batches.len() - 1);
-                batches.len() - 1
-            }
+        let joined = match &paints[i] {
+            Paint::Rgb(rgb) => latest.get(rgb).copied().filter(|&b| !overlaps_after(b)),
+            Paint::Gradient(_) => None,
         };
+        let batch = joined.unwrap_or_else(|| {
+            batches.push(Vec::new());
+            batches.len() - 1
+        });
+        if let Paint::Rgb(rgb) = paints[i] {
+            latest.insert(rgb, batch);
+        }
         batches[batch].push(i);
         batch_of[i] = batch;
         match range {
             Some((xs, ys)) => {
-                for x in xs {
-                    for y in ys.clone() {
-                        grid.entry((x, y)).or_default().push(i);
+                for y in ys {
+                    for x in xs.clone() {
+                        cells[y * grid.columns + x].push(i);
                     }
                 }
             }
@@ -473,6 +461,71 @@ fn paint_batches(points: &[[Vec2; 3]], paints: &[String]) -> Vec<Vec<usize>> {
         }
     }
     batches
+}
+
+/// A uniform grid over the triangles' bounds, for finding the ones a triangle may overlap.
+struct Grid {
+    origin: Vec2,
+    cell: f32,
+    columns: usize,
+    rows: usize,
+}
+
+impl Grid {
+    /// Triangles spanning more cells than this on a side are not placed in the grid.
+    const MAX_SPAN: f32 = 64.0;
+
+    /// Cells about as large as the mean triangle, at most a few per triangle.
+    fn new(points: &[[Vec2; 3]]) -> Self {
+        let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
+        let (mut extent, mut count) = (0.0f64, 0usize);
+        for t in points {
+            let (a, b) = bounds(t);
+            let e = (b - a).max_element();
+            if a.is_finite() && b.is_finite() && e < 1e6 {
+                lo = lo.min(a);
+                hi = hi.max(b);
+                extent += e as f64;
+                count += 1;
+            }
+        }
+        if count == 0 {
+            return Self {
+                origin: Vec2::ZERO,
+                cell: 1.0,
+                columns: 1,
+                rows: 1,
+            };
+        }
+        let size = hi - lo;
+        let mut cell = ((extent / count as f64) as f32).max(1.0);
+        while (size.x / cell + 1.0) * (size.y / cell + 1.0) > (4 * count + 16) as f32 {
+            cell *= 2.0;
+        }
+        Self {
+            origin: lo,
+            cell,
+            columns: (size.x / cell) as usize + 1,
+            rows: (size.y / cell) as usize + 1,
+        }
+    }
+
+    /// The columns and rows of the cells `t`'s bounds touch; `None` for a triangle that is
+    /// not finite, lies outside the grid or spans more than [`Self::MAX_SPAN`] cells.
+    fn cells(&self, t: &[Vec2; 3]) -> Option<(RangeInclusive<usize>, RangeInclusive<usize>)> {
+        let (a, b) = bounds(t);
+        let (a, b) = ((a - self.origin) / self.cell, (b - self.origin) / self.cell);
+        let inside = a.cmpge(Vec2::ZERO).all()
+            && b.x < self.columns as f32
+            && b.y < self.rows as f32
+            && (b - a).max_element() <= Self::MAX_SPAN;
+        inside.then_some((a.x as usize..=b.x as usize, a.y as usize..=b.y as usize))
+    }
+}
+
+/// The smallest and largest corner coordinates of `t`.
+fn bounds(t: &[Vec2; 3]) -> (Vec2, Vec2) {
+    (t[0].min(t[1]).min(t[2]), t[0].max(t[1]).max(t[2]))
 }
 
 /// Whether the interiors of two triangles overlap by more than a thousandth of a unit
@@ -547,18 +600,6 @@ fn channel_gradient(points: [Vec2; 3], values: [f32; 3]) -> Option<ChannelGradie
         end: p[0] + g * ((1.0 - v[0]) / g2),
         decimals,
     })
-}
-
-/// `#rrggbb`.
-fn color_hex(out: &mut String, color: Color) {
-    let _ = write!(out, "#{:02x}{:02x}{:02x}", color.r, color.g, color.b);
-}
-
-/// `#rr0000`, `#00gg00` or `#0000bb`.
-fn channel_hex(out: &mut String, channel: usize, value: u8) {
-    let mut bytes = [0u8; 3];
-    bytes[channel] = value;
-    let _ = write!(out, "#{:02x}{:02x}{:02x}", bytes[0], bytes[1], bytes[2]);
 }
 
 /// ` name="#rrggbb"`, with ` name-opacity` when not opaque.
@@ -786,14 +827,14 @@ mod tests {
 
     #[test]
     fn batches_keep_the_order_of_overlapping_triangles() {
-        let paint = |s: &str| s.to_string();
+        let (red, blue) = (Paint::Rgb([255, 0, 0]), Paint::Rgb([0, 0, 255]));
         // The second red triangle clears the blue one, so it joins the first red batch.
         let points = [
             triangle(0.0, 0.0, 4.0),
             triangle(2.0, 2.0, 4.0),
             triangle(10.0, 0.0, 4.0),
         ];
-        let paints = [paint("#f00"), paint("#00f"), paint("#f00")];
+        let paints = [red.clone(), blue, red];
         assert_eq!(paint_batches(&points, &paints), vec![vec![0, 2], vec![1]]);
         // Here it lies on the blue one and must be painted after it.
         let points = [points[0], points[1], triangle(3.0, 3.0, 4.0)];
@@ -801,6 +842,10 @@ mod tests {
             paint_batches(&points, &paints),
             vec![vec![0], vec![1], vec![2]]
         );
+        // A gradient is a paint of its own.
+        let gradients = [0, 1].map(|_| Paint::Gradient("g".to_string()));
+        let apart = [triangle(0.0, 0.0, 1.0), triangle(5.0, 0.0, 1.0)];
+        assert_eq!(paint_batches(&apart, &gradients), vec![vec![0], vec![1]]);
 
         // Many small triangles in three paints: every overlapping pair of different
         // paints is drawn in its original order.
@@ -812,8 +857,8 @@ mod tests {
         let points: Vec<[Vec2; 3]> = (0..600)
             .map(|_| triangle(next() * 60.0, next() * 60.0, 1.0 + next() * 6.0))
             .collect();
-        let paints: Vec<String> = (0..600)
-            .map(|i| ["#f00", "#0f0", "#00f"][i % 3].to_string())
+        let paints: Vec<Paint> = (0..600)
+            .map(|i| Paint::Rgb([[255, 0, 0], [0, 255, 0], [0, 0, 255]][i % 3]))
             .collect();
         let batches = paint_batches(&points, &paints);
         assert!(batches.len() < 600, "some triangles share a batch");
