@@ -475,14 +475,17 @@ impl Grid {
     /// Triangles spanning more cells than this on a side are not placed in the grid.
     const MAX_SPAN: f32 = 64.0;
 
-    /// Cells about as large as the mean triangle, at most a few per triangle.
+    /// Cells about as large as the mean triangle, at most a few per triangle, over the
+    /// triangles within ±`FAR` units (the others are not placed in the grid).
     fn new(points: &[[Vec2; 3]]) -> Self {
+        const FAR: f32 = 1e7;
         let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
         let (mut extent, mut count) = (0.0f64, 0usize);
         for t in points {
             let (a, b) = bounds(t);
             let e = (b - a).max_element();
-            if a.is_finite() && b.is_finite() && e < 1e6 {
+            let near = a.cmpgt(Vec2::splat(-FAR)).all() && b.cmplt(Vec2::splat(FAR)).all();
+            if near && e < FAR {
                 lo = lo.min(a);
                 hi = hi.max(b);
                 extent += e as f64;
