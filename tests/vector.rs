@@ -4,8 +4,8 @@
 //!
 //! PDF render-back needs poppler-utils (`apt-get install -y poppler-utils`); without it
 //! those tests fail with a message, unless `SHADELAB_SKIP_POPPLER=1` is set. The Inkscape
-//! and librsvg tests need `inkscape` and `librsvg2-bin`; without them they say so and
-//! pass, except under CI (env `CI` set), where they fail.
+//! and librsvg tests need `inkscape` and `librsvg2-bin` (and poppler for Inkscape's PDF);
+//! without them they say so and pass, except under CI (env `CI` set), where they fail.
 //! `SHADELAB_UPDATE_GOLDEN=1` rewrites the golden files under `tests/golden/`.
 
 use std::path::PathBuf;

@@ -11,7 +11,7 @@
 //!   gradient that reproduces the triangle's affine colour exactly), the green and blue
 //!   layers are combined with `mix-blend-mode:lighten`; since each layer holds one
 //!   channel, `max` adds them.
-//! - Triangles tile the surface in every renderer. Those that honour
+//! - Surfaces show no seams in any renderer. Those that honour
 //!   `shape-rendering="crispEdges"` (resvg, librsvg, Chromium) give each pixel to the
 //!   triangle holding its centre, so abutting triangles leave no seam, and the clip gives
 //!   the silhouette its smooth edge, as the PNG backend does. Inkscape (and what converts
@@ -23,8 +23,9 @@
 //! - [`SurfaceMode::Auto`] (the default) writes the all-vector document and keeps it when
 //!   it is within its byte limit; otherwise it writes the document again with images.
 //!
-//! References (gradients to their base, images to their data) are `xlink:href`, which SVG
-//! 1.1 consumers need (Inkscape 1.2 ignores SVG 2's bare `href`) and SVG 2 ones still read.
+//! References (gradients to their base, the exact fills to their underpaint, images to
+//! their data) are `xlink:href`, which SVG 1.1 consumers need (Inkscape 1.2 ignores SVG 2's
+//! bare `href`) and SVG 2 ones still read.
 //!
 //! Output is deterministic: numbers are written with at most two decimals, ids count up.
 
