@@ -1,11 +1,12 @@
 //! The SVG and PDF backends against the PNG backend: golden text, render-back with resvg
-//! (in process), Inkscape and librsvg (`rsvg-convert`) and poppler (`pdftocairo`), seams,
-//! T-junctions, determinism and file sizes.
+//! (in process), Inkscape, librsvg (`rsvg-convert`), Chromium and poppler (`pdftocairo`),
+//! seams, T-junctions, determinism and file sizes.
 //!
 //! PDF render-back needs poppler-utils (`apt-get install -y poppler-utils`); without it
-//! those tests fail with a message, unless `SHADELAB_SKIP_POPPLER=1` is set. The Inkscape
-//! and librsvg tests need `inkscape` and `librsvg2-bin` (and poppler for Inkscape's PDF);
-//! without them they say so and pass, except under CI (env `CI` set), where they fail.
+//! those tests fail with a message, unless `SHADELAB_SKIP_POPPLER=1` is set. The Inkscape,
+//! librsvg and Chromium tests need `inkscape`, `librsvg2-bin` (and poppler for Inkscape's
+//! PDF) and `chromium`; without them they say so and pass, except under CI (env `CI` set),
+//! where they fail.
 //! `SHADELAB_UPDATE_GOLDEN=1` rewrites the golden files under `tests/golden/`.
 
 use std::path::PathBuf;
@@ -601,6 +602,73 @@ fn svg_through_inkscape_to_pdf() {
         all_max: 96,
     };
     check_tool_render_back("inkscape-pdf", &cases, &backs, poppler);
+}
+
+/// Chromium (what reveal.js slides and web pages show figures in) draws every kind of
+/// surface as resvg does, each SVG in an `<img>` as on a web page. One page holds all the
+/// figures, one under the other, so Chromium starts once.
+#[test]
+fn svg_render_back_in_chromium() {
+    if !external_tool("chromium", "chromium") {
+        return;
+    }
+    let cases = tool_cases();
+    let files = write_tool_cases("chromium", &cases);
+    let dir = files[0].parent().expect("folder").to_path_buf();
+    let size = cases[0].list.size;
+    assert!(cases.iter().all(|c| c.list.size == size), "one size");
+    let mut page = String::from("<!doctype html><body style=\"margin:0\">");
+    for svg in &files {
+        let name = svg.file_name().expect("name").to_string_lossy();
+        page.push_str(&format!("<img src=\"{name}\" style=\"display:block\">"));
+    }
+    let html = dir.join("page.html");
+    std::fs::write(&html, page).expect("write page");
+    let screenshot = dir.join("page.png");
+    let output = Command::new("chromium")
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--hide-scrollbars",
+            "--allow-file-access-from-files",
+            "--force-device-scale-factor=1",
+        ])
+        .arg(format!("--user-data-dir={}", dir.join("profile").display()))
+        .arg(format!(
+            "--window-size={},{}",
+            size.x,
+            size.y * files.len() as f32
+        ))
+        .arg(format!("--screenshot={}", screenshot.display()))
+        .arg(format!("file://{}", html.display()))
+        .output()
+        .expect("run chromium");
+    let shot = Pixmap::load_png(&screenshot).unwrap_or_else(|e| {
+        panic!(
+            "chromium wrote no screenshot ({e}): {}",
+            String::from_utf8_lossy(&output.stderr)
+        )
+    });
+    let backs: Vec<Pixmap> = (0..cases.len())
+        .map(|i| {
+            let rect = resvg::tiny_skia::IntRect::from_xywh(
+                0,
+                (i as f32 * size.y) as i32,
+                size.x as u32,
+                size.y as u32,
+            )
+            .expect("rect");
+            shot.clone_rect(rect)
+                .expect("the figure is on the screenshot")
+        })
+        .collect();
+    check_tool_render_back("chromium", &cases, &backs, SVG_LIMITS);
 }
 
 /// librsvg (`rsvg-convert`, what GNOME, ImageMagick and many converters draw SVG with)
