@@ -192,11 +192,22 @@ fn render(args: RenderArgs) -> ExitCode {
         return ExitCode::FAILURE;
     }
     let mut failures = 0;
+    let mut blended_svgs = 0;
     let mut rendered = Vec::with_capacity(files.len());
     for file in files.iter() {
-        let (ok, objs) = render_and_report(file, &args);
+        let (ok, objs) = render_and_report(file, &args, &mut blended_svgs);
         failures += usize::from(!ok);
         rendered.push((file.clone(), objs));
+    }
+    if blended_svgs > 0 {
+        let which = match blended_svgs {
+            1 => "1 SVG draws".to_string(),
+            n => format!("{n} SVGs draw"),
+        };
+        println!(
+            "note: {which} shaded surfaces with blend modes, which PowerPoint, Keynote and \
+             LibreOffice drop: use the PDF there, or an SVG with --surface image"
+        );
     }
     if args.watch {
         return watch::run(&inputs, rendered, &args);
@@ -210,10 +221,15 @@ fn render(args: RenderArgs) -> ExitCode {
 }
 
 /// Renders one diagram, printing what it wrote, its warnings and errors. Returns whether
-/// it succeeded, and the OBJ files it read (also when it failed).
-fn render_and_report(file: &Path, args: &RenderArgs) -> (bool, Vec<PathBuf>) {
+/// it succeeded, and the OBJ files it read (also when it failed); counts SVGs that rely on
+/// blend modes in `blended_svgs`.
+fn render_and_report(
+    file: &Path,
+    args: &RenderArgs,
+    blended_svgs: &mut usize,
+) -> (bool, Vec<PathBuf>) {
     let files = RecordingDisk::default();
-    let ok = match render_file(file, args, &files) {
+    let ok = match render_file(file, args, &files, blended_svgs) {
         Ok(written) => {
             for (path, note) in written {
                 match note {
@@ -314,11 +330,13 @@ fn collect_diagrams(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, Diagnostic> {
 }
 
 /// Renders one diagram in every requested format; returns each file written, with a note
-/// for the user when its surfaces were drawn differently than asked.
+/// for the user when its surfaces were drawn differently than asked, and counts an SVG
+/// that relies on blend modes in `blended_svgs`.
 fn render_file(
     file: &Path,
     args: &RenderArgs,
     files: &dyn diagram::FileSource,
+    blended_svgs: &mut usize,
 ) -> Result<Vec<(PathBuf, Option<String>)>, Diagnostic> {
     let checked = diagram::load_checked(file, files)?;
     for w in &checked.warnings {
@@ -371,6 +389,7 @@ fn render_file(
                         bytes as f64 / 1e6
                     ));
                 }
+                *blended_svgs += svg.blend_modes as usize;
                 ("svg", svg.text.into_bytes())
             }
             Format::Pdf => (
@@ -498,7 +517,7 @@ mod watch {
                     }
                 };
                 if affected {
-                    let (_, objs) = render_and_report(&file, args);
+                    let (_, objs) = render_and_report(&file, args, &mut 0);
                     next.push((file, objs.iter().map(|o| absolute(o)).collect()));
                 } else if let Some(known) = known {
                     next.push(known.clone());

@@ -1,8 +1,12 @@
 //! The SVG and PDF backends against the PNG backend: golden text, render-back with resvg
-//! and poppler (`pdftocairo`), seams, T-junctions, determinism and file sizes.
+//! (in process), Inkscape, librsvg (`rsvg-convert`), Chromium and poppler (`pdftocairo`),
+//! seams, T-junctions, determinism and file sizes.
 //!
 //! PDF render-back needs poppler-utils (`apt-get install -y poppler-utils`); without it
-//! those tests fail with a message, unless `SHADELAB_SKIP_POPPLER=1` is set.
+//! those tests fail with a message, unless `SHADELAB_SKIP_POPPLER=1` is set. The Inkscape,
+//! librsvg and Chromium tests need `inkscape`, `librsvg2-bin` (and poppler for Inkscape's
+//! PDF) and `chromium`; without them they say so and pass, except under CI (env `CI` set),
+//! where they fail.
 //! `SHADELAB_UPDATE_GOLDEN=1` rewrites the golden files under `tests/golden/`.
 
 use std::path::PathBuf;
@@ -281,7 +285,9 @@ fn small_figure(shading: ShadingMode) -> Figure {
 #[test]
 fn golden_svg_of_a_small_flat_sphere() {
     let list = small_figure(ShadingMode::Flat).display_list();
-    golden("small_flat_sphere.svg", &svg::encode(&list, &all_vector()));
+    let encoded = svg::encode_with_report(&list, &all_vector());
+    assert!(!encoded.blend_modes, "flat faces need no blend modes");
+    golden("small_flat_sphere.svg", &encoded.text);
 }
 
 #[test]
@@ -291,6 +297,35 @@ fn golden_svg_of_a_small_gouraud_sphere() {
         "small_gouraud_sphere.svg",
         &svg::encode(&list, &all_vector()),
     );
+}
+
+/// Every reference (a gradient to its base, the underpaint `<use>`, an embedded image) is
+/// `xlink:href` with the namespace declared on the root: Inkscape 1.2 and other SVG 1.1
+/// consumers ignore SVG 2's bare `href`.
+#[test]
+fn svg_references_are_xlink() {
+    let image = VectorOptions {
+        surface: SurfaceMode::Image { dpi: 72.0 },
+        ..all_vector()
+    };
+    for (shading, options) in [
+        (ShadingMode::Flat, all_vector()),
+        (ShadingMode::Gouraud, all_vector()),
+        (ShadingMode::Phong, image),
+    ] {
+        let text = svg::encode(&small_figure(shading).display_list(), &options);
+        let root = text.lines().next().expect("root element");
+        assert!(
+            root.contains(r#"xmlns:xlink="http://www.w3.org/1999/xlink""#),
+            "{root}"
+        );
+        assert!(text.contains("xlink:href=\""), "{shading:?}: no reference");
+        assert_eq!(
+            text.matches(" href=").count(),
+            0,
+            "{shading:?}: a bare href"
+        );
+    }
 }
 
 /// SVG rendered back with resvg: interior within 3/255 (max) and 0.5/255 (mean) of the
@@ -329,6 +364,347 @@ fn svg_render_back_matches_png() {
     }
 }
 
+/// Whether `program` (from Debian's `package`) runs. When it does not, the test says so
+/// and passes, except under CI (env `CI` set), where `.ci/run` installs it and a missing
+/// tool fails the test.
+fn external_tool(program: &str, package: &str) -> bool {
+    let runs = Command::new(program)
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if runs {
+        return true;
+    }
+    if std::env::var_os("CI").is_some() {
+        panic!("`{program}` is needed under CI: apt-get install {package} (.ci/run does)");
+    }
+    eprintln!("SKIPPED: `{program}` is missing (apt-get install {package}); CI runs this test");
+    false
+}
+
+/// One figure for the external renderers, in one of the ways a surface is drawn.
+struct ToolCase {
+    name: &'static str,
+    list: DisplayList,
+    options: VectorOptions,
+    /// The surface is flat colours (faces, toon bands): compare inside them, and check
+    /// the edges between them for seams.
+    flat: bool,
+}
+
+/// Flat faces, Gouraud gradients, refined Phong, toon bands and an embedded image: the
+/// figures of `svg_render_back_matches_png` and `image_mode_embeds_the_raster`.
+fn tool_cases() -> Vec<ToolCase> {
+    let case = |name, shading, illumination, options, flat| ToolCase {
+        name,
+        list: with_overlays(sphere_figure(24, shading, illumination)).display_list(),
+        options,
+        flat,
+    };
+    let image = VectorOptions {
+        surface: SurfaceMode::Image { dpi: 72.0 },
+        ..all_vector()
+    };
+    let toon = Illumination::ToonBands { levels: 4 };
+    let plain = Illumination::default();
+    vec![
+        case("flat", ShadingMode::Flat, plain, all_vector(), true),
+        case("gouraud", ShadingMode::Gouraud, plain, all_vector(), false),
+        case("phong", ShadingMode::Phong, plain, all_vector(), false),
+        case("toon", ShadingMode::Phong, toon, all_vector(), true),
+        case("image", ShadingMode::Phong, plain, image, false),
+    ]
+}
+
+/// Writes the cases' SVGs into a fresh folder for `tool`; returns their paths.
+fn write_tool_cases(tool: &str, cases: &[ToolCase]) -> Vec<PathBuf> {
+    let dir = std::env::temp_dir().join(format!("shadelab-{tool}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    cases
+        .iter()
+        .map(|case| {
+            let path = dir.join(format!("{}.svg", case.name));
+            std::fs::write(&path, svg::encode(&case.list, &case.options)).expect("write svg");
+            path
+        })
+        .collect()
+}
+
+/// How far a render-back may be from the PNG beyond the fixed limits.
+#[derive(Clone, Copy)]
+struct Limits {
+    /// Mean absolute difference per channel inside the surface.
+    channel_mean: f64,
+    /// The largest difference anywhere (the silhouette and overlays included).
+    all_max: u8,
+}
+
+/// What resvg meets.
+const SVG_LIMITS: Limits = Limits {
+    channel_mean: 0.5,
+    all_max: 64,
+};
+
+/// Compares each case rendered back by `tool` with the PNG, as the resvg tests do: the
+/// interior (inside faces and bands, for flat surfaces) within 3/255 and a mean of
+/// 0.5/255 per channel, an embedded image within 1/255, no seams between faces, and the
+/// whole figure (silhouette, arrows, text) within anti-aliasing. Reports every case
+/// before it fails.
+///
+/// The seam check allows 3/255 outside the neighbours' range, not 2 as with resvg: in
+/// Inkscape, which anti-aliases each face, a few face-edge pixels next to the silhouette
+/// (where faces are slivers) take 3/255 of a third face's colour. `limits` loosens the
+/// mean per channel and the largest difference anywhere for a PDF in poppler, which
+/// adds its own error to gradients and anti-aliases the silhouette its own way (as in
+/// `pdf_render_back_matches_png`).
+fn check_tool_render_back(tool: &str, cases: &[ToolCase], backs: &[Pixmap], limits: Limits) {
+    let mut failures = Vec::new();
+    for (case, back) in cases.iter().zip(backs) {
+        let reference = png::render(&case.list, 1.0).expect("png");
+        let mut mask = interior(&case.list);
+        let mut seam_pixels = 0;
+        if case.flat {
+            let (faces, edges) = split_faces(&reference, &mask);
+            seam_pixels = seams(&reference, back, &edges, 3);
+            mask = faces;
+        }
+        let inside = compare(&reference, back, Some(&mask));
+        let all = compare(&reference, back, None);
+        eprintln!(
+            "{tool} {}: interior {inside:?}, {seam_pixels} seam pixels, all {all:?}",
+            case.name
+        );
+        let max = if matches!(case.options.surface, SurfaceMode::Image { .. }) {
+            1
+        } else {
+            3
+        };
+        let within = inside.count > 30_000
+            && inside.max <= max
+            && inside.channel_mean <= limits.channel_mean
+            && seam_pixels == 0
+            && all.max <= limits.all_max
+            && all.mean <= 0.5;
+        if !within {
+            failures.push(case.name);
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "{tool} differs from the PNG in {failures:?}"
+    );
+}
+
+/// Inkscape 1.2 renders every kind of surface as resvg does. It is the editor lecturers
+/// touch figures up in, and what LaTeX's `svg` package converts SVG to PDF with; it reads
+/// only `xlink:href` references and anti-aliases every shape (`crispEdges` is ignored),
+/// so without the underpaint the triangles' edges show as a mesh of seams. All figures
+/// go through one Inkscape process (each start costs seconds), with fresh preferences.
+#[test]
+fn svg_render_back_in_inkscape() {
+    if !external_tool("inkscape", "inkscape") {
+        return;
+    }
+    let cases = tool_cases();
+    let files = write_tool_cases("inkscape", &cases);
+    let dir = files[0].parent().expect("folder").to_path_buf();
+    let size = cases[0].list.size;
+    assert!(cases.iter().all(|c| c.list.size == size), "one export size");
+    let output = Command::new("inkscape")
+        .args(&files)
+        .arg("--export-type=png")
+        .arg(format!("--export-width={}", size.x))
+        .arg(format!("--export-height={}", size.y))
+        .env("INKSCAPE_PROFILE_DIR", dir.join("profile"))
+        .output()
+        .expect("run inkscape");
+    assert!(
+        output.status.success(),
+        "inkscape failed: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let backs: Vec<Pixmap> = files
+        .iter()
+        .map(|svg| {
+            let png = svg.with_extension("png");
+            Pixmap::load_png(&png).unwrap_or_else(|e| {
+                panic!(
+                    "inkscape wrote no {} ({e}): {}",
+                    png.display(),
+                    String::from_utf8_lossy(&output.stderr)
+                )
+            })
+        })
+        .collect();
+    check_tool_render_back("inkscape", &cases, &backs, SVG_LIMITS);
+}
+
+/// LaTeX's `svg` package turns an SVG into PDF with Inkscape (`--export-type=pdf`). That
+/// PDF, rendered back by poppler at 96 dpi (Inkscape's user unit is a 96 dpi pixel),
+/// agrees with the PNG as Inkscape's own PNG export does, and vector surfaces stay vector
+/// in it (Inkscape writes some constructs, masks for one, as 96 dpi images).
+#[test]
+fn svg_through_inkscape_to_pdf() {
+    if !external_tool("inkscape", "inkscape") || !poppler() {
+        return;
+    }
+    let cases = tool_cases();
+    let files = write_tool_cases("inkscape-pdf", &cases);
+    let dir = files[0].parent().expect("folder").to_path_buf();
+    let output = Command::new("inkscape")
+        .args(&files)
+        .arg("--export-type=pdf")
+        .env("INKSCAPE_PROFILE_DIR", dir.join("profile"))
+        .output()
+        .expect("run inkscape");
+    assert!(
+        output.status.success(),
+        "inkscape failed: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let backs: Vec<Pixmap> = cases
+        .iter()
+        .zip(&files)
+        .map(|(case, svg)| {
+            let pdf = svg.with_extension("pdf");
+            let images = Command::new("pdfimages")
+                .arg("-list")
+                .arg(&pdf)
+                .output()
+                .expect("run pdfimages");
+            // Two header lines, then one line per image.
+            let listed = String::from_utf8_lossy(&images.stdout).lines().count();
+            let expected = match case.options.surface {
+                SurfaceMode::Image { .. } => 1,
+                _ => 0,
+            };
+            assert_eq!(
+                listed.saturating_sub(2),
+                expected,
+                "images in {}",
+                pdf.display()
+            );
+            let stem = svg.with_extension("");
+            let status = Command::new("pdftocairo")
+                .args(["-r", "96", "-png", "-singlefile"])
+                .arg(&pdf)
+                .arg(&stem)
+                .status()
+                .expect("run pdftocairo");
+            assert!(status.success(), "pdftocairo failed on {}", pdf.display());
+            Pixmap::load_png(stem.with_extension("png")).expect("pdftocairo wrote a PNG")
+        })
+        .collect();
+    // Measured: Phong 0.59 per channel (0.31 in Inkscape's PNG), rim pixels up to 68.
+    let poppler = Limits {
+        channel_mean: 0.65,
+        all_max: 96,
+    };
+    check_tool_render_back("inkscape-pdf", &cases, &backs, poppler);
+}
+
+/// Chromium (what reveal.js slides and web pages show figures in) draws every kind of
+/// surface as resvg does, each SVG in an `<img>` as on a web page. One page holds all the
+/// figures, one under the other, so Chromium starts once.
+#[test]
+fn svg_render_back_in_chromium() {
+    if !external_tool("chromium", "chromium") {
+        return;
+    }
+    let cases = tool_cases();
+    let files = write_tool_cases("chromium", &cases);
+    let dir = files[0].parent().expect("folder").to_path_buf();
+    let size = cases[0].list.size;
+    assert!(cases.iter().all(|c| c.list.size == size), "one size");
+    let mut page = String::from("<!doctype html><body style=\"margin:0\">");
+    for svg in &files {
+        let name = svg.file_name().expect("name").to_string_lossy();
+        page.push_str(&format!("<img src=\"{name}\" style=\"display:block\">"));
+    }
+    let html = dir.join("page.html");
+    std::fs::write(&html, page).expect("write page");
+    let screenshot = dir.join("page.png");
+    let output = Command::new("chromium")
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--hide-scrollbars",
+            "--allow-file-access-from-files",
+            "--force-device-scale-factor=1",
+        ])
+        .arg(format!("--user-data-dir={}", dir.join("profile").display()))
+        .arg(format!(
+            "--window-size={},{}",
+            size.x,
+            size.y * files.len() as f32
+        ))
+        .arg(format!("--screenshot={}", screenshot.display()))
+        .arg(format!("file://{}", html.display()))
+        .output()
+        .expect("run chromium");
+    let shot = Pixmap::load_png(&screenshot).unwrap_or_else(|e| {
+        panic!(
+            "chromium wrote no screenshot ({e}): {}",
+            String::from_utf8_lossy(&output.stderr)
+        )
+    });
+    let backs: Vec<Pixmap> = (0..cases.len())
+        .map(|i| {
+            let rect = resvg::tiny_skia::IntRect::from_xywh(
+                0,
+                (i as f32 * size.y) as i32,
+                size.x as u32,
+                size.y as u32,
+            )
+            .expect("rect");
+            shot.clone_rect(rect)
+                .expect("the figure is on the screenshot")
+        })
+        .collect();
+    check_tool_render_back("chromium", &cases, &backs, SVG_LIMITS);
+}
+
+/// librsvg (`rsvg-convert`, what GNOME, ImageMagick and many converters draw SVG with)
+/// renders every kind of surface as resvg does.
+#[test]
+fn svg_render_back_in_librsvg() {
+    if !external_tool("rsvg-convert", "librsvg2-bin") {
+        return;
+    }
+    let cases = tool_cases();
+    let files = write_tool_cases("rsvg", &cases);
+    let backs: Vec<Pixmap> = cases
+        .iter()
+        .zip(&files)
+        .map(|(case, svg)| {
+            let png = svg.with_extension("png");
+            let output = Command::new("rsvg-convert")
+                .arg(format!("--width={}", case.list.size.x))
+                .arg(format!("--height={}", case.list.size.y))
+                .arg("--output")
+                .arg(&png)
+                .arg(svg)
+                .output()
+                .expect("run rsvg-convert");
+            assert!(
+                output.status.success(),
+                "rsvg-convert failed on {}: {}",
+                svg.display(),
+                String::from_utf8_lossy(&output.stderr)
+            );
+            Pixmap::load_png(&png).expect("rsvg-convert wrote a PNG")
+        })
+        .collect();
+    check_tool_render_back("rsvg-convert", &cases, &backs, SVG_LIMITS);
+}
+
 /// Toon bands: colours on both sides of each band edge are exact, the edge itself is
 /// crisp (only pixels on it may differ).
 #[test]
@@ -363,7 +739,7 @@ fn svg_toon_bands_are_exact_and_crisp() {
     // merged flat paths, and the triangle count stays near the projected one.
     let vector = vectorize(surface(&list), 2.0 / 255.0);
     assert!(vector.triangles.iter().all(|t| t.flat_color().is_some()));
-    assert!(!text.contains("mix-blend-mode"));
+    assert!(!text.contains("<linearGradient") && text.matches("mix-blend-mode").count() == 1);
     assert!(
         vector.triangles.len() < 3 * surface(&list).triangles.len(),
         "{} vector triangles for {} projected",
@@ -466,9 +842,11 @@ fn auto_mode_turns_large_svgs_into_images() {
     let within = svg::encode_with_report(&list, &auto(vector_text.len()));
     assert_eq!(within.vector_bytes_over_limit, None);
     assert_eq!(within.text, vector_text);
+    assert!(within.blend_modes, "Phong surfaces are channel layers");
 
     let over = svg::encode_with_report(&list, &auto(vector_text.len() - 1));
     assert_eq!(over.vector_bytes_over_limit, Some(vector_text.len()));
+    assert!(!over.blend_modes, "images need no blend modes");
     let images = VectorOptions {
         surface: SurfaceMode::Image { dpi: 144.0 },
         ..all_vector()
@@ -635,7 +1013,8 @@ fn output_is_deterministic() {
     assert_eq!(pdf::encode(&a, &options), pdf::encode(&b, &options));
 }
 
-/// A Gouraud sphere of about 2000 visible triangles: SVG ≤ 1 MB, PDF ≤ 40 KB.
+/// A Gouraud sphere of about 2000 visible triangles: SVG ≤ 1.1 MB (1.08 MB measured; the
+/// underpaint's stroke paints add a tenth), PDF ≤ 40 KB.
 #[test]
 fn gouraud_sphere_sizes() {
     let list = sphere_figure(38, ShadingMode::Gouraud, Illumination::default()).display_list();
@@ -649,7 +1028,7 @@ fn gouraud_sphere_sizes() {
         "Gouraud sphere: {triangles} triangles, SVG {svg_bytes} bytes, PDF {pdf_bytes} bytes"
     );
     assert!((1900..=2300).contains(&triangles), "{triangles}");
-    assert!(svg_bytes <= 1_000_000, "{svg_bytes}");
+    assert!(svg_bytes <= 1_100_000, "{svg_bytes}");
     assert!(pdf_bytes <= 40_000, "{pdf_bytes}");
 }
 
