@@ -46,6 +46,7 @@ pub mod figure;
 pub mod geometry;
 pub mod lanes;
 pub mod lighting;
+pub mod math;
 pub mod obj;
 pub mod raster;
 pub mod shading;

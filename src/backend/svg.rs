@@ -4,24 +4,34 @@
 //!   the PNG backend); text is its glyph outlines, with the string kept as `aria-label`,
 //!   so the figure needs no font.
 //! - Surfaces ([`SurfaceMode::Vector`]) become the triangles of [`vectorize`], back to
-//!   front, inside a group clipped to the anti-aliased silhouette. The triangles are drawn
-//!   with `shape-rendering="crispEdges"`: without anti-aliasing, abutting triangles tile
-//!   the plane exactly (no seams), and the clip gives the silhouette its smooth edge, as
-//!   the PNG backend does. A surface of flat triangles is drawn with one path per run of
-//!   equal colour. Any other surface is drawn as three channel layers in an isolated
-//!   group over black: the red layer holds every triangle's red channel (a flat fill or a
-//!   linear gradient that reproduces the triangle's affine colour exactly), the green and
-//!   blue layers are combined with `mix-blend-mode:lighten`; since each layer holds one
-//!   channel, `max` adds them. Gradient stops are integer bytes: the gradient line is
-//!   extended to where the channel reaches whole steps.
-//! - [`SurfaceMode::Image`] embeds the rasterized surface as a PNG `<image>` under the
-//!   same clip.
+//!   front, inside a group clipped to the anti-aliased silhouette: an isolated group over
+//!   black (see `Svg::open_backdrop`). A surface of flat triangles is one layer, a path
+//!   per batch of equal colour ([`paint_batches`]). Any other surface is three channel
+//!   layers: the red layer holds every triangle's red channel (a flat fill or a linear
+//!   gradient that reproduces the triangle's affine colour exactly), the green and blue
+//!   layers are combined with `mix-blend-mode:lighten`; since each layer holds one
+//!   channel, `max` adds them.
+//! - Surfaces show no seams in any renderer. Those that honour
+//!   `shape-rendering="crispEdges"` (resvg, librsvg, Chromium) give each pixel to the
+//!   triangle holding its centre, so abutting triangles leave no seam, and the clip gives
+//!   the silhouette its smooth edge, as the PNG backend does. Inkscape (and what converts
+//!   through it, such as LaTeX's `svg` package) anti-aliases every shape, which would let
+//!   the background show along every edge: under the exact fills lies an underpaint, the
+//!   same triangles stroked in their own paint (see `Svg::triangle_layer`).
+//! - [`SurfaceMode::Image`] embeds the rasterized surface as a PNG `<image>`, clipped to
+//!   the silhouette.
 //! - [`SurfaceMode::Auto`] (the default) writes the all-vector document and keeps it when
 //!   it is within its byte limit; otherwise it writes the document again with images.
 //!
+//! References (gradients to their base, the exact fills to their underpaint, images to
+//! their data) are `xlink:href`, which SVG 1.1 consumers need (Inkscape 1.2 ignores SVG 2's
+//! bare `href`) and SVG 2 ones still read.
+//!
 //! Output is deterministic: numbers are written with at most two decimals, ids count up.
 
+use std::collections::HashMap;
 use std::fmt::Write;
+use std::ops::RangeInclusive;
 
 use glam::{DMat2, DVec2, Vec2};
 use tiny_skia::{IntSize, Pixmap};
@@ -32,6 +42,12 @@ use crate::display::{Color, DisplayList, LineCap, Path, PathCommand, Shape, Stro
 
 /// The largest embedded image side, in pixels.
 const MAX_IMAGE_SIDE: u32 = 16_384;
+
+/// Stroke width of a vector surface's underpaint, in canvas units (see
+/// `Svg::triangle_layer`): it reaches three quarters of a unit past every triangle edge,
+/// which covers the pixels on an edge down to half a pixel per unit (at 1.0, Inkscape's
+/// Gouraud p99 error at scale 0.5 was 3/255 instead of 1/255).
+const UNDERPAINT_WIDTH: f32 = 1.5;
 
 /// Writes `list` as an SVG document; one canvas unit is one SVG user unit.
 pub fn encode(list: &DisplayList, options: &VectorOptions) -> String {
@@ -46,15 +62,19 @@ pub struct Encoded {
     /// With [`SurfaceMode::Auto`], the size in bytes of the all-vector document when it
     /// was over the limit and the surfaces became images instead; `None` otherwise.
     pub vector_bytes_over_limit: Option<usize>,
+    /// Whether a surface is drawn as channel layers combined with `mix-blend-mode` (every
+    /// vector surface but one of flat faces or toon bands, whose one layer comes out
+    /// right without blending). Browsers, resvg, librsvg and Inkscape draw them exactly;
+    /// tools that convert SVG into their own shapes (PowerPoint, Keynote, LibreOffice
+    /// 7.4) drop the blend modes and show the blue layer alone.
+    pub blend_modes: bool,
 }
 
-/// [`encode`], also saying whether [`SurfaceMode::Auto`] turned the surfaces into images.
+/// [`encode`], also saying whether [`SurfaceMode::Auto`] turned the surfaces into images
+/// and whether the document relies on blend modes.
 pub fn encode_with_report(list: &DisplayList, options: &VectorOptions) -> Encoded {
     let SurfaceMode::Auto { dpi, max_svg_bytes } = options.surface else {
-        return Encoded {
-            text: encode_document(list, options),
-            vector_bytes_over_limit: None,
-        };
+        return encode_document(list, options);
     };
     let vector = encode_document(
         list,
@@ -63,31 +83,29 @@ pub fn encode_with_report(list: &DisplayList, options: &VectorOptions) -> Encode
             ..*options
         },
     );
-    if vector.len() <= max_svg_bytes {
-        return Encoded {
-            text: vector,
-            vector_bytes_over_limit: None,
-        };
+    if vector.text.len() <= max_svg_bytes {
+        return vector;
     }
     Encoded {
-        text: encode_document(
+        vector_bytes_over_limit: Some(vector.text.len()),
+        ..encode_document(
             list,
             &VectorOptions {
                 surface: SurfaceMode::Image { dpi },
                 ..*options
             },
-        ),
-        vector_bytes_over_limit: Some(vector.len()),
+        )
     }
 }
 
 /// The document with surfaces drawn as `options` says ([`SurfaceMode::Auto`] is decided
 /// by the caller and counts as vector here).
-fn encode_document(list: &DisplayList, options: &VectorOptions) -> String {
+fn encode_document(list: &DisplayList, options: &VectorOptions) -> Encoded {
     let mut svg = Svg::default();
     let (w, h) = (list.size.x, list.size.y);
-    svg.out
-        .push_str(r#"<svg xmlns="http://www.w3.org/2000/svg" width=""#);
+    svg.out.push_str(
+        r#"<svg xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink" width=""#,
+    );
     num(&mut svg.out, w);
     svg.out.push_str(r#"" height=""#);
     num(&mut svg.out, h);
@@ -142,7 +160,11 @@ fn encode_document(list: &DisplayList, options: &VectorOptions) -> String {
         }
     }
     svg.out.push_str("</svg>\n");
-    svg.out
+    Encoded {
+        text: svg.out,
+        vector_bytes_over_limit: None,
+        blend_modes: svg.has_base_gradient,
+    }
 }
 
 /// The document being written and its id counter.
@@ -151,7 +173,8 @@ struct Svg {
     out: String,
     next_id: usize,
     /// Whether the three channel gradients (black to full red, green, blue, in user space)
-    /// that all triangle gradients inherit from are defined.
+    /// that all triangle gradients inherit from are defined: whether channel layers, and
+    /// so blend modes, are used.
     has_base_gradient: bool,
 }
 
@@ -184,6 +207,8 @@ impl Svg {
             return;
         }
         self.open_clip(&surface.outline);
+        let points: Vec<[Vec2; 3]> = surface.triangles.iter().map(|t| t.points).collect();
+        self.open_backdrop(&points);
         let flat: Option<Vec<Color>> = surface
             .triangles
             .iter()
@@ -191,31 +216,83 @@ impl Svg {
             .collect();
         match flat {
             Some(colors) => {
-                self.out.push_str("<g shape-rendering=\"crispEdges\">\n");
-                let mut start = 0;
-                while start < colors.len() {
-                    let color = colors[start];
-                    let end = (start..colors.len())
-                        .find(|&i| colors[i] != color)
-                        .unwrap_or(colors.len());
-                    self.out.push_str("<path d=\"");
-                    for t in &surface.triangles[start..end] {
-                        triangle_data(&mut self.out, t.points);
-                    }
-                    self.out.push('"');
-                    paint(&mut self.out, "fill", color);
-                    self.out.push_str("/>\n");
-                    start = end;
-                }
+                let paints: Vec<Paint> =
+                    colors.iter().map(|c| Paint::Rgb([c.r, c.g, c.b])).collect();
+                self.out.push_str("<g style=\"mix-blend-mode:lighten\">\n");
+                self.triangle_layer(&points, &paints);
                 self.out.push_str("</g>\n");
             }
-            None => self.channel_layers(surface),
+            None => self.channel_layers(surface, &points),
         }
-        self.out.push_str("</g>\n");
+        self.out.push_str("</g>\n</g>\n");
+    }
+
+    /// Opens the isolated group of a vector surface, over a black rectangle that covers
+    /// the skirt (so all of the clip). Its layers are combined with `mix-blend-mode:lighten`
+    /// (all but the red channel layer), which over black is plain painting; a flat surface
+    /// is one such layer, for Chromium's sake: Chromium applies a group's clip to each
+    /// element in turn unless the group is composited as a layer, which an isolated group
+    /// with a blended child is, and clipped one by one, the overlapping underpaint and
+    /// fills would darken the anti-aliased rim. (A mask would avoid that too, but Inkscape
+    /// turns masks into 96 dpi images when it writes a PDF.) Where blend modes are ignored,
+    /// a flat surface still comes out right: its layer is opaque over the black.
+    fn open_backdrop(&mut self, points: &[[Vec2; 3]]) {
+        let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
+        for t in points {
+            for &p in t {
+                lo = lo.min(p);
+                hi = hi.max(p);
+            }
+        }
+        let (lo, hi) = (lo.floor(), hi.ceil());
+        self.out
+            .push_str("<g shape-rendering=\"crispEdges\" style=\"isolation:isolate\">\n<rect x=\"");
+        num(&mut self.out, lo.x);
+        self.out.push_str("\" y=\"");
+        num(&mut self.out, lo.y);
+        self.out.push_str("\" width=\"");
+        num(&mut self.out, hi.x - lo.x);
+        self.out.push_str("\" height=\"");
+        num(&mut self.out, hi.y - lo.y);
+        self.out.push_str("\"/>\n");
+    }
+
+    /// Triangles with their paints (`paints[i]` for `points[i]`), in batches
+    /// of one paint ([`paint_batches`]): first the underpaint, each batch filled and
+    /// stroked [`UNDERPAINT_WIDTH`] wide (round joins) in its own paint, then, as a `<use>`
+    /// of the same group with `stroke-width="0"`, the exact fills.
+    ///
+    /// A renderer that anti-aliases every shape covers a pixel on an edge between two
+    /// triangles part by one and part by the other; the rest shows what lies below them.
+    /// Without the underpaint that is the background, a seam along every edge (the blend
+    /// of the two coverages is short by their product, up to a quarter of the pixel).
+    /// With it, it is the colour of a triangle within three quarters of a unit: the same
+    /// affine colour continued past its edge, or the flat colour of a neighbouring face.
+    /// The stroke covers the pixels the exact fills leave partly uncovered, and the fill
+    /// the rest (a stroke alone has an anti-aliased inner edge of its own). Pixels the
+    /// exact fills cover completely show them alone, so in renderers honouring
+    /// `crispEdges`, whose fills cover every pixel of the surface, nothing changes.
+    fn triangle_layer(&mut self, points: &[[Vec2; 3]], paints: &[Paint]) {
+        let id = self.id('u');
+        self.out.push_str("<g stroke-width=\"");
+        num(&mut self.out, UNDERPAINT_WIDTH);
+        let _ = writeln!(self.out, "\" stroke-linejoin=\"round\"><g id=\"{id}\">");
+        for batch in paint_batches(points, paints) {
+            self.out.push_str("<path d=\"");
+            for &i in &batch {
+                triangle_data(&mut self.out, points[i]);
+            }
+            let paint = &paints[batch[0]];
+            let _ = writeln!(self.out, "\" fill=\"{paint}\" stroke=\"{paint}\"/>");
+        }
+        let _ = writeln!(
+            self.out,
+            "</g></g>\n<use xlink:href=\"#{id}\" stroke-width=\"0\"/>"
+        );
     }
 
     /// The three lighten-combined channel layers of a shaded surface.
-    fn channel_layers(&mut self, surface: &VectorSurface) {
+    fn channel_layers(&mut self, surface: &VectorSurface, points: &[[Vec2; 3]]) {
         if !self.has_base_gradient {
             for (id, color) in [("R", "#f00"), ("G", "#0f0"), ("B", "#00f")] {
                 let _ = writeln!(
@@ -227,81 +304,53 @@ impl Svg {
             }
             self.has_base_gradient = true;
         }
-        let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
-        for t in &surface.triangles {
-            for p in t.points {
-                lo = lo.min(p);
-                hi = hi.max(p);
-            }
-        }
-        self.out
-            .push_str("<g shape-rendering=\"crispEdges\" style=\"isolation:isolate\">\n<rect x=\"");
-        num(&mut self.out, lo.x.floor());
-        self.out.push_str("\" y=\"");
-        num(&mut self.out, lo.y.floor());
-        self.out.push_str("\" width=\"");
-        num(&mut self.out, hi.x.ceil() - lo.x.floor());
-        self.out.push_str("\" height=\"");
-        num(&mut self.out, hi.y.ceil() - lo.y.floor());
-        self.out.push_str("\"/>\n");
         for channel in 0..3 {
             self.out.push_str(if channel == 0 {
                 "<g>\n"
             } else {
                 "<g style=\"mix-blend-mode:lighten\">\n"
             });
-            let mut run: Option<(u8, String)> = None;
-            for t in &surface.triangles {
-                let values = t.colors.map(|c| c[channel]);
-                match channel_gradient(t.points, values) {
-                    None => {
-                        let mean = (values[0] + values[1] + values[2]) / 3.0;
-                        let byte = (mean.clamp(0.0, 1.0) * 255.0).round() as u8;
-                        match &mut run {
-                            Some((b, d)) if *b == byte => triangle_data(d, t.points),
-                            _ => {
-                                self.flush_run(run.take(), channel);
-                                let mut d = String::new();
-                                triangle_data(&mut d, t.points);
-                                run = Some((byte, d));
-                            }
+            let paints: Vec<Paint> = surface
+                .triangles
+                .iter()
+                .map(|t| {
+                    let values = t.colors.map(|c| c[channel]);
+                    match channel_gradient(t.points, values) {
+                        None => {
+                            let mean = (values[0] + values[1] + values[2]) / 3.0;
+                            let mut rgb = [0; 3];
+                            rgb[channel] = (mean.clamp(0.0, 1.0) * 255.0).round() as u8;
+                            Paint::Rgb(rgb)
+                        }
+                        Some(gradient) => {
+                            let id = self.id('g');
+                            self.channel_gradient_element(&id, channel, &gradient);
+                            Paint::Gradient(id)
                         }
                     }
-                    Some(gradient) => {
-                        self.flush_run(run.take(), channel);
-                        let id = self.id('g');
-                        let base = ["R", "G", "B"][channel];
-                        let d = gradient.decimals;
-                        let _ = write!(
-                            self.out,
-                            "<linearGradient id=\"{id}\" href=\"#{base}\" x1=\""
-                        );
-                        num_with(&mut self.out, gradient.start.x, d);
-                        self.out.push_str("\" y1=\"");
-                        num_with(&mut self.out, gradient.start.y, d);
-                        self.out.push_str("\" x2=\"");
-                        num_with(&mut self.out, gradient.end.x, d);
-                        self.out.push_str("\" y2=\"");
-                        num_with(&mut self.out, gradient.end.y, d);
-                        self.out.push_str("\"/>\n<path d=\"");
-                        triangle_data(&mut self.out, t.points);
-                        let _ = writeln!(self.out, "\" fill=\"url(#{id})\"/>");
-                    }
-                }
-            }
-            self.flush_run(run.take(), channel);
+                })
+                .collect();
+            self.triangle_layer(points, &paints);
             self.out.push_str("</g>\n");
         }
-        self.out.push_str("</g>\n");
     }
 
-    /// Writes a run of flat triangles of one channel value.
-    fn flush_run(&mut self, run: Option<(u8, String)>, channel: usize) {
-        if let Some((byte, d)) = run {
-            let _ = write!(self.out, "<path d=\"{d}\" fill=\"");
-            channel_hex(&mut self.out, channel, byte);
-            self.out.push_str("\"/>\n");
-        }
+    /// A `<linearGradient>` inheriting the stops of `channel`'s base gradient.
+    fn channel_gradient_element(&mut self, id: &str, channel: usize, gradient: &ChannelGradient) {
+        let base = ["R", "G", "B"][channel];
+        let d = gradient.decimals;
+        let _ = write!(
+            self.out,
+            "<linearGradient id=\"{id}\" xlink:href=\"#{base}\" x1=\""
+        );
+        num_with(&mut self.out, gradient.start.x, d);
+        self.out.push_str("\" y1=\"");
+        num_with(&mut self.out, gradient.start.y, d);
+        self.out.push_str("\" x2=\"");
+        num_with(&mut self.out, gradient.end.x, d);
+        self.out.push_str("\" y2=\"");
+        num_with(&mut self.out, gradient.end.y, d);
+        self.out.push_str("\"/>\n");
     }
 
     fn image_surface(&mut self, surface: &Surface, canvas: Vec2, dpi: f32) {
@@ -333,10 +382,183 @@ impl Svg {
         self.out.push_str("\" height=\"");
         num(&mut self.out, image.size.y);
         self.out
-            .push_str("\" preserveAspectRatio=\"none\" href=\"data:image/png;base64,");
+            .push_str("\" preserveAspectRatio=\"none\" xlink:href=\"data:image/png;base64,");
         base64(&mut self.out, &png);
         self.out.push_str("\"/>\n</g>\n");
     }
+}
+
+/// The paint of a triangle in a layer.
+#[derive(Clone, Debug, PartialEq)]
+enum Paint {
+    /// A flat colour.
+    Rgb([u8; 3]),
+    /// A gradient of its own, by id.
+    Gradient(String),
+}
+
+impl std::fmt::Display for Paint {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Paint::Rgb([r, g, b]) => write!(f, "#{r:02x}{g:02x}{b:02x}"),
+            Paint::Gradient(id) => write!(f, "url(#{id})"),
+        }
+    }
+}
+
+/// Groups triangles (given in painting order) into batches of one paint, each batch
+/// drawn as one path, batches in painting order. A triangle joins the latest batch of its
+/// paint when no triangle in a later batch overlaps it, so moving it forward changes
+/// nothing where triangles overlap; otherwise it starts a new batch.
+///
+/// Fewer, larger paths mean fewer edges that an anti-aliasing renderer draws as two
+/// partial coverages: the two triangles of a flat quad, or all the triangles of a toon
+/// band, become one shape with no edge inside.
+fn paint_batches(points: &[[Vec2; 3]], paints: &[Paint]) -> Vec<Vec<usize>> {
+    let grid = Grid::new(points);
+    let mut cells: Vec<Vec<usize>> = vec![Vec::new(); grid.columns * grid.rows];
+    // Triangles the grid does not hold (huge or not finite): checked against every other.
+    let mut wide: Vec<usize> = Vec::new();
+    let mut batches: Vec<Vec<usize>> = Vec::new();
+    let mut batch_of = vec![0usize; points.len()];
+    let mut latest: HashMap<[u8; 3], usize> = HashMap::new();
+    for (i, t) in points.iter().enumerate() {
+        let range = grid.cells(t);
+        // Whether a triangle in a batch after `b` overlaps this one.
+        let overlaps_after = |b: usize| {
+            let later = |j: &usize| batch_of[*j] > b && overlap(t, &points[*j]);
+            match &range {
+                Some((xs, ys)) => {
+                    ys.clone().any(|y| {
+                        xs.clone()
+                            .any(|x| cells[y * grid.columns + x].iter().any(later))
+                    }) || wide.iter().any(later)
+                }
+                None => (0..i).any(|j| later(&j)),
+            }
+        };
+        let joined = match &paints[i] {
+            Paint::Rgb(rgb) => latest.get(rgb).copied().filter(|&b| !overlaps_after(b)),
+            Paint::Gradient(_) => None,
+        };
+        let batch = joined.unwrap_or_else(|| {
+            batches.push(Vec::new());
+            batches.len() - 1
+        });
+        if let Paint::Rgb(rgb) = paints[i] {
+            latest.insert(rgb, batch);
+        }
+        batches[batch].push(i);
+        batch_of[i] = batch;
+        match range {
+            Some((xs, ys)) => {
+                for y in ys {
+                    for x in xs.clone() {
+                        cells[y * grid.columns + x].push(i);
+                    }
+                }
+            }
+            None => wide.push(i),
+        }
+    }
+    batches
+}
+
+/// A uniform grid over the triangles' bounds, for finding the ones a triangle may overlap.
+struct Grid {
+    origin: Vec2,
+    cell: f32,
+    columns: usize,
+    rows: usize,
+}
+
+impl Grid {
+    /// Triangles spanning more cells than this on a side are not placed in the grid.
+    const MAX_SPAN: f32 = 64.0;
+
+    /// Cells about as large as the mean triangle, at most a few per triangle, over the
+    /// triangles within ±`FAR` units (the others are not placed in the grid).
+    fn new(points: &[[Vec2; 3]]) -> Self {
+        const FAR: f32 = 1e7;
+        let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
+        let (mut extent, mut count) = (0.0f64, 0usize);
+        for t in points {
+            let (a, b) = bounds(t);
+            let e = (b - a).max_element();
+            let near = a.cmpgt(Vec2::splat(-FAR)).all() && b.cmplt(Vec2::splat(FAR)).all();
+            if near && e < FAR {
+                lo = lo.min(a);
+                hi = hi.max(b);
+                extent += e as f64;
+                count += 1;
+            }
+        }
+        if count == 0 {
+            return Self {
+                origin: Vec2::ZERO,
+                cell: 1.0,
+                columns: 1,
+                rows: 1,
+            };
+        }
+        let size = hi - lo;
+        let mut cell = ((extent / count as f64) as f32).max(1.0);
+        while (size.x / cell + 1.0) * (size.y / cell + 1.0) > (4 * count + 16) as f32 {
+            cell *= 2.0;
+        }
+        Self {
+            origin: lo,
+            cell,
+            columns: (size.x / cell) as usize + 1,
+            rows: (size.y / cell) as usize + 1,
+        }
+    }
+
+    /// The columns and rows of the cells `t`'s bounds touch; `None` for a triangle that is
+    /// not finite, lies outside the grid or spans more than [`Self::MAX_SPAN`] cells.
+    fn cells(&self, t: &[Vec2; 3]) -> Option<(RangeInclusive<usize>, RangeInclusive<usize>)> {
+        let (a, b) = bounds(t);
+        let (a, b) = ((a - self.origin) / self.cell, (b - self.origin) / self.cell);
+        let inside = a.cmpge(Vec2::ZERO).all()
+            && b.x < self.columns as f32
+            && b.y < self.rows as f32
+            && (b - a).max_element() <= Self::MAX_SPAN;
+        inside.then_some((a.x as usize..=b.x as usize, a.y as usize..=b.y as usize))
+    }
+}
+
+/// The smallest and largest corner coordinates of `t`.
+fn bounds(t: &[Vec2; 3]) -> (Vec2, Vec2) {
+    (t[0].min(t[1]).min(t[2]), t[0].max(t[1]).max(t[2]))
+}
+
+/// Whether the interiors of two triangles overlap by more than a thousandth of a unit
+/// (triangles that only share an edge or a corner do not). Conservative: `true` unless
+/// one of the six edge normals separates them, and for non-finite corners.
+fn overlap(a: &[Vec2; 3], b: &[Vec2; 3]) -> bool {
+    const TOUCH: f64 = 1e-3;
+    if !a.iter().chain(b).all(|p| p.is_finite()) {
+        return true;
+    }
+    let (a, b) = (a.map(|p| p.as_dvec2()), b.map(|p| p.as_dvec2()));
+    let separated = |edges: &[DVec2; 3], other: &[DVec2; 3]| {
+        (0..3).any(|k| {
+            let normal = (edges[(k + 1) % 3] - edges[k]).perp().normalize_or_zero();
+            if normal == DVec2::ZERO {
+                return false;
+            }
+            let span = |t: &[DVec2; 3]| {
+                t.iter()
+                    .map(|p| p.dot(normal))
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                        (lo.min(v), hi.max(v))
+                    })
+            };
+            let ((lo, hi), (other_lo, other_hi)) = (span(edges), span(other));
+            hi <= other_lo + TOUCH || other_hi <= lo + TOUCH
+        })
+    };
+    !(separated(&a, &b) || separated(&b, &a))
 }
 
 /// A channel's linear gradient over a triangle: the line from `start` (where the
@@ -373,8 +595,7 @@ fn channel_gradient(points: [Vec2; 3], values: [f32; 3]) -> Option<ChannelGradie
         return None;
     }
     // Rounding a point by 0.5·10^−d changes the value by up to |g|·0.71·10^−d.
-    let decimals = (g2.sqrt() * 0.71 * 255.0 / 0.1)
-        .log10()
+    let decimals = crate::math::log10_f64(g2.sqrt() * 0.71 * 255.0 / 0.1)
         .ceil()
         .clamp(1.0, 5.0) as u32;
     Some(ChannelGradient {
@@ -382,13 +603,6 @@ fn channel_gradient(points: [Vec2; 3], values: [f32; 3]) -> Option<ChannelGradie
         end: p[0] + g * ((1.0 - v[0]) / g2),
         decimals,
     })
-}
-
-/// `#rr0000`, `#00gg00` or `#0000bb`.
-fn channel_hex(out: &mut String, channel: usize, value: u8) {
-    let mut bytes = [0u8; 3];
-    bytes[channel] = value;
-    let _ = write!(out, "#{:02x}{:02x}{:02x}", bytes[0], bytes[1], bytes[2]);
 }
 
 /// ` name="#rrggbb"`, with ` name-opacity` when not opaque.
@@ -582,5 +796,89 @@ mod tests {
         }
         assert_eq!(g.decimals, 2);
         assert!(channel_gradient(points, [0.5, 0.501, 0.5]).is_none());
+    }
+
+    fn triangle(x: f32, y: f32, size: f32) -> [Vec2; 3] {
+        [
+            Vec2::new(x, y),
+            Vec2::new(x + size, y),
+            Vec2::new(x, y + size),
+        ]
+    }
+
+    #[test]
+    fn triangles_sharing_an_edge_or_corner_do_not_overlap() {
+        let a = triangle(0.0, 0.0, 4.0);
+        let across = [
+            Vec2::new(4.0, 0.0),
+            Vec2::new(4.0, 4.0),
+            Vec2::new(0.0, 4.0),
+        ];
+        assert!(!overlap(&a, &across));
+        assert!(!overlap(&a, &triangle(4.0, 0.0, 4.0)));
+        assert!(overlap(&a, &triangle(1.0, 1.0, 4.0)));
+        assert!(
+            overlap(&a, &triangle(0.5, 0.5, 1.0)),
+            "one inside the other"
+        );
+        let broken = [Vec2::new(f32::NAN, 0.0), Vec2::new(90.0, 0.0), Vec2::ZERO];
+        assert!(
+            overlap(&a, &broken),
+            "non-finite corners overlap everything"
+        );
+    }
+
+    #[test]
+    fn batches_keep_the_order_of_overlapping_triangles() {
+        let (red, blue) = (Paint::Rgb([255, 0, 0]), Paint::Rgb([0, 0, 255]));
+        // The second red triangle clears the blue one, so it joins the first red batch.
+        let points = [
+            triangle(0.0, 0.0, 4.0),
+            triangle(2.0, 2.0, 4.0),
+            triangle(10.0, 0.0, 4.0),
+        ];
+        let paints = [red.clone(), blue, red];
+        assert_eq!(paint_batches(&points, &paints), vec![vec![0, 2], vec![1]]);
+        // Here it lies on the blue one and must be painted after it.
+        let points = [points[0], points[1], triangle(3.0, 3.0, 4.0)];
+        assert_eq!(
+            paint_batches(&points, &paints),
+            vec![vec![0], vec![1], vec![2]]
+        );
+        // A gradient is a paint of its own.
+        let gradients = [0, 1].map(|_| Paint::Gradient("g".to_string()));
+        let apart = [triangle(0.0, 0.0, 1.0), triangle(5.0, 0.0, 1.0)];
+        assert_eq!(paint_batches(&apart, &gradients), vec![vec![0], vec![1]]);
+
+        // Many small triangles in three paints: every overlapping pair of different
+        // paints is drawn in its original order.
+        let mut seed = 12345u32;
+        let mut next = || {
+            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            (seed >> 8) as f32 / (1u32 << 24) as f32
+        };
+        let points: Vec<[Vec2; 3]> = (0..600)
+            .map(|_| triangle(next() * 60.0, next() * 60.0, 1.0 + next() * 6.0))
+            .collect();
+        let paints: Vec<Paint> = (0..600)
+            .map(|i| Paint::Rgb([[255, 0, 0], [0, 255, 0], [0, 0, 255]][i % 3]))
+            .collect();
+        let batches = paint_batches(&points, &paints);
+        assert!(batches.len() < 600, "some triangles share a batch");
+        let mut batch_of = vec![usize::MAX; points.len()];
+        for (b, batch) in batches.iter().enumerate() {
+            for &i in batch {
+                assert_eq!(batch_of[i], usize::MAX, "each triangle once");
+                assert_eq!(paints[i], paints[batch[0]]);
+                batch_of[i] = b;
+            }
+        }
+        for i in 0..points.len() {
+            for j in i + 1..points.len() {
+                if paints[i] != paints[j] && overlap(&points[i], &points[j]) {
+                    assert!(batch_of[i] < batch_of[j], "{i} must stay under {j}");
+                }
+            }
+        }
     }
 }

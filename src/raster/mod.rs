@@ -147,7 +147,7 @@ pub fn rasterize_region(surface: &Surface, scale: f32, region: PixelRect) -> Ras
 /// Which instructions the rasterizer's hot loops use. Every choice gives the same bytes.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Simd {
-    /// The best the CPU has (AVX2, SSE4.1 or the baseline on x86-64), detected once.
+    /// AVX2 where the CPU has it (x86-64, detected once), else the baseline.
     #[default]
     Best,
     /// The target's baseline only (SSE2 on x86-64; `simd128` on wasm32 when the build

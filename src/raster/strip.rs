@@ -301,7 +301,8 @@ impl Lookup {
 
 /// The depth buffer alone (see [`Worker::depth_rows`]).
 fn depth_only(
-    simd: Simd,
+    // Only x86-64 has a choice of instruction sets.
+    #[cfg_attr(not(target_arch = "x86_64"), allow(unused_variables))] simd: Simd,
     triangles: &[Triangle],
     buffer: &mut Buffer,
     covered: Option<&mut [u32]>,
