@@ -26,6 +26,9 @@ enum Command {
     Check(CheckArgs),
     /// Print the material preset table.
     Materials,
+    /// Render one diagram many times in-process and print the median and minimum time of
+    /// each stage (parse+resolve, lower, rasterize, encode) and of the whole frame.
+    Bench(BenchArgs),
     /// Open the interactive explainer app.
     #[cfg(feature = "app")]
     App(AppArgs),
@@ -80,6 +83,38 @@ struct CheckArgs {
     deny_warnings: bool,
 }
 
+#[derive(clap::Args)]
+struct BenchArgs {
+    /// The diagram file (its first panel's sheet, as `render` draws it).
+    file: PathBuf,
+    /// Timed runs, after one warm-up run.
+    #[arg(long, default_value_t = 20)]
+    runs: usize,
+    /// Threads that rasterize surfaces (default: one per core).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// What a frame ends with: pixels in memory (`raster`: the work of an OpenGL frame),
+    /// or an encoded file's bytes in memory.
+    #[arg(long, value_enum, default_value_t = BenchFormat::Raster)]
+    format: BenchFormat,
+    /// Pixels per canvas unit for `raster` and `png`.
+    #[arg(long, default_value_t = 1.0)]
+    scale: f32,
+}
+
+/// What a benchmarked frame produces.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum BenchFormat {
+    /// RGBA pixels in memory, as `png` draws them, not encoded.
+    Raster,
+    /// A PNG file's bytes.
+    Png,
+    /// An SVG document (surfaces as `render` draws them by default).
+    Svg,
+    /// A PDF document.
+    Pdf,
+}
+
 /// A figure file format.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 enum Format {
@@ -128,6 +163,7 @@ fn main() -> ExitCode {
         }
         Some(Command::Render(args)) => render(args),
         Some(Command::Check(args)) => check(args),
+        Some(Command::Bench(args)) => bench::run(args),
         #[cfg(feature = "app")]
         Some(Command::App(args)) => match shadelab::app::run(args.diagram, args.screenshot) {
             Ok(()) => ExitCode::SUCCESS,
@@ -525,5 +561,201 @@ mod watch {
             }
             diagrams = next;
         }
+    }
+}
+
+/// `shadelab bench`: one diagram rendered again and again in-process, timed per stage.
+mod bench {
+    use std::cell::RefCell;
+    use std::collections::HashMap;
+    use std::path::{Path, PathBuf};
+    use std::process::ExitCode;
+    use std::time::Instant;
+
+    use shadelab::backend::VectorOptions;
+    use shadelab::diagram::{self, Diagnostic, FileSource};
+    use shadelab::display::{DisplayList, Shape};
+
+    use super::{BenchArgs, BenchFormat};
+
+    /// OBJ files read from disk once and kept, so that runs time no file I/O.
+    #[derive(Default)]
+    struct Cached {
+        files: RefCell<HashMap<PathBuf, Result<String, String>>>,
+    }
+
+    impl FileSource for Cached {
+        fn read(&self, path: &Path) -> Result<String, String> {
+            self.files
+                .borrow_mut()
+                .entry(path.to_owned())
+                .or_insert_with(|| diagram::Disk.read(path))
+                .clone()
+        }
+
+        fn file_names(&self, folder: &Path) -> Vec<String> {
+            diagram::Disk.file_names(folder)
+        }
+    }
+
+    /// The stages of a frame, in order.
+    const STAGES: [&str; 4] = ["parse+resolve", "lower", "rasterize", "encode"];
+
+    /// The time of each stage of one frame, in milliseconds, and what the frame made.
+    struct Frame {
+        stages: [Option<f64>; 4],
+        list: DisplayList,
+        bytes: usize,
+    }
+
+    pub fn run(args: BenchArgs) -> ExitCode {
+        match bench(&args) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("{e}");
+                ExitCode::FAILURE
+            }
+        }
+    }
+
+    fn bench(args: &BenchArgs) -> Result<(), Diagnostic> {
+        let file = &args.file;
+        if args.runs == 0 {
+            return Err(Diagnostic::whole_file(file, "--runs must be at least 1"));
+        }
+        if !(args.scale.is_finite() && args.scale > 0.0 && args.scale <= 8.0) {
+            return Err(Diagnostic::whole_file(
+                file,
+                format!(
+                    "--scale must be more than 0 and at most 8 (got {})",
+                    args.scale
+                ),
+            ));
+        }
+        let threads = match args.threads {
+            Some(0) => return Err(Diagnostic::whole_file(file, "--threads must be at least 1")),
+            Some(n) => n,
+            None => shadelab::backend::png::default_threads(),
+        };
+        let source = diagram::read(file)?;
+        let files = Cached::default();
+        // The warm-up run also reports errors in the diagram before anything is timed.
+        let first = frame(args, threads, &source, &files)?;
+        let mut frames = Vec::with_capacity(args.runs);
+        for _ in 0..args.runs {
+            frames.push(frame(args, threads, &source, &files)?.stages);
+        }
+        let surfaces: Vec<_> = first
+            .list
+            .shapes
+            .iter()
+            .filter_map(|s| match s {
+                Shape::Surface(surface) => Some(surface.triangles.len()),
+                _ => None,
+            })
+            .collect();
+        println!(
+            "{}: {} × {} canvas at scale {}, {} surface{} with {} triangles, {}",
+            file.display(),
+            first.list.size.x,
+            first.list.size.y,
+            args.scale,
+            surfaces.len(),
+            if surfaces.len() == 1 { "" } else { "s" },
+            surfaces.iter().sum::<usize>(),
+            match args.format {
+                BenchFormat::Raster => format!("{} bytes of pixels", first.bytes),
+                _ => format!("{} bytes of {:?}", first.bytes, args.format).to_lowercase(),
+            }
+        );
+        println!("{:<15} {:>10} {:>10}", "stage (ms)", "median", "min");
+        for (k, name) in STAGES.iter().enumerate() {
+            let mut times: Vec<f64> = frames.iter().filter_map(|f| f[k]).collect();
+            if times.is_empty() {
+                continue;
+            }
+            let (median, min) = median_and_min(&mut times);
+            println!("{name:<15} {median:>10.3} {min:>10.3}");
+        }
+        let mut totals: Vec<f64> = frames.iter().map(|f| f.iter().flatten().sum()).collect();
+        let (median, min) = median_and_min(&mut totals);
+        println!("{:<15} {median:>10.3} {min:>10.3}", "frame");
+        println!(
+            "total: {median:.3} ms per frame ({} runs, {threads} threads)",
+            args.runs
+        );
+        Ok(())
+    }
+
+    /// The median (the mean of the middle two for an even count) and the minimum.
+    fn median_and_min(times: &mut [f64]) -> (f64, f64) {
+        times.sort_by(f64::total_cmp);
+        let n = times.len();
+        let median = if n % 2 == 1 {
+            times[n / 2]
+        } else {
+            (times[n / 2 - 1] + times[n / 2]) / 2.0
+        };
+        (median, times[0])
+    }
+
+    /// One frame from the diagram's text.
+    fn frame(
+        args: &BenchArgs,
+        threads: usize,
+        source: &str,
+        files: &Cached,
+    ) -> Result<Frame, Diagnostic> {
+        let file = &args.file;
+        let mut stages = [None; 4];
+        let mut clock = Instant::now();
+        let mut lap = |stage: usize, clock: &mut Instant| {
+            let now = Instant::now();
+            stages[stage] = Some((now - *clock).as_secs_f64() * 1e3);
+            *clock = now;
+        };
+        let document = diagram::parse(source, file)?;
+        let sheet = diagram::resolve_sheet(&document, source, file, files)?;
+        lap(0, &mut clock);
+        let list = sheet.display_list();
+        lap(1, &mut clock);
+        let too_large = || {
+            Diagnostic::whole_file(
+                file,
+                format!("at --scale {} the image is empty or too large", args.scale),
+            )
+        };
+        let bytes = match args.format {
+            BenchFormat::Raster | BenchFormat::Png => {
+                let pixmap =
+                    shadelab::backend::png::render_with_threads(&list, args.scale, threads)
+                        .ok_or_else(too_large)?;
+                lap(2, &mut clock);
+                if args.format == BenchFormat::Png {
+                    let png = pixmap.encode_png().map_err(|e| {
+                        Diagnostic::whole_file(file, format!("cannot encode PNG: {e}"))
+                    })?;
+                    lap(3, &mut clock);
+                    png.len()
+                } else {
+                    pixmap.data().len()
+                }
+            }
+            BenchFormat::Svg => {
+                let svg = shadelab::backend::svg::encode(&list, &VectorOptions::default());
+                lap(3, &mut clock);
+                svg.len()
+            }
+            BenchFormat::Pdf => {
+                let pdf = shadelab::backend::pdf::encode(&list, &VectorOptions::default());
+                lap(3, &mut clock);
+                pdf.len()
+            }
+        };
+        Ok(Frame {
+            stages,
+            list,
+            bytes,
+        })
     }
 }

@@ -474,3 +474,82 @@ fn svgs_that_rely_on_blend_modes_come_with_a_note() {
     let said = render("flat", "flat", &[]);
     assert!(!said.contains("blend modes"), "{said}");
 }
+
+#[test]
+fn bench_times_each_stage_and_ends_with_the_total() {
+    let dir = scratch("bench");
+    let diagram = dir.join("cube.toml");
+    std::fs::write(&diagram, GOOD).unwrap();
+    for (format, stages) in [
+        ("raster", &["parse+resolve", "lower", "rasterize"][..]),
+        ("png", &["parse+resolve", "lower", "rasterize", "encode"]),
+        ("svg", &["parse+resolve", "lower", "encode"]),
+        ("pdf", &["parse+resolve", "lower", "encode"]),
+    ] {
+        let run = shadelab()
+            .args(["bench", "--runs", "3", "--threads", "2", "--format", format])
+            .arg(&diagram)
+            .output()
+            .unwrap();
+        let stdout = String::from_utf8_lossy(&run.stdout);
+        assert!(
+            run.status.success(),
+            "{format}: {stdout}{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        let lines: Vec<&str> = stdout.lines().collect();
+        // The median and minimum of each stage, in milliseconds.
+        let row = |name: &str| -> Option<(f64, f64)> {
+            let line = lines
+                .iter()
+                .find(|l| l.split_whitespace().next() == Some(name))?;
+            let numbers: Vec<f64> = line
+                .split_whitespace()
+                .skip(1)
+                .map(|v| v.parse().unwrap())
+                .collect();
+            Some((numbers[0], numbers[1]))
+        };
+        for stage in ["parse+resolve", "lower", "rasterize", "encode"] {
+            assert_eq!(
+                row(stage).is_some(),
+                stages.contains(&stage),
+                "{format}: {stage}\n{stdout}"
+            );
+            if let Some((median, min)) = row(stage) {
+                assert!(min > 0.0 && min <= median, "{format}: {stage}\n{stdout}");
+            }
+        }
+        let (frame_median, _) = row("frame").expect("a frame row");
+        let last = lines.last().unwrap();
+        let expected_tail = " ms per frame (3 runs, 2 threads)";
+        let total = last
+            .strip_prefix("total: ")
+            .and_then(|rest| rest.strip_suffix(expected_tail))
+            .unwrap_or_else(|| panic!("{format}: last line {last:?}"));
+        let total: f64 = total.parse().unwrap();
+        assert!((total - frame_median).abs() < 1e-3, "{format}\n{stdout}");
+        // A frame is its stages: the median total is at least the largest stage median.
+        let largest = stages.iter().map(|s| row(s).unwrap().0).fold(0.0, f64::max);
+        assert!(total >= largest, "{format}\n{stdout}");
+    }
+    for bad in [&["--runs", "0"][..], &["--threads", "0"], &["--scale", "0"]] {
+        let run = shadelab()
+            .arg("bench")
+            .args(bad)
+            .arg(&diagram)
+            .output()
+            .unwrap();
+        assert!(!run.status.success(), "{bad:?}");
+        assert!(
+            String::from_utf8_lossy(&run.stderr).contains("must be"),
+            "{bad:?}"
+        );
+    }
+    let broken = dir.join("broken.toml");
+    std::fs::write(&broken, "[canvas]\nwidth = \"wide\"\n").unwrap();
+    let run = shadelab().arg("bench").arg(&broken).output().unwrap();
+    assert!(!run.status.success());
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(stderr.contains("broken.toml:2:"), "{stderr}");
+}

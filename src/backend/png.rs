@@ -12,7 +12,7 @@ use tiny_skia::{
 };
 
 use crate::display::{Color, DisplayList, LineCap, Path, PathCommand, Shape, Stroke, Surface};
-use crate::raster::{PixelRect, RasterImage, covered_region, rasterize_region};
+use crate::raster::{PixelRect, RasterImage, RasterJob, Rasterizer, covered_region};
 
 /// The largest image side this backend draws, in pixels.
 pub const MAX_SIDE: u32 = 16_384;
@@ -23,6 +23,12 @@ pub const MAX_PIXELS: f32 = 8192.0 * 8192.0;
 /// or larger than [`MAX_SIDE`] on a side or [`MAX_PIXELS`] in all (the diagram resolver
 /// rejects absurd canvases first; large scales are the caller's to refuse).
 pub fn render(list: &DisplayList, scale: f32) -> Option<Pixmap> {
+    render_with_threads(list, scale, default_threads())
+}
+
+/// [`render`] with surfaces rasterized on `threads` threads (at least one; ignored on the
+/// web). The pixels are the same for every thread count.
+pub fn render_with_threads(list: &DisplayList, scale: f32, threads: usize) -> Option<Pixmap> {
     let width = (list.size.x * scale).round();
     let height = (list.size.y * scale).round();
     if !(1.0..=MAX_SIDE as f32).contains(&width)
@@ -38,7 +44,7 @@ pub fn render(list: &DisplayList, scale: f32) -> Option<Pixmap> {
     let transform = Transform::from_scale(scale, scale);
     for shape in &list.shapes {
         match shape {
-            Shape::Surface(surface) => draw_surface(&mut pixmap, surface, scale),
+            Shape::Surface(surface) => draw_surface(&mut pixmap, surface, scale, threads),
             Shape::Path(p) => {
                 if let Some(fill) = p.fill {
                     fill_path(&mut pixmap, &p.path, fill, transform);
@@ -58,7 +64,7 @@ pub fn encode(list: &DisplayList, scale: f32) -> Option<Vec<u8>> {
     render(list, scale)?.encode_png().ok()
 }
 
-fn draw_surface(pixmap: &mut Pixmap, surface: &Surface, scale: f32) {
+fn draw_surface(pixmap: &mut Pixmap, surface: &Surface, scale: f32, threads: usize) {
     let canvas = PixelRect::image(pixmap.width(), pixmap.height());
     let Some(covered) = covered_region(surface, canvas.width(), canvas.height(), scale) else {
         return;
@@ -66,7 +72,7 @@ fn draw_surface(pixmap: &mut Pixmap, surface: &Surface, scale: f32) {
     // Only the surface's bounding box is rasterized, with a margin for the dilated ring
     // and the anti-aliased silhouette (which lies inside the box, up to snapping).
     let region = covered.expand(2, canvas);
-    let mut image = rasterize_in_parallel(surface, scale, region);
+    let mut image = rasterize_in_parallel(surface, scale, region, threads);
     image.dilate();
     let mut data = image.pixels.into_flattened();
     for alpha in data.iter_mut().skip(3).step_by(4) {
@@ -104,49 +110,53 @@ fn draw_surface(pixmap: &mut Pixmap, surface: &Surface, scale: f32) {
     );
 }
 
-/// [`rasterize_region`] split into horizontal bands, one per available core. The bands
-/// join into exactly the single-threaded image (each pixel depends only on the surface).
-#[cfg(not(target_arch = "wasm32"))]
-fn rasterize_in_parallel(surface: &Surface, scale: f32, region: PixelRect) -> RasterImage {
-    let threads = std::thread::available_parallelism()
-        .map_or(1, |n| n.get())
-        .clamp(1, 16) as u32;
-    let height = region.height();
-    if threads == 1 || height < 64 {
-        return rasterize_region(surface, scale, region);
-    }
-    let band = height.div_ceil(threads);
-    let pixels = std::thread::scope(|scope| {
-        let workers: Vec<_> = (0..threads)
-            .map(|i| {
-                let rows = PixelRect {
-                    y0: region.y0 + (i * band).min(height),
-                    y1: region.y0 + ((i + 1) * band).min(height),
-                    ..region
-                };
-                scope.spawn(move || rasterize_region(surface, scale, rows).pixels)
-            })
-            .collect();
-        let mut pixels = Vec::with_capacity(region.width() as usize * height as usize);
-        for worker in workers {
-            let band = worker
-                .join()
-                .unwrap_or_else(|e| std::panic::resume_unwind(e));
-            pixels.extend_from_slice(&band);
-        }
-        pixels
-    });
+/// Rasterizes `region` of `surface` with `threads` threads (the rasterizer's jobs: strips
+/// of rows dealt out in turn). Every thread count gives the same pixels.
+fn rasterize_in_parallel(
+    surface: &Surface,
+    scale: f32,
+    region: PixelRect,
+    threads: usize,
+) -> RasterImage {
+    let mut pixels = vec![[0; 4]; region.width() as usize * region.height() as usize];
+    let mut rasterizer = Rasterizer::new();
+    let mut jobs = rasterizer.jobs(surface, scale, region, &mut pixels, threads);
+    let first = jobs.remove(0);
+    run_jobs(first, jobs);
     RasterImage {
         width: region.width(),
-        height,
+        height: region.height(),
         pixels,
     }
 }
 
-/// On the web there are no threads: one band.
+/// Runs `first` on this thread and each of `others` on a thread of its own.
+#[cfg(not(target_arch = "wasm32"))]
+fn run_jobs(first: RasterJob, others: Vec<RasterJob>) {
+    std::thread::scope(|scope| {
+        for job in others {
+            scope.spawn(move || job.run());
+        }
+        first.run();
+    });
+}
+
+/// On the web there are no threads: one after the other.
 #[cfg(target_arch = "wasm32")]
-fn rasterize_in_parallel(surface: &Surface, scale: f32, region: PixelRect) -> RasterImage {
-    rasterize_region(surface, scale, region)
+fn run_jobs(first: RasterJob, others: Vec<RasterJob>) {
+    first.run();
+    for job in others {
+        job.run();
+    }
+}
+
+/// The threads [`render`] rasterizes surfaces with: one per core (at most 16); 1 on the
+/// web.
+pub fn default_threads() -> usize {
+    #[cfg(target_arch = "wasm32")]
+    return 1;
+    #[cfg(not(target_arch = "wasm32"))]
+    std::thread::available_parallelism().map_or(1, |n| n.get().min(16))
 }
 
 fn color(c: Color) -> tiny_skia::Color {

@@ -352,17 +352,22 @@ fn exp2<S: Isa>(y: F32s<S>) -> F32s<S> {
 /// little-endian RGBA words with alpha 255.
 #[inline(always)]
 pub(crate) fn to_rgba8<S: Isa>(color: Vec3s<S>) -> I32s<S> {
+    let (r, g, b) = (byte(color.x), byte(color.y), byte(color.z));
+    r | g.shl::<8>() | b.shl::<16>() | color.x.isa().i(0xff00_0000_u32 as i32)
+}
+
+/// `round(255·clamp(c, 0, 1))` in the low byte of each lane, 0 above it. (A function, not
+/// a closure in [`to_rgba8`]: closures are not inlined for certain, and one compiled on its
+/// own has no AVX2, so each lane operation in it became a call.)
+#[inline(always)]
+fn byte<S: Isa>(c: F32s<S>) -> I32s<S> {
     const BIAS: f32 = 8_388_608.0;
-    let isa = color.x.isa();
-    let channel = |c: F32s<S>| {
-        let scaled = c.clamp(0.0, 1.0) * 255.0;
-        let even = (scaled + BIAS) - isa.f(BIAS);
-        let tie = (scaled - even).eq(isa.f(0.5));
-        let rounded = even + tie.select(isa.f(1.0), isa.f(0.0));
-        (rounded + BIAS).to_bits() & isa.i(0xff)
-    };
-    let (r, g, b) = (channel(color.x), channel(color.y), channel(color.z));
-    r | g.shl::<8>() | b.shl::<16>() | isa.i(0xff00_0000_u32 as i32)
+    let isa = c.isa();
+    let scaled = c.clamp(0.0, 1.0) * 255.0;
+    let even = (scaled + BIAS) - isa.f(BIAS);
+    let tie = (scaled - even).eq(isa.f(0.5));
+    let rounded = even + tie.select(isa.f(1.0), isa.f(0.0));
+    (rounded + BIAS).to_bits() & isa.i(0xff)
 }
 
 /// Random lights, materials and formulas for the tests that hold the lane kernel (and the

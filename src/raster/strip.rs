@@ -449,10 +449,13 @@ fn depth_test<S: Isa>(
 fn attributes<S: Isa, const N: usize>(isa: S, t: &Triangle, x: i32, y: i32) -> [F32s<S>; N] {
     let dy = (y - t.origin[1]) as f32;
     let offsets = (isa.i(x - t.origin[0]) + isa.ramp(0)).to_f32();
-    std::array::from_fn(|j| {
+    // A loop, not `array::from_fn`: a closure compiled on its own has no AVX2.
+    let mut values = [offsets; N];
+    for (j, value) in values.iter_mut().enumerate() {
         let base = t.planes.c[j + 1] + t.planes.dy[j + 1] * dy;
-        isa.f(base) + offsets * t.planes.dx[j + 1]
-    })
+        *value = isa.f(base) + offsets * t.planes.dx[j + 1];
+    }
+    values
 }
 
 /// Shades the pixels of `rows` from the visibility buffer into `out`.
