@@ -3,13 +3,15 @@
 //!
 //! `cargo build --release --example frame`, then
 //! `valgrind --tool=callgrind target/release/examples/frame phong 800 raster`
-//! (modes `flat | gouraud | phong`, any size, stages `lower | raster | png`, where `lower` stops after
-//! lowering so that its count can be subtracted; a fourth argument
-//! names a file the `png` stage writes the image to).
+//! (modes `flat | gouraud | phong`, any size, stages `lower | raster | raster-baseline | png`,
+//! where `lower` stops after lowering so that its count can be subtracted and
+//! `raster-baseline` rasterizes without AVX2; a fourth argument names a file the `png` stage
+//! writes the image to).
 
 use glam::vec3;
 use shadelab::display::{ShadingMode, Shape};
 use shadelab::lighting::{Light, Material};
+use shadelab::raster::{PixelRect, Rasterizer, Simd};
 use shadelab::{Figure, Object, geometry};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -39,6 +41,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             };
             let image = shadelab::raster::rasterize(surface, size, size, 1.0);
             image.pixels.iter().filter(|p| p[3] == 255).count()
+        }
+        "raster-baseline" => {
+            let Some(Shape::Surface(surface)) = list.shapes.first() else {
+                return Err("the scene has no surface".into());
+            };
+            let mut pixels = vec![[0; 4]; size as usize * size as usize];
+            Rasterizer::new().with_simd(Simd::Baseline).rasterize_into(
+                surface,
+                1.0,
+                PixelRect::image(size, size),
+                &mut pixels,
+            );
+            pixels.iter().filter(|p| p[3] == 255).count()
         }
         "png" => {
             let pixmap = shadelab::backend::png::render(&list, 1.0).ok_or("nothing drawn")?;
