@@ -27,6 +27,11 @@ pub struct Object {
     pub shading: ShadingMode,
     /// Which formula is evaluated.
     pub illumination: Illumination,
+    /// Edge lines drawn over the object, one entry per style (e.g. thick silhouettes and
+    /// thin creases); none by default.
+    pub edges: Vec<Edges>,
+    /// The object's normals drawn as arrows; none by default.
+    pub normals: Option<NormalArrows>,
 }
 
 impl Object {
@@ -38,6 +43,8 @@ impl Object {
             material: Material::DEFAULT,
             shading: ShadingMode::Phong,
             illumination: Illumination::default(),
+            edges: Vec::new(),
+            normals: None,
         }
     }
 
@@ -62,6 +69,180 @@ impl Object {
     /// Sets the placement.
     pub fn transform(mut self, transform: Transform) -> Self {
         self.transform = transform;
+        self
+    }
+
+    /// Adds a set of edge lines.
+    pub fn edges(mut self, edges: Edges) -> Self {
+        self.edges.push(edges);
+        self
+    }
+
+    /// Draws the object's normals.
+    pub fn normals(mut self, normals: NormalArrows) -> Self {
+        self.normals = Some(normals);
+        self
+    }
+}
+
+/// What becomes of the parts of an overlay that the surface hides (judged against the
+/// same depth as the pixels).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum HiddenLines {
+    /// They are left out.
+    #[default]
+    Omit,
+    /// They are drawn dashed and thinner, as in technical drawings.
+    Dashed,
+}
+
+/// Which triangle edges a wireframe draws.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Wireframe {
+    /// Every triangle edge: the triangles Gouraud shading interpolates over.
+    #[default]
+    Triangles,
+    /// The edges of the source polygons (a quad's diagonal is left out).
+    Polygons,
+}
+
+/// Lines along a mesh's edges, drawn as vector strokes with round joins over the shaded
+/// object. Edges are found on the mesh with vertices welded by position, so seams and
+/// per-face vertices (the 24-vertex cube) do not count as edges of their own.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Edges {
+    /// Where front-facing and back-facing triangles meet: the outline, inner outlines
+    /// included.
+    pub silhouette: bool,
+    /// Where the angle between the normals of two neighbouring faces exceeds
+    /// `crease_angle_deg`.
+    pub creases: bool,
+    /// Edges used by one triangle only (the rim of an open mesh).
+    pub boundary: bool,
+    /// Every edge of the mesh.
+    pub wireframe: Option<Wireframe>,
+    /// The angle above which an edge is a crease, in degrees.
+    pub crease_angle_deg: f32,
+    /// Line width in canvas units.
+    pub width: f32,
+    /// Line colour.
+    pub color: Color,
+    /// What becomes of hidden parts.
+    pub hidden: HiddenLines,
+}
+
+impl Edges {
+    /// No edge kinds yet: black, 2.5 units wide, creases above 30°.
+    pub fn new() -> Self {
+        Self {
+            silhouette: false,
+            creases: false,
+            boundary: false,
+            wireframe: None,
+            crease_angle_deg: 30.0,
+            width: 2.5,
+            color: Color::BLACK,
+            hidden: HiddenLines::Omit,
+        }
+    }
+
+    /// Silhouettes, creases and boundaries: the outlines of a cel drawing.
+    pub fn outlines() -> Self {
+        Self {
+            silhouette: true,
+            creases: true,
+            boundary: true,
+            ..Self::new()
+        }
+    }
+
+    /// Every triangle edge, one unit wide, in dark grey.
+    pub fn wireframe(kind: Wireframe) -> Self {
+        Self {
+            wireframe: Some(kind),
+            width: 1.0,
+            color: Color::rgb(0x22, 0x22, 0x22),
+            ..Self::new()
+        }
+    }
+
+    /// Sets the width.
+    pub fn width(mut self, width: f32) -> Self {
+        self.width = width;
+        self
+    }
+
+    /// Sets the colour.
+    pub fn color(mut self, color: Color) -> Self {
+        self.color = color;
+        self
+    }
+
+    /// Sets what becomes of hidden parts.
+    pub fn hidden(mut self, hidden: HiddenLines) -> Self {
+        self.hidden = hidden;
+        self
+    }
+}
+
+impl Default for Edges {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// Where [`NormalArrows`] stand.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum NormalsAt {
+    /// At every vertex, with the normal the mesh stores there (the one lighting uses): an
+    /// averaged normal on a smooth mesh, one per face on a mesh whose faces have their
+    /// own vertices (the 24-vertex cube shows three at each corner). Vertices that share
+    /// both position and normal are drawn once.
+    #[default]
+    Vertex,
+    /// At the centroid of every face, with the face normal (what flat shading uses).
+    Face,
+}
+
+/// A mesh's normals drawn as arrows, like a probe's N.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NormalArrows {
+    /// Vertices or face centroids.
+    pub at: NormalsAt,
+    /// Arrow length in world units.
+    pub length: f32,
+    /// Draw every n-th normal only (1: all).
+    pub every: u32,
+    /// Arrow colour.
+    pub color: Color,
+    /// Shaft width in canvas units.
+    pub width: f32,
+    /// What becomes of arrows whose base the surface hides.
+    pub hidden: HiddenLines,
+}
+
+impl NormalArrows {
+    /// Every normal at `at`, 0.3 world units long, in N's colour.
+    pub fn new(at: NormalsAt) -> Self {
+        Self {
+            at,
+            length: 0.3,
+            every: 1,
+            color: Vector::N.color(),
+            width: 2.0,
+            hidden: HiddenLines::Omit,
+        }
+    }
+
+    /// Sets the length in world units.
+    pub fn length(mut self, length: f32) -> Self {
+        self.length = length;
+        self
+    }
+
+    /// Sets what becomes of arrows with hidden bases.
+    pub fn hidden(mut self, hidden: HiddenLines) -> Self {
+        self.hidden = hidden;
         self
     }
 }
@@ -120,6 +301,20 @@ pub struct Probe {
     pub light: usize,
     /// Arrow length in world units.
     pub length: f32,
+    /// Label positions chosen by hand: the offset (canvas units) from a vector's arrow tip
+    /// to the centre of its letter. Other labels are placed automatically, clear of every
+    /// arrow and of each other.
+    pub label_offsets: Vec<(Vector, Vec2)>,
+    /// A small inset showing the vectors from the side, where one pointing at the viewer
+    /// (drawn ⊙ in the view) has its full length.
+    pub inset: Option<InsetView>,
+}
+
+/// The view a probe's inset shows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum InsetView {
+    /// From the side: the plane through V and the normal, the viewer to the right.
+    Side,
 }
 
 impl Probe {
@@ -130,6 +325,8 @@ impl Probe {
             vectors: Vector::ALL.to_vec(),
             light: 0,
             length: 0.6,
+            label_offsets: Vec::new(),
+            inset: None,
         }
     }
 }
@@ -186,6 +383,9 @@ pub struct Figure {
     pub explain: Option<Primitive>,
     /// A title centred at the top.
     pub title: Option<String>,
+    /// Indices into `lights` of the lights drawn where they are: a point light as a sun
+    /// glyph, a spot light with its axis and cone, a directional light as parallel arrows.
+    pub light_glyphs: Vec<usize>,
 }
 
 impl Figure {
@@ -202,6 +402,7 @@ impl Figure {
             labels: Vec::new(),
             explain: None,
             title: None,
+            light_glyphs: Vec::new(),
         }
     }
 
@@ -239,6 +440,12 @@ impl Figure {
             anchor: Anchor::BaselineCenter,
             color: Color::BLACK,
         });
+        self
+    }
+
+    /// Draws light `index` where it is (see [`Figure::light_glyphs`]).
+    pub fn light_glyph(mut self, index: usize) -> Self {
+        self.light_glyphs.push(index);
         self
     }
 

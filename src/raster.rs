@@ -345,6 +345,19 @@ impl Visibility {
         let i = (y as u32 - r.y0) as usize * r.width() as usize + (x as u32 - r.x0) as usize;
         Some(self.owners[i] == index as u32 + 1)
     }
+
+    /// The triangle the depth buffer shows at the pixel holding `p` (canvas units): `None`
+    /// where no triangle covers that pixel's centre, outside the sampled region, and
+    /// everywhere when nothing was sampled. Overlays use it for hidden-line removal.
+    pub fn triangle_at(&self, p: DVec2) -> Option<usize> {
+        let (x, y) = (p.x.floor(), p.y.floor());
+        let r = &self.region;
+        if !(x >= r.x0 as f64 && y >= r.y0 as f64 && x < r.x1 as f64 && y < r.y1 as f64) {
+            return None;
+        }
+        let i = (y as u32 - r.y0) as usize * r.width() as usize + (x as u32 - r.x0) as usize;
+        self.owners[i].checked_sub(1).map(|owner| owner as usize)
+    }
 }
 
 /// The pixels being rasterized, with their depth buffer.

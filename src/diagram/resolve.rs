@@ -180,6 +180,7 @@ impl Resolver<'_> {
             labels,
             explain,
             title: d.title.clone(),
+            light_glyphs: Vec::new(),
         })
     }
 
@@ -419,6 +420,8 @@ impl Resolver<'_> {
             material,
             shading,
             illumination,
+            edges: Vec::new(),
+            normals: None,
         })
     }
 
@@ -596,6 +599,8 @@ impl Resolver<'_> {
             vectors,
             light,
             length,
+            label_offsets: Vec::new(),
+            inset: None,
         })
     }
 

@@ -50,6 +50,7 @@ mod plot;
 mod vectors;
 
 pub use draw::{Frame, PALETTE};
+pub(crate) use draw::{eye_icon, light_icon};
 pub use gouraud::{ScanlineParams, ScanlineValues, scanline_interpolation, scanline_values};
 pub use lights::{LightTypeParams, ShownLight, light_frame, light_type, shown_light};
 pub use lobes::{

@@ -3,12 +3,20 @@
 //! Per object: model-view transform (normals by the normal matrix), lighting at vertices
 //! and faces where the shading mode needs it, clipping in clip space, projection to the
 //! canvas and back-face culling. All objects of a figure go into one [`Surface`] so that
-//! they hide each other per pixel. The explanatory diagram ([`crate::explain`]), probes,
-//! labels and the title are lowered to vector shapes on top, in that order; the
-//! explanatory diagram fills the canvas below the title's band.
+//! they hide each other per pixel. The 3D overlays (edges, normals, light glyphs) follow
+//! as vector shapes, their hidden parts removed against the surface's depth buffer; then
+//! the explanatory diagram ([`crate::explain`]), probes, labels and the title, in that
+//! order. The explanatory diagram fills the canvas below the title's band.
 
 mod clip;
+mod depth;
+mod edges;
+mod glyphs;
+mod inset;
+mod labels;
+mod normals;
 mod overlay;
+mod topology;
 
 use glam::{Mat3, Vec2, Vec3, Vec4};
 
@@ -24,7 +32,13 @@ use crate::triangulate::triangulate_polygon;
 
 use clip::ClipVertex;
 
-pub use overlay::probe_shapes;
+pub use glyphs::{GLYPH_RADIUS, LightGlyph, light_icon};
+use overlay::probe_shapes;
+pub use overlay::vector_direction;
+
+use depth::SceneDepth;
+use labels::Rect;
+use topology::{EyeTopology, Topology};
 
 /// The result of lowering: the display list and what each probe found.
 #[derive(Clone, Debug, PartialEq)]
@@ -33,6 +47,9 @@ pub struct Lowered {
     pub display_list: DisplayList,
     /// One entry per probe of the figure, `None` where its ray missed every object.
     pub probes: Vec<Option<ProbeReadout>>,
+    /// The glyphs of the lights in [`Figure::light_glyphs`] that have one (not ambient
+    /// lights, nor lights behind the camera or off the canvas), hidden ones included.
+    pub glyphs: Vec<LightGlyph>,
 }
 
 /// What a probe found on the surface.
@@ -60,20 +77,27 @@ pub fn lower(figure: &Figure) -> Lowered {
     let mut list = DisplayList::new(figure.size, figure.background);
     let probes: Vec<Option<ProbeReadout>> =
         figure.probes.iter().map(|p| pick(&surface, p.at)).collect();
-    let has_triangles = !surface.triangles.is_empty();
+    let (overlays, glyphs) = scene_overlays(figure, &viewport, &surface);
+    let scene = screen_bounds(&surface);
     let lights = figure.lights.clone();
-    if has_triangles {
+    if !surface.triangles.is_empty() {
         list.push(Shape::Surface(Box::new(surface)));
     }
+    list.shapes.extend(overlays);
     let title_size = figure.title.as_deref().map(|t| title_size(t, figure.size));
+    let (origin, size) = explain_area(figure);
     if let Some(primitive) = &figure.explain {
-        let (origin, size) = explain_area(figure);
         list.append_translated(primitive.display_list(size), origin);
     }
+    let area = Rect {
+        min: origin,
+        max: origin + size,
+    };
     for (probe, readout) in figure.probes.iter().zip(&probes) {
         if let Some(readout) = readout {
-            list.shapes
-                .extend(probe_shapes(probe, readout, &viewport, &lights));
+            list.shapes.extend(probe_shapes(
+                probe, readout, &viewport, &lights, area, scene,
+            ));
         }
     }
     list.shapes
@@ -91,7 +115,78 @@ pub fn lower(figure: &Figure) -> Lowered {
     Lowered {
         display_list: list,
         probes,
+        glyphs,
     }
+}
+
+/// The edges, normals and light glyphs of a figure, in that order (each object's edges
+/// and normals together, in object order), with the glyphs of [`Figure::light_glyphs`].
+fn scene_overlays(
+    figure: &Figure,
+    viewport: &Viewport,
+    surface: &Surface,
+) -> (Vec<Shape>, Vec<LightGlyph>) {
+    let wanted = figure
+        .objects
+        .iter()
+        .any(|o| !o.edges.is_empty() || o.normals.is_some())
+        || !figure.light_glyphs.is_empty();
+    if !wanted {
+        return (Vec::new(), Vec::new());
+    }
+    let depth = SceneDepth::new(surface, viewport);
+    let mut shapes = Vec::new();
+    for object in &figure.objects {
+        if object.edges.is_empty() && object.normals.is_none() {
+            continue;
+        }
+        let model_view = viewport.view * object.transform.matrix();
+        let Some(normal_m) = normal_matrix(model_view) else {
+            continue;
+        };
+        let topology = Topology::new(&object.mesh);
+        let mesh = EyeTopology::new(&topology, model_view, surface.orthographic);
+        for style in &object.edges {
+            shapes.extend(edges::edge_shapes(style, &mesh, &depth));
+        }
+        if let Some(style) = &object.normals {
+            let eye: Vec<Vec3> = object
+                .mesh
+                .positions
+                .iter()
+                .map(|&p| model_view.transform_point3(p))
+                .collect();
+            let faces = face_frames(&object.mesh, &eye, normal_m);
+            shapes.extend(normals::normal_shapes(
+                style, object, &mesh, &faces, normal_m, &depth,
+            ));
+        }
+    }
+    let mut glyphs = Vec::new();
+    for &index in &figure.light_glyphs {
+        let Some(light) = surface.lights.get(index) else {
+            continue;
+        };
+        if let Some(glyph) = glyphs::light_glyph(index, light, &depth) {
+            if !glyph.hidden || matches!(light.kind, crate::lighting::LightKind::Spot { .. }) {
+                shapes.extend(glyph.shapes.iter().cloned());
+            }
+            glyphs.push(glyph);
+        }
+    }
+    (shapes, glyphs)
+}
+
+/// The canvas box the surface's vertices span.
+fn screen_bounds(surface: &Surface) -> Option<Rect> {
+    let mut vertices = surface
+        .triangles
+        .iter()
+        .flat_map(|t| t.vertices)
+        .map(|i| surface.vertices[i as usize].screen);
+    let first = vertices.next()?;
+    let (min, max) = vertices.fold((first, first), |(lo, hi), p| (lo.min(p), hi.max(p)));
+    Some(Rect { min, max })
 }
 
 /// Where a figure's explanatory diagram is drawn: its top-left corner and size. It fills
@@ -288,6 +383,7 @@ fn surface_color(
     crate::lighting::shade(&object.material, lights, object.illumination, &point)
 }
 
+/// A face's eye-space centroid and unit normal.
 struct FaceFrame {
     centroid: Vec3,
     normal: Vec3,
