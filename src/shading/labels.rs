@@ -136,11 +136,14 @@ pub(crate) struct LabelLayout {
 const GAP: f32 = 3.0;
 
 impl LabelLayout {
-    /// An empty layout for labels inside `bounds`.
+    /// An empty layout for labels inside `bounds` (and [`GAP`] clear of its edges).
     pub fn new(bounds: Rect) -> Self {
         Self {
             obstacles: Vec::new(),
-            bounds,
+            bounds: Rect {
+                min: bounds.min + GAP,
+                max: bounds.max - GAP,
+            },
         }
     }
 
