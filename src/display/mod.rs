@@ -20,6 +20,8 @@ pub use surface::{
 };
 pub use text::{Anchor, FontStyle, TextShape, text_width};
 
+pub(crate) use surface::EdgeHash;
+
 use glam::Vec2;
 
 /// One drawable item.

@@ -278,9 +278,10 @@ fn snapped(p: Vec2) -> SnappedPoint {
 }
 
 /// A fast hash for edge keys (multiply-rotate, as rustc's FxHash): the keys are not
-/// adversarial, and [`Surface::outline`] does not depend on hash order.
+/// adversarial, and [`Surface::outline`] does not depend on hash order (nor do the
+/// overlays' vertex welding, which use it too).
 #[derive(Clone, Copy, Default)]
-struct EdgeHash;
+pub(crate) struct EdgeHash;
 
 impl std::hash::BuildHasher for EdgeHash {
     type Hasher = EdgeHasher;
@@ -291,7 +292,7 @@ impl std::hash::BuildHasher for EdgeHash {
 }
 
 /// The state of [`EdgeHash`].
-struct EdgeHasher(u64);
+pub(crate) struct EdgeHasher(u64);
 
 impl EdgeHasher {
     fn add(&mut self, word: u64) {

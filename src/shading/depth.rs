@@ -11,7 +11,7 @@
 use glam::{DVec2, Vec2, Vec3};
 
 use crate::camera::Viewport;
-use crate::display::Surface;
+use crate::display::{Surface, SurfaceTriangle};
 use crate::raster::Visibility;
 
 /// Distance between samples along a segment, in canvas units.
@@ -30,6 +30,16 @@ pub(crate) struct SceneDepth<'a> {
     viewport: &'a Viewport,
     /// The near-plane distance.
     near: f32,
+    /// Each triangle's depth as a function of the canvas position.
+    planes: Vec<DepthPlane>,
+}
+
+/// `depth = gradient · p + offset` on a triangle, and `|gradient|`.
+#[derive(Clone, Copy, Debug, Default)]
+struct DepthPlane {
+    gradient: DVec2,
+    offset: f64,
+    slope: f32,
 }
 
 /// A part of a segment, all visible or all hidden, in canvas units.
@@ -57,11 +67,17 @@ impl<'a> SceneDepth<'a> {
             .inverse()
             .project_point3(Vec3::new(0.0, 0.0, -1.0))
             .z;
+        let planes = surface
+            .triangles
+            .iter()
+            .map(|t| depth_plane(surface, t).unwrap_or_default())
+            .collect();
         Self {
             surface,
             visibility: Visibility::new(surface),
             viewport,
             near,
+            planes,
         }
     }
 
@@ -87,51 +103,31 @@ impl<'a> SceneDepth<'a> {
         }
         let (screen, depth) = self.viewport.eye_to_screen(eye);
         let w = (self.viewport.projection * eye.extend(1.0)).w;
-        self.hidden_at(screen, depth, eye.z, w)
+        self.hidden_at(screen, depth, self.tolerance(eye.z, w, depth))
     }
 
-    /// Whether a point at canvas position `p` with depth `depth` (eye-space z `z`, clip
-    /// w `w`) is hidden.
-    fn hidden_at(&self, p: Vec2, depth: f32, z: f32, w: f32) -> bool {
-        let Some(owner) = self.visibility.triangle_at(p.as_dvec2()) else {
-            return false;
-        };
-        let Some((occluder, slope)) = self.depth_plane(owner, p) else {
-            return false;
-        };
+    /// The depth tolerance (see the module docs, without the occluder's slope) at a point
+    /// of eye-space z `z`, clip w `w` and depth `depth`.
+    fn tolerance(&self, z: f32, w: f32, depth: f32) -> f32 {
         // One pixel of world distance at this depth, towards the camera, in depth units.
         let pixel_world =
             2.0 * w / (self.viewport.projection.y_axis.y.abs() * self.viewport.size.y);
         let nearer = self.depth_of_z(z + pixel_world * TOLERANCE_PIXELS);
-        let tolerance = (depth - nearer).abs() + slope * TOLERANCE_PIXELS + 1e-7;
-        occluder < depth - tolerance
+        (depth - nearer).abs() + 1e-7
     }
 
-    /// The depth of triangle `index`'s plane at canvas point `p`, and how much it changes
-    /// across one canvas unit.
-    fn depth_plane(&self, index: usize, p: Vec2) -> Option<(f32, f32)> {
-        let triangle = self.surface.triangles.get(index)?;
-        let [a, b, c] = triangle
-            .vertices
-            .map(|i| &self.surface.vertices[i as usize]);
-        let (pa, pb, pc) = (
-            a.screen.as_dvec2(),
-            b.screen.as_dvec2(),
-            c.screen.as_dvec2(),
-        );
-        let area = (pb - pa).perp_dot(pc - pa);
-        if area.abs() < 1e-12 {
-            return None;
-        }
-        let (za, zb, zc) = (f64::from(a.depth), f64::from(b.depth), f64::from(c.depth));
-        // depth = za + g · (p − pa), with g solving g·(pb − pa) = zb − za, g·(pc − pa) = zc − za.
-        let (e1, e2) = (pb - pa, pc - pa);
-        let gradient = DVec2::new(
-            ((zb - za) * e2.y - (zc - za) * e1.y) / area,
-            ((zc - za) * e1.x - (zb - za) * e2.x) / area,
-        );
-        let depth = za + gradient.dot(p.as_dvec2() - pa);
-        Some((depth as f32, gradient.length() as f32))
+    /// Whether a point at canvas position `p` with depth `depth` is hidden, given its
+    /// [`SceneDepth::tolerance`].
+    fn hidden_at(&self, p: Vec2, depth: f32, tolerance: f32) -> bool {
+        let Some(plane) = self
+            .visibility
+            .triangle_at(p.as_dvec2())
+            .and_then(|owner| self.planes.get(owner))
+        else {
+            return false;
+        };
+        let occluder = (plane.gradient.dot(p.as_dvec2()) + plane.offset) as f32;
+        occluder < depth - tolerance - plane.slope * TOLERANCE_PIXELS
     }
 
     /// The depth in [0, 1] of eye-space z (both projections map depth from z alone).
@@ -202,15 +198,13 @@ impl<'a> SceneDepth<'a> {
         let flags: Vec<bool> = if hidden {
             vec![false; n]
         } else {
-            let (inv_a, inv_b) = (1.0 / wa, 1.0 / wb);
-            let (za_w, zb_w) = (a.z * inv_a, b.z * inv_b);
+            // The tolerance changes slowly along a segment: interpolate it between the ends.
+            let (tol_a, tol_b) = (self.tolerance(a.z, wa, da), self.tolerance(b.z, wb, db));
             let mut flags: Vec<bool> = (0..n)
                 .map(|i| {
                     let t = t0 + (t1 - t0) * (i as f32 + 0.5) / n as f32;
-                    let inv_w = inv_a + (inv_b - inv_a) * t;
-                    let z = (za_w + (zb_w - za_w) * t) / inv_w;
                     let depth = da + (db - da) * t;
-                    !self.hidden_at(at(t), depth, z, 1.0 / inv_w)
+                    !self.hidden_at(at(t), depth, tol_a + (tol_b - tol_a) * t)
                 })
                 .collect();
             // A single sample that disagrees with both neighbours is noise at the scale of
@@ -242,4 +236,31 @@ impl<'a> SceneDepth<'a> {
         }
         pieces
     }
+}
+
+/// The depth plane of `triangle` (depth is affine in canvas space on a triangle); `None`
+/// for a degenerate one.
+fn depth_plane(surface: &Surface, triangle: &SurfaceTriangle) -> Option<DepthPlane> {
+    let [a, b, c] = triangle.vertices.map(|i| &surface.vertices[i as usize]);
+    let (pa, pb, pc) = (
+        a.screen.as_dvec2(),
+        b.screen.as_dvec2(),
+        c.screen.as_dvec2(),
+    );
+    let (e1, e2) = (pb - pa, pc - pa);
+    let area = e1.perp_dot(e2);
+    if area.abs() < 1e-12 {
+        return None;
+    }
+    let (za, zb, zc) = (f64::from(a.depth), f64::from(b.depth), f64::from(c.depth));
+    // g · e1 = zb − za and g · e2 = zc − za.
+    let gradient = DVec2::new(
+        ((zb - za) * e2.y - (zc - za) * e1.y) / area,
+        ((zc - za) * e1.x - (zb - za) * e2.x) / area,
+    );
+    Some(DepthPlane {
+        gradient,
+        offset: za - gradient.dot(pa),
+        slope: gradient.length() as f32,
+    })
 }

@@ -8,6 +8,7 @@ use std::collections::HashMap;
 
 use glam::{Mat4, Vec3};
 
+use crate::display::EdgeHash;
 use crate::geometry::Mesh;
 
 /// Vertices closer than this fraction of the mesh's extent are one vertex.
@@ -49,30 +50,41 @@ impl Topology {
             .positions
             .iter()
             .fold(0.0f32, |m, p| m.max(p.abs().max_element()));
-        let cell = (extent * WELD_TOLERANCE).max(f32::MIN_POSITIVE);
-        let mut cells: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
+        let tolerance = (extent * WELD_TOLERANCE).max(f32::MIN_POSITIVE);
+        let cell = 2.0 * tolerance;
+        let mut cells: HashMap<(i64, i64, i64), Vec<u32>, EdgeHash> =
+            HashMap::with_capacity_and_hasher(mesh.positions.len(), EdgeHash);
         let mut positions: Vec<Vec3> = Vec::new();
         let mut welded = Vec::with_capacity(mesh.positions.len());
         for &p in &mesh.positions {
-            let key = (p / cell).floor().as_i64vec3().to_array();
+            let scaled = p / cell;
+            let key = scaled.floor().as_i64vec3().to_array();
+            // Cells are two tolerances wide, so a vertex within the tolerance of p lies in
+            // p's cell or in the neighbour on the side of p's nearer cell wall, per axis.
+            let fraction = scaled - scaled.floor();
+            let steps = fraction.to_array().map(|f| if f < 0.5 { -1 } else { 1 });
             let mut found = None;
-            'search: for dx in -1..=1 {
-                for dy in -1..=1 {
-                    for dz in -1..=1 {
-                        let near = [key[0] + dx, key[1] + dy, key[2] + dz];
-                        for &id in cells.get(&near).into_iter().flatten() {
-                            if (positions[id as usize] - p).abs().max_element() <= cell {
-                                found = Some(id);
-                                break 'search;
-                            }
+            'search: for mask in 0..8u8 {
+                let step = |axis: usize| {
+                    key[axis]
+                        + if mask >> axis & 1 == 1 {
+                            steps[axis]
+                        } else {
+                            0
                         }
+                };
+                let near = (step(0), step(1), step(2));
+                for &id in cells.get(&near).into_iter().flatten() {
+                    if (positions[id as usize] - p).abs().max_element() <= tolerance {
+                        found = Some(id);
+                        break 'search;
                     }
                 }
             }
             let id = found.unwrap_or_else(|| {
                 let id = positions.len() as u32;
                 positions.push(p);
-                cells.entry(key).or_default().push(id);
+                cells.entry((key[0], key[1], key[2])).or_default().push(id);
                 id
             });
             welded.push(id);
@@ -86,17 +98,30 @@ impl Topology {
                 (a != b && b != c && c != a).then_some(([a, b, c], face))
             })
             .collect();
-        let mut uses: Vec<(u32, u32, u32)> = triangles
-            .iter()
-            .enumerate()
-            .flat_map(|(index, (t, _))| {
-                (0..3).map(move |k| {
-                    let (a, b) = (t[k], t[(k + 1) % 3]);
-                    (a.min(b), a.max(b), index as u32)
-                })
-            })
-            .collect();
-        uses.sort_unstable();
+        // Every triangle side as (smaller vertex, larger vertex, triangle), sorted: bucketed
+        // by the smaller vertex, then each (short) bucket sorted.
+        let mut starts = vec![0u32; positions.len() + 1];
+        for (t, _) in &triangles {
+            for k in 0..3 {
+                starts[t[k].min(t[(k + 1) % 3]) as usize + 1] += 1;
+            }
+        }
+        for i in 1..starts.len() {
+            starts[i] += starts[i - 1];
+        }
+        let mut uses = vec![(0u32, 0u32, 0u32); triangles.len() * 3];
+        let mut fill = starts.clone();
+        for (index, (t, _)) in triangles.iter().enumerate() {
+            for k in 0..3 {
+                let (a, b) = (t[k], t[(k + 1) % 3]);
+                let slot = &mut fill[a.min(b) as usize];
+                uses[*slot as usize] = (a.min(b), a.max(b), index as u32);
+                *slot += 1;
+            }
+        }
+        for w in starts.windows(2) {
+            uses[w[0] as usize..w[1] as usize].sort_unstable();
+        }
         let mut edges = Vec::new();
         let mut edge_triangles = Vec::with_capacity(uses.len());
         for (k, &(a, b, triangle)) in uses.iter().enumerate() {
