@@ -200,6 +200,11 @@ pub enum NormalsAt {
     /// both position and normal are drawn once.
     #[default]
     Vertex,
+    /// At every vertex, shared by the faces around it, with the average of their normals
+    /// (weighted by the faces' corner angles): what the mesh would store had its faces
+    /// shared their vertices (the 24-vertex cube then shows one diagonal normal at each
+    /// corner).
+    Averaged,
     /// At the centroid of every face, with the face normal (what flat shading uses).
     Face,
 }

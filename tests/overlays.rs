@@ -811,3 +811,36 @@ fn a_toon_figure_with_outlines_is_black_on_the_rim_in_png() {
         );
     }
 }
+
+#[test]
+fn averaged_normals_of_the_cube_point_along_its_diagonals() {
+    let length = 0.4;
+    let figure = lit(Figure::new(400.0, 400.0))
+        .camera(Camera {
+            eye: vec3(3.0, 2.4, 4.0),
+            ..Camera::default()
+        })
+        .object(
+            Object::new(geometry::cube()).normals(NormalArrows {
+                color: MARK,
+                ..NormalArrows::new(NormalsAt::Averaged)
+                    .length(length)
+                    .hidden(HiddenLines::Dashed)
+            }),
+        );
+    let drawn = arrows(&figure.display_list(), MARK);
+    assert_eq!(drawn.len(), 8, "one normal per corner");
+    for (base, tip, dashed) in drawn {
+        let corner = [-0.5f32, 0.5]
+            .iter()
+            .flat_map(|&x| [-0.5f32, 0.5].map(move |y| (x, y)))
+            .flat_map(|(x, y)| [-0.5f32, 0.5].map(move |z| vec3(x, y, z)))
+            .find(|&c| (figure.world_to_screen(c).unwrap() - base).length() < 0.01)
+            .expect("the arrow stands on a corner");
+        let expected = figure
+            .world_to_screen(corner + corner.normalize() * length)
+            .unwrap();
+        assert!((tip - expected).length() < 0.01, "{tip} vs {expected}");
+        assert_eq!(dashed, corner == Vec3::splat(-0.5));
+    }
+}

@@ -3,7 +3,7 @@
 
 use glam::{Mat3, Vec2, Vec3};
 
-use crate::display::{LineCap, Path, PathShape, Shape, Stroke, arrow};
+use crate::display::{Color, LineCap, Path, PathShape, Shape, Stroke, arrow};
 use crate::figure::{HiddenLines, NormalArrows, NormalsAt, Object};
 
 use super::FaceFrame;
@@ -39,7 +39,7 @@ pub(super) fn normal_shapes(
                 hidden: !facing(f.centroid, f.normal) || depth.hides(f.centroid),
             })
             .collect(),
-        NormalsAt::Vertex => {
+        NormalsAt::Vertex | NormalsAt::Averaged => {
             // A welded vertex is hidden outright when no front-facing triangle uses it
             // (it is on a culled part of an open mesh, or behind a closed one).
             let mut touches_front = vec![false; mesh.positions.len()];
@@ -50,25 +50,30 @@ pub(super) fn normal_shapes(
                     }
                 }
             }
-            let mut seen = std::collections::HashSet::new();
-            let mesh_normals = &object.mesh.normals;
-            mesh.topology
-                .welded
-                .iter()
-                .zip(mesh_normals)
-                .filter(|&(&w, n)| {
-                    let key = (w, (*n * 1e4).round().as_ivec3().to_array());
-                    seen.insert(key)
-                })
-                .map(|(&w, &n)| {
-                    let base = mesh.positions[w as usize];
-                    Normal {
-                        base,
-                        direction: (normal_matrix * n).normalize_or(Vec3::Z),
-                        hidden: !touches_front[w as usize] || depth.hides(base),
-                    }
-                })
-                .collect()
+            let normal = |w: u32, direction: Vec3| {
+                let base = mesh.positions[w as usize];
+                Normal {
+                    base,
+                    direction,
+                    hidden: !touches_front[w as usize] || depth.hides(base),
+                }
+            };
+            if style.at == NormalsAt::Averaged {
+                averaged(mesh)
+                    .into_iter()
+                    .enumerate()
+                    .map(|(w, n)| normal(w as u32, n))
+                    .collect()
+            } else {
+                let mut seen = std::collections::HashSet::new();
+                mesh.topology
+                    .welded
+                    .iter()
+                    .zip(&object.mesh.normals)
+                    .filter(|&(&w, n)| seen.insert((w, (*n * 1e4).round().as_ivec3().to_array())))
+                    .map(|(&w, &n)| normal(w, (normal_matrix * n).normalize_or(Vec3::Z)))
+                    .collect()
+            }
         }
     };
     let viewport = depth.viewport();
@@ -94,6 +99,13 @@ pub(super) fn normal_shapes(
             shapes.extend(dashed_arrow(from, to, style));
         } else {
             shapes.extend(arrow(from, to, style.color, style.width));
+            // The foot, so that an arrow foreshortened towards the viewer still shows
+            // where it stands.
+            shapes.push(Shape::Path(PathShape {
+                path: Path::circle(from, style.width),
+                fill: Some(style.color),
+                stroke: Some(Stroke::new(1.0, Color::WHITE)),
+            }));
         }
     }
     shapes
@@ -129,4 +141,21 @@ fn dashed_arrow(from: Vec2, to: Vec2, style: &NormalArrows) -> Vec<Shape> {
             stroke: Some(Stroke::new(width, color)),
         }),
     ]
+}
+
+/// The normal of each welded vertex averaged from the faces around it, each weighted by
+/// its corner angle there (what a mesh that shares its vertices between faces would
+/// store; unlike area weights, angles do not depend on how faces are cut into triangles,
+/// so a cube's corner gets its diagonal).
+fn averaged(mesh: &EyeTopology<'_>) -> Vec<Vec3> {
+    let mut sums = vec![Vec3::ZERO; mesh.positions.len()];
+    for ((t, _), &n) in mesh.topology.triangles.iter().zip(&mesh.normals) {
+        for k in 0..3 {
+            let p = mesh.positions[t[k] as usize];
+            let e1 = mesh.positions[t[(k + 1) % 3] as usize] - p;
+            let e2 = mesh.positions[t[(k + 2) % 3] as usize] - p;
+            sums[t[k] as usize] += n * e1.angle_between(e2);
+        }
+    }
+    sums.into_iter().map(|s| s.normalize_or(Vec3::Z)).collect()
 }
