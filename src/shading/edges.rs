@@ -6,6 +6,7 @@ use glam::Vec2;
 
 use crate::display::{Color, LineCap, Path, PathShape, Shape, Stroke};
 use crate::figure::{Edges, HiddenLines, Wireframe};
+use crate::math;
 
 use super::depth::{Piece, SceneDepth};
 use super::topology::{EyeTopology, TopologyEdge};
@@ -18,7 +19,7 @@ pub(super) fn edge_shapes(
     depth: &SceneDepth<'_>,
 ) -> Vec<Shape> {
     let topology = mesh.topology;
-    let cos_crease = style.crease_angle_deg.to_radians().cos();
+    let cos_crease = math::cos(style.crease_angle_deg.to_radians());
     let mut visible = Vec::new();
     let mut hidden = Vec::new();
     for edge in &topology.edges {

@@ -10,6 +10,7 @@ use crate::display::{
 };
 use crate::figure::Vector;
 use crate::lighting::{Light, LightKind};
+use crate::math;
 
 use super::depth::SceneDepth;
 use super::edges::{ChainPiece, chain};
@@ -164,7 +165,7 @@ fn stroke(path: Path, stroke: Stroke) -> Option<Shape> {
 /// cutoff angle marked between the axis and one generator.
 fn cone(apex: Vec3, axis: Vec3, cos_cutoff: f32, depth: &SceneDepth<'_>) -> Vec<Shape> {
     let viewport = depth.viewport();
-    let cutoff = cos_cutoff.clamp(-1.0, 1.0).acos().min(1.45);
+    let cutoff = math::acos(cos_cutoff.clamp(-1.0, 1.0)).min(1.45);
     let axis = axis.normalize_or(Vec3::NEG_Z);
     let (u, v) = perpendiculars(axis);
     let axis_hit = cast(depth, apex, axis);
@@ -174,7 +175,8 @@ fn cone(apex: Vec3, axis: Vec3, cos_cutoff: f32, depth: &SceneDepth<'_>) -> Vec<
     let rays: Vec<(Vec3, Option<f32>)> = (0..CONE_RAYS)
         .map(|k| {
             let theta = k as f32 / CONE_RAYS as f32 * std::f32::consts::TAU;
-            let d = axis * cutoff.cos() + (u * theta.cos() + v * theta.sin()) * cutoff.sin();
+            let d = axis * math::cos(cutoff)
+                + (u * math::cos(theta) + v * math::sin(theta)) * math::sin(cutoff);
             (d, cast(depth, apex, d))
         })
         .collect();
@@ -209,9 +211,10 @@ fn cone(apex: Vec3, axis: Vec3, cos_cutoff: f32, depth: &SceneDepth<'_>) -> Vec<
     let centre = screen.iter().copied().sum::<Vec2>() / screen.len() as f32;
     let reference = (centre - apex_screen).normalize_or(Vec2::Y);
     let angle = |p: Vec2| {
-        reference
-            .perp_dot(p - apex_screen)
-            .atan2(reference.dot(p - apex_screen))
+        math::atan2(
+            reference.perp_dot(p - apex_screen),
+            reference.dot(p - apex_screen),
+        )
     };
     let inside = winding(&screen, apex_screen) != 0;
     let mut marked = None;
@@ -242,7 +245,7 @@ fn cone(apex: Vec3, axis: Vec3, cos_cutoff: f32, depth: &SceneDepth<'_>) -> Vec<
             .map(|i| {
                 let a = cutoff * i as f32 / steps as f32;
                 viewport
-                    .eye_to_screen(apex + (axis * a.cos() + side * a.sin()) * radius)
+                    .eye_to_screen(apex + (axis * math::cos(a) + side * math::sin(a)) * radius)
                     .0
             })
             .collect();
