@@ -16,14 +16,18 @@ fn figure(object: Object) -> Figure {
             ..Camera::default()
         })
         .light(Light::ambient(Rgb::splat(0.2)))
-        .light(Light::spot(vec3(0.0, 2.0, 0.0), vec3(0.0, -1.0, 0.0), 10.0, 30.0))
+        .light(Light::spot(
+            vec3(0.0, 2.0, 0.0),
+            vec3(0.0, -1.0, 0.0),
+            10.0,
+            30.0,
+        ))
         .object(object)
 }
 
 fn benches(c: &mut Criterion) {
-    let teapot = || {
-        Object::new(geometry::teapot(12)).illumination(Illumination::ToonBands { levels: 3 })
-    };
+    let teapot =
+        || Object::new(geometry::teapot(12)).illumination(Illumination::ToonBands { levels: 3 });
     let sphere = || Object::new(geometry::sphere(64, 128)).shading(ShadingMode::Gouraud);
     let cases = [
         ("teapot/plain", figure(teapot())),
