@@ -844,3 +844,160 @@ fn averaged_normals_of_the_cube_point_along_its_diagonals() {
         assert_eq!(dashed, corner == Vec3::splat(-0.5));
     }
 }
+
+/// A diagram from text, as `shadelab render` reads it.
+fn load(text: &str) -> Result<Figure, shadelab::diagram::Diagnostic> {
+    let path = std::path::Path::new("test.toml");
+    let d = shadelab::diagram::parse(text, path)?;
+    shadelab::diagram::resolve_source(&d, text, path, &shadelab::diagram::Disk)
+}
+
+const OVERLAY_KEYS: &str = r##"
+[[lights]]
+type = "point"
+position = [2.0, 3.0, 4.0]
+glyph = true
+
+[[lights]]
+type = "spot"
+position = [0.0, 2.0, 0.0]
+direction = [0.0, -1.0, 0.0]
+cutoff = 25.0
+
+[[objects]]
+mesh = { teapot = { subdivisions = 4 } }
+edges = [
+  { show = ["silhouette", "boundary"], width = 3.5 },
+  { show = ["creases", "wireframe"], crease_angle = 40, wireframe = "polygons", color = "#336699", hidden = "dashed" },
+]
+show_normals = { at = "face", length = 0.25, every = 3, color = "#ff0000", width = 1.5, hidden = "dashed" }
+
+[[objects]]
+mesh = "teapot"
+edges = { show = ["wireframe"] }
+show_normals = { at = "averaged" }
+
+[[probes]]
+at = [300, 200]
+vectors = ["N", "L", "H"]
+label_offsets = { H = [12, -8], n = [0, -20] }
+inset = "side"
+"##;
+
+#[test]
+fn the_overlay_keys_of_a_diagram_file_resolve() {
+    let figure = load(OVERLAY_KEYS).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(figure.light_glyphs, vec![0]);
+    let [first, second] = &figure.objects[..] else {
+        panic!("two objects")
+    };
+    let same = |mesh: &geometry::Mesh, n: u32| {
+        let expected = geometry::teapot(n);
+        mesh.triangles == expected.triangles && mesh.positions == expected.positions
+    };
+    assert!(same(&first.mesh, 4), "subdivisions = 4");
+    assert!(
+        same(&second.mesh, 10),
+        "\"teapot\" alone is 10 subdivisions"
+    );
+    assert_eq!(
+        first.edges,
+        vec![
+            Edges {
+                silhouette: true,
+                boundary: true,
+                width: 3.5,
+                ..Edges::new()
+            },
+            Edges {
+                creases: true,
+                wireframe: Some(Wireframe::Polygons),
+                crease_angle_deg: 40.0,
+                color: Color::rgb(0x33, 0x66, 0x99),
+                hidden: HiddenLines::Dashed,
+                ..Edges::new()
+            },
+        ]
+    );
+    assert_eq!(
+        first.normals,
+        Some(NormalArrows {
+            at: NormalsAt::Face,
+            length: 0.25,
+            every: 3,
+            color: Color::rgb(0xff, 0, 0),
+            width: 1.5,
+            hidden: HiddenLines::Dashed,
+        })
+    );
+    // A wireframe alone defaults to thin dark grey lines.
+    assert_eq!(second.edges, vec![Edges::wireframe(Wireframe::Triangles)]);
+    assert_eq!(second.normals, Some(NormalArrows::new(NormalsAt::Averaged)));
+    let probe = &figure.probes[0];
+    assert_eq!(probe.inset, Some(InsetView::Side));
+    let mut offsets = probe.label_offsets.clone();
+    offsets.sort_by_key(|(v, _)| v.letter());
+    assert_eq!(
+        offsets,
+        vec![
+            (Vector::H, Vec2::new(12.0, -8.0)),
+            (Vector::N, Vec2::new(0.0, -20.0)),
+        ]
+    );
+    // Saved and read back, the document is the same (one `edges` table stays a table).
+    let path = std::path::Path::new("test.toml");
+    let doc = shadelab::diagram::parse(OVERLAY_KEYS, path).unwrap();
+    let saved = shadelab::diagram::to_toml(&doc);
+    assert_eq!(
+        shadelab::diagram::parse(&saved, path).unwrap(),
+        doc,
+        "{saved}"
+    );
+}
+
+#[test]
+fn wrong_overlay_keys_are_errors_at_their_line() {
+    let cases: [(&str, &str, usize); 8] = [
+        (
+            "[[objects]]\nmesh = \"cube\"\nedges = { show = [] }\n",
+            "`show` lists the edges",
+            3,
+        ),
+        (
+            "[[objects]]\nmesh = \"cube\"\nedges = { show = [\"outline\"] }\n",
+            "outline",
+            3,
+        ),
+        (
+            "[[objects]]\nmesh = \"cube\"\nedges = { show = [\"silhouette\"], wireframe = \"polygons\" }\n",
+            "add \"wireframe\" to `show`",
+            3,
+        ),
+        (
+            "[[objects]]\nmesh = \"cube\"\nshow_normals = { at = \"corner\" }\n",
+            "corner",
+            3,
+        ),
+        (
+            "[[objects]]\nmesh = { teapot = { subdivisions = 0 } }\n",
+            "`subdivisions` must be between 1 and 64",
+            2,
+        ),
+        (
+            "[[lights]]\ntype = \"ambient\"\nintensity = [0.2, 0.2, 0.2]\nglyph = true\n",
+            "no glyph",
+            4,
+        ),
+        (
+            "[[lights]]\ntype = \"point\"\nposition = [1.0, 1.0, 1.0]\n[[objects]]\nmesh = \"cube\"\n[[probes]]\nat = [10, 10]\nvectors = [\"N\"]\nlabel_offsets = { H = [1, 1] }\n",
+            "does not draw H",
+            9,
+        ),
+        ("[[objects]]\nmesh = \"dodecahedron\"\n", "dodecahedron", 2),
+    ];
+    for (text, message, line) in cases {
+        let e = load(text).expect_err(text);
+        assert!(e.message.contains(message), "{text}: {e}");
+        assert_eq!(e.line, line, "{text}: {e}");
+    }
+}

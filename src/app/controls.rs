@@ -182,7 +182,7 @@ fn mesh_name(mesh: &MeshSpec) -> &'static str {
         MeshSpec::Torus { .. } => "Torus",
         MeshSpec::Cylinder { .. } => "Cylinder",
         MeshSpec::Plane { .. } => "Plane",
-        MeshSpec::Teapot => "Teapot",
+        MeshSpec::Teapot { .. } => "Teapot",
         MeshSpec::Obj(_) => "OBJ file",
     }
 }
@@ -203,7 +203,7 @@ fn mesh(ui: &mut Ui, object: &mut ObjectSpec) {
         },
         MeshSpec::Cylinder { slices: 64 },
         MeshSpec::Plane { divisions: 8 },
-        MeshSpec::Teapot,
+        MeshSpec::Teapot { subdivisions: 10 },
         MeshSpec::Obj(String::new()),
     ];
     egui::ComboBox::from_label("Mesh")
@@ -295,7 +295,7 @@ fn mesh(ui: &mut Ui, object: &mut ObjectSpec) {
                 );
             });
         }
-        MeshSpec::Cube | MeshSpec::Teapot => {}
+        MeshSpec::Cube | MeshSpec::Teapot { .. } => {}
     }
 }
 

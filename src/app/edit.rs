@@ -39,12 +39,7 @@ pub fn default_diagram() -> Diagram {
         },
         lights: vec![ambient, point],
         objects: vec![sphere],
-        probes: vec![ProbeSpec {
-            at: [265.0, 150.0],
-            vectors: None,
-            light: None,
-            length: None,
-        }],
+        probes: vec![ProbeSpec::new([265.0, 150.0])],
         ..Diagram::default()
     }
 }
@@ -241,12 +236,7 @@ pub fn place_probe(doc: &mut Diagram, at: Vec2) {
     ];
     match doc.probes.first_mut() {
         Some(probe) => probe.at = at,
-        None => doc.probes.push(ProbeSpec {
-            at,
-            vectors: None,
-            light: None,
-            length: None,
-        }),
+        None => doc.probes.push(ProbeSpec::new(at)),
     }
 }
 

@@ -4,7 +4,10 @@
 //! and saves them). [`super::resolve`] checks them and turns them into a [`crate::Figure`].
 //! Unknown keys are errors everywhere.
 
-use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+use serde::de::{self, MapAccess, SeqAccess, Visitor, value::MapAccessDeserializer};
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 /// A whole diagram file.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -235,6 +238,14 @@ pub struct LightSpec {
     /// Spot half-angle in degrees.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cutoff: Option<f64>,
+    /// Draw the light where it is (a sun glyph; a spot light's cone; a directional
+    /// light's parallel rays).
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub glyph: bool,
+}
+
+fn is_false(value: &bool) -> bool {
+    !*value
 }
 
 impl LightSpec {
@@ -251,6 +262,7 @@ impl LightSpec {
             attenuation: None,
             exponent: None,
             cutoff: None,
+            glyph: false,
         }
     }
 }
@@ -303,10 +315,46 @@ pub enum MeshSpec {
         #[serde(default = "default_divisions")]
         divisions: u32,
     },
-    /// The Utah teapot.
-    Teapot,
+    /// The Utah teapot; `"teapot"` alone is 10 subdivisions.
+    Teapot {
+        /// Grid cells along each side of each of its 32 patches.
+        #[serde(default = "default_teapot_subdivisions")]
+        subdivisions: u32,
+    },
     /// An OBJ file, relative to the diagram file.
     Obj(String),
+}
+
+fn default_teapot_subdivisions() -> u32 {
+    10
+}
+
+/// `mesh = …`: a bare name (`"cube"`, `"teapot"`) or a table (`{ sphere = { … } }`,
+/// `{ teapot = { subdivisions = 16 } }`, `{ obj = "…" }`). Tables go to [`MeshSpec`]'s own
+/// deserializer, so their messages name the key that is wrong.
+fn mesh_or_name<'de, D: Deserializer<'de>>(deserializer: D) -> Result<MeshSpec, D::Error> {
+    struct Mesh;
+    impl<'de> Visitor<'de> for Mesh {
+        type Value = MeshSpec;
+        fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            f.write_str(
+                "a mesh: \"cube\", \"teapot\", or a table such as { sphere = { stacks = 32, slices = 64 } }",
+            )
+        }
+        fn visit_str<E: de::Error>(self, v: &str) -> Result<MeshSpec, E> {
+            match v {
+                "cube" => Ok(MeshSpec::Cube),
+                "teapot" => Ok(MeshSpec::Teapot {
+                    subdivisions: default_teapot_subdivisions(),
+                }),
+                _ => Err(de::Error::unknown_variant(v, &["cube", "teapot"])),
+            }
+        }
+        fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<MeshSpec, A::Error> {
+            MeshSpec::deserialize(MapAccessDeserializer::new(map))
+        }
+    }
+    deserializer.deserialize_any(Mesh)
 }
 
 fn default_stacks() -> u32 {
@@ -424,6 +472,7 @@ pub enum NormalsSpec {
 #[serde(deny_unknown_fields)]
 pub struct ObjectSpec {
     /// Geometry.
+    #[serde(deserialize_with = "mesh_or_name")]
     pub mesh: MeshSpec,
     /// Placement.
     #[serde(default)]
@@ -449,6 +498,146 @@ pub struct ObjectSpec {
     /// Vertex-normal weighting for OBJ files without normals.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub normals: Option<NormalsSpec>,
+    /// Edge lines: one table, or a list of tables with a style each.
+    #[serde(
+        default,
+        skip_serializing_if = "Vec::is_empty",
+        deserialize_with = "one_or_many",
+        serialize_with = "one_or_many_out"
+    )]
+    pub edges: Vec<EdgesSpec>,
+    /// The mesh's normals drawn as arrows.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub show_normals: Option<ShowNormalsSpec>,
+}
+
+/// Which edges an `edges` table draws.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum EdgeKind {
+    /// Where front-facing and back-facing triangles meet.
+    Silhouette,
+    /// Where neighbouring faces meet at more than `crease_angle`.
+    Creases,
+    /// Every triangle (or polygon) edge.
+    Wireframe,
+    /// Edges of one triangle only (an open mesh's rim).
+    Boundary,
+}
+
+/// `wireframe = …` in an `edges` table.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum WireframeSpec {
+    /// Every triangle edge.
+    #[default]
+    Triangles,
+    /// The source polygons' edges (quads not split).
+    Polygons,
+}
+
+/// `hidden = …`: what becomes of the parts of edges and normals the surface hides.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum HiddenSpec {
+    /// Left out.
+    #[default]
+    Omit,
+    /// Drawn dashed and thinner.
+    Dashed,
+}
+
+/// `edges = { show, width, color, crease_angle, wireframe, hidden }`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EdgesSpec {
+    /// Any of `"silhouette"`, `"creases"`, `"wireframe"`, `"boundary"`.
+    pub show: Vec<EdgeKind>,
+    /// Line width in canvas units; default 2.5 (1 for a wireframe alone).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub width: Option<f64>,
+    /// `"#rrggbb"` or `"#rrggbbaa"`; default black (dark grey for a wireframe alone).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub color: Option<String>,
+    /// Degrees between face normals above which an edge is a crease; default 30.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub crease_angle: Option<f64>,
+    /// Triangle or polygon edges, with `"wireframe"` in `show`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wireframe: Option<WireframeSpec>,
+    /// Hidden parts left out (default) or dashed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hidden: Option<HiddenSpec>,
+}
+
+/// A table, or a list of tables.
+fn one_or_many<'de, D: Deserializer<'de>, T: Deserialize<'de>>(
+    deserializer: D,
+) -> Result<Vec<T>, D::Error> {
+    struct OneOrMany<T>(std::marker::PhantomData<T>);
+    impl<'de, T: Deserialize<'de>> Visitor<'de> for OneOrMany<T> {
+        type Value = Vec<T>;
+        fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            f.write_str("a table, or a list of tables")
+        }
+        fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<Vec<T>, A::Error> {
+            Ok(vec![T::deserialize(MapAccessDeserializer::new(map))?])
+        }
+        fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Vec<T>, A::Error> {
+            let mut items = Vec::new();
+            while let Some(item) = seq.next_element()? {
+                items.push(item);
+            }
+            Ok(items)
+        }
+    }
+    deserializer.deserialize_any(OneOrMany(std::marker::PhantomData))
+}
+
+/// One item as a table, several as a list (the form [`one_or_many`] reads).
+fn one_or_many_out<S: Serializer, T: Serialize>(items: &[T], s: S) -> Result<S::Ok, S::Error> {
+    match items {
+        [one] => one.serialize(s),
+        many => many.serialize(s),
+    }
+}
+
+/// Where `show_normals` draws arrows.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum NormalsAtSpec {
+    /// At every vertex, with the normal the mesh stores (per face where a face has its
+    /// own vertices).
+    #[default]
+    Vertex,
+    /// At every vertex shared by its faces, with their averaged normal.
+    Averaged,
+    /// At every face centroid, with the face normal.
+    Face,
+}
+
+/// `show_normals = { at, length, every, color, width, hidden }`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShowNormalsSpec {
+    /// Vertices, averaged vertices or face centroids.
+    #[serde(default)]
+    pub at: NormalsAtSpec,
+    /// Arrow length in world units; default 0.3.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub length: Option<f64>,
+    /// Draw every n-th normal; default 1 (all).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub every: Option<u32>,
+    /// `"#rrggbb"`; default N's blue.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub color: Option<String>,
+    /// Shaft width in canvas units; default 2.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub width: Option<f64>,
+    /// Arrows whose base is hidden left out (default) or dashed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hidden: Option<HiddenSpec>,
 }
 
 impl ObjectSpec {
@@ -464,6 +653,8 @@ impl ObjectSpec {
             colors: None,
             reflection: ReflectionSpec::default(),
             normals: None,
+            edges: Vec::new(),
+            show_normals: None,
         }
     }
 }
@@ -484,6 +675,35 @@ pub struct ProbeSpec {
     /// Arrow length in world units, default 0.6.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub length: Option<f64>,
+    /// Hand-placed labels: `{ H = [dx, dy] }`, the offset in canvas units from the
+    /// vector's arrow tip to the centre of its letter.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub label_offsets: BTreeMap<String, [f64; 2]>,
+    /// `"side"`: an inset showing the vectors from the side.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inset: Option<InsetSpec>,
+}
+
+impl ProbeSpec {
+    /// A probe at `at` with every optional key unset.
+    pub fn new(at: [f64; 2]) -> Self {
+        Self {
+            at,
+            vectors: None,
+            light: None,
+            length: None,
+            label_offsets: BTreeMap::new(),
+            inset: None,
+        }
+    }
+}
+
+/// `inset = …` of a probe.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum InsetSpec {
+    /// The vectors seen from the side.
+    Side,
 }
 
 /// Font names in files.

@@ -12,7 +12,10 @@ use glam::{Vec2, Vec3};
 use super::format::*;
 use crate::camera::{Camera, Projection};
 use crate::display::{Anchor, Color, FontStyle, ShadingMode};
-use crate::figure::{Figure, Label, Object, Probe, Vector};
+use crate::figure::{
+    Edges, Figure, HiddenLines, InsetView, Label, NormalArrows, NormalsAt, Object, Probe, Vector,
+    Wireframe,
+};
 use crate::geometry::{self, Mesh, NormalWeighting, Transform};
 use crate::lighting::{Attenuation, Illumination, Light, LightKind, Material, PRESETS, Reflection};
 
@@ -69,6 +72,14 @@ pub struct Disk;
 impl FileSource for Disk {
     fn read(&self, path: &Path) -> std::result::Result<String, String> {
         std::fs::read_to_string(path).map_err(|e| e.to_string())
+    }
+}
+
+/// What a file's `hidden` key says (left out unless `"dashed"`).
+fn hidden_lines(hidden: Option<HiddenSpec>) -> HiddenLines {
+    match hidden.unwrap_or_default() {
+        HiddenSpec::Omit => HiddenLines::Omit,
+        HiddenSpec::Dashed => HiddenLines::Dashed,
     }
 }
 
@@ -137,6 +148,24 @@ impl Resolver<'_> {
                 .map(|(i, l)| r.at(Key::Index(i), |r| r.light(l)))
                 .collect()
         })?;
+        let light_glyphs: Vec<usize> = self.field("lights", |r| {
+            d.lights
+                .iter()
+                .enumerate()
+                .filter(|(_, l)| l.glyph)
+                .map(|(i, l)| {
+                    r.at(Key::Index(i), |r| {
+                        if l.kind == LightType::Ambient {
+                            r.field("glyph", |r| {
+                                r.error("an ambient light is everywhere; it has no glyph to draw")
+                            })
+                        } else {
+                            Ok(i)
+                        }
+                    })
+                })
+                .collect()
+        })?;
         let objects: Vec<Object> = self.field("objects", |r| {
             d.objects
                 .iter()
@@ -180,7 +209,7 @@ impl Resolver<'_> {
             labels,
             explain,
             title: d.title.clone(),
-            light_glyphs: Vec::new(),
+            light_glyphs,
         })
     }
 
@@ -414,14 +443,117 @@ impl Resolver<'_> {
                 )
             }
         };
+        let edges = self.field("edges", |r| {
+            o.edges
+                .iter()
+                .enumerate()
+                .map(|(i, e)| {
+                    if o.edges.len() == 1 {
+                        r.edges(e)
+                    } else {
+                        r.at(Key::Index(i), |r| r.edges(e))
+                    }
+                })
+                .collect::<Result<Vec<_>>>()
+        })?;
+        let normals = match &o.show_normals {
+            Some(n) => Some(self.field("show_normals", |r| r.show_normals(n))?),
+            None => None,
+        };
         Ok(Object {
             mesh: Arc::new(mesh),
             transform,
             material,
             shading,
             illumination,
-            edges: Vec::new(),
-            normals: None,
+            edges,
+            normals,
+        })
+    }
+
+    fn edges(&mut self, e: &EdgesSpec) -> Result<Edges> {
+        if e.show.is_empty() {
+            return self.field("show", |r| {
+                r.error(
+                    "`show` lists the edges to draw: any of \"silhouette\", \"creases\", \
+                     \"wireframe\", \"boundary\"",
+                )
+            });
+        }
+        let has = |kind: EdgeKind| e.show.contains(&kind);
+        if e.wireframe.is_some() && !has(EdgeKind::Wireframe) {
+            return self.field("wireframe", |r| {
+                r.error("`wireframe` chooses a wireframe's edges; add \"wireframe\" to `show`")
+            });
+        }
+        if e.crease_angle.is_some() && !has(EdgeKind::Creases) {
+            return self.field("crease_angle", |r| {
+                r.error("`crease_angle` applies to creases; add \"creases\" to `show`")
+            });
+        }
+        let wireframe_only = e.show.iter().all(|&k| k == EdgeKind::Wireframe);
+        let width = self.field("width", |r| {
+            r.open_range(
+                e.width.unwrap_or(if wireframe_only { 1.0 } else { 2.5 }),
+                0.0,
+                100.0,
+            )
+        })? as f32;
+        let color = match &e.color {
+            Some(c) => self.field("color", |r| r.color(c))?,
+            None if wireframe_only => Color::rgb(0x22, 0x22, 0x22),
+            None => Color::BLACK,
+        };
+        let crease_angle_deg = self.field("crease_angle", |r| {
+            r.range(e.crease_angle.unwrap_or(30.0), 0.0, 180.0)
+        })? as f32;
+        Ok(Edges {
+            silhouette: has(EdgeKind::Silhouette),
+            creases: has(EdgeKind::Creases),
+            boundary: has(EdgeKind::Boundary),
+            wireframe: has(EdgeKind::Wireframe).then(|| match e.wireframe.unwrap_or_default() {
+                WireframeSpec::Triangles => Wireframe::Triangles,
+                WireframeSpec::Polygons => Wireframe::Polygons,
+            }),
+            crease_angle_deg,
+            width,
+            color,
+            hidden: hidden_lines(e.hidden),
+        })
+    }
+
+    fn show_normals(&mut self, n: &ShowNormalsSpec) -> Result<NormalArrows> {
+        let at = match n.at {
+            NormalsAtSpec::Vertex => NormalsAt::Vertex,
+            NormalsAtSpec::Averaged => NormalsAt::Averaged,
+            NormalsAtSpec::Face => NormalsAt::Face,
+        };
+        let defaults = NormalArrows::new(at);
+        let length = self.field("length", |r| {
+            r.open_range(n.length.map_or(f64::from(defaults.length), |v| v), 0.0, 1e4)
+        })? as f32;
+        let every = self.field("every", |r| {
+            let every = n.every.unwrap_or(1);
+            if every >= 1 {
+                Ok(every)
+            } else {
+                r.error("`every` must be at least 1 (1 draws every normal)")
+            }
+        })?;
+        let color = match &n.color {
+            Some(c) => self.field("color", |r| r.color(c))?,
+            None => defaults.color,
+        };
+        let width = self.field("width", |r| {
+            r.open_range(n.width.map_or(f64::from(defaults.width), |v| v), 0.0, 100.0)
+        })? as f32;
+        Ok(NormalArrows {
+            at,
+            length,
+            every,
+            color,
+            width,
+            hidden: hidden_lines(n.hidden),
         })
     }
 
@@ -474,7 +606,15 @@ impl Resolver<'_> {
             MeshSpec::Plane { divisions } => self.field("plane", |r| {
                 Ok(geometry::plane(count(r, "divisions", *divisions, 1, 1024)?))
             })?,
-            MeshSpec::Teapot => geometry::teapot(10),
+            MeshSpec::Teapot { subdivisions } => self.field("teapot", |r| {
+                Ok(geometry::teapot(count(
+                    r,
+                    "subdivisions",
+                    *subdivisions,
+                    1,
+                    64,
+                )?))
+            })?,
             MeshSpec::Obj(file) => self.field("obj", |r| r.obj(file, weighting))?,
         };
         if mesh.triangles.len() > MAX_TRIANGLES {
@@ -594,13 +734,40 @@ impl Resolver<'_> {
         let length = self.field("length", |r| {
             r.open_range(p.length.unwrap_or(0.6), 0.0, 1e4)
         })? as f32;
+        let label_offsets = self.field("label_offsets", |r| {
+            p.label_offsets
+                .iter()
+                .map(|(name, &[dx, dy])| {
+                    r.at(Key::Text(name.clone()), |r| {
+                        let Some(vector) = Vector::ALL
+                            .into_iter()
+                            .find(|v| v.letter().eq_ignore_ascii_case(name))
+                        else {
+                            return r
+                                .error(format!("unknown vector `{name}`; use N, L, V, R or H"));
+                        };
+                        if !vectors.contains(&vector) {
+                            return r.error(format!(
+                                "the probe does not draw {}; add it to `vectors`",
+                                vector.letter()
+                            ));
+                        }
+                        let offset = Vec2::new(
+                            r.range(dx, -1000.0, 1000.0)? as f32,
+                            r.range(dy, -1000.0, 1000.0)? as f32,
+                        );
+                        Ok((vector, offset))
+                    })
+                })
+                .collect::<Result<Vec<_>>>()
+        })?;
         Ok(Probe {
             at,
             vectors,
             light,
             length,
-            label_offsets: Vec::new(),
-            inset: None,
+            label_offsets,
+            inset: p.inset.map(|InsetSpec::Side| InsetView::Side),
         })
     }
 
