@@ -119,6 +119,9 @@ pub struct Edges {
     pub creases: bool,
     /// Edges used by one triangle only (the rim of an open mesh).
     pub boundary: bool,
+    /// Where the object passes through itself or another object (a teapot's spout into
+    /// its body): curves that are no edge of the mesh.
+    pub intersections: bool,
     /// Every edge of the mesh.
     pub wireframe: Option<Wireframe>,
     /// The angle above which an edge is a crease, in degrees.
@@ -138,6 +141,7 @@ impl Edges {
             silhouette: false,
             creases: false,
             boundary: false,
+            intersections: false,
             wireframe: None,
             crease_angle_deg: 30.0,
             width: 2.5,
@@ -146,12 +150,13 @@ impl Edges {
         }
     }
 
-    /// Silhouettes, creases and boundaries: the outlines of a cel drawing.
+    /// Silhouettes, creases, boundaries and intersections: the outlines of a cel drawing.
     pub fn outlines() -> Self {
         Self {
             silhouette: true,
             creases: true,
             boundary: true,
+            intersections: true,
             ..Self::new()
         }
     }

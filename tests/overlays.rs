@@ -1001,3 +1001,60 @@ fn wrong_overlay_keys_are_errors_at_their_line() {
         assert_eq!(e.line, line, "{text}: {e}");
     }
 }
+
+#[test]
+fn a_sphere_through_a_floor_is_outlined_along_their_intersection_circle() {
+    // A unit sphere whose centre is 0.6 below the floor y = 0 meets it in a circle of
+    // radius 0.8 around (0, 0, 0).
+    let figure = lit(Figure::new(400.0, 400.0))
+        .camera(Camera {
+            eye: vec3(0.0, 3.0, 4.0),
+            target: vec3(0.0, 0.3, 0.0),
+            ..Camera::default()
+        })
+        .object(
+            Object::new(geometry::sphere(48, 96)).transform(shadelab::geometry::Transform {
+                translate: vec3(0.0, -0.6, 0.0),
+                ..Default::default()
+            }),
+        )
+        .object(
+            Object::new(geometry::plane(24))
+                .transform(shadelab::geometry::Transform {
+                    scale: vec3(2.0, 1.0, 2.0),
+                    ..Default::default()
+                })
+                .edges(Edges {
+                    intersections: true,
+                    color: MARK,
+                    ..Edges::new()
+                }),
+        );
+    let lines = stroked(&figure.display_list(), MARK);
+    let points = samples(&lines);
+    assert!(points.len() > 200, "{} points", points.len());
+    // Lift each point back onto the floor: it lies on the circle, to a fraction of a
+    // floor cell's sag (the sphere is a mesh).
+    let viewport = Viewport::new(&figure.camera, figure.size);
+    let to_world = viewport.view.inverse();
+    let mut bins = [false; 36];
+    for p in points {
+        let (origin, direction) = viewport.screen_ray(p);
+        let (origin, direction) = (
+            to_world.transform_point3(origin),
+            to_world.transform_vector3(direction),
+        );
+        let floor = origin + direction * (-origin.y / direction.y);
+        let radius = Vec2::new(floor.x, floor.z).length();
+        assert!(
+            (radius - 0.8).abs() < 0.01,
+            "{floor} is {radius} from the axis"
+        );
+        let angle = floor.z.atan2(floor.x).rem_euclid(std::f32::consts::TAU);
+        bins[((angle / std::f32::consts::TAU * 36.0) as usize).min(35)] = true;
+    }
+    // The cap above the floor hides the far part of the circle from the raised eye; the
+    // near half and more is drawn.
+    let seen = bins.iter().filter(|&&b| b).count();
+    assert!((18..=30).contains(&seen), "{seen} of 36 directions");
+}

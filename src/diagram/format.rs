@@ -523,6 +523,8 @@ pub enum EdgeKind {
     Wireframe,
     /// Edges of one triangle only (an open mesh's rim).
     Boundary,
+    /// Where the object passes through itself or another object.
+    Intersections,
 }
 
 /// `wireframe = …` in an `edges` table.
@@ -551,7 +553,8 @@ pub enum HiddenSpec {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EdgesSpec {
-    /// Any of `"silhouette"`, `"creases"`, `"wireframe"`, `"boundary"`.
+    /// Any of `"silhouette"`, `"creases"`, `"wireframe"`, `"boundary"`,
+    /// `"intersections"`.
     pub show: Vec<EdgeKind>,
     /// Line width in canvas units; default 2.5 (1 for a wireframe alone).
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -476,7 +476,7 @@ impl Resolver<'_> {
             return self.field("show", |r| {
                 r.error(
                     "`show` lists the edges to draw: any of \"silhouette\", \"creases\", \
-                     \"wireframe\", \"boundary\"",
+                     \"intersections\", \"wireframe\", \"boundary\"",
                 )
             });
         }
@@ -511,6 +511,7 @@ impl Resolver<'_> {
             silhouette: has(EdgeKind::Silhouette),
             creases: has(EdgeKind::Creases),
             boundary: has(EdgeKind::Boundary),
+            intersections: has(EdgeKind::Intersections),
             wireframe: has(EdgeKind::Wireframe).then(|| match e.wireframe.unwrap_or_default() {
                 WireframeSpec::Triangles => Wireframe::Triangles,
                 WireframeSpec::Polygons => Wireframe::Polygons,

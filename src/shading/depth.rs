@@ -20,6 +20,8 @@ const SAMPLE_STEP: f32 = 0.5;
 const MAX_SAMPLES: usize = 1 << 14;
 /// How far outside the canvas segments are kept, in canvas units.
 const CANVAS_MARGIN: f32 = 8.0;
+/// Runs of samples this short between runs of the other kind are noise.
+const NOISE_SAMPLES: usize = 2;
 /// The tolerance, in pixels (see the module docs).
 const TOLERANCE_PIXELS: f32 = 1.0;
 
@@ -89,6 +91,11 @@ impl<'a> SceneDepth<'a> {
     /// The near-plane distance.
     pub fn near(&self) -> f32 {
         self.near
+    }
+
+    /// The triangle the depth buffer shows at the pixel holding `p`.
+    pub fn triangle_at(&self, p: DVec2) -> Option<usize> {
+        self.visibility.triangle_at(p)
     }
 
     /// The lowered surface.
@@ -207,12 +214,19 @@ impl<'a> SceneDepth<'a> {
                     !self.hidden_at(at(t), depth, tol_a + (tol_b - tol_a) * t)
                 })
                 .collect();
-            // A single sample that disagrees with both neighbours is noise at the scale of
-            // the sampling (half a pixel), not a change of visibility.
-            for i in 1..n.saturating_sub(1) {
-                if flags[i - 1] == flags[i + 1] && flags[i] != flags[i - 1] {
-                    flags[i] = flags[i - 1];
+            // A run of up to a pixel (two samples) that disagrees with the runs on both
+            // sides is noise at the scale of the depth buffer, not a change of visibility.
+            let mut i = 0;
+            while i < n {
+                let mut end = i;
+                while end < n && flags[end] == flags[i] {
+                    end += 1;
                 }
+                if i > 0 && end < n && end - i <= NOISE_SAMPLES {
+                    let outer = flags[i - 1];
+                    flags[i..end].fill(outer);
+                }
+                i = end;
             }
             flags
         };

@@ -2,27 +2,36 @@
 //! hidden lines removed against the depth buffer, chained into polylines so that strokes
 //! join round at every vertex.
 
+use std::collections::HashMap;
+
 use glam::Vec2;
 
-use crate::display::{Color, LineCap, Path, PathShape, Shape, Stroke};
+use crate::display::{Color, EdgeHash, LineCap, Path, PathShape, Shape, Stroke};
 use crate::figure::{Edges, HiddenLines, Wireframe};
 use crate::math;
 
 use super::depth::{Piece, SceneDepth};
+use super::intersections::Crossing;
 use super::topology::{EyeTopology, TopologyEdge};
 
 /// The strokes of one [`Edges`] style on one object: hidden parts first (when drawn
-/// dashed), then the visible ones.
+/// dashed), then the visible ones. `crossings` are the intersection curves that belong to
+/// the object (drawn with `style.intersections`).
 pub(super) fn edge_shapes(
     style: &Edges,
     mesh: &EyeTopology<'_>,
+    crossings: &[Crossing],
     depth: &SceneDepth<'_>,
 ) -> Vec<Shape> {
     let topology = mesh.topology;
-    let cos_crease = math::cos(style.crease_angle_deg.to_radians());
+    let creases = if style.creases {
+        creases(mesh, style.crease_angle_deg)
+    } else {
+        Vec::new()
+    };
     let mut visible = Vec::new();
     let mut hidden = Vec::new();
-    for edge in &topology.edges {
+    for (index, edge) in topology.edges.iter().enumerate() {
         let triangles = topology.triangles_of(edge);
         let front = triangles
             .iter()
@@ -33,11 +42,7 @@ pub(super) fn edge_shapes(
             .any(|w| topology.triangles[w[0] as usize].1 != topology.triangles[w[1] as usize].1);
         let is_boundary = triangles.len() == 1;
         let is_silhouette = front > 0 && front < triangles.len();
-        let is_crease = faces_differ
-            && triangles.windows(2).any(|w| {
-                let (n0, n1) = (mesh.normals[w[0] as usize], mesh.normals[w[1] as usize]);
-                n0.dot(n1) < cos_crease
-            });
+        let is_crease = creases.get(index).copied().unwrap_or(false);
         let in_wireframe = match style.wireframe {
             None => false,
             Some(Wireframe::Triangles) => true,
@@ -69,6 +74,29 @@ pub(super) fn edge_shapes(
             }
         }
     }
+    if style.intersections {
+        // Pieces of one curve meet where neighbouring triangle pairs computed the same
+        // point; they are joined at the point snapped to 1/256 unit.
+        let mut nodes: HashMap<(i64, i64), u32, EdgeHash> = HashMap::with_hasher(EdgeHash);
+        let first_node = topology.positions.len() as u32;
+        let mut node = |p: Vec2| {
+            let key = ((p.x * 256.0).round() as i64, (p.y * 256.0).round() as i64);
+            let next = first_node + nodes.len() as u32;
+            *nodes.entry(key).or_insert(next)
+        };
+        for crossing in crossings {
+            let [a, b] = crossing.ends;
+            for piece in depth.split(a, b, false) {
+                let (start, end) = (node(piece.from), node(piece.to));
+                let chained = ChainPiece::between(&piece, start, end);
+                if piece.visible {
+                    visible.push(chained);
+                } else if style.hidden == HiddenLines::Dashed {
+                    hidden.push(chained);
+                }
+            }
+        }
+    }
     let mut shapes = Vec::new();
     let hidden_path = chain(&hidden);
     if !hidden_path.is_empty() {
@@ -93,6 +121,54 @@ pub(super) fn edge_shapes(
         }));
     }
     shapes
+}
+
+/// Which edges are creases: those whose faces meet at more than `angle_deg`, and, so that
+/// a crease line does not break up where the angle hovers around the threshold, the
+/// edges beyond more than 60 % of it that continue a crease (hysteresis, as edge detectors
+/// do). Edges between triangles of one face are never creases.
+fn creases(mesh: &EyeTopology<'_>, angle_deg: f32) -> Vec<bool> {
+    let topology = mesh.topology;
+    let bend = |edge: &TopologyEdge| {
+        let triangles = topology.triangles_of(edge);
+        let faces_differ = triangles
+            .windows(2)
+            .any(|w| topology.triangles[w[0] as usize].1 != topology.triangles[w[1] as usize].1);
+        if !faces_differ {
+            return 1.0f32;
+        }
+        triangles
+            .windows(2)
+            .map(|w| mesh.normals[w[0] as usize].dot(mesh.normals[w[1] as usize]))
+            .fold(1.0, f32::min)
+    };
+    let (strong, weak) = (
+        math::cos(angle_deg.to_radians()),
+        math::cos((angle_deg * 0.6).to_radians()),
+    );
+    let bends: Vec<f32> = topology.edges.iter().map(bend).collect();
+    let mut crease: Vec<bool> = bends.iter().map(|&b| b < strong).collect();
+    // Grow from strong creases along weak ones, through shared vertices.
+    let mut at_vertex: HashMap<u32, Vec<usize>, EdgeHash> = HashMap::with_hasher(EdgeHash);
+    for (index, edge) in topology.edges.iter().enumerate() {
+        if bends[index] < weak {
+            at_vertex.entry(edge.a).or_default().push(index);
+            at_vertex.entry(edge.b).or_default().push(index);
+        }
+    }
+    let mut queue: Vec<usize> = (0..crease.len()).filter(|&i| crease[i]).collect();
+    while let Some(index) = queue.pop() {
+        let edge = &topology.edges[index];
+        for vertex in [edge.a, edge.b] {
+            for &next in at_vertex.get(&vertex).into_iter().flatten() {
+                if !crease[next] {
+                    crease[next] = true;
+                    queue.push(next);
+                }
+            }
+        }
+    }
+    crease
 }
 
 /// The colour of hidden lines: the line colour at 60 % of its opacity.
@@ -130,7 +206,6 @@ impl ChainPiece {
 /// where they come round), so strokes join there instead of overlapping caps. The result
 /// follows the order of `pieces` (figures are reproducible byte for byte).
 pub(super) fn chain(pieces: &[ChainPiece]) -> Path {
-    use std::collections::HashMap;
     let mut at: HashMap<u32, Vec<usize>> = HashMap::new();
     for (index, piece) in pieces.iter().enumerate() {
         for node in [piece.start, piece.end].into_iter().flatten() {

@@ -7,6 +7,7 @@ use glam::{Vec2, Vec3};
 
 use crate::display::{
     Anchor, Color, DisplayList, FontStyle, Path, PathShape, Shape, Stroke, TextShape, arrow,
+    text_width,
 };
 use crate::figure::Vector;
 use crate::lighting::{Light, LightKind};
@@ -14,6 +15,7 @@ use crate::math;
 
 use super::depth::SceneDepth;
 use super::edges::{ChainPiece, chain};
+use super::labels::{LabelLayout, Obstacle, Rect};
 
 /// Radius of the sun glyph's disc, in canvas units.
 pub const GLYPH_RADIUS: f32 = 10.0;
@@ -21,6 +23,8 @@ pub const GLYPH_RADIUS: f32 = 10.0;
 const CONE_RAYS: usize = 120;
 /// Width of cone and ray lines.
 const LINE_WIDTH: f32 = 2.0;
+/// Font size of the cutoff angle's value.
+const CUTOFF_SIZE: f32 = 15.0;
 /// Axis and construction lines.
 const INK: Color = Color::rgb(0x22, 0x22, 0x22);
 
@@ -250,15 +254,45 @@ fn cone(apex: Vec3, axis: Vec3, cos_cutoff: f32, depth: &SceneDepth<'_>) -> Vec<
             })
             .collect();
         let arc = Path::polyline(&points);
-        let mid = points[steps / 2];
-        let out = (mid - apex_screen).normalize_or(Vec2::Y);
         shapes.extend(stroke(arc, Stroke::new(1.5, INK).round()));
+        // The value goes outside the cone, next to where the arc meets the generator.
+        let text = format!("{}°", degrees(cutoff));
+        let size = Vec2::new(
+            text_width(&text, FontStyle::Sans, CUTOFF_SIZE) + 2.0,
+            CUTOFF_SIZE * 0.73 + 2.0,
+        );
+        let (arc_end, on_axis) = (points[steps], points[0]);
+        let along = (viewport.eye_to_screen(ends[k]).0 - apex_screen).normalize_or(Vec2::Y);
+        let out = if along.perp().dot(on_axis - arc_end) > 0.0 {
+            -along.perp()
+        } else {
+            along.perp()
+        };
+        let mut layout = LabelLayout::new(Rect {
+            min: Vec2::ZERO,
+            max: viewport.size,
+        });
+        layout.avoid(Obstacle::Segment(
+            apex_screen,
+            viewport.eye_to_screen(ends[k]).0,
+            2.0,
+        ));
+        layout.avoid(Obstacle::Segment(
+            apex_screen,
+            viewport.eye_to_screen(axis_end).0,
+            2.0,
+        ));
+        layout.avoid(Obstacle::Disc(apex_screen, GLYPH_RADIUS * 2.0));
+        for w in points.windows(2) {
+            layout.avoid(Obstacle::Segment(w[0], w[1], 1.5));
+        }
+        let centre = layout.place(arc_end, out, size);
         let text = TextShape::new(
-            &format!("{}°", degrees(cutoff)),
+            &text,
             FontStyle::Sans,
-            15.0,
+            CUTOFF_SIZE,
             INK,
-            mid + out * 16.0,
+            centre,
             Anchor::Center,
         );
         shapes.push(Shape::Path(PathShape {

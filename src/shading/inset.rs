@@ -27,7 +27,7 @@ const PADDING: f32 = 12.0;
 /// marks (`marks`) and the surface (`scene`) least.
 pub(super) fn place(area: Rect, scene: Option<Rect>, probe: Vec2, marks: &Rect) -> Rect {
     let extent = area.max - area.min;
-    let side = (extent.min_element() * 0.34).clamp(120.0, 220.0);
+    let side = (extent.min_element() * 0.42).clamp(140.0, 260.0);
     let size = Vec2::splat(side);
     let overlap = |a: &Rect, b: &Rect| {
         let d = (a.max.min(b.max) - a.min.max(b.min)).max(Vec2::ZERO);

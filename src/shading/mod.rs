@@ -13,6 +13,7 @@ mod depth;
 mod edges;
 mod glyphs;
 mod inset;
+mod intersections;
 mod labels;
 mod normals;
 mod overlay;
@@ -135,8 +136,33 @@ fn scene_overlays(
         return (Vec::new(), Vec::new());
     }
     let depth = SceneDepth::new(surface, viewport);
-    let mut shapes = Vec::new();
+    // Objects with a singular transform were left out of the surface: the surface's
+    // object k is the k-th object with a normal matrix.
+    let mut surface_object = Vec::with_capacity(figure.objects.len());
+    let mut next = 0u32;
     for object in &figure.objects {
+        let placed = normal_matrix(viewport.view * object.transform.matrix()).is_some();
+        surface_object.push(placed.then_some(next));
+        next += u32::from(placed);
+    }
+    let wants_crossings = |o: &Object| o.edges.iter().any(|e| e.intersections);
+    let crossings = if figure.objects.iter().any(wants_crossings) {
+        intersections::crossings(&depth)
+    } else {
+        Vec::new()
+    };
+    // A crossing belongs to the first of its two objects that draws intersections.
+    let owner_of = |c: &intersections::Crossing| {
+        c.triangles
+            .iter()
+            .map(|&t| surface.triangles[t as usize].object)
+            .filter_map(|k| surface_object.iter().position(|&s| s == Some(k)))
+            .filter(|&i| wants_crossings(&figure.objects[i]))
+            .min()
+    };
+    let owners: Vec<Option<usize>> = crossings.iter().map(owner_of).collect();
+    let mut shapes = Vec::new();
+    for (index, object) in figure.objects.iter().enumerate() {
         if object.edges.is_empty() && object.normals.is_none() {
             continue;
         }
@@ -146,8 +172,14 @@ fn scene_overlays(
         };
         let topology = Topology::new(&object.mesh);
         let mesh = EyeTopology::new(&topology, model_view, surface.orthographic);
+        let own: Vec<intersections::Crossing> = crossings
+            .iter()
+            .zip(&owners)
+            .filter(|(_, o)| **o == Some(index))
+            .map(|(c, _)| *c)
+            .collect();
         for style in &object.edges {
-            shapes.extend(edges::edge_shapes(style, &mesh, &depth));
+            shapes.extend(edges::edge_shapes(style, &mesh, &own, &depth));
         }
         if let Some(style) = &object.normals {
             let eye: Vec<Vec3> = object

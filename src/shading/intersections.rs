@@ -1,0 +1,135 @@
+//! Where surfaces pass through each other (a teapot's spout into its body, a sphere
+//! through a floor): the curves along which two triangles intersect, as eye-space
+//! segments. A cel drawing outlines them like creases.
+//!
+//! Candidates come from the depth buffer: triangles seen within two pixels of each other
+//! that share no corner. Each pair is intersected exactly in eye space, so the curve is
+//! not the pixel staircase where the depth buffer switches between them.
+
+use std::collections::HashSet;
+
+use glam::{DVec2, Vec3};
+
+use crate::display::{EdgeHash, Surface};
+
+use super::depth::SceneDepth;
+
+/// One piece of an intersection curve: eye-space ends and the surface triangles (indices
+/// into the surface's triangles) that meet there.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Crossing {
+    /// The segment's ends, in eye space.
+    pub ends: [Vec3; 2],
+    /// The two triangles, the smaller index first.
+    pub triangles: [u32; 2],
+}
+
+/// The intersection segments of the triangles the depth buffer shows near each other.
+pub(crate) fn crossings(depth: &SceneDepth<'_>) -> Vec<Crossing> {
+    let surface = depth.surface();
+    let size = depth.viewport().size;
+    let (width, height) = (size.x.max(0.0).ceil() as i64, size.y.max(0.0).ceil() as i64);
+    let owner = |x: i64, y: i64| {
+        depth
+            .triangle_at(DVec2::new(x as f64 + 0.5, y as f64 + 0.5))
+            .map(|t| t as u32)
+    };
+    let mut pairs: HashSet<(u32, u32), EdgeHash> = HashSet::with_hasher(EdgeHash);
+    let mut found = Vec::new();
+    for y in 0..height {
+        for x in 0..width {
+            let Some(a) = owner(x, y) else { continue };
+            // The neighbours within two pixels ahead in row order (each pair once).
+            for (dx, dy) in [
+                (1, 0),
+                (2, 0),
+                (-2, 1),
+                (-1, 1),
+                (0, 1),
+                (1, 1),
+                (2, 1),
+                (-1, 2),
+                (0, 2),
+                (1, 2),
+            ] {
+                let Some(b) = owner(x + dx, y + dy) else {
+                    continue;
+                };
+                if a == b {
+                    continue;
+                }
+                let key = (a.min(b), a.max(b));
+                if !pairs.insert(key) || share_a_corner(surface, key.0, key.1) {
+                    continue;
+                }
+                if let Some(ends) = intersect(surface, key.0, key.1) {
+                    found.push(Crossing {
+                        ends,
+                        triangles: [key.0, key.1],
+                    });
+                }
+            }
+        }
+    }
+    found
+}
+
+/// Whether two surface triangles share a corner (by index, or by position: meshes repeat
+/// vertices along seams, and clipping makes new ones).
+fn share_a_corner(surface: &Surface, a: u32, b: u32) -> bool {
+    let (ta, tb) = (
+        surface.triangles[a as usize].vertices,
+        surface.triangles[b as usize].vertices,
+    );
+    let position = |i: u32| surface.vertices[i as usize].eye_position;
+    ta.iter()
+        .any(|&i| tb.iter().any(|&j| i == j || position(i) == position(j)))
+}
+
+/// The segment where two triangles cross, if they do (and are not coplanar).
+fn intersect(surface: &Surface, a: u32, b: u32) -> Option<[Vec3; 2]> {
+    let corners = |t: u32| {
+        surface.triangles[t as usize]
+            .vertices
+            .map(|i| surface.vertices[i as usize].eye_position.as_dvec3())
+    };
+    let (p, q) = (corners(a), corners(b));
+    let plane = |t: &[glam::DVec3; 3]| {
+        let n = (t[1] - t[0]).cross(t[2] - t[0]);
+        (n, n.dot(t[0]))
+    };
+    let (np, dp) = plane(&p);
+    let (nq, dq) = plane(&q);
+    let direction = np.cross(nq);
+    if direction.length_squared() <= 1e-18 * np.length_squared() * nq.length_squared() {
+        return None;
+    }
+    // The part of the line of the two planes inside each triangle, as an interval of
+    // the parameter along `direction`.
+    let interval = |t: &[glam::DVec3; 3], n: glam::DVec3, d: f64| -> Option<(f64, f64)> {
+        let side = t.map(|v| n.dot(v) - d);
+        let mut hits = Vec::with_capacity(2);
+        for k in 0..3 {
+            let (s0, s1) = (side[k], side[(k + 1) % 3]);
+            if (s0 < 0.0) != (s1 < 0.0) {
+                let point = t[k] + (t[(k + 1) % 3] - t[k]) * (s0 / (s0 - s1));
+                hits.push(point.dot(direction));
+            }
+        }
+        match hits[..] {
+            [u, v] => Some((u.min(v), u.max(v))),
+            _ => None,
+        }
+    };
+    let (p0, p1) = interval(&p, nq, dq)?;
+    let (q0, q1) = interval(&q, np, dp)?;
+    let (lo, hi) = (p0.max(q0), p1.min(q1));
+    if hi <= lo {
+        return None;
+    }
+    // A point on both planes: the one on the line nearest the origin.
+    let origin = (nq.cross(direction) * dp + direction.cross(np) * dq) / direction.length_squared();
+    let along = direction / direction.length_squared();
+    let at = |s: f64| (origin + along * (s - origin.dot(direction))).as_vec3();
+    Some([at(lo), at(hi)])
+}
