@@ -980,7 +980,7 @@ fn wrong_overlay_keys_are_errors_at_their_line() {
         ),
         (
             "[[objects]]\nmesh = { teapot = { subdivisions = 0 } }\n",
-            "`subdivisions` must be between 1 and 64",
+            "must be a whole number between 1 and 64",
             2,
         ),
         (
@@ -1057,4 +1057,76 @@ fn a_sphere_through_a_floor_is_outlined_along_their_intersection_circle() {
     // near half and more is drawn.
     let seen = bins.iter().filter(|&&b| b).count();
     assert!((18..=30).contains(&seen), "{seen} of 36 directions");
+}
+
+/// The overlay keys go through the format's schema like every other key: a misspelt key
+/// or value gets the nearest one, the message names the key by its dotted path (in both
+/// forms of `edges`) and says what it takes in plain words.
+#[test]
+fn misspelt_overlay_keys_get_a_suggestion_and_their_path() {
+    let object = |keys: &str| format!("[[objects]]\nmesh = \"cube\"\n{keys}\n");
+    let cases = [
+        (
+            object("edges = { show = [\"silhouette\"], widht = 2 }"),
+            "objects.0.edges.widht",
+            "did you mean `width`?",
+        ),
+        (
+            object(
+                "edges = [{ show = [\"creases\"] }, { show = [\"wireframe\"], colour = \"#000\" }]",
+            ),
+            "objects.0.edges.1.colour",
+            "did you mean `color`?",
+        ),
+        (
+            object("edges = { show = [\"silhoutte\"] }"),
+            "objects.0.edges.show.0",
+            "did you mean `silhouette`?",
+        ),
+        (
+            object("show_normals = { at = \"vertex\", lenght = 0.3 }"),
+            "objects.0.show_normals.lenght",
+            "did you mean `length`?",
+        ),
+        (
+            object("show_normals = { at = \"faces\" }"),
+            "objects.0.show_normals.at",
+            "did you mean `face`?",
+        ),
+        (
+            "[[objects]]\nmesh = { teapot = { subdivision = 4 } }\n".to_owned(),
+            "objects.0.mesh.teapot.subdivision",
+            "did you mean `subdivisions`?",
+        ),
+        (
+            "[[lights]]\ntype = \"point\"\nposition = [1, 1, 1]\nglpyh = true\n".to_owned(),
+            "lights.0.glpyh",
+            "did you mean `glyph`?",
+        ),
+        (
+            "[[objects]]\nmesh = \"cube\"\n[[probes]]\nat = [1, 1]\ninset = \"sides\"\n".to_owned(),
+            "probes.0.inset",
+            "did you mean `side`?",
+        ),
+    ];
+    for (text, field, help) in cases {
+        let e = load(&text).expect_err(&text);
+        let shown = e.to_string();
+        assert_eq!(e.context.field.as_deref(), Some(field), "{shown}");
+        assert!(shown.contains(help), "{text}: {shown}");
+    }
+    let e = load(&object("show_normals = { length = \"long\" }")).unwrap_err();
+    assert!(e.message.contains("expected a number"), "{e}");
+    let e = load(&object("edges = [{ show = [\"creases\"], width = [1] }]")).unwrap_err();
+    assert_eq!(
+        e.context.field.as_deref(),
+        Some("objects.0.edges.0.width"),
+        "{e}"
+    );
+    assert!(e.message.contains("expected a number"), "{e}");
+    let e = load(&object("edges = \"silhouette\"")).unwrap_err();
+    assert!(
+        e.message.contains("a table { … } or a list of tables"),
+        "{e}"
+    );
 }
