@@ -1130,3 +1130,37 @@ fn misspelt_overlay_keys_get_a_suggestion_and_their_path() {
         "{e}"
     );
 }
+
+/// A convex mesh does not pass through itself: no intersection curve, not even along the
+/// edges where a triangle's corner lies (to rounding) on a neighbouring quad's plane.
+#[test]
+fn a_convex_mesh_has_no_intersection_curves() {
+    for (stacks, eye) in [
+        (8, vec3(1.5, 1.0, 5.0)),
+        (12, vec3(0.0, 4.0, 2.0)),
+        (24, vec3(-3.0, 0.5, 3.5)),
+    ] {
+        let figure = lit(Figure::new(600.0, 400.0))
+            .camera(Camera {
+                eye,
+                ..Camera::default()
+            })
+            .object(
+                Object::new(geometry::sphere(stacks, 2 * stacks))
+                    .shading(ShadingMode::Flat)
+                    .edges(Edges {
+                        intersections: true,
+                        color: MARK,
+                        ..Edges::new()
+                    }),
+            );
+        let lines = stroked(&figure.display_list(), MARK);
+        assert!(lines.is_empty(), "{stacks} stacks from {eye}: {lines:?}");
+    }
+    let cube = lit(Figure::new(400.0, 400.0)).object(Object::new(geometry::cube()).edges(Edges {
+        intersections: true,
+        color: MARK,
+        ..Edges::new()
+    }));
+    assert!(stroked(&cube.display_list(), MARK).is_empty());
+}

@@ -20,6 +20,7 @@ use shadelab::camera::Camera;
 use shadelab::display::{
     Color, DisplayList, ShadingMode, Shape, Surface, SurfaceObject, SurfaceTriangle, SurfaceVertex,
 };
+use shadelab::figure::{Edges, HiddenLines, NormalArrows, NormalsAt, Wireframe};
 use shadelab::lighting::{Illumination, Light, Material};
 use shadelab::raster::rasterize;
 use shadelab::{Figure, Object, Probe, geometry};
@@ -390,16 +391,22 @@ struct ToolCase {
     /// The surface is flat colours (faces, toon bands): compare inside them, and check
     /// the edges between them for seams.
     flat: bool,
+    /// Edges and normals cover the surface: less of it is interior, and each renderer
+    /// rasterizes the joins and dash ends of thin strokes its own way (a few pixels
+    /// differ by up to half the stroke's contrast).
+    line_art: bool,
 }
 
-/// Flat faces, Gouraud gradients, refined Phong, toon bands and an embedded image: the
-/// figures of `svg_render_back_matches_png` and `image_mode_embeds_the_raster`.
+/// Flat faces, Gouraud gradients, refined Phong, toon bands and an embedded image (the
+/// figures of `svg_render_back_matches_png` and `image_mode_embeds_the_raster`), and
+/// flat faces under edges and normals.
 fn tool_cases() -> Vec<ToolCase> {
     let case = |name, shading, illumination, options, flat| ToolCase {
         name,
         list: with_overlays(sphere_figure(24, shading, illumination)).display_list(),
         options,
         flat,
+        line_art: false,
     };
     let image = VectorOptions {
         surface: SurfaceMode::Image { dpi: 72.0 },
@@ -413,7 +420,36 @@ fn tool_cases() -> Vec<ToolCase> {
         case("phong", ShadingMode::Phong, plain, all_vector(), false),
         case("toon", ShadingMode::Phong, toon, all_vector(), true),
         case("image", ShadingMode::Phong, plain, image, false),
+        ToolCase {
+            name: "overlays",
+            list: outlined_sphere().display_list(),
+            options: all_vector(),
+            flat: true,
+            line_art: true,
+        },
     ]
+}
+
+/// A flat-shaded sphere with the illustration overlays as strokes: outline, its polygons'
+/// wireframe with the hidden edges dashed, and dashed normals.
+fn outlined_sphere() -> Figure {
+    let mut figure = with_overlays(sphere_figure(6, ShadingMode::Flat, Illumination::default()));
+    let object = figure.objects.pop().expect("the sphere");
+    figure.object(
+        object
+            .edges(Edges::outlines().width(3.0))
+            .edges(
+                Edges::wireframe(Wireframe::Polygons)
+                    .width(1.5)
+                    .hidden(HiddenLines::Dashed),
+            )
+            .normals(NormalArrows {
+                every: 3,
+                ..NormalArrows::new(NormalsAt::Face)
+                    .length(0.25)
+                    .hidden(HiddenLines::Dashed)
+            }),
+    )
 }
 
 /// Writes the cases' SVGs into a fresh folder for `tool`; returns their paths.
@@ -480,11 +516,16 @@ fn check_tool_render_back(tool: &str, cases: &[ToolCase], backs: &[Pixmap], limi
         } else {
             3
         };
-        let within = inside.count > 30_000
+        let (interior, all_max) = if case.line_art {
+            (20_000, limits.all_max.max(128))
+        } else {
+            (30_000, limits.all_max)
+        };
+        let within = inside.count > interior
             && inside.max <= max
             && inside.channel_mean <= limits.channel_mean
             && seam_pixels == 0
-            && all.max <= limits.all_max
+            && all.max <= all_max
             && all.mean <= 0.5;
         if !within {
             failures.push(case.name);
@@ -1106,7 +1147,7 @@ fn degenerate_surfaces_still_encode() {
 #[test]
 fn interpenetrating_meshes_show_what_the_depth_buffer_shows() {
     let sphere = |x: f32, material: &str| {
-        Object::new(geometry::sphere(12, 24))
+        Object::new(geometry::sphere(8, 16))
             .material(Material::preset(material).unwrap())
             .shading(ShadingMode::Gouraud)
             .transform(shadelab::geometry::Transform {

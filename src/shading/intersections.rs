@@ -104,10 +104,26 @@ fn intersect(surface: &Surface, a: u32, b: u32) -> Option<[Vec3; 2]> {
     if direction.length_squared() <= 1e-18 * np.length_squared() * nq.length_squared() {
         return None;
     }
+    // Corners within the positions' f32 rounding of the other plane lie on it: the
+    // neighbours of a convex mesh touch the planes of their neighbours' quads there, and
+    // the sign of that noise must not make a crossing along an edge.
+    let reach = p
+        .iter()
+        .chain(&q)
+        .map(|v| v.abs().max_element())
+        .fold(0.0, f64::max);
+    let on_plane = 4e-6 * reach;
     // The part of the line of the two planes inside each triangle, as an interval of
-    // the parameter along `direction`.
+    // the parameter along `direction`; none unless the triangle has corners on both sides.
     let interval = |t: &[glam::DVec3; 3], n: glam::DVec3, d: f64| -> Option<(f64, f64)> {
-        let side = t.map(|v| n.dot(v) - d);
+        let tolerance = on_plane * n.length();
+        let side = t.map(|v| {
+            let s = n.dot(v) - d;
+            if s.abs() <= tolerance { 0.0 } else { s }
+        });
+        if !(side.iter().any(|&s| s < 0.0) && side.iter().any(|&s| s > 0.0)) {
+            return None;
+        }
         let mut hits = Vec::with_capacity(2);
         for k in 0..3 {
             let (s0, s1) = (side[k], side[(k + 1) % 3]);
