@@ -712,6 +712,41 @@ transform = { scale = [3, 1, 3] }
 }
 
 #[test]
+fn a_glyph_that_is_not_drawn_is_a_warning() {
+    let scene = |position: &str| {
+        format!(
+            "[[lights]]\ntype = \"point\"\nposition = [2, 2, 4]\n\
+             [[lights]]\ntype = \"point\"\nposition = {position}\nglyph = true\n\
+             [[objects]]\nmesh = {{ sphere = {{ stacks = 16, slices = 32 }} }}\n"
+        )
+    };
+    let glyph_warnings = |text: &str| -> Vec<Diagnostic> {
+        warnings(text)
+            .into_iter()
+            .filter(|w| w.message.contains("glyph"))
+            .collect()
+    };
+    assert!(glyph_warnings(&scene("[0.5, 0.5, 2]")).is_empty());
+    for (position, why) in [
+        ("[0, 0, 9]", "behind the camera or off the canvas"),
+        ("[6, 0, 2]", "behind the camera or off the canvas"),
+        ("[0, 0, -3]", "the surface hides the light"),
+    ] {
+        let text = scene(position);
+        let found = glyph_warnings(&text);
+        assert_eq!(found.len(), 1, "{position}: {found:?}");
+        assert!(found[0].message.contains(why), "{position}: {}", found[0]);
+        assert_eq!(
+            found[0].line,
+            line_of(&text, "glyph = true"),
+            "{}",
+            found[0]
+        );
+        assert_eq!(found[0].context.field.as_deref(), Some("lights.1.glyph"));
+    }
+}
+
+#[test]
 fn the_bundled_diagrams_have_no_warnings() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("diagrams");
     let mut files: Vec<_> = std::fs::read_dir(&dir)

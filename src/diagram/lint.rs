@@ -4,7 +4,9 @@
 //! - a label that reaches outside the canvas (it is cut off);
 //! - a sweep axis with fewer (or more) `labels` than `values`;
 //! - a light that lights nothing visible: its diffuse and specular terms stay below half
-//!   a colour level on every front-facing surface in view.
+//!   a colour level on every front-facing surface in view;
+//! - a light whose `glyph` is not drawn: it is behind the camera or off the canvas, or
+//!   (a point light) the surface hides it.
 //!
 //! Each warning is reported once, at the key in the file, and says in which panels it
 //! holds when a sheet has several.
@@ -77,9 +79,10 @@ pub fn lint(diagram: &Diagram, sheet: &Sheet, source: &str, path: &Path) -> Vec<
         }
     };
     let probes = figures.iter().map(|f| f.probes.len()).max().unwrap_or(0);
-    let readouts: Vec<Vec<bool>> = figures
+    let lowered: Vec<crate::shading::Lowered> = figures.iter().map(|f| f.lower()).collect();
+    let readouts: Vec<Vec<bool>> = lowered
         .iter()
-        .map(|f| f.lower().probes.iter().map(Option::is_some).collect())
+        .map(|l| l.probes.iter().map(Option::is_some).collect())
         .collect();
     for probe in 0..probes {
         let misses: Vec<usize> = (0..panels)
@@ -152,6 +155,77 @@ pub fn lint(diagram: &Diagram, sheet: &Sheet, source: &str, path: &Path) -> Vec<
                 .with_help(Some(
                     "check its `position` or `direction` (the way the light travels) and, \
                      for a spot, `cutoff`"
+                        .to_owned(),
+                )),
+            );
+        }
+    }
+    warnings.extend(glyphs_left_out(diagram, &figures, &lowered, &at, &which));
+    warnings
+}
+
+/// A warning for each light with `glyph = true` whose glyph some panel does not draw.
+fn glyphs_left_out(
+    diagram: &Diagram,
+    figures: &[&Figure],
+    lowered: &[crate::shading::Lowered],
+    at: &dyn Fn(&[Key], String) -> Diagnostic,
+    which: &dyn Fn(&[usize]) -> String,
+) -> Vec<Diagnostic> {
+    let mut warnings = Vec::new();
+    for (index, spec) in diagram.lights.iter().enumerate() {
+        if !spec.glyph {
+            continue;
+        }
+        // Panels may replace the light; judge the light each panel draws.
+        let (mut outside, mut hidden) = (Vec::new(), Vec::new());
+        for (panel, (figure, lowered)) in figures.iter().zip(lowered).enumerate() {
+            if !figure.light_glyphs.contains(&index) {
+                continue;
+            }
+            match lowered.glyphs.iter().find(|g| g.light == index) {
+                None => outside.push(panel),
+                Some(g)
+                    if g.hidden && matches!(figure.lights[index].kind, LightKind::Point { .. }) =>
+                {
+                    hidden.push(panel);
+                }
+                Some(_) => {}
+            }
+        }
+        let keys = [Key::Name("lights"), Key::Index(index), Key::Name("glyph")];
+        if !outside.is_empty() {
+            let why = if matches!(
+                figures[outside[0]].lights[index].kind,
+                LightKind::Directional { .. }
+            ) {
+                "its rays do not enter the frame"
+            } else {
+                "the light is behind the camera or off the canvas"
+            };
+            warnings.push(
+                at(
+                    &keys,
+                    format!("the light's glyph is not drawn{}: {why}", which(&outside)),
+                )
+                .with_help(Some(
+                    "move the light into the camera's view, or widen the view (`camera.eye`, \
+                     `fov_y`)"
+                        .to_owned(),
+                )),
+            );
+        }
+        if !hidden.is_empty() {
+            warnings.push(
+                at(
+                    &keys,
+                    format!(
+                        "the light's glyph is not drawn{}: the surface hides the light",
+                        which(&hidden)
+                    ),
+                )
+                .with_help(Some(
+                    "move the light or the camera so the light is in front of the surface"
                         .to_owned(),
                 )),
             );
