@@ -585,6 +585,50 @@ fn a_spot_lights_cone_meets_the_floor_at_the_cutoff_angle() {
     }
 }
 
+/// A spot light above the frame is out of sight, but its cone reaches into the view: the
+/// cone is drawn down to the floor at the cutoff angle, without the sun.
+#[test]
+fn a_spot_light_above_the_frame_still_draws_its_cone() {
+    let apex = vec3(0.1, 5.0, 0.2);
+    let mut figure = spot_figure(12.0);
+    figure.lights[1] = Light::spot(apex, Vec3::NEG_Y, 10.0, 12.0);
+    let at = figure.world_to_screen(apex).unwrap();
+    assert!(at.y < 0.0, "the apex {at} is above the canvas");
+    let lowered = figure.lower();
+    let [glyph] = &lowered.glyphs[..] else {
+        panic!("one glyph: {:?}", lowered.glyphs)
+    };
+    assert!((glyph.at - at).length() < 1e-3);
+    assert!(
+        sun_discs(&lowered.display_list).is_empty(),
+        "no sun off the canvas"
+    );
+    let glyph_list = DisplayList {
+        size: figure.size,
+        background: None,
+        shapes: glyph.shapes.clone(),
+    };
+    let lines = stroked(&glyph_list, Vector::L.color());
+    let foot = &lines[0].0;
+    assert_eq!(foot.first(), foot.last(), "the foot is a closed curve");
+    let viewport = Viewport::new(&figure.camera, figure.size);
+    let to_world = viewport.view.inverse();
+    for &p in foot {
+        assert!(
+            p.cmpge(Vec2::ZERO).all() && p.cmple(figure.size).all(),
+            "{p}"
+        );
+        let (origin, direction) = viewport.screen_ray(p);
+        let (origin, direction) = (
+            to_world.transform_point3(origin),
+            to_world.transform_vector3(direction),
+        );
+        let floor = origin + direction * (-origin.y / direction.y);
+        let angle = (floor - apex).angle_between(Vec3::NEG_Y).to_degrees();
+        assert!((angle - 12.0).abs() < 0.3, "{angle}°");
+    }
+}
+
 #[test]
 fn directional_light_arrows_are_parallel_in_space() {
     let direction = vec3(-1.0, -0.6, -0.8).normalize();

@@ -195,13 +195,10 @@ fn glyphs_left_out(
         }
         let keys = [Key::Name("lights"), Key::Index(index), Key::Name("glyph")];
         if !outside.is_empty() {
-            let why = if matches!(
-                figures[outside[0]].lights[index].kind,
-                LightKind::Directional { .. }
-            ) {
-                "its rays do not enter the frame"
-            } else {
-                "the light is behind the camera or off the canvas"
+            let why = match figures[outside[0]].lights[index].kind {
+                LightKind::Directional { .. } => "its rays do not enter the frame",
+                LightKind::Spot { .. } => "the light is behind the camera",
+                _ => "the light is behind the camera or off the canvas",
             };
             warnings.push(
                 at(

@@ -34,7 +34,8 @@ pub struct LightGlyph {
     /// Index of the light in the figure.
     pub light: usize,
     /// Where the glyph marks the light on the canvas: the projected position of a point
-    /// or spot light; for a directional light the tail of the middle arrow.
+    /// or spot light (a spot light's may lie off the canvas while its cone is in view);
+    /// for a directional light the tail of the middle arrow.
     pub at: Vec2,
     /// Whether the surface hides the light's position (point and spot lights). A figure
     /// leaves hidden glyphs out; `shapes` still holds the sun glyph so an app can draw a
@@ -53,7 +54,8 @@ pub fn light_icon(at: Vec2, radius: f32) -> Vec<Shape> {
 }
 
 /// The glyph of `light` (eye space), index `index` of the figure; `None` for ambient
-/// lights and lights behind the camera or outside the canvas.
+/// lights, lights behind the camera and point lights outside the canvas. A spot light
+/// outside the canvas draws its cone without the sun.
 pub(super) fn light_glyph(
     index: usize,
     light: &Light,
@@ -84,13 +86,14 @@ pub(super) fn light_glyph(
             if !in_front(position) {
                 return None;
             }
+            // Above the frame the light is out of sight, but its cone may not be.
             let (at, _) = viewport.eye_to_screen(position);
             let hidden = depth.hides(position);
             let mut shapes = cone(position, direction, cos_cutoff, depth);
-            if !hidden {
+            if !hidden && on_canvas(at, viewport.size) {
                 shapes.extend(light_icon(at, GLYPH_RADIUS));
             }
-            on_canvas(at, viewport.size).then_some(LightGlyph {
+            (at.is_finite() && !shapes.is_empty()).then_some(LightGlyph {
                 light: index,
                 at,
                 hidden,

@@ -49,7 +49,8 @@ pub struct Lowered {
     /// One entry per probe of the figure, `None` where its ray missed every object.
     pub probes: Vec<Option<ProbeReadout>>,
     /// The glyphs of the lights in [`Figure::light_glyphs`] that have one (not ambient
-    /// lights, nor lights behind the camera or off the canvas), hidden ones included.
+    /// lights, nor lights behind the camera, nor point lights off the canvas), hidden ones
+    /// included.
     pub glyphs: Vec<LightGlyph>,
 }
 
