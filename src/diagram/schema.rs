@@ -6,6 +6,13 @@
 //! added to the format is known to the error messages ("did you mean", "expected a list
 //! of 3 numbers") and to the README test the moment it is added.
 //!
+//! Keys read by a visitor of its own (`deserialize_any` or `deserialize_map`: a material
+//! that is a name or a table, `mesh = "cube"` or `{ sphere = { … } }`, `edges` as one
+//! table or a list of them) are probed: one pass offers a table whose only key is a
+//! probe, and the refusal names the fields or the enum's variants; another offers a list.
+//! A key that takes one table or a list of such tables keeps the tables' keys at
+//! `path.key`, and looks `path.N.key` up there.
+//!
 //! Paths are dotted as in a panel's `set`, with `N` for a list index:
 //! `objects.N.material.shininess`, `objects.N.mesh.sphere.stacks`.
 
