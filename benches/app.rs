@@ -1,12 +1,26 @@
-//! The app's frame time: one `app::render::render` call (resolve the document, lower,
-//! rasterize with `backend::png::render`, convert to an egui image) for the default
-//! scene at 800×800 in each shading mode, at full resolution and as the half-resolution
-//! preview drawn while dragging. 33 ms is the budget for 30 frames per second.
+//! The app's frame time: one `app::render::render` call (resolve the document as a sheet,
+//! lower, rasterize with `backend::png::render`, convert to an egui image) at the sizes
+//! the view shows. The view renders the figure at the size it is shown: the default
+//! scene (600×440 canvas) fills 678×497 px of a 1400×860 window (scale 1.13) and about
+//! 1680×1232 px of a 2400×1350 one (scale 2.8); while a drag goes on it draws half
+//! resolution previews. A 24-panel sheet (the material table) is shown at scale 0.7 in
+//! a 1400×860 window. 33 ms is the budget for 30 frames per second.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use shadelab::app::edit::{default_diagram, set_shading};
 use shadelab::app::render::{Request, render};
-use shadelab::diagram::ShadingSpec;
+use shadelab::diagram::{Diagram, ShadingSpec};
+
+fn request(doc: Diagram, scale: f32, preview: bool) -> Request {
+    Request {
+        generation: 1,
+        documents: vec![doc],
+        base_dir: ".".into(),
+        scale,
+        preview,
+        anchors: Vec::new(),
+    }
+}
 
 fn benches(c: &mut Criterion) {
     for (name, shading) in [
@@ -15,29 +29,28 @@ fn benches(c: &mut Criterion) {
         ("phong", ShadingSpec::Phong),
     ] {
         let mut doc = default_diagram();
-        doc.canvas.width = 800.0;
-        doc.canvas.height = 800.0;
         set_shading(&mut doc.objects[0], shading);
-        let request = Request {
-            generation: 1,
-            documents: vec![doc],
-            base_dir: ".".into(),
-            scale: 1.0,
-            preview: false,
-        };
-        assert!(render(&request).panels.is_ok());
-        c.bench_function(&format!("app_frame/{name}/800"), |b| {
-            b.iter(|| render(&request))
-        });
-        let preview = Request {
-            scale: 0.5,
-            preview: true,
-            ..request
-        };
-        c.bench_function(&format!("app_preview/{name}/800"), |b| {
-            b.iter(|| render(&preview))
-        });
+        for (window, scale) in [("1400x860", 1.13), ("2400x1350", 2.8)] {
+            let full = request(doc.clone(), scale, false);
+            assert!(render(&full).images.is_ok());
+            c.bench_function(&format!("app_frame/{name}/{window}"), |b| {
+                b.iter(|| render(&full))
+            });
+            let preview = request(doc.clone(), scale * 0.5, true);
+            c.bench_function(&format!("app_preview/{name}/{window}"), |b| {
+                b.iter(|| render(&preview))
+            });
+        }
     }
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("diagrams/materials-table.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let sheet = shadelab::diagram::parse(&text, &path).unwrap();
+    let full = request(sheet, 0.7, false);
+    assert!(render(&full).images.is_ok());
+    c.bench_function("app_frame/materials-table/1400x860", |b| {
+        b.iter(|| render(&full))
+    });
 }
 
 criterion_group! {

@@ -36,6 +36,25 @@ struct AppArgs {
     /// Render a few frames, save a screenshot of the window to this PNG file and exit.
     #[arg(long, value_name = "FILE")]
     screenshot: Option<PathBuf>,
+    /// The window's size in points, e.g. `1100x750` (default 1400x860).
+    #[arg(long, value_name = "WxH", value_parser = parse_size)]
+    size: Option<[f32; 2]>,
+}
+
+/// `1100x750` as a window size.
+#[cfg(feature = "app")]
+fn parse_size(text: &str) -> Result<[f32; 2], String> {
+    let (w, h) = text
+        .split_once(['x', 'X', '×'])
+        .ok_or_else(|| format!("`{text}` is not WIDTHxHEIGHT, e.g. 1100x750"))?;
+    let number = |s: &str| {
+        s.trim()
+            .parse::<f32>()
+            .ok()
+            .filter(|v| (200.0..=16384.0).contains(v))
+            .ok_or_else(|| format!("`{s}` is not a window size from 200 to 16384"))
+    };
+    Ok([number(w)?, number(h)?])
 }
 
 #[derive(clap::Args, Clone)]
@@ -109,7 +128,11 @@ fn main() -> ExitCode {
         }
         Some(Command::Render(args)) => render(args),
         #[cfg(feature = "app")]
-        Some(Command::App(args)) => match shadelab::app::run(args.diagram, args.screenshot) {
+        Some(Command::App(args)) => match shadelab::app::run(shadelab::app::RunOptions {
+            file: args.diagram,
+            screenshot: args.screenshot,
+            size: args.size,
+        }) {
             Ok(()) => ExitCode::SUCCESS,
             Err(e) => {
                 eprintln!("error: {e}");

@@ -1,8 +1,10 @@
 //! A real window: `shadelab app --screenshot FILE` under Xvfb opens the app, renders a few
-//! frames, saves a screenshot and exits; the screenshot must contain the default scene's
-//! figure exactly as `backend::png` draws it (up to egui's ±1 dithering; the light handle
-//! drawn over it is left out), not a blank window. Needs `Xvfb` and Mesa's GL; without Xvfb the test says so and passes, except
-//! under CI (env `CI` set), where it fails.
+//! frames, saves a screenshot and exits. At two window sizes the screenshot must contain
+//! the default scene's figure exactly as `backend::png` draws it at the scale the view
+//! shows it (up to egui's ±1 dithering; the light handle drawn over it is left out), where
+//! the app says it drew it; and every bundled diagram must open and finish. Needs `Xvfb`
+//! and Mesa's GL; without Xvfb the test says so and passes, except under CI (env `CI`
+//! set), where it fails.
 
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
@@ -65,89 +67,170 @@ fn start_xvfb(xvfb: &Path) -> (Reaped, String) {
     panic!("could not start Xvfb on any display from :90 to :199");
 }
 
-#[test]
-fn the_app_window_shows_the_scene() {
-    let Some(xvfb) = find_xvfb() else {
-        let message = "Xvfb is not installed (apt-get install xvfb libgl1-mesa-dri libegl-mesa0 \
-                       libxkbcommon-x11-0): the real-window smoke test cannot run";
-        if std::env::var_os("CI").is_some() {
-            panic!("{message}");
+/// A private XDG runtime folder and the environment the app runs in.
+struct Session {
+    dir: PathBuf,
+    display: String,
+    _xvfb: Reaped,
+}
+
+impl Session {
+    /// Starts Xvfb, or `None` (skipped) when it is missing outside CI.
+    fn start(name: &str) -> Option<Self> {
+        let Some(xvfb) = find_xvfb() else {
+            let message = "Xvfb is not installed (apt-get install xvfb libgl1-mesa-dri \
+                           libegl-mesa0 libxkbcommon-x11-0): the real-window test cannot run";
+            if std::env::var_os("CI").is_some() {
+                panic!("{message}");
+            }
+            eprintln!("SKIPPED: {message}");
+            return None;
+        };
+        let (xvfb, display) = start_xvfb(&xvfb);
+        let dir = std::env::temp_dir().join(format!("shadelab-{name}-{}", std::process::id()));
+        let runtime = dir.join("xdg");
+        std::fs::create_dir_all(&runtime).unwrap();
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            std::fs::set_permissions(&runtime, std::fs::Permissions::from_mode(0o700)).unwrap();
         }
-        eprintln!("SKIPPED: {message}");
-        return;
-    };
-    let (_xvfb, display) = start_xvfb(&xvfb);
-    let dir = std::env::temp_dir().join(format!("shadelab-window-test-{}", std::process::id()));
-    let runtime = dir.join("xdg");
-    std::fs::create_dir_all(&runtime).unwrap();
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        std::fs::set_permissions(&runtime, std::fs::Permissions::from_mode(0o700)).unwrap();
+        Some(Self {
+            dir,
+            display,
+            _xvfb: xvfb,
+        })
     }
-    let shot = dir.join("window.png");
-    let mut app = Reaped(
-        Command::new(env!("CARGO_BIN_EXE_shadelab"))
-            .arg("app")
-            .arg("--screenshot")
-            .arg(&shot)
-            .env("DISPLAY", &display)
-            .env("XDG_RUNTIME_DIR", &runtime)
-            .env("HOME", &dir)
-            .env_remove("WAYLAND_DISPLAY")
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap(),
-    );
-    let start = Instant::now();
-    let status = loop {
-        if let Some(status) = app.0.try_wait().unwrap() {
-            break status;
+
+    /// Runs `shadelab app ARGS --screenshot FILE`; returns the screenshot and the app's
+    /// report of where it drew the view (stderr).
+    fn screenshot(&self, args: &[&str], name: &str) -> (tiny_skia::Pixmap, String, PathBuf) {
+        let shot = self.dir.join(format!("{name}.png"));
+        let mut app = Reaped(
+            Command::new(env!("CARGO_BIN_EXE_shadelab"))
+                .arg("app")
+                .args(args)
+                .arg("--screenshot")
+                .arg(&shot)
+                .current_dir(env!("CARGO_MANIFEST_DIR"))
+                .env("DISPLAY", &self.display)
+                .env("XDG_RUNTIME_DIR", self.dir.join("xdg"))
+                .env("HOME", &self.dir)
+                .env_remove("WAYLAND_DISPLAY")
+                .stderr(Stdio::piped())
+                .spawn()
+                .unwrap(),
+        );
+        let start = Instant::now();
+        let status = loop {
+            if let Some(status) = app.0.try_wait().unwrap() {
+                break status;
+            }
+            assert!(
+                start.elapsed() < Duration::from_secs(120),
+                "shadelab app {args:?} did not exit within 120 s"
+            );
+            std::thread::sleep(Duration::from_millis(100));
+        };
+        let mut stderr = String::new();
+        if let Some(mut pipe) = app.0.stderr.take() {
+            use std::io::Read;
+            let _ = pipe.read_to_string(&mut stderr);
         }
         assert!(
-            start.elapsed() < Duration::from_secs(120),
-            "the app did not exit within 120 s"
+            status.success(),
+            "shadelab app {args:?} --screenshot failed: {stderr}"
         );
-        std::thread::sleep(Duration::from_millis(100));
-    };
-    let mut stderr = String::new();
-    if let Some(mut pipe) = app.0.stderr.take() {
-        use std::io::Read;
-        let _ = pipe.read_to_string(&mut stderr);
+        let png = std::fs::read(&shot).unwrap();
+        (tiny_skia::Pixmap::decode_png(&png).unwrap(), stderr, shot)
     }
-    assert!(
-        status.success(),
-        "shadelab app --screenshot failed: {stderr}"
-    );
+}
 
-    let png = std::fs::read(&shot).unwrap();
-    let screen = tiny_skia::Pixmap::decode_png(&png).unwrap();
-    let figure = resolve(&default_diagram(), Path::new("."), &Disk).unwrap();
-    let expected = shadelab::backend::png::render(&figure.display_list(), 1.0).unwrap();
-    // The light's handle and its name are drawn over the figure; leave that box out.
-    let light = glam::DVec3::from(default_diagram().lights[1].position.unwrap()).as_vec3();
-    let handle = figure.world_to_screen(light).expect("the light is in view");
-    let overlay = |x: u32, y: u32| {
-        let (dx, dy) = (x as f32 - handle.x, y as f32 - handle.y);
-        (-32.0..=32.0).contains(&dx) && (-12.0..=32.0).contains(&dy)
+impl Drop for Session {
+    fn drop(&mut self) {
+        if !std::thread::panicking() {
+            let _ = std::fs::remove_dir_all(&self.dir);
+        }
+    }
+}
+
+/// The app's report of image 0: position, size and scale.
+fn reported_view(stderr: &str) -> ((u32, u32), (u32, u32), f32) {
+    let line = stderr
+        .lines()
+        .find(|l| l.starts_with("shadelab: image 0 at"))
+        .unwrap_or_else(|| panic!("no view report in: {stderr}"));
+    let numbers: Vec<f32> = line
+        .split(|c: char| !(c.is_ascii_digit() || c == '.'))
+        .filter(|s| !s.is_empty() && *s != ".")
+        .filter_map(|s| s.parse().ok())
+        .collect();
+    // image 0 at (x, y) px, w×h px, scale s
+    let [_, x, y, w, h, scale] = numbers[..] else {
+        panic!("cannot read {line}");
     };
-    let found = locate(&screen, &expected, overlay);
-    let (x, y) = found.unwrap_or_else(|| {
-        panic!(
-            "the {}×{} screenshot does not contain the {}×{} figure (saved at {})",
-            screen.width(),
-            screen.height(),
-            expected.width(),
-            expected.height(),
+    ((x as u32, y as u32), (w as u32, h as u32), scale)
+}
+
+#[test]
+fn the_app_window_shows_the_scene_at_the_size_shown() {
+    let Some(session) = Session::start("window") else {
+        return;
+    };
+    for (size, name) in [("1400x860", "wide"), ("1100x750", "smaller")] {
+        let (screen, stderr, shot) = session.screenshot(&["--size", size], name);
+        let ((x, y), (w, h), scale) = reported_view(&stderr);
+        let window_width: u32 = size.split('x').next().unwrap().parse().unwrap();
+        assert_eq!(screen.width(), window_width, "{size}");
+        assert!(
+            w > window_width * 2 / 5,
+            "{size}: the scene is the largest thing ({w} px)"
+        );
+        let figure = resolve(&default_diagram(), Path::new("."), &Disk).unwrap();
+        let expected = shadelab::backend::png::render(&figure.display_list(), scale).unwrap();
+        assert_eq!(
+            (expected.width(), expected.height()),
+            (w, h),
+            "{size}: drawn 1:1"
+        );
+        // The light's handle and its name are drawn over the figure; leave that box out.
+        let light = glam::DVec3::from(default_diagram().lights[1].position.unwrap()).as_vec3();
+        let handle = figure.world_to_screen(light).expect("the light is in view") * scale;
+        let overlay = |px: u32, py: u32| {
+            let (dx, dy) = (px as f32 - handle.x, py as f32 - handle.y);
+            (-36.0..=36.0).contains(&dx) && (-14.0..=34.0).contains(&dy)
+        };
+        let found = locate(&screen, &expected, overlay);
+        assert_eq!(
+            found,
+            Some((x, y)),
+            "{size}: the screenshot ({}) shows the figure where the app says",
             shot.display()
-        )
-    });
-    eprintln!(
-        "figure found at ({x}, {y}) in the {}×{} window",
-        screen.width(),
-        screen.height()
-    );
-    std::fs::remove_dir_all(&dir).unwrap();
+        );
+    }
+}
+
+#[test]
+fn every_bundled_diagram_opens_in_a_real_window() {
+    let Some(session) = Session::start("diagrams") else {
+        return;
+    };
+    let folder = Path::new(env!("CARGO_MANIFEST_DIR")).join("diagrams");
+    let files = shadelab::app::lecture_diagrams(&folder);
+    assert_eq!(files.len(), 28);
+    for file in files {
+        let name = file.file_stem().unwrap().to_string_lossy().into_owned();
+        let (screen, stderr, _) = session.screenshot(&[&file.display().to_string()], &name);
+        let (_, (w, h), _) = reported_view(&stderr);
+        assert!(w > 300 && h > 100, "{name}: a {w}×{h} view");
+        // Not a blank window: the view holds more than its background.
+        let colours: std::collections::HashSet<[u8; 3]> = (0..screen.height())
+            .step_by(7)
+            .flat_map(|y| (0..screen.width()).step_by(7).map(move |x| (x, y)))
+            .map(|(x, y)| rgb(&screen, x, y))
+            .collect();
+        assert!(colours.len() > 50, "{name}: {} colours", colours.len());
+    }
 }
 
 fn rgb(p: &tiny_skia::Pixmap, x: u32, y: u32) -> [u8; 3] {

@@ -169,9 +169,9 @@ fn scene(ui: &mut Ui, doc: &mut Diagram) {
             .on_hover_text("How many world units the orthographic view shows from bottom to top."),
     };
     ui.label(
-        "Drag the view to orbit, scroll to zoom, drag a light's circle to move it, click to probe.",
+        "Drag the view to orbit, scroll to zoom, drag a light's circle to move it, click the object to probe it.",
     );
-    ui.label("Keys: F G P T W shading modes · B Phong/Blinn · C compare · Ctrl+S save · Ctrl+E export PNG, SVG, PDF");
+    ui.weak("Keys: F G P T W shading modes · B Phong/Blinn · C compare · Ctrl+Z undo · Ctrl+Shift+Z redo · Ctrl+O open · Ctrl+S save · Ctrl+E export");
 }
 
 fn mesh_name(mesh: &MeshSpec) -> &'static str {
@@ -386,7 +386,7 @@ fn rgb_edit(ui: &mut Ui, name: &str, value: &mut [f64; 3], tip: &str) -> bool {
             .on_hover_text(tip)
             .changed()
         {
-            *value = bytes.map(|b| f64::from(b) / 255.0);
+            *value = bytes.map(|b| edit::short(f64::from(b) / 255.0));
             changed = true;
         }
         ui.label(format!("{:.3} {:.3} {:.3}", value[0], value[1], value[2]));
@@ -500,11 +500,13 @@ fn lights(ui: &mut Ui, doc: &mut Diagram) {
     }
     if ui
         .button("Add light")
-        .on_hover_text("Add a white point light up and to the left of the camera.")
+        .on_hover_text(
+            "Add a white point light in view, up and to the left, in front of the object.",
+        )
         .clicked()
     {
         let mut light = LightSpec::new(LightType::Point);
-        light.position = Some([-3.0, 2.0, 4.0]);
+        light.position = Some(edit::new_light_position(&doc.camera));
         doc.lights.push(light);
     }
 }
@@ -617,9 +619,6 @@ fn light_controls(ui: &mut Ui, light: &mut LightSpec) {
 }
 
 fn probe(ui: &mut Ui, doc: &mut Diagram) {
-    let lit: Vec<usize> = (0..doc.lights.len())
-        .filter(|&i| doc.lights[i].kind != LightType::Ambient)
-        .collect();
     let Some(probe) = doc.probes.first_mut() else {
         ui.label("Click the object in the view to probe a point.");
         return;
@@ -658,24 +657,7 @@ fn probe(ui: &mut Ui, doc: &mut Diagram) {
             probe.vectors = (shown.len() != Vector::ALL.len()).then_some(shown);
         }
     });
-    if lit.len() > 1 {
-        let mut chosen = probe.light.unwrap_or(usize::MAX);
-        egui::ComboBox::from_label("Arrows of light")
-            .selected_text(
-                probe
-                    .light
-                    .map_or("first lit".to_owned(), |i| format!("light {}", i + 1)),
-            )
-            .show_ui(ui, |ui| {
-                ui.selectable_value(&mut chosen, usize::MAX, "first lit");
-                for &i in &lit {
-                    ui.selectable_value(&mut chosen, i, format!("light {}", i + 1));
-                }
-            })
-            .response
-            .on_hover_text("The light whose L, R and H the probe draws and the lobe uses.");
-        probe.light = (chosen != usize::MAX).then_some(chosen);
-    }
+    ui.weak("The readout on the right picks the light the arrows show.");
     if ui
         .button("Remove probe")
         .on_hover_text("Take the probe and its arrows off the figure.")

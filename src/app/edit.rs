@@ -143,7 +143,20 @@ fn to_vec3(v: [f64; 3]) -> Vec3 {
 }
 
 fn to_f64(v: Vec3) -> [f64; 3] {
-    [f64::from(v.x), f64::from(v.y), f64::from(v.z)]
+    [v.x, v.y, v.z].map(|c| short(f64::from(c)))
+}
+
+/// The shortest decimal that reads back as the same `f32` (the precision the resolver
+/// reads every number at): 0.20725 for the `f32` 0.20725, whose exact value
+/// 0.20724999904632568 a file would otherwise carry. Values the app computes go into the
+/// document through this, so saved files hold no float noise.
+pub fn short(v: f64) -> f64 {
+    let single = v as f32;
+    if single.is_finite() {
+        single.to_string().parse().unwrap_or(v)
+    } else {
+        v
+    }
 }
 
 /// Orbits the eye around the target: `yaw` about the up vector, `pitch` about the
@@ -164,7 +177,7 @@ pub fn orbit(camera: &mut CameraSpec, yaw: f64, pitch: f64) {
     } else {
         turned
     };
-    camera.eye = (target + result).to_array();
+    camera.eye = (target + result).to_array().map(short);
 }
 
 /// Zooms by `factor` (below 1 moves closer): the eye distance under perspective, the
@@ -177,11 +190,13 @@ pub fn zoom(camera: &mut CameraSpec, factor: f64) {
             let distance = offset.length();
             let wanted = (distance * factor).clamp(camera.near * 2.0, camera.far * 0.5);
             if distance > 0.0 {
-                camera.eye = (target + offset * (wanted / distance)).to_array();
+                camera.eye = (target + offset * (wanted / distance))
+                    .to_array()
+                    .map(short);
             }
         }
         ProjectionKind::Orthographic => {
-            camera.height = (camera.height * factor).clamp(0.05, 1000.0);
+            camera.height = short((camera.height * factor).clamp(0.05, 1000.0));
         }
     }
 }
@@ -211,14 +226,21 @@ pub fn drag_light(light: &mut LightSpec, figure: &Figure, camera: &CameraSpec, a
     let to_world = viewport.view.inverse();
     let origin = to_world.transform_point3(origin).as_dvec3();
     let direction = to_world.transform_vector3(direction).as_dvec3();
-    let forward = (DVec3::from(camera.target) - DVec3::from(camera.eye))
+    let eye = DVec3::from(camera.eye);
+    let forward = (DVec3::from(camera.target) - eye)
         .try_normalize()
         .unwrap_or(DVec3::NEG_Z);
     let denominator = direction.dot(forward);
     if denominator.abs() < 1e-9 {
         return;
     }
-    let t = (handle - origin).dot(forward) / denominator;
+    // A handle behind the camera (or at the eye) is brought to the target's depth.
+    let plane = if (handle - eye).dot(forward) > camera.near * 2.0 {
+        handle
+    } else {
+        DVec3::from(camera.target)
+    };
+    let t = (plane - origin).dot(forward) / denominator;
     let moved = origin + direction * t;
     let round = |v: DVec3| (v * 1000.0).round() / 1000.0;
     match light.kind {
@@ -232,19 +254,47 @@ pub fn drag_light(light: &mut LightSpec, figure: &Figure, camera: &CameraSpec, a
     }
 }
 
-/// Puts the probe at `at` (canvas units), keeping its other settings; creates it if the
-/// document has none.
-pub fn place_probe(doc: &mut Diagram, at: Vec2) {
+/// Where "Add light" puts a new light: up and to the left in the view, a third of the way
+/// from the target to the eye, so that its handle is on screen and it lights the side
+/// of the object that faces the camera.
+pub fn new_light_position(camera: &CameraSpec) -> [f64; 3] {
+    let eye = DVec3::from(camera.eye);
+    let target = DVec3::from(camera.target);
+    let offset = eye - target;
+    let forward = (-offset).try_normalize().unwrap_or(DVec3::NEG_Z);
+    let up_hint = DVec3::from(camera.up).try_normalize().unwrap_or(DVec3::Y);
+    let right = forward.cross(up_hint).try_normalize().unwrap_or(DVec3::X);
+    let up = right.cross(forward);
+    let place = target + offset / 3.0;
+    // Half the visible height at that depth, under either projection.
+    let half_height = match camera.projection {
+        ProjectionKind::Perspective => {
+            (offset.length() * 2.0 / 3.0) * (camera.fov_y.to_radians() * 0.5).tan()
+        }
+        ProjectionKind::Orthographic => camera.height * 0.5,
+    };
+    let position = place + (up * 0.55 - right * 0.55) * half_height;
+    position.to_array().map(|c| (c * 1000.0).round() / 1000.0)
+}
+
+/// Puts the probe at `at` (canvas units) explaining light `light`, keeping its other
+/// settings; creates it if the document has none.
+pub fn place_probe(doc: &mut Diagram, at: Vec2, light: Option<usize>) {
     let at = [
-        (f64::from(at.x) * 10.0).round() / 10.0,
-        (f64::from(at.y) * 10.0).round() / 10.0,
+        (f64::from(at.x) * 100.0).round() / 100.0,
+        (f64::from(at.y) * 100.0).round() / 100.0,
     ];
     match doc.probes.first_mut() {
-        Some(probe) => probe.at = at,
+        Some(probe) => {
+            probe.at = at;
+            if light.is_some() {
+                probe.light = light;
+            }
+        }
         None => doc.probes.push(ProbeSpec {
             at,
             vectors: None,
-            light: None,
+            light,
             length: None,
         }),
     }
@@ -256,6 +306,7 @@ pub fn compare_documents(doc: &Diagram) -> Vec<Diagram> {
         .into_iter()
         .map(|shading| {
             let mut variant = doc.clone();
+            variant.title = None;
             for object in &mut variant.objects {
                 set_shading(object, shading);
             }
@@ -301,10 +352,11 @@ mod tests {
         let mut camera = CameraSpec::default();
         orbit(&mut camera, 0.7, 0.3);
         let eye = DVec3::from(camera.eye);
-        assert!((eye.length() - 5.0).abs() < 1e-9);
+        // Coordinates are kept at f32 precision, the precision figures are drawn at.
+        assert!((eye.length() - 5.0).abs() < 1e-6);
         assert!(eye.x.abs() > 1.0 && eye.y > 0.5);
         zoom(&mut camera, 0.5);
-        assert!((DVec3::from(camera.eye).length() - 2.5).abs() < 1e-9);
+        assert!((DVec3::from(camera.eye).length() - 2.5).abs() < 1e-6);
     }
 
     #[test]

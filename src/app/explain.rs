@@ -1,8 +1,11 @@
 //! The explanation panels: the probe's equation with the core's numbers, and the polar
 //! plot of the reflection lobe at the probe's angle of incidence.
 //!
-//! Every number shown is a field of a [`ProbeReadout`] (from `Lowered::probes`); the lobe
-//! is [`crate::explain::reflection_lobes`]. Nothing here evaluates the lighting model.
+//! Every term shown is a field of a [`ProbeReadout`] (from `Lowered::probes`), and so is
+//! every dot product, attenuation and spot factor; the few scalars printed besides (the
+//! highlight `(R·V)^n`, the toon band, two-tone's test) are the core's own expressions on
+//! those values, and the tests check that the factors multiply to the core's terms. The
+//! lobe is [`crate::explain::reflection_lobes`].
 
 use eframe::egui::{self, Color32, Sense, Stroke, Vec2, vec2};
 use glam::Vec3;
@@ -44,84 +47,161 @@ fn swatch(ui: &mut egui::Ui, color: Vec3, label: &str) -> egui::Response {
     response.on_hover_text(label)
 }
 
-fn light_name(light: &Light, i: usize) -> String {
+/// A light's name as the readout and the menus write it: `light 2 (spot)`.
+pub fn light_name(light: &Light, i: usize) -> String {
     let kind = match light.kind {
         LightKind::Ambient => "ambient",
         LightKind::Directional { .. } => "directional",
         LightKind::Point { .. } => "point",
         LightKind::Spot { .. } => "spot",
     };
-    format!("Light {} ({kind})", i + 1)
+    format!("light {} ({kind})", i + 1)
 }
 
-/// The probe readout: vectors and angles, then per light and channel the terms of
-/// `I = ka·La + kd·Ld·(N·L) + ks·Ls·(R·V)^n`, the sum, the clamped colour and the colour
-/// the pixel shows, with swatches.
-pub fn readout(ui: &mut egui::Ui, figure: &Figure, readout: &ProbeReadout, light: Option<usize>) {
+/// The equation the readout's numbers fill in, with every factor it multiplies.
+pub fn equation(illumination: Illumination) -> String {
+    match illumination {
+        Illumination::Phong(reflection) => {
+            let closeness = match reflection {
+                Reflection::Phong => "R·V",
+                Reflection::BlinnPhong => "N·H",
+            };
+            format!(
+                "I = Σ over lights [ ka·La + kd·Ld·(N·L)·att·spot + ks·Ls·({closeness})^n·att·spot ]"
+            )
+        }
+        Illumination::ToonBands { levels } => format!(
+            "I = Σ over lights [ ka·La + kd·Ld·band·att·spot ],  band = ceil((N·L)·{levels})/{levels}"
+        ),
+        Illumination::ToonTwoTone { threshold, .. } => format!(
+            "colour = lit if N·L > {} for some light with att·spot > 0, else unlit",
+            num(threshold)
+        ),
+    }
+}
+
+/// The toon band `⌈max(N·L, 0)·k⌉/k` the core multiplies the diffuse term by.
+pub fn band(n_dot_l: f32, levels: u32) -> f32 {
+    let levels = levels.max(1) as f32;
+    (n_dot_l.max(0.0) * levels).ceil() / levels
+}
+
+/// Whether a light passes two-tone shading's test at a point (the core's rule: a
+/// directed light with `N·L` above the threshold that reaches the point).
+pub fn passes_two_tone(light: &Light, t: &LightTerms, threshold: f32) -> bool {
+    !matches!(light.kind, LightKind::Ambient)
+        && t.n_dot_l > threshold
+        && t.attenuation * t.spot > 0.0
+}
+
+fn triple(v: Vec3) -> String {
+    format!("({}, {}, {})", num(v.x), num(v.y), num(v.z))
+}
+
+/// A grid of named rows of R, G, B values.
+fn channel_grid(ui: &mut egui::Ui, id: impl egui::AsIdSalt, rows: &[(String, Vec3)]) {
+    egui::Grid::new(id)
+        .num_columns(4)
+        .striped(true)
+        .spacing(vec2(10.0, 2.0))
+        .show(ui, |ui| {
+            ui.label("");
+            for channel in ["R", "G", "B"] {
+                ui.weak(channel);
+            }
+            ui.end_row();
+            for (name, value) in rows {
+                ui.label(name);
+                for c in 0..3 {
+                    ui.monospace(num(value[c]));
+                }
+                ui.end_row();
+            }
+        });
+}
+
+/// The probe readout: the equation with every factor, the material, then per light its
+/// scalar factors (named once) and the R, G, B of its terms, then the sum, the colour and
+/// the colour the pixel shows. `arrows` is the light whose L, R and H the probe draws.
+/// Every number is a field of the core's [`ProbeReadout`] or a product it multiplies.
+pub fn readout(ui: &mut egui::Ui, figure: &Figure, readout: &ProbeReadout, arrows: Option<usize>) {
     let e = &readout.explanation;
     let Some(object) = figure.objects.get(readout.object) else {
         return;
     };
     let m = object.material;
-    ui.label(format!(
-        "Probe at ({:.1}, {:.1}) on object {}",
-        readout.screen.x,
-        readout.screen.y,
-        readout.object + 1
-    ));
+    ui.label(egui::RichText::new(equation(object.illumination)).strong());
     let n = e.point.normal;
     let v = e.point.to_viewer;
     ui.label(format!(
-        "N = ({}, {}, {})  V = ({}, {}, {})  (eye space)",
-        num(n.x),
-        num(n.y),
-        num(n.z),
-        num(v.x),
-        num(v.y),
-        num(v.z)
+        "N = {}   V = {}  (eye space)",
+        triple(n),
+        triple(v)
     ));
-    if let Some(t) = light.and_then(|i| e.lights.get(i)) {
-        ui.label(format!(
-            "angle(N, L) = {:.1}°   angle(R, V) = {:.1}°   angle(N, H) = {:.1}°",
-            angle_deg(n, t.to_light),
-            angle_deg(t.reflected, v),
-            angle_deg(n, t.halfway)
-        ));
+    let two_tone = match object.illumination {
+        Illumination::ToonTwoTone {
+            threshold,
+            lit,
+            unlit,
+        } => Some((threshold, lit, unlit)),
+        _ => None,
+    };
+    if two_tone.is_none() {
+        ui.add_space(4.0);
+        ui.strong(format!("Material of object {}", readout.object + 1));
+        let mut rows = vec![("ka".to_owned(), m.ambient), ("kd".to_owned(), m.diffuse)];
+        if matches!(object.illumination, Illumination::Phong(_)) {
+            rows.push(("ks".to_owned(), m.specular));
+        }
+        channel_grid(ui, "probe-material", &rows);
+        if matches!(object.illumination, Illumination::Phong(_)) {
+            ui.label(format!("n = {:.1}", m.shininess));
+        }
     }
-    let specular_name = match object.illumination {
-        Illumination::Phong(Reflection::BlinnPhong) => "N·H",
-        _ => "R·V",
-    };
-    let equation = match object.illumination {
-        Illumination::Phong(_) => format!("I = ka·La + kd·Ld·(N·L) + ks·Ls·({specular_name})^n"),
-        Illumination::ToonBands { levels } => {
-            format!("I = ka·La + kd·Ld·ceil((N·L)·{levels})/{levels}")
-        }
-        Illumination::ToonTwoTone { threshold, .. } => {
-            format!("I = N·L > {threshold:.2} for some light ? lit : unlit")
-        }
-    };
-    ui.strong(equation);
     for (i, (light, t)) in figure.lights.iter().zip(&e.lights).enumerate() {
-        light_block(ui, i, light, t, &m, object.illumination, specular_name);
+        ui.separator();
+        light_block(ui, i, light, t, object, arrows == Some(i), (n, v));
     }
     ui.separator();
-    egui::Grid::new("probe-totals")
-        .num_columns(3)
-        .show(ui, |ui| {
-            let rows = [
-                ("Σ before clamping", e.unclamped),
-                ("colour (clamped)", e.color),
-                ("pixel shows", readout.displayed),
-            ];
-            for (name, c) in rows {
-                ui.label(name);
-                ui.label(format!("{} {} {}", num(c.x), num(c.y), num(c.z)));
-                let [r, g, b] = to_rgb8(c);
-                swatch(ui, c, &format!("rgb8 {r} {g} {b}"));
+    match two_tone {
+        Some((threshold, lit, unlit)) => {
+            let passing: Vec<String> = figure
+                .lights
+                .iter()
+                .zip(&e.lights)
+                .enumerate()
+                .filter(|(_, (l, t))| passes_two_tone(l, t, threshold))
+                .map(|(i, _)| (i + 1).to_string())
+                .collect();
+            let verdict = if passing.is_empty() {
+                "no light passes: the unlit colour".to_owned()
+            } else {
+                format!("light {} passes: the lit colour", passing.join(", "))
+            };
+            ui.label(verdict);
+            let chosen = if passing.is_empty() { unlit } else { lit };
+            totals(
+                ui,
+                &[("colour", chosen), ("pixel shows", readout.displayed)],
+            );
+        }
+        None => {
+            egui::Grid::new("probe-sum").num_columns(4).show(ui, |ui| {
+                ui.label("Σ before clamping");
+                for c in 0..3 {
+                    ui.monospace(num(e.unclamped[c]));
+                }
                 ui.end_row();
-            }
-        });
+            });
+            totals(
+                ui,
+                &[
+                    ("colour = clamp(Σ, 0, 1)", e.color),
+                    ("pixel shows", readout.displayed),
+                ],
+            );
+        }
+    }
     let [r, g, b] = to_rgb8(readout.displayed);
     ui.label(format!("pixel rgb8 = ({r}, {g}, {b})"));
     if readout.displayed != e.color {
@@ -132,9 +212,29 @@ pub fn readout(ui: &mut egui::Ui, figure: &Figure, readout: &ProbeReadout, light
     }
 }
 
+fn totals(ui: &mut egui::Ui, rows: &[(&str, Vec3)]) {
+    egui::Grid::new(("probe-totals", rows.len()))
+        .num_columns(5)
+        .show(ui, |ui| {
+            for (name, c) in rows {
+                ui.label(*name);
+                for k in 0..3 {
+                    ui.monospace(num(c[k]));
+                }
+                let [r, g, b] = to_rgb8(*c);
+                swatch(ui, *c, &format!("rgb8 {r} {g} {b}"));
+                ui.end_row();
+            }
+        });
+}
+
 /// Compare mode's summary: for the flat, Gouraud and Phong panels, the colour the pixel
 /// at the probe shows and the model's colour at that point, side by side.
-pub fn compare_readouts(ui: &mut egui::Ui, panels: &[super::render::Panel]) {
+pub fn compare_readouts(
+    ui: &mut egui::Ui,
+    readouts: &[Option<&ProbeReadout>],
+    light: Option<usize>,
+) {
     egui::Grid::new("compare-readouts")
         .num_columns(4)
         .striped(true)
@@ -144,9 +244,9 @@ pub fn compare_readouts(ui: &mut egui::Ui, panels: &[super::render::Panel]) {
             ui.label("model at the point");
             ui.label("N·L");
             ui.end_row();
-            for (panel, name) in panels.iter().zip(["Flat", "Gouraud", "Phong"]) {
+            for (readout, name) in readouts.iter().zip(COMPARE_NAMES) {
                 ui.strong(name);
-                match panel.probes.first().and_then(Option::as_ref) {
+                match readout {
                     Some(r) => {
                         let [red, green, blue] = to_rgb8(r.displayed);
                         ui.horizontal(|ui| {
@@ -158,13 +258,10 @@ pub fn compare_readouts(ui: &mut egui::Ui, panels: &[super::render::Panel]) {
                             swatch(ui, r.explanation.color, "the model evaluated for this mode");
                             ui.label(format!("({red}, {green}, {blue})"));
                         });
-                        let lit = r
-                            .explanation
-                            .lights
-                            .iter()
-                            .find(|t| t.to_light != Vec3::ZERO)
+                        let n_dot_l = light
+                            .and_then(|i| r.explanation.lights.get(i))
                             .map_or(String::new(), |t| num(t.n_dot_l));
-                        ui.label(lit);
+                        ui.label(n_dot_l);
                     }
                     None => {
                         ui.label("missed");
@@ -176,104 +273,123 @@ pub fn compare_readouts(ui: &mut egui::Ui, panels: &[super::render::Panel]) {
             }
         });
     ui.label(
-        "Flat evaluates the model at the face centre; Gouraud interpolates vertex colours; \
-         Phong evaluates at this pixel. The equation below is the Phong panel's.",
+        "Flat evaluates the model at the face centre with the face normal; Gouraud \
+         interpolates vertex colours; Phong evaluates at this pixel. The equation below is \
+         the Phong panel's.",
     );
-    ui.separator();
 }
+
+/// The names of compare mode's panels, in order.
+pub const COMPARE_NAMES: [&str; 3] = ["Flat", "Gouraud", "Phong"];
 
 fn light_block(
     ui: &mut egui::Ui,
     i: usize,
     light: &Light,
     t: &LightTerms,
-    m: &Material,
-    illumination: Illumination,
-    specular_name: &str,
+    object: &crate::Object,
+    arrows: bool,
+    (n, v): (Vec3, Vec3),
 ) {
-    ui.separator();
-    ui.strong(light_name(light, i));
-    if !matches!(light.kind, LightKind::Ambient) {
-        let closeness = if specular_name == "N·H" {
-            t.n_dot_h
+    let (m, illumination) = (&object.material, object.illumination);
+    let name = light_name(light, i);
+    ui.horizontal(|ui| {
+        ui.strong(format!("{}{}", name[..1].to_uppercase(), &name[1..]));
+        if arrows {
+            ui.weak("— the probe's L, R, H");
+        }
+    });
+    if matches!(light.kind, LightKind::Ambient) {
+        if !matches!(illumination, Illumination::ToonTwoTone { .. }) {
+            channel_grid(
+                ui,
+                ("probe-light", i),
+                &[
+                    ("Ia".to_owned(), light.ambient),
+                    ("ka·Ia".to_owned(), t.ambient),
+                ],
+            );
         } else {
-            t.r_dot_v
-        };
-        ui.label(format!(
-            "N·L = {}   {specular_name} = {}   attenuation = {}   spot = {}",
-            num(t.n_dot_l),
-            num(closeness),
-            num(t.attenuation),
-            num(t.spot)
-        ));
+            ui.label("Ambient light takes no part in two-tone shading.");
+        }
+        return;
     }
-    let falloff = t.attenuation * t.spot;
-    let falloff_text = if falloff == 1.0 {
-        String::new()
-    } else {
-        format!("·{}", num(falloff))
-    };
-    egui::Grid::new(("probe-light", i))
-        .num_columns(5)
-        .striped(true)
-        .show(ui, |ui| {
-            ui.label("");
-            ui.label("ka·La");
-            ui.label("diffuse");
-            ui.label("specular");
-            ui.label("sum");
-            ui.end_row();
-            let lit = t.n_dot_l > 0.0 && falloff > 0.0;
-            for (c, channel) in ["R", "G", "B"].into_iter().enumerate() {
-                ui.label(channel);
-                ui.label(format!(
-                    "{}·{} = {}",
-                    num(m.ambient[c]),
-                    num(light.ambient[c]),
-                    num(t.ambient[c])
-                ));
-                let directed = !matches!(light.kind, LightKind::Ambient);
-                let diffuse = match illumination {
-                    Illumination::ToonBands { .. } if directed => {
-                        format!(
-                            "{}·{}·band = {}",
-                            num(m.diffuse[c]),
-                            num(light.diffuse[c]),
-                            num(t.diffuse[c])
-                        )
-                    }
-                    _ if lit => format!(
-                        "{}·{}·{}{falloff_text} = {}",
-                        num(m.diffuse[c]),
-                        num(light.diffuse[c]),
-                        num(t.n_dot_l),
-                        num(t.diffuse[c])
-                    ),
-                    _ => num(t.diffuse[c]),
-                };
-                ui.label(diffuse);
-                let closeness = if specular_name == "N·H" {
-                    t.n_dot_h
-                } else {
-                    t.r_dot_v
-                };
-                let specular = if lit && matches!(illumination, Illumination::Phong(_)) {
-                    format!(
-                        "{}·{}·{}^{:.1}{falloff_text} = {}",
-                        num(m.specular[c]),
-                        num(light.specular[c]),
-                        num(closeness.max(0.0)),
-                        m.shininess,
-                        num(t.specular[c])
-                    )
-                } else {
-                    num(t.specular[c])
-                };
-                ui.label(specular);
-                ui.label(num(t.total()[c]));
-                ui.end_row();
-            }
-        });
+    ui.label(format!(
+        "angle(N, L) = {:.1}°   angle(R, V) = {:.1}°   angle(N, H) = {:.1}°",
+        angle_deg(n, t.to_light),
+        angle_deg(t.reflected, v),
+        angle_deg(n, t.halfway)
+    ));
+    let falloff = format!("att = {}   spot = {}", num(t.attenuation), num(t.spot));
+    match illumination {
+        Illumination::Phong(reflection) => {
+            let (closeness_name, closeness) = match reflection {
+                Reflection::Phong => ("R·V", t.r_dot_v),
+                Reflection::BlinnPhong => ("N·H", t.n_dot_h),
+            };
+            let highlight = closeness.max(0.0).powf(m.shininess);
+            ui.label(format!(
+                "N·L = {}   ({closeness_name})^n = {}^{:.1} = {}   {falloff}",
+                num(t.n_dot_l),
+                num(closeness.max(0.0)),
+                m.shininess,
+                num(highlight),
+            ));
+            unlit_note(ui, t);
+            channel_grid(
+                ui,
+                ("probe-light", i),
+                &[
+                    ("La".to_owned(), light.ambient),
+                    ("ka·La".to_owned(), t.ambient),
+                    ("Ld".to_owned(), light.diffuse),
+                    ("kd·Ld·(N·L)·att·spot".to_owned(), t.diffuse),
+                    ("Ls".to_owned(), light.specular),
+                    (format!("ks·Ls·({closeness_name})^n·att·spot"), t.specular),
+                    ("sum".to_owned(), t.total()),
+                ],
+            );
+        }
+        Illumination::ToonBands { levels } => {
+            ui.label(format!(
+                "N·L = {}   band = ceil({}·{levels})/{levels} = {}   {falloff}",
+                num(t.n_dot_l),
+                num(t.n_dot_l.max(0.0)),
+                num(band(t.n_dot_l, levels)),
+            ));
+            unlit_note(ui, t);
+            channel_grid(
+                ui,
+                ("probe-light", i),
+                &[
+                    ("La".to_owned(), light.ambient),
+                    ("ka·La".to_owned(), t.ambient),
+                    ("Ld".to_owned(), light.diffuse),
+                    ("kd·Ld·band·att·spot".to_owned(), t.diffuse),
+                    ("sum".to_owned(), t.total()),
+                ],
+            );
+        }
+        Illumination::ToonTwoTone { threshold, .. } => {
+            let passes = passes_two_tone(light, t, threshold);
+            let comparison = if t.n_dot_l > threshold { ">" } else { "<=" };
+            ui.label(format!(
+                "N·L = {} {comparison} {}   att·spot = {}:  {}",
+                num(t.n_dot_l),
+                num(threshold),
+                num(t.attenuation * t.spot),
+                if passes { "passes" } else { "does not pass" }
+            ));
+        }
+    }
+}
+
+fn unlit_note(ui: &mut egui::Ui, t: &LightTerms) {
+    if t.n_dot_l <= 0.0 {
+        ui.weak("N·L <= 0: the light is behind the surface here, so it adds only ka·La.");
+    } else if t.spot == 0.0 {
+        ui.weak("Outside the spot's cone: spot = 0, so it adds only ka·La.");
+    }
 }
 
 /// The lobe panel's picture, redrawn only when what it shows changes.

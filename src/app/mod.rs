@@ -2,32 +2,47 @@
 //! by the same pipeline as `shadelab render`, probe points for the equation with its
 //! numbers, compare shading modes, and save the result as a diagram file.
 //!
-//! The state is a [`Diagram`] document plus UI state. After every change the document is
-//! resolved to a [`crate::Figure`], lowered and rasterized by [`crate::backend::png`] (off
-//! the UI thread natively, see [`render`]); the pixels become an egui texture shown 1:1
-//! when it fits (while a drag is going on, half-resolution previews keep up with the
-//! pointer). Probe readouts come from `Lowered::probes`, never from a second formula.
+//! The state is a [`Diagram`] document plus UI state. A document with `[[panels]]` or a
+//! `[sweep]` is shown as the sheet it draws; the controls edit one panel of it at a time
+//! ([`sheet`]). After every change the document is resolved as a sheet, lowered and
+//! rasterized by [`crate::backend::png`] at the size the view shows it (off the UI thread
+//! natively, see [`render`]); while a drag goes on, half-resolution previews keep up with
+//! the pointer. Probe readouts come from `Sheet::lower`, never from a second formula.
+//! Document edits can be undone ([`egui::util::undoer::Undoer`]).
 
 pub mod controls;
 pub mod edit;
 pub mod explain;
+pub mod files;
+pub mod glyph;
+pub mod probe;
 pub mod render;
 pub mod shader;
+pub mod sheet;
 mod view;
 
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
+use eframe::egui::util::undoer::{Settings as UndoSettings, Undoer};
 use eframe::egui::{self, Key, KeyboardShortcut, Modifiers};
 
-use crate::diagram::{self, Diagram, ReflectionSpec};
+use crate::diagram::{self, CameraSpec, Diagram, PanelDocument, ReflectionSpec};
 use controls::{SHADING_MODES, Selection};
+use files::{FileChooser, Purpose};
+use probe::Anchor;
 use render::Renderer;
 
 /// The key under which the document is remembered between runs.
 const STORAGE_DIAGRAM: &str = "shadelab.diagram";
 /// The key under which the open file's path is remembered.
 const STORAGE_FILE: &str = "shadelab.file";
+/// The key under which the recent files are remembered (one path per line).
+const STORAGE_RECENT: &str = "shadelab.recent";
+/// How many recent files the File menu lists.
+const RECENT_FILES: usize = 8;
+/// Below this window width (points) the side panels collapse to toggles.
+pub const NARROW: f32 = 900.0;
 
 /// A figure file format the app exports, as `shadelab render --format` names them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -72,21 +87,57 @@ struct Screenshot {
     started: std::time::Instant,
 }
 
+/// Where the view drew one image: its rectangle (points) and each sheet panel's.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ImageLayout {
+    /// The whole image.
+    pub rect: egui::Rect,
+    /// One per panel of the image's sheet.
+    pub panels: Vec<egui::Rect>,
+}
+
 /// The explainer app's state: the document, the open file and the UI state.
 pub struct ShadelabApp {
     doc: Diagram,
+    /// The document as opened, for "Reset view".
+    opened: Diagram,
     file: Option<PathBuf>,
-    file_text: String,
+    /// Where Save writes without asking (`None`: Save asks, as Save as does).
+    save_path: Option<PathBuf>,
     selection: Selection,
+    active: usize,
+    panel_cache: Option<(Diagram, Result<Vec<PanelDocument>, String>)>,
+    /// A sheet's size, for the layout that decides it (see `view::expected_sizes`).
+    sheet_size: Option<(Diagram, egui::Vec2)>,
     compare: bool,
     status: String,
+    error: Option<String>,
     renderer: Option<Renderer>,
-    requested: Option<(Vec<Diagram>, f32, PathBuf)>,
+    requested: Option<render::Request>,
     drag: Option<Drag>,
-    layout: Vec<egui::Rect>,
+    layout: Vec<ImageLayout>,
+    handles: Vec<glyph::Handle>,
     screenshot: Option<Screenshot>,
     remember: bool,
     lobe: explain::LobeView,
+    undoer: Undoer<Diagram>,
+    anchors: Vec<Option<Anchor>>,
+    chooser: FileChooser,
+    recent: Vec<PathBuf>,
+    show_controls: bool,
+    show_explanation: bool,
+    narrow: bool,
+    /// A click on a panel that was not the active one: probed once it is.
+    pending_probe: Option<(usize, glam::Vec2)>,
+    next_active: Option<usize>,
+}
+
+fn undoer() -> Undoer<Diagram> {
+    Undoer::with_settings(UndoSettings {
+        max_undos: 200,
+        stable_time: 0.4,
+        auto_save_interval: 10.0,
+    })
 }
 
 impl ShadelabApp {
@@ -94,27 +145,40 @@ impl ShadelabApp {
     /// working folder when `file` is `None`).
     pub fn new(doc: Diagram, file: Option<PathBuf>) -> Self {
         Self {
+            opened: doc.clone(),
             doc,
-            file_text: file
-                .as_ref()
-                .map_or(String::new(), |f| f.display().to_string()),
+            save_path: file.clone(),
             file,
             selection: Selection::default(),
+            active: 0,
+            panel_cache: None,
+            sheet_size: None,
             compare: false,
             status: String::new(),
+            error: None,
             renderer: None,
             requested: None,
             drag: None,
             layout: Vec::new(),
+            handles: Vec::new(),
             screenshot: None,
             remember: false,
             lobe: explain::LobeView::default(),
+            undoer: undoer(),
+            anchors: Vec::new(),
+            chooser: FileChooser::new(),
+            recent: Vec::new(),
+            show_controls: true,
+            show_explanation: true,
+            narrow: false,
+            pending_probe: None,
+            next_active: None,
         }
     }
 
-    /// The app as the last session left it (document and file, from eframe's storage), or
-    /// [`edit::default_diagram`] when nothing readable was remembered. It remembers its
-    /// own state when it closes.
+    /// The app as the last session left it (document, file and recent files, from
+    /// eframe's storage), or [`edit::default_diagram`] when nothing readable was
+    /// remembered. It remembers its own state when it closes.
     pub fn restore(storage: Option<&dyn eframe::Storage>) -> Self {
         let remembered = storage.and_then(|s| {
             let text = s.get_string(STORAGE_DIAGRAM)?;
@@ -129,14 +193,22 @@ impl ShadelabApp {
             Some(Self::new(doc, file))
         });
         let mut app = remembered.unwrap_or_else(|| Self::new(edit::default_diagram(), None));
+        app.recent = recent_files(storage);
         app.remember = true;
         app
     }
 
-    /// An app with the diagram file at `path` open.
+    /// An app with the diagram file at `path` open (it must read, parse and resolve).
     pub fn open(path: &Path) -> Result<Self, String> {
-        let doc = read_diagram(path)?;
+        let doc = load_diagram(path)?;
         Ok(Self::new(doc, Some(path.to_owned())))
+    }
+
+    /// Uses only the path box for file names, never a native dialog (tests; `why` is
+    /// shown in the box).
+    pub fn without_native_dialogs(mut self, why: &str) -> Self {
+        self.chooser = FileChooser::path_box_only(why);
+        self
     }
 
     /// The document being edited.
@@ -157,6 +229,11 @@ impl ShadelabApp {
             .map_or_else(|| PathBuf::from("."), Path::to_owned)
     }
 
+    /// The open file, if any.
+    pub fn file(&self) -> Option<&Path> {
+        self.file.as_deref()
+    }
+
     /// Whether compare mode (flat | Gouraud | Phong) is on.
     pub fn compare(&self) -> bool {
         self.compare
@@ -165,6 +242,26 @@ impl ShadelabApp {
     /// The message of the last file operation.
     pub fn status(&self) -> &str {
         &self.status
+    }
+
+    /// The last error shown above the view (a file that did not open or save).
+    pub fn error(&self) -> Option<&str> {
+        self.error.as_deref()
+    }
+
+    /// The index of the sheet panel the controls edit and the probe reads.
+    pub fn active_panel(&self) -> usize {
+        self.active
+    }
+
+    /// The anchor of the document's first probe, once it has one.
+    pub fn probe_anchor(&self) -> Option<Anchor> {
+        self.anchors.first().copied().flatten()
+    }
+
+    /// The recent files, newest first.
+    pub fn recent_files(&self) -> &[PathBuf] {
+        &self.recent
     }
 
     /// The last finished frame of the view, if any.
@@ -184,33 +281,87 @@ impl ShadelabApp {
         }
     }
 
-    /// Screen rectangles (points) of the view's panels as last drawn.
-    pub fn view_rects(&self) -> &[egui::Rect] {
+    /// Where the view drew its images and their panels, as last drawn.
+    pub fn view_layout(&self) -> &[ImageLayout] {
         &self.layout
     }
 
-    /// Opens the diagram file at `path`, replacing the document.
-    pub fn open_file(&mut self, path: &Path) {
-        match read_diagram(path) {
-            Ok(doc) => {
-                self.doc = doc;
-                self.file = Some(path.to_owned());
-                self.file_text = path.display().to_string();
-                self.selection = Selection::default();
-                self.status = format!("opened {}", path.display());
-            }
-            Err(e) => self.status = e,
+    /// The light handles as last drawn (on the active panel, or on each compare panel).
+    pub fn light_handles(&self) -> &[glyph::Handle] {
+        &self.handles
+    }
+
+    /// The documents of the sheet's panels (one for a one-panel diagram).
+    pub fn panel_documents(&mut self) -> Result<&[PanelDocument], String> {
+        let fresh = self
+            .panel_cache
+            .as_ref()
+            .is_some_and(|(d, _)| d == &self.doc);
+        if !fresh {
+            self.panel_cache = Some((self.doc.clone(), sheet::panels(&self.doc)));
+        }
+        match &self.panel_cache {
+            Some((_, Ok(panels))) => Ok(panels),
+            Some((_, Err(e))) => Err(e.clone()),
+            None => Err("no document".to_owned()),
         }
     }
 
-    /// Saves the document as a diagram file.
+    /// Opens the diagram file at `path`, replacing the document; a file that does not
+    /// read, parse or resolve leaves everything as it was and shows why.
+    pub fn open_file(&mut self, path: &Path) {
+        match load_diagram(path) {
+            Ok(doc) => {
+                self.replace_document(doc, Some(path.to_owned()));
+                self.save_path = Some(path.to_owned());
+                self.status = format!("opened {}", path.display());
+                self.remember_recent(path);
+            }
+            Err(e) => {
+                self.status = format!("could not open {}", path.display());
+                self.error = Some(e);
+            }
+        }
+    }
+
+    /// Opens a bundled lecture diagram as a template: Save then asks where to write.
+    pub fn open_template(&mut self, path: &Path) {
+        self.open_file(path);
+        if self.file.as_deref() == Some(path) {
+            self.save_path = None;
+        }
+    }
+
+    fn replace_document(&mut self, doc: Diagram, file: Option<PathBuf>) {
+        self.opened = doc.clone();
+        self.doc = doc;
+        self.file = file;
+        self.selection = Selection::default();
+        self.active = 0;
+        self.anchors.clear();
+        self.error = None;
+        self.pending_probe = None;
+        self.undoer = undoer();
+    }
+
+    fn remember_recent(&mut self, path: &Path) {
+        let path = std::path::absolute(path).unwrap_or_else(|_| path.to_owned());
+        self.recent.retain(|p| p != &path);
+        self.recent.insert(0, path);
+        self.recent.truncate(RECENT_FILES);
+    }
+
+    /// Saves the document as a diagram file at `path` (replacing it).
     pub fn save_to(&mut self, path: &Path) -> Result<(), String> {
-        let result = std::fs::write(path, diagram::to_toml(&self.doc))
-            .map_err(|e| format!("cannot write {}: {e}", path.display()));
-        self.status = match &result {
-            Ok(()) => format!("saved {}", path.display()),
-            Err(e) => e.clone(),
-        };
+        let result = files::write(path, diagram::to_toml(&self.doc).as_bytes());
+        self.report(&result, || format!("saved {}", path.display()));
+        if result.is_ok() {
+            self.save_path = Some(path.to_owned());
+            if self.file.as_deref() != Some(path) {
+                self.file = Some(path.to_owned());
+            }
+            self.remember_recent(path);
+        }
         result
     }
 
@@ -218,12 +369,7 @@ impl ShadelabApp {
     /// resolution (as a sheet), display list and encoder, PNG at scale 1 and SVG/PDF with
     /// the default vector options.
     pub fn export(&self, format: ExportFormat) -> Result<Vec<u8>, String> {
-        let source = diagram::to_toml(&self.doc);
-        let name = self.target_path("toml");
-        let base = self.base_dir();
-        let path = base.join(name.file_name().unwrap_or_default());
-        let sheet = diagram::resolve_sheet(&self.doc, &source, &path, &diagram::Disk)
-            .map_err(|e| e.to_string())?;
+        let sheet = render::resolve(&self.doc, &self.base_dir())?;
         let list = sheet.display_list();
         let options = crate::backend::VectorOptions::default();
         match format {
@@ -234,26 +380,73 @@ impl ShadelabApp {
         }
     }
 
-    /// Writes [`Self::export`] in `format` to `path`.
+    /// Writes [`Self::export`] in `format` to `path` (replacing it).
     pub fn export_to(&mut self, format: ExportFormat, path: &Path) -> Result<(), String> {
-        let result = self.export(format).and_then(|bytes| {
-            std::fs::write(path, bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))
-        });
-        self.status = match &result {
-            Ok(()) => format!("exported {}", path.display()),
-            Err(e) => e.clone(),
-        };
+        let result = self
+            .export(format)
+            .and_then(|bytes| files::write(path, &bytes));
+        self.report(&result, || format!("exported {}", path.display()));
         result
     }
 
-    fn target_path(&self, extension: &str) -> PathBuf {
-        let text = self.file_text.trim();
-        let base = if text.is_empty() {
-            PathBuf::from("shadelab.toml")
-        } else {
-            PathBuf::from(text)
+    fn report(&mut self, result: &Result<(), String>, done: impl FnOnce() -> String) {
+        match result {
+            Ok(()) => {
+                self.status = done();
+                self.error = None;
+            }
+            Err(e) => {
+                self.status = "the file was not written".to_owned();
+                self.error = Some(e.clone());
+            }
+        }
+    }
+
+    /// Where a dialog for `purpose` starts: the open file's folder and name.
+    fn suggestion(&self, purpose: Purpose) -> PathBuf {
+        let stem = self
+            .file
+            .as_deref()
+            .and_then(Path::file_stem)
+            .map_or_else(|| "figure".to_owned(), |s| s.to_string_lossy().into_owned());
+        let folder = match &self.file {
+            Some(_) => self.base_dir(),
+            None => std::env::current_dir().unwrap_or_else(|_| PathBuf::from(".")),
         };
-        base.with_extension(extension)
+        let extension = match purpose {
+            Purpose::Open | Purpose::Save => "toml",
+            Purpose::Export(format) => format.extension(),
+        };
+        match purpose {
+            Purpose::Open => folder.join(""),
+            _ => folder.join(format!("{stem}.{extension}")),
+        }
+    }
+
+    fn ask(&mut self, ctx: &egui::Context, purpose: Purpose) {
+        let suggested = self.suggestion(purpose);
+        self.chooser.ask(ctx, purpose, &suggested);
+    }
+
+    fn save_action(&mut self, ctx: &egui::Context) {
+        match self.save_path.clone() {
+            Some(path) => {
+                let _ = self.save_to(&path);
+            }
+            None => self.ask(ctx, Purpose::Save),
+        }
+    }
+
+    fn file_chosen(&mut self, purpose: Purpose, path: &Path) {
+        match purpose {
+            Purpose::Open => self.open_file(path),
+            Purpose::Save => {
+                let _ = self.save_to(path);
+            }
+            Purpose::Export(format) => {
+                let _ = self.export_to(format, path);
+            }
+        }
     }
 
     /// Draws the whole app into `ui` and handles its input (the body of `eframe::App::ui`,
@@ -264,85 +457,330 @@ impl ShadelabApp {
             self.renderer = Some(Renderer::new(&ctx));
         }
         self.dropped_files(&ctx);
-        self.shortcuts(&ctx);
-        egui::Panel::top("toolbar").show(ui, |ui| self.toolbar(ui));
-        egui::Panel::left("controls")
-            .default_size(320.0)
-            .size_range(240.0..=480.0)
-            .resizable(true)
-            .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| {
-                    controls::controls(ui, &mut self.doc, &mut self.selection);
-                });
+        if let Some((purpose, path)) = self.chooser.show(&ctx) {
+            self.file_chosen(purpose, &path);
+        }
+        self.undo_shortcuts(&ctx);
+        let width = ui.available_width();
+        let narrow = width < NARROW;
+        if narrow && !self.narrow {
+            // Collapsing: the view first, panels on demand.
+            self.show_controls = false;
+            self.show_explanation = false;
+        } else if !narrow && self.narrow {
+            self.show_controls = true;
+            self.show_explanation = true;
+        }
+        self.narrow = narrow;
+
+        let panels = self.panel_documents().map(<[PanelDocument]>::to_vec);
+        let count = panels.as_ref().map_or(1, Vec::len);
+        self.active = self.active.min(count.saturating_sub(1));
+        let active = self.active;
+        let original = panels.as_ref().ok().and_then(|p| p.get(active).cloned());
+        let mut edited = original.as_ref().map(|p| p.document.clone());
+
+        egui::Panel::top("toolbar").show(ui, |ui| self.toolbar(ui, count));
+        if let Some(message) = self.error.clone() {
+            egui::Panel::top("error").show(ui, |ui| self.error_bar(ui, &message));
+        }
+        if let Err(message) = &panels {
+            egui::Panel::top("sheet-error").show(ui, |ui| {
+                ui.colored_label(ui.visuals().error_fg_color, message);
             });
-        egui::Panel::right("explanation")
-            .default_size(400.0)
-            .size_range(280.0..=640.0)
-            .resizable(true)
-            .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| self.explanation(ui));
-            });
-        egui::CentralPanel::default().show(ui, |ui| self.view(ui));
-        if self.rendering() {
+        }
+        if let Some(doc) = &mut edited {
+            self.shortcuts(&ctx, doc);
+            self.side_panels(ui, doc, width);
+        }
+        egui::CentralPanel::default().show(ui, |ui| {
+            if let Some(doc) = &mut edited {
+                self.view(ui, doc, count);
+            }
+        });
+        if let (Some(mut doc), Some(panel)) = (edited, original) {
+            self.sync_anchors(&mut doc);
+            if doc != panel.document {
+                match sheet::write_back(&self.doc, &panel, &doc) {
+                    Ok(written) => self.doc = written,
+                    Err(e) => self.status = e,
+                }
+            }
+        }
+        if let Some(next) = self.next_active.take() {
+            self.active = next;
+            self.anchors.clear();
+        }
+        let time = ctx.input(|i| i.time);
+        self.undoer.feed_state(time, &self.doc);
+        if self.rendering() || self.undoer.is_in_flux() {
             ctx.request_repaint();
         }
         self.screenshot_step(&ctx);
     }
 
-    fn toolbar(&mut self, ui: &mut egui::Ui) {
+    fn side_panels(&mut self, ui: &mut egui::Ui, doc: &mut Diagram, width: f32) {
+        if self.narrow {
+            // One panel at a time, over the whole window; its toggle brings the view back.
+            if self.show_controls {
+                egui::CentralPanel::default().show(ui, |ui| {
+                    egui::ScrollArea::both()
+                        .auto_shrink([false, false])
+                        .show(ui, |ui| controls::controls(ui, doc, &mut self.selection));
+                });
+            } else if self.show_explanation {
+                egui::CentralPanel::default().show(ui, |ui| {
+                    egui::ScrollArea::both()
+                        .auto_shrink([false, false])
+                        .show(ui, |ui| self.explanation(ui, doc));
+                });
+            }
+            return;
+        }
+        // The scene stays the largest thing: each panel takes at most a quarter of the
+        // width (they keep their widths when the window shrinks, up to that).
+        let most = (width * 0.26).max(230.0);
+        if self.show_controls {
+            egui::Panel::left("controls")
+                .default_size((width * 0.21).clamp(220.0, 300.0))
+                .size_range(210.0..=most)
+                .resizable(true)
+                .show(ui, |ui| {
+                    egui::ScrollArea::both()
+                        .auto_shrink([false, false])
+                        .show(ui, |ui| controls::controls(ui, doc, &mut self.selection));
+                });
+        }
+        if self.show_explanation {
+            egui::Panel::right("explanation")
+                .default_size((width * 0.25).clamp(250.0, 380.0))
+                .size_range(240.0..=most)
+                .resizable(true)
+                .show(ui, |ui| {
+                    egui::ScrollArea::both()
+                        .auto_shrink([false, false])
+                        .show(ui, |ui| self.explanation(ui, doc));
+                });
+        }
+    }
+
+    fn error_bar(&mut self, ui: &mut egui::Ui, message: &str) {
         ui.horizontal(|ui| {
-            ui.label("File");
-            ui.add(egui::TextEdit::singleline(&mut self.file_text).desired_width(260.0))
-                .on_hover_text("The diagram file to open or save; exports go next to it.");
+            if ui.small_button("Dismiss").clicked() {
+                self.error = None;
+            }
+            ui.colored_label(ui.visuals().error_fg_color, "The previous scene is kept:");
+        });
+        ui.add(
+            egui::Label::new(
+                egui::RichText::new(message)
+                    .monospace()
+                    .color(ui.visuals().error_fg_color),
+            )
+            .wrap(),
+        );
+    }
+
+    fn toolbar(&mut self, ui: &mut egui::Ui, panels: usize) {
+        let ctx = ui.ctx().clone();
+        egui::MenuBar::new().ui(ui, |ui| {
+            ui.menu_button("File", |ui| self.file_menu(ui, &ctx));
+            ui.menu_button("Edit", |ui| {
+                let undo = ui.add_enabled(
+                    self.undoer.has_undo(&self.doc),
+                    egui::Button::new("Undo").shortcut_text("Ctrl+Z"),
+                );
+                if undo.clicked() {
+                    self.undo();
+                }
+                let redo = ui.add_enabled(
+                    self.undoer.has_redo(&self.doc),
+                    egui::Button::new("Redo").shortcut_text("Ctrl+Shift+Z"),
+                );
+                if redo.clicked() {
+                    self.redo();
+                }
+            });
+            ui.menu_button("View", |ui| {
+                ui.checkbox(&mut self.show_controls, "Controls panel");
+                ui.checkbox(&mut self.show_explanation, "Explanation panel");
+                ui.checkbox(&mut self.compare, "Compare flat, Gouraud, Phong (C)");
+                if ui.button("Reset view").clicked() {
+                    self.reset_view();
+                }
+            });
+            ui.separator();
+            let narrow = self.narrow;
             if ui
-                .button("Open")
-                .on_hover_text("Open the diagram file named on the left (or drop one on the window).")
-                .clicked()
+                .toggle_value(&mut self.show_controls, "Controls")
+                .on_hover_text("Show or hide the controls panel.")
+                .changed()
+                && narrow
+                && self.show_controls
             {
-                let path = PathBuf::from(self.file_text.trim());
-                self.open_file(&path);
+                self.show_explanation = false;
             }
             if ui
-                .button("Save")
-                .on_hover_text("Save the figure as a diagram file that `shadelab render` draws identically (Ctrl+S).")
-                .clicked()
+                .toggle_value(&mut self.show_explanation, "Explanation")
+                .on_hover_text("Show or hide the probe readout, lobe and shader panel.")
+                .changed()
+                && narrow
+                && self.show_explanation
             {
-                self.save_action();
+                self.show_controls = false;
             }
+            ui.toggle_value(&mut self.compare, "Compare").on_hover_text(
+                "Show flat, Gouraud and Phong shading side by side with the same settings (key C).",
+            );
             if ui
-                .button("Export")
-                .on_hover_text("Write the figure as PNG, SVG and PDF next to the diagram file, exactly as `shadelab render` would (Ctrl+E).")
+                .button("Reset view")
+                .on_hover_text("Put the camera back where the file (or the default scene) has it.")
                 .clicked()
             {
-                self.export_action();
+                self.reset_view();
+            }
+            if panels > 1 {
+                ui.separator();
+                ui.label(format!("panel {} of {panels}", self.active + 1))
+                    .on_hover_text("Click a panel in the view to edit and probe it.");
             }
             ui.separator();
-            ui.toggle_value(&mut self.compare, "Compare")
-                .on_hover_text("Show flat, Gouraud and Phong shading side by side with the same settings (key C).");
-            ui.separator();
-            ui.label(&self.status);
+            ui.add(egui::Label::new(&self.status).truncate());
         });
     }
 
-    fn save_action(&mut self) {
-        let path = self.target_path("toml");
-        if self.save_to(&path).is_ok() {
-            self.file_text = path.display().to_string();
-            self.file = Some(path);
+    fn file_menu(&mut self, ui: &mut egui::Ui, ctx: &egui::Context) {
+        if ui
+            .add(egui::Button::new("Open…").shortcut_text("Ctrl+O"))
+            .clicked()
+        {
+            self.ask(ctx, Purpose::Open);
+        }
+        ui.menu_button("Open recent", |ui| {
+            if self.recent.is_empty() {
+                ui.weak("No recent files");
+            }
+            for path in self.recent.clone() {
+                if ui.button(path.display().to_string()).clicked() {
+                    self.open_file(&path);
+                }
+            }
+        });
+        if let Some(folder) = lecture_folder() {
+            ui.menu_button("Lecture diagrams", |ui| {
+                egui::ScrollArea::vertical()
+                    .max_height(ui.ctx().content_rect().height() * 0.8)
+                    .show(ui, |ui| {
+                        for path in lecture_diagrams(&folder) {
+                            let name = path.file_stem().unwrap_or_default().to_string_lossy();
+                            if ui.button(name.as_ref()).clicked() {
+                                self.open_template(&path);
+                            }
+                        }
+                    });
+            });
+        }
+        ui.separator();
+        if ui
+            .add(egui::Button::new("Save").shortcut_text("Ctrl+S"))
+            .clicked()
+        {
+            self.save_action(ctx);
+        }
+        if ui
+            .add(egui::Button::new("Save as…").shortcut_text("Ctrl+Shift+S"))
+            .clicked()
+        {
+            self.ask(ctx, Purpose::Save);
+        }
+        ui.separator();
+        for format in ExportFormat::ALL {
+            let label = format!("Export {}…", format.extension().to_uppercase());
+            let mut button = egui::Button::new(label);
+            if format == ExportFormat::Png {
+                button = button.shortcut_text("Ctrl+E");
+            }
+            if ui
+                .add(button)
+                .on_hover_text("Write the figure exactly as `shadelab render` would.")
+                .clicked()
+            {
+                self.ask(ctx, Purpose::Export(format));
+            }
         }
     }
 
-    /// Exports PNG, SVG and PDF next to the diagram file, as `shadelab render` does.
-    fn export_action(&mut self) {
-        let mut written = Vec::new();
-        for format in ExportFormat::ALL {
-            let path = self.target_path(format.extension());
-            if self.export_to(format, &path).is_err() {
-                return;
-            }
-            written.push(path.display().to_string());
+    /// Undoes the last document edit (Ctrl+Z).
+    pub fn undo(&mut self) {
+        if let Some(previous) = self.undoer.undo(&self.doc) {
+            self.doc = previous.clone();
+            self.status = "undone".to_owned();
         }
-        self.status = format!("exported {}", written.join(", "));
+    }
+
+    /// Redoes the last undone edit (Ctrl+Shift+Z).
+    pub fn redo(&mut self) {
+        if let Some(next) = self.undoer.redo(&self.doc) {
+            self.doc = next.clone();
+            self.status = "redone".to_owned();
+        }
+    }
+
+    /// Puts the active panel's camera back where the opened document has it.
+    pub fn reset_view(&mut self) {
+        let Ok(opened) = sheet::panels(&self.opened) else {
+            return;
+        };
+        let Some(camera) = opened
+            .get(self.active)
+            .or(opened.first())
+            .map(|p| p.document.camera.clone())
+        else {
+            return;
+        };
+        self.set_camera(camera);
+    }
+
+    fn set_camera(&mut self, camera: CameraSpec) {
+        let Ok(panels) = self.panel_documents().map(<[PanelDocument]>::to_vec) else {
+            return;
+        };
+        let Some(panel) = panels.get(self.active) else {
+            return;
+        };
+        let mut edited = panel.document.clone();
+        edited.camera = camera;
+        self.sync_anchors(&mut edited);
+        match sheet::write_back(&self.doc, panel, &edited) {
+            Ok(doc) => self.doc = doc,
+            Err(e) => self.status = e,
+        }
+    }
+
+    fn undo_shortcuts(&mut self, ctx: &egui::Context) {
+        let command = |key| KeyboardShortcut::new(Modifiers::COMMAND, key);
+        let shifted = |key| KeyboardShortcut::new(Modifiers::COMMAND | Modifiers::SHIFT, key);
+        // The longer shortcuts first: consuming Ctrl+Z would also take Ctrl+Shift+Z.
+        if ctx.input_mut(|i| {
+            i.consume_shortcut(&shifted(Key::Z)) || i.consume_shortcut(&command(Key::Y))
+        }) {
+            self.redo();
+        }
+        if ctx.input_mut(|i| i.consume_shortcut(&command(Key::Z))) {
+            self.undo();
+        }
+        if ctx.input_mut(|i| i.consume_shortcut(&shifted(Key::S))) {
+            self.ask(ctx, Purpose::Save);
+        }
+        if ctx.input_mut(|i| i.consume_shortcut(&command(Key::S))) {
+            self.save_action(ctx);
+        }
+        if ctx.input_mut(|i| i.consume_shortcut(&command(Key::O))) {
+            self.ask(ctx, Purpose::Open);
+        }
+        if ctx.input_mut(|i| i.consume_shortcut(&command(Key::E))) {
+            self.ask(ctx, Purpose::Export(ExportFormat::Png));
+        }
     }
 
     fn dropped_files(&mut self, ctx: &egui::Context) {
@@ -367,27 +805,20 @@ impl ShadelabApp {
         }
     }
 
-    fn shortcuts(&mut self, ctx: &egui::Context) {
-        let command = |key| KeyboardShortcut::new(Modifiers::COMMAND, key);
-        if ctx.input_mut(|i| i.consume_shortcut(&command(Key::S))) {
-            self.save_action();
-        }
-        if ctx.input_mut(|i| i.consume_shortcut(&command(Key::E))) {
-            self.export_action();
-        }
+    fn shortcuts(&mut self, ctx: &egui::Context, doc: &mut Diagram) {
         if ctx.egui_wants_keyboard_input() {
             return;
         }
         let keys = [Key::F, Key::G, Key::P, Key::T, Key::W];
         for (key, (mode, _, _)) in keys.into_iter().zip(SHADING_MODES) {
             if ctx.input_mut(|i| i.consume_key(Modifiers::NONE, key))
-                && let Some(object) = self.doc.objects.get_mut(self.selection.object)
+                && let Some(object) = doc.objects.get_mut(self.selection.object)
             {
                 edit::set_shading(object, mode);
             }
         }
         if ctx.input_mut(|i| i.consume_key(Modifiers::NONE, Key::B))
-            && let Some(object) = self.doc.objects.get_mut(self.selection.object)
+            && let Some(object) = doc.objects.get_mut(self.selection.object)
         {
             object.reflection = match object.reflection {
                 ReflectionSpec::Phong => ReflectionSpec::BlinnPhong,
@@ -399,48 +830,142 @@ impl ShadelabApp {
         }
     }
 
-    fn explanation(&mut self, ui: &mut egui::Ui) {
-        let light = edit::probe_light(&self.doc);
-        let lobe = &mut self.lobe;
-        let Some(frame) = self.renderer.as_ref().and_then(Renderer::frame) else {
+    /// Keeps anchored probes on their surface points: where the camera (or the object)
+    /// moved, the probe position follows; a probe moved by anything else loses its
+    /// anchor and gets a new one from the next frame.
+    fn sync_anchors(&mut self, doc: &mut Diagram) {
+        self.anchors.resize(doc.probes.len(), None);
+        for (j, anchor) in self.anchors.iter_mut().enumerate() {
+            let Some(a) = anchor else { continue };
+            if a.at != doc.probes[j].at {
+                *anchor = None;
+                continue;
+            }
+            if let Some(at) = a.project(doc)
+                && at != a.at
+            {
+                doc.probes[j].at = at;
+                a.at = at;
+            }
+        }
+    }
+
+    /// Anchors probes that have none from what the last frame found at them.
+    fn anchor_from_frame(&mut self, doc: &Diagram) {
+        let Some(frame) = self.frame() else { return };
+        let Ok(images) = &frame.images else { return };
+        let Some(image) = images.first() else { return };
+        // Only a frame of this document (not one drawn before a file was opened).
+        let drawn_doc = frame.documents.first();
+        let current = if self.compare {
+            edit::compare_documents(doc).into_iter().next()
+        } else {
+            Some(self.doc.clone())
+        };
+        if drawn_doc != current.as_ref() {
+            return;
+        }
+        let panel = if self.compare { 0 } else { self.active };
+        let (Some(placed), Some(result)) = (image.sheet.panels.get(panel), image.panels.get(panel))
+        else {
+            return;
+        };
+        let mut found = Vec::new();
+        for (j, probe) in doc.probes.iter().enumerate() {
+            if self.anchors.get(j).copied().flatten().is_some() {
+                continue;
+            }
+            let drawn_at = placed
+                .figure
+                .probes
+                .iter()
+                .map(|p| p.at)
+                .collect::<Vec<_>>();
+            let same_place = result.probes.get(j).and_then(Option::as_ref).filter(|r| {
+                let wanted = glam::Vec2::new(probe.at[0] as f32, probe.at[1] as f32);
+                r.screen == wanted && drawn_at.contains(&wanted)
+            });
+            if let Some(readout) = same_place
+                && let Some(anchor) = Anchor::from_readout(&placed.figure, readout, probe.at)
+            {
+                found.push((j, anchor));
+            }
+        }
+        self.anchors.resize(doc.probes.len(), None);
+        for (j, anchor) in found {
+            self.anchors[j] = Some(anchor);
+        }
+    }
+
+    fn explanation(&mut self, ui: &mut egui::Ui, doc: &mut Diagram) {
+        let Some(frame) = self.frame().cloned() else {
             ui.label("Rendering…");
             return;
         };
-        if let Some(millis) = frame.millis {
-            ui.label(format!("Last frame: {millis:.1} ms"));
-        }
-        let Ok(panels) = &frame.panels else { return };
+        let Ok(images) = &frame.images else { return };
+        let (image, panel) = if self.compare {
+            (images.len().saturating_sub(1), 0)
+        } else {
+            (0, self.active)
+        };
+        let Some((placed, result)) = images
+            .get(image)
+            .and_then(|i| Some((i.sheet.panels.get(panel)?, i.panels.get(panel)?)))
+        else {
+            return;
+        };
+        let figure = &placed.figure;
+        let readout = result.probes.first().and_then(Option::as_ref);
+        let arrows = figure.probes.first().map(|p| p.light);
         egui::CollapsingHeader::new("Probe readout")
             .default_open(true)
             .show(ui, |ui| {
-                if panels.len() == 3 {
-                    explain::compare_readouts(ui, panels);
+                if self.compare {
+                    let readouts: Vec<_> = images
+                        .iter()
+                        .map(|i| i.panels.first().and_then(|p| p.probes.first()?.as_ref()))
+                        .collect();
+                    explain::compare_readouts(ui, &readouts, arrows);
+                    ui.separator();
                 }
-                let shown = panels.last().map(|p| (&p.figure, p.probes.first()));
-                match shown {
-                    Some((figure, Some(Some(readout)))) => {
-                        explain::readout(ui, figure, readout, light);
-                    }
-                    Some((_, Some(None))) => {
-                        ui.label("The probe misses every object; click on the object.");
-                    }
-                    _ => {
-                        ui.label("Click the object in the view to probe a point.");
-                    }
+                if doc.probes.is_empty() {
+                    ui.label("Click the object in the view to probe a point.");
+                    return;
                 }
+                if result.hidden_probes.first() == Some(&true) {
+                    ui.label(
+                        "The probe's point has turned away from the camera or lies behind \
+                         another surface; orbit back, or click the object to probe again.",
+                    );
+                    return;
+                }
+                let Some(readout) = readout else {
+                    ui.label("The probe misses every object; click on the object.");
+                    return;
+                };
+                ui.label(format!(
+                    "Probe on object {} at ({:.1}, {:.1})",
+                    readout.object + 1,
+                    readout.screen.x,
+                    readout.screen.y
+                ));
+                self.light_choice(ui, doc, figure, readout);
+                explain::readout(ui, figure, readout, arrows);
             });
-        let first = &panels[0];
-        let probed = first.probes.first().and_then(Option::as_ref);
         egui::CollapsingHeader::new("Reflection lobe")
             .default_open(true)
-            .show(ui, |ui| match probed {
+            .show(ui, |ui| match readout {
                 Some(readout) => {
-                    let terms = light.and_then(|i| readout.explanation.lights.get(i));
-                    let material = first.figure.objects.get(readout.object).map(|o| o.material);
+                    let terms = arrows.and_then(|i| readout.explanation.lights.get(i));
+                    let material = figure.objects.get(readout.object).map(|o| o.material);
                     match (terms, material) {
                         (Some(t), Some(m)) if t.n_dot_l > 0.0 => {
                             let incidence = t.n_dot_l.min(1.0).acos().to_degrees();
-                            explain::lobe(ui, lobe, &m, incidence);
+                            let name = arrows.map_or(String::new(), |i| {
+                                explain::light_name(&figure.lights[i], i)
+                            });
+                            ui.label(format!("For {name}, at {incidence:.1}° incidence"));
+                            explain::lobe(ui, &mut self.lobe, &m, incidence);
                         }
                         _ => {
                             ui.label("The probed light is behind the surface here: no lobe.");
@@ -455,7 +980,7 @@ impl ShadelabApp {
             .default_open(false)
             .show(ui, |ui| {
                 let object = self.selection.object;
-                if let Some((vertex, fragment)) = shader::glsl(&first.figure, object) {
+                if let Some((vertex, fragment)) = shader::glsl(figure, object) {
                     if ui
                         .button("Copy GLSL")
                         .on_hover_text("Copy the vertex and fragment shader to the clipboard.")
@@ -474,19 +999,71 @@ impl ShadelabApp {
                     );
                 }
             });
+        ui.separator();
+        if let (Some(millis), Some(image)) = (frame.millis, images.first()) {
+            ui.weak(format!(
+                "Last frame: {millis:.1} ms, {}×{} px",
+                image.image.size[0], image.image.size[1]
+            ));
+        }
     }
 
-    fn documents(&self) -> Vec<Diagram> {
-        if self.compare {
-            edit::compare_documents(&self.doc)
-        } else {
-            vec![self.doc.clone()]
+    /// The menu of the light the probe explains, each with what it adds at the point.
+    fn light_choice(
+        &mut self,
+        ui: &mut egui::Ui,
+        doc: &mut Diagram,
+        figure: &crate::Figure,
+        readout: &crate::shading::ProbeReadout,
+    ) {
+        let Some(probe) = doc.probes.first_mut() else {
+            return;
+        };
+        let Some(current) = figure.probes.first().map(|p| p.light) else {
+            return;
+        };
+        let strongest = probe::strongest_light(figure, readout);
+        let label = |i: usize| {
+            let t = &readout.explanation.lights[i];
+            let mut text = format!(
+                "{} adds {}",
+                explain::light_name(&figure.lights[i], i),
+                explain::num((t.diffuse + t.specular).element_sum() / 3.0)
+            );
+            if strongest == Some(i) {
+                text.push_str(" (strongest)");
+            }
+            text
+        };
+        let directed: Vec<usize> = (0..figure.lights.len())
+            .filter(|&i| !matches!(figure.lights[i].kind, crate::lighting::LightKind::Ambient))
+            .collect();
+        if directed.is_empty() {
+            return;
+        }
+        let mut chosen = current;
+        ui.horizontal(|ui| {
+            ui.label("Arrows and lobe for");
+            egui::ComboBox::from_id_salt("probe-light")
+                .selected_text(explain::light_name(&figure.lights[current], current))
+                .show_ui(ui, |ui| {
+                    for &i in &directed {
+                        ui.selectable_value(&mut chosen, i, label(i));
+                    }
+                })
+                .response
+                .on_hover_text(
+                    "The light whose L, R and H the probe draws and whose lobe is shown; a new \
+                     probe starts with the light that adds most at its point.",
+                );
+        });
+        if chosen != current {
+            probe.light = Some(chosen);
         }
     }
 
     fn screenshot_step(&mut self, ctx: &egui::Context) {
         let rendering = self.rendering();
-        let has_frame = self.frame().is_some();
         let Some(shot) = &mut self.screenshot else {
             return;
         };
@@ -502,12 +1079,26 @@ impl ShadelabApp {
             }
             return;
         }
-        if rendering || !has_frame {
+        // A document that cannot be drawn shows its error: that is the screenshot then.
+        if rendering {
+            shot.ready_frames = 0;
             return;
         }
         shot.ready_frames += 1;
         if shot.ready_frames >= 3 && !shot.requested {
             shot.requested = true;
+            // What the screenshot shows, for scripts and the real-window test.
+            let ppp = ctx.pixels_per_point();
+            let scale = self.requested.as_ref().map_or(0.0, |r| r.scale);
+            for (i, l) in self.layout.iter().enumerate() {
+                eprintln!(
+                    "shadelab: image {i} at ({:.0}, {:.0}) px, {:.0}×{:.0} px, scale {scale}",
+                    l.rect.min.x * ppp,
+                    l.rect.min.y * ppp,
+                    l.rect.width() * ppp,
+                    l.rect.height() * ppp,
+                );
+            }
             let path = shot.path.clone();
             let result = Arc::clone(&shot.result);
             let waker = ctx.clone();
@@ -522,10 +1113,51 @@ impl ShadelabApp {
     }
 }
 
-/// Reads and parses a diagram file (resolution errors show in the view instead).
-fn read_diagram(path: &Path) -> Result<Diagram, String> {
+/// The recent files remembered in `storage`.
+fn recent_files(storage: Option<&dyn eframe::Storage>) -> Vec<PathBuf> {
+    storage
+        .and_then(|s| s.get_string(STORAGE_RECENT))
+        .map(|text| {
+            text.lines()
+                .filter(|l| !l.is_empty())
+                .map(PathBuf::from)
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+/// Reads, parses and resolves a diagram file (as a sheet, so files with panels open);
+/// the error names the file, line and column.
+fn load_diagram(path: &Path) -> Result<diagram::Diagram, String> {
     let source = diagram::read(path).map_err(|e| e.to_string())?;
-    diagram::parse(&source, path).map_err(|e| e.to_string())
+    let doc = diagram::parse(&source, path).map_err(|e| e.to_string())?;
+    diagram::resolve_sheet(&doc, &source, path, &diagram::Disk).map_err(|e| e.to_string())?;
+    Ok(doc)
+}
+
+/// The bundled lecture diagrams' folder: `diagrams/` in the working folder, or in the
+/// source tree this binary was built from.
+fn lecture_folder() -> Option<PathBuf> {
+    [
+        PathBuf::from("diagrams"),
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("diagrams"),
+    ]
+    .into_iter()
+    .find(|p| p.is_dir())
+}
+
+/// The diagram files of a folder, sorted by name.
+pub fn lecture_diagrams(folder: &Path) -> Vec<PathBuf> {
+    let mut found: Vec<PathBuf> = std::fs::read_dir(folder)
+        .map(|entries| {
+            entries
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+                .collect()
+        })
+        .unwrap_or_default();
+    found.sort();
+    found
 }
 
 /// Writes an egui image (premultiplied RGBA) as PNG.
@@ -537,7 +1169,7 @@ fn save_color_image(image: &egui::ColorImage, path: &Path) -> Result<(), String>
     let pixmap = tiny_skia::Pixmap::from_vec(data, size)
         .ok_or_else(|| "the screenshot has the wrong size".to_owned())?;
     let png = pixmap.encode_png().map_err(|e| e.to_string())?;
-    std::fs::write(path, png).map_err(|e| format!("cannot write {}: {e}", path.display()))
+    files::write(path, &png)
 }
 
 impl eframe::App for ShadelabApp {
@@ -555,20 +1187,36 @@ impl eframe::App for ShadelabApp {
             .as_ref()
             .map_or(String::new(), |f| f.display().to_string());
         storage.set_string(STORAGE_FILE, file);
+        let recent: Vec<String> = self
+            .recent
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect();
+        storage.set_string(STORAGE_RECENT, recent.join("\n"));
     }
 }
 
-/// Runs the app in a native window: with `file` open if given, else the remembered
-/// document, else [`edit::default_diagram`]. With `screenshot`, renders a few frames,
-/// saves a screenshot of the window there and exits (nothing is remembered then).
+/// How `shadelab app` starts.
+#[derive(Clone, Debug, Default)]
+pub struct RunOptions {
+    /// A diagram file to open (else the remembered document, else the default scene).
+    pub file: Option<PathBuf>,
+    /// Render a few frames, save a screenshot of the window there and exit (nothing is
+    /// remembered then).
+    pub screenshot: Option<PathBuf>,
+    /// The window's inner size in points (default 1400 × 860).
+    pub size: Option<[f32; 2]>,
+}
+
+/// Runs the app in a native window (see [`RunOptions`]).
 #[cfg(not(target_arch = "wasm32"))]
-pub fn run(file: Option<PathBuf>, screenshot: Option<PathBuf>) -> Result<(), String> {
-    let first = match &file {
+pub fn run(options: RunOptions) -> Result<(), String> {
+    let first = match &options.file {
         Some(path) => Some(ShadelabApp::open(path)?),
         None => None,
     };
     let result = Arc::new(Mutex::new(None));
-    let shot = screenshot.map(|path| Screenshot {
+    let shot = options.screenshot.map(|path| Screenshot {
         path,
         ready_frames: 0,
         requested: false,
@@ -576,21 +1224,30 @@ pub fn run(file: Option<PathBuf>, screenshot: Option<PathBuf>) -> Result<(), Str
         started: std::time::Instant::now(),
     });
     let remember = shot.is_none();
-    let options = eframe::NativeOptions {
+    let native = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_title("shadelab")
-            .with_inner_size([1560.0, 860.0])
+            .with_inner_size(options.size.unwrap_or([1400.0, 860.0]))
+            .with_min_inner_size([320.0, 320.0])
             .with_drag_and_drop(true),
-        persist_window: remember,
+        persist_window: remember && options.size.is_none(),
         ..Default::default()
     };
     eframe::run_native(
         "shadelab",
-        options,
+        native,
         Box::new(move |cc| {
             cc.egui_ctx.set_theme(egui::Theme::Light);
             let mut app = match first {
-                Some(app) => app,
+                Some(mut app) => {
+                    if remember {
+                        app.recent = recent_files(cc.storage);
+                        if let Some(path) = app.file.clone() {
+                            app.remember_recent(&path);
+                        }
+                    }
+                    app
+                }
                 None if remember => ShadelabApp::restore(cc.storage),
                 None => ShadelabApp::new(edit::default_diagram(), None),
             };

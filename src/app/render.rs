@@ -1,25 +1,43 @@
-//! Rendering for the app: document → [`Figure`] → display list → pixels, with the same
+//! Rendering for the app: document → [`Sheet`] → display list → pixels, with the same
 //! calls as `shadelab render`, off the UI thread where threads exist.
 //!
-//! Natively a worker thread takes the newest [`Request`] (older ones still queued are
-//! dropped), renders it and hands back a [`Frame`]; the UI keeps showing the last finished
-//! frame meanwhile. On wasm32 there are no threads and requests render synchronously.
+//! Every document is resolved as a sheet ([`diagram::resolve_sheet`]), so a diagram with
+//! `[[panels]]` or a `[sweep]` draws exactly as the CLI draws it, and a one-panel diagram
+//! is a one-panel sheet. Natively a worker thread takes the newest [`Request`] (older ones
+//! still queued are dropped), renders it and hands back a [`Frame`]; the UI keeps showing
+//! the last finished frame meanwhile. On wasm32 there are no threads and requests render
+//! synchronously.
+//!
+//! Besides pixels, a frame says what the view needs to draw on top without evaluating
+//! anything itself: each probe's readout (from `Sheet::lower`, the core's numbers), which
+//! probes sit on a surface point that has turned away or behind something (those are left
+//! out of the picture), and which light handles lie behind a surface.
 
 use std::path::{Path, PathBuf};
 
 use eframe::egui;
+use glam::{Vec2, Vec3};
 
-use crate::Figure;
-use crate::diagram::{self, Diagram, Disk, Key, ResolveError};
-use crate::display::DisplayList;
+use crate::Sheet;
+use crate::camera::Camera;
+use crate::diagram::{self, Diagnostic, Diagram, Disk};
+use crate::display::{Shape, Surface};
+use crate::lighting::{Light, LightKind};
 use crate::shading::ProbeReadout;
+
+/// Largest image the view asks for, in pixels: larger views show it stretched.
+pub const MAX_VIEW_PIXELS: f32 = 4.0e6;
+
+/// Longest side of an image the view asks for, in pixels (GPUs and egui's test renderer
+/// take textures up to 2048 on a side everywhere).
+pub const MAX_VIEW_SIDE: f32 = 2048.0;
 
 /// What to draw: one or more documents (three in compare mode) at one scale.
 #[derive(Clone, Debug)]
 pub struct Request {
     /// Increases with every request; frames carry it back.
     pub generation: u64,
-    /// The documents, one per panel.
+    /// The documents, one image each; each is resolved as a sheet.
     pub documents: Vec<Diagram>,
     /// Folder that relative OBJ paths start from.
     pub base_dir: PathBuf,
@@ -28,18 +46,32 @@ pub struct Request {
     /// A reduced-resolution frame while the user drags (shown smoothed, replaced by a
     /// full-resolution frame when the drag ends).
     pub preview: bool,
+    /// For each probe of the documents, the world-space surface point it was placed on,
+    /// if known: a probe whose ray no longer reaches that point is left out.
+    pub anchors: Vec<Option<Vec3>>,
 }
 
-/// One rendered panel: the resolved figure, what its probes found and its pixels.
-#[derive(Clone)]
-pub struct Panel {
-    /// The figure the pixels show (for handles, probes and readouts).
-    pub figure: Figure,
-    /// The display list the pixels were drawn from.
-    pub display_list: DisplayList,
-    /// `Lowered::probes` of this figure.
+/// One panel of a rendered sheet: what its probes found and which handles are hidden.
+#[derive(Clone, Debug)]
+pub struct PanelResult {
+    /// One entry per probe of the panel's figure, `None` where its ray missed every object
+    /// or the probe was left out (see `hidden_probes`).
     pub probes: Vec<Option<ProbeReadout>>,
-    /// The pixels, exactly as `backend::png::render` drew them.
+    /// Per probe: its surface point faces away or lies behind another surface, so the
+    /// probe is not drawn.
+    pub hidden_probes: Vec<bool>,
+    /// Per light of the figure: its handle lies behind a surface.
+    pub hidden_lights: Vec<bool>,
+}
+
+/// One rendered document: the resolved sheet, per-panel results and the pixels.
+#[derive(Clone)]
+pub struct Image {
+    /// The sheet the pixels show (panel figures and where they sit).
+    pub sheet: Sheet,
+    /// One per panel of the sheet.
+    pub panels: Vec<PanelResult>,
+    /// The pixels, exactly as `backend::png::render` drew the sheet's display list.
     pub image: egui::ColorImage,
 }
 
@@ -52,8 +84,10 @@ pub struct Frame {
     pub scale: f32,
     /// Whether the request was a preview.
     pub preview: bool,
-    /// The panels, or why the document cannot be drawn.
-    pub panels: Result<Vec<Panel>, String>,
+    /// The documents drawn.
+    pub documents: Vec<Diagram>,
+    /// The images, or why the document cannot be drawn.
+    pub images: Result<Vec<Image>, String>,
     /// Time spent resolving, lowering and rasterizing, in milliseconds (`None` where
     /// the platform has no clock: wasm32).
     pub millis: Option<f32>,
@@ -62,16 +96,17 @@ pub struct Frame {
 /// Renders a request with the CLI's pipeline (see the module docs).
 pub fn render(request: &Request) -> Frame {
     let elapsed = stopwatch();
-    let panels = request
+    let images = request
         .documents
         .iter()
-        .map(|doc| render_panel(doc, &request.base_dir, request.scale))
+        .map(|doc| render_image(doc, &request.base_dir, request.scale, &request.anchors))
         .collect();
     Frame {
         generation: request.generation,
         scale: request.scale,
         preview: request.preview,
-        panels,
+        documents: request.documents.clone(),
+        images,
         millis: elapsed(),
     }
 }
@@ -89,44 +124,152 @@ fn stopwatch() -> impl Fn() -> Option<f32> {
     || None
 }
 
-fn render_panel(doc: &Diagram, base_dir: &Path, scale: f32) -> Result<Panel, String> {
-    let figure = diagram::resolve(doc, base_dir, &Disk).map_err(|e| describe(&e))?;
-    let lowered = figure.lower();
-    let pixmap = crate::backend::png::render(&lowered.display_list, scale)
+/// Resolves `doc` as a sheet, as `shadelab render` does (the source text only serves the
+/// error message).
+pub fn resolve(doc: &Diagram, base_dir: &Path) -> Result<Sheet, String> {
+    let source = diagram::to_toml(doc);
+    let path = base_dir.join("view.toml");
+    diagram::resolve_sheet(doc, &source, &path, &Disk).map_err(|e| describe(&e))
+}
+
+fn render_image(
+    doc: &Diagram,
+    base_dir: &Path,
+    scale: f32,
+    anchors: &[Option<Vec3>],
+) -> Result<Image, String> {
+    let mut sheet = resolve(doc, base_dir)?;
+    let (mut list, mut probes) = sheet.lower();
+    let mut hidden_probes: Vec<Vec<bool>> = Vec::with_capacity(sheet.panels.len());
+    let mut any_hidden = false;
+    for (panel, found) in sheet.panels.iter().zip(&probes) {
+        let view = panel.figure.camera.view_matrix();
+        let hidden: Vec<bool> = found
+            .iter()
+            .enumerate()
+            .map(|(j, readout)| match anchors.get(j).copied().flatten() {
+                Some(world) => !reaches(readout.as_ref(), view.transform_point3(world)),
+                None => false,
+            })
+            .collect();
+        any_hidden |= hidden.iter().any(|&h| h);
+        hidden_probes.push(hidden);
+    }
+    if any_hidden {
+        for (panel, hidden) in sheet.panels.iter_mut().zip(&hidden_probes) {
+            let mut j = 0;
+            panel.figure.probes.retain(|_| {
+                j += 1;
+                !hidden[j - 1]
+            });
+        }
+        (list, probes) = sheet.lower();
+        for (found, hidden) in probes.iter_mut().zip(&hidden_probes) {
+            let mut kept = std::mem::take(found).into_iter();
+            *found = hidden
+                .iter()
+                .map(|&h| if h { None } else { kept.next().flatten() })
+                .collect();
+        }
+    }
+    let surfaces: Vec<&Surface> = list
+        .shapes
+        .iter()
+        .filter_map(|s| match s {
+            Shape::Surface(surface) => Some(&**surface),
+            _ => None,
+        })
+        .collect();
+    let panels = sheet
+        .panels
+        .iter()
+        .zip(probes)
+        .zip(hidden_probes)
+        .map(|((panel, probes), hidden_probes)| {
+            let figure = &panel.figure;
+            let view = figure.camera.view_matrix();
+            let hidden_lights = figure
+                .lights
+                .iter()
+                .map(|light| {
+                    let Some(world) = light_handle(light, &figure.camera) else {
+                        return false;
+                    };
+                    let Some(screen) = figure.world_to_screen(world) else {
+                        return false;
+                    };
+                    let eye = view.transform_point3(world);
+                    nearest_hit(&surfaces, panel.origin + screen)
+                        .is_some_and(|hit| hit.z > eye.z + 1e-4 * eye.length().max(1.0))
+                })
+                .collect();
+            PanelResult {
+                probes,
+                hidden_probes,
+                hidden_lights,
+            }
+        })
+        .collect();
+    let pixmap = crate::backend::png::render(&list, scale)
         .ok_or_else(|| format!("the view at scale {scale:.2} is too large to draw"))?;
     let size = [pixmap.width() as usize, pixmap.height() as usize];
-    Ok(Panel {
+    Ok(Image {
         image: egui::ColorImage::from_rgba_premultiplied(size, pixmap.data()),
-        figure,
-        display_list: lowered.display_list,
-        probes: lowered.probes,
+        sheet,
+        panels,
     })
 }
 
-/// A resolve error as one line: the key path, then the message.
-pub fn describe(error: &ResolveError) -> String {
-    let mut path = String::new();
-    for key in &error.path {
-        match key {
-            Key::Name(name) => {
-                if !path.is_empty() {
-                    path.push('.');
-                }
-                path.push_str(name);
+/// Whether a probe's readout found the eye-space point it was placed on (and not a
+/// surface in front of it, or nothing).
+fn reaches(readout: Option<&ProbeReadout>, anchor_eye: Vec3) -> bool {
+    readout.is_some_and(|r| {
+        r.point.position.distance(anchor_eye) <= 0.02 * anchor_eye.length().max(1.0)
+    })
+}
+
+/// Where a light's handle sits in the world: its position, or for a directional light a
+/// point two units up-light of the camera target (the same place as
+/// [`super::edit::light_handle`] gives for the document).
+pub fn light_handle(light: &Light, camera: &Camera) -> Option<Vec3> {
+    match light.kind {
+        LightKind::Ambient => None,
+        LightKind::Point { position } | LightKind::Spot { position, .. } => Some(position),
+        LightKind::Directional { direction } => Some(camera.target - direction * 2.0),
+    }
+}
+
+/// The eye-space position of the nearest surface point under a sheet position, as the
+/// depth buffer decides (panels never overlap, so at most one surface covers a point).
+fn nearest_hit(surfaces: &[&Surface], at: Vec2) -> Option<Vec3> {
+    let mut best: Option<(f32, Vec3)> = None;
+    for surface in surfaces {
+        for triangle in &surface.triangles {
+            let [a, b, c] = triangle.vertices.map(|i| &surface.vertices[i as usize]);
+            let area = surface.signed_area(triangle);
+            let w0 = (c.screen - b.screen).perp_dot(at - b.screen) / area;
+            let w1 = (a.screen - c.screen).perp_dot(at - c.screen) / area;
+            let w2 = 1.0 - w0 - w1;
+            if w0 < 0.0 || w1 < 0.0 || w2 < 0.0 {
+                continue;
             }
-            Key::Text(name) => {
-                if !path.is_empty() {
-                    path.push('.');
-                }
-                path.push_str(name);
+            let depth = w0 * a.depth + w1 * b.depth + w2 * c.depth;
+            if best.is_none_or(|(d, _)| depth < d) {
+                let bary = surface.perspective_correct(triangle, Vec3::new(w0, w1, w2));
+                best = Some((depth, surface.interpolate(triangle, bary).position));
             }
-            Key::Index(i) => path.push_str(&format!("[{i}]")),
         }
     }
-    if path.is_empty() {
-        error.message.clone()
-    } else {
-        format!("{path}: {}", error.message)
+    best.map(|(_, position)| position)
+}
+
+/// A diagnostic as one line for the view: the message and the text it points at.
+pub fn describe(error: &Diagnostic) -> String {
+    match &error.snippet {
+        Some((text, _)) if !text.trim().is_empty() => {
+            format!("{} (at `{}`)", error.message, text.trim())
+        }
+        _ => error.message.clone(),
     }
 }
 
@@ -155,23 +298,11 @@ impl Renderer {
         }
     }
 
-    /// Asks for `documents` to be drawn at `scale` (a `preview` while dragging); returns
-    /// the request's generation.
-    pub fn request(
-        &mut self,
-        documents: Vec<Diagram>,
-        base_dir: &Path,
-        scale: f32,
-        preview: bool,
-    ) -> u64 {
+    /// Asks for `request` to be drawn (its generation is set here); returns the
+    /// generation.
+    pub fn request(&mut self, mut request: Request) -> u64 {
         self.sent += 1;
-        let request = Request {
-            generation: self.sent,
-            documents,
-            base_dir: base_dir.to_owned(),
-            scale,
-            preview,
-        };
+        request.generation = self.sent;
         if let Some(frame) = self.backend.submit(request) {
             self.accept(frame);
         }
@@ -212,14 +343,14 @@ impl Renderer {
         self.error.as_deref()
     }
 
-    /// The texture of panel `i` of [`Self::frame`].
+    /// The texture of image `i` of [`Self::frame`].
     pub fn texture(&self, i: usize) -> Option<&egui::TextureHandle> {
         self.textures.get(i)
     }
 
     fn accept(&mut self, frame: Frame) {
         self.finished = self.finished.max(frame.generation);
-        match &frame.panels {
+        match &frame.images {
             Ok(_) => {
                 self.error = None;
                 self.good = Some(frame);
@@ -236,23 +367,24 @@ impl Renderer {
             return false;
         }
         self.uploaded = frame.generation;
-        let Ok(panels) = &frame.panels else {
+        let Ok(images) = &frame.images else {
             return false;
         };
-        // Full frames are shown 1:1, texel for pixel; previews are stretched, smoothly.
+        // Full frames are shown texel for pixel when they fit; previews and views larger
+        // than the pixel cap are stretched, smoothly.
         let options = if frame.preview {
             egui::TextureOptions::LINEAR
         } else {
             egui::TextureOptions::NEAREST
         };
-        self.textures.truncate(panels.len());
-        for (i, panel) in panels.iter().enumerate() {
-            let image = panel.image.clone();
+        self.textures.truncate(images.len());
+        for (i, image) in images.iter().enumerate() {
+            let pixels = image.image.clone();
             match self.textures.get_mut(i) {
-                Some(texture) => texture.set(image, options),
+                Some(texture) => texture.set(pixels, options),
                 None => self.textures.push(ctx.load_texture(
                     format!("shadelab-view-{i}"),
-                    image,
+                    pixels,
                     options,
                 )),
             }

@@ -16,7 +16,7 @@ use toml::de::{DeTable, DeValue};
 
 pub use error::Diagnostic;
 pub use format::*;
-pub use panels::resolve_sheet;
+pub use panels::{PanelDocument, PanelOverride, panel_documents, resolve_sheet};
 pub use resolve::{Disk, FileSource, Key, MAX_CANVAS, MAX_TRIANGLES, ResolveError, resolve};
 
 use crate::Figure;

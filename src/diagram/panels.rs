@@ -32,6 +32,72 @@ struct PanelPlan {
     title: Option<String>,
 }
 
+/// One panel of a diagram as the document it stands for, for editors (the app): the base
+/// document with the panel's keys replaced, and where each replaced key is written.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PanelDocument {
+    /// The panel's document: no title, layout, panels or sweep of its own.
+    pub document: Diagram,
+    /// The title the panel's figure gets.
+    pub title: Option<String>,
+    /// The dotted keys this panel replaces, in the order they are applied.
+    pub overrides: Vec<PanelOverride>,
+}
+
+/// A key a panel replaces and the place in the file that holds its value.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PanelOverride {
+    /// Dotted key path, e.g. `objects.0.material.shininess`.
+    pub key: String,
+    /// Where the value is written: `panels[i].set."key"` or `sweep.columns.values[i]`
+    /// (or `rows`).
+    pub written_at: Vec<Key>,
+}
+
+/// The documents of a diagram's panels, in sheet order (one, the diagram itself, when it
+/// has neither `[[panels]]` nor `[sweep]`), the same ones [`resolve_sheet`] resolves.
+pub fn panel_documents(diagram: &Diagram) -> Result<Vec<PanelDocument>, String> {
+    let base = Diagram {
+        title: None,
+        layout: None,
+        panels: Vec::new(),
+        sweep: None,
+        ..diagram.clone()
+    };
+    if diagram.panels.is_empty() && diagram.sweep.is_none() {
+        return Ok(vec![PanelDocument {
+            document: base,
+            title: diagram.title.clone(),
+            overrides: Vec::new(),
+        }]);
+    }
+    let base_table = toml::Table::try_from(&base).map_err(|e| e.to_string())?;
+    let (plans, _, _) = plan(diagram);
+    plans
+        .into_iter()
+        .map(|plan| {
+            let mut table = base_table.clone();
+            for o in &plan.overrides {
+                set_dotted(&mut table, &o.key, o.value.clone())?;
+            }
+            let document = Diagram::deserialize(toml::Value::Table(table))
+                .map_err(|e| format!("after replacing keys: {}", e.message()))?;
+            Ok(PanelDocument {
+                document,
+                title: plan.title,
+                overrides: plan
+                    .overrides
+                    .into_iter()
+                    .map(|o| PanelOverride {
+                        key: o.key,
+                        written_at: o.written_at,
+                    })
+                    .collect(),
+            })
+        })
+        .collect()
+}
+
 /// Resolves a diagram with or without panels into a sheet.
 pub fn resolve_sheet(
     diagram: &Diagram,
