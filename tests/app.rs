@@ -344,8 +344,13 @@ fn clicking_the_view_shows_the_cores_numbers_for_that_point() {
     }
     let [r, g, b] = to_rgb8(expected.displayed);
     h.get_by_label(&format!("pixel rgb8 = ({r}, {g}, {b})"));
-    h.get_by_label("kd·Ld·(N·L)·att·spot");
-    h.get_by_label("ks·Ls·(R·V)^n·att·spot");
+    h.get_by_label("kd·Ld·f_d");
+    h.get_by_label("ks·Ls·f_s");
+    h.get_by_label(&format!(
+        "f_d = (N·L)·att·spot = {}",
+        num(t.n_dot_l * t.attenuation * t.spot)
+    ));
+    h.get_by_label("f_d = (N·L)·att·spot,  f_s = (R·V)^n·att·spot; both 0 where N·L <= 0");
     h.get_by_label_contains("Arrows and lobe for");
 }
 
@@ -382,9 +387,16 @@ fn a_spot_lights_readout_names_and_multiplies_attenuation_and_the_spot_factor() 
         t.spot
     );
     assert!(t.attenuation < 0.9, "attenuated: {}", t.attenuation);
-    h.get_by_label_contains(&format!("att = {}", num(t.attenuation)));
-    h.get_by_label_contains(&format!("spot = {}", num(t.spot)));
-    h.get_by_label_contains(&format!("N·L = {}", num(t.n_dot_l)));
+    h.get_by_label(&format!(
+        "N·L = {}   att = {}   spot = {}",
+        num(t.n_dot_l),
+        num(t.attenuation),
+        num(t.spot)
+    ));
+    h.get_by_label(&format!(
+        "f_d = (N·L)·att·spot = {}",
+        num(t.n_dot_l * (t.attenuation * t.spot))
+    ));
     // The diffuse row is kd·Ld·(N·L)·att·spot, and the core's number.
     let m = figure(h.state()).objects[0].material;
     let product = m.diffuse.x * 1.0 * (t.n_dot_l * (t.attenuation * t.spot));
@@ -409,8 +421,12 @@ fn a_toon_readout_shows_the_band_value() {
         m.diffuse.x * 1.0 * (b * (t.attenuation * t.spot)),
         t.diffuse.x
     );
-    h.get_by_label_contains(&format!("band = ceil({}·4)/4 = {}", num(t.n_dot_l), num(b)));
-    h.get_by_label("kd·Ld·band·att·spot");
+    h.get_by_label(&format!("band = ceil({}·4)/4 = {}", num(t.n_dot_l), num(b)));
+    h.get_by_label(&format!(
+        "f_d = band·att·spot = {}",
+        num(b * t.attenuation * t.spot)
+    ));
+    h.get_by_label("kd·Ld·f_d");
     assert!(
         h.query_by_label_contains("ks·Ls").is_none(),
         "toon has no specular term"
@@ -428,7 +444,7 @@ fn a_two_tone_readout_shows_the_test_and_the_chosen_colour() {
     let passes = passes_two_tone(&figure.lights[1], t, 0.3);
     assert!(passes, "the probe is on the lit side");
     assert_eq!(expected.explanation.color, glam::Vec3::new(1.0, 1.0, 0.0));
-    h.get_by_label_contains(&format!("N·L = {} > {}", num(t.n_dot_l), num(0.3)));
+    h.get_by_label_contains(&format!("N·L = {} > {},", num(t.n_dot_l), num(0.3)));
     h.get_by_label("light 2 passes: the lit colour");
     assert!(
         h.query_by_label("Σ before clamping").is_none(),
@@ -611,6 +627,8 @@ fn lights_are_always_in_reach() {
     assert!(moved.outside.is_none(), "{moved:?}");
 
     // A new light appears in view, in front of the object.
+    h.get_by_label("Add light").scroll_to_me();
+    h.run();
     h.get_by_label("Add light").click();
     settle(&mut h);
     let handles = h.state().light_handles().to_vec();

@@ -97,7 +97,7 @@ pub fn controls(ui: &mut Ui, doc: &mut Diagram, selection: &mut Selection) {
 }
 
 fn scene(ui: &mut Ui, doc: &mut Diagram) {
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         ui.label("Canvas");
         ui.add(
             egui::DragValue::new(&mut doc.canvas.width)
@@ -114,7 +114,7 @@ fn scene(ui: &mut Ui, doc: &mut Diagram) {
         )
         .on_hover_text("Height of the figure in canvas units.");
     });
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         let mut transparent = doc.canvas.background == "transparent";
         if ui
             .checkbox(&mut transparent, "Transparent")
@@ -141,7 +141,7 @@ fn scene(ui: &mut Ui, doc: &mut Diagram) {
         }
     });
     let camera = &mut doc.camera;
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         ui.label("Projection");
         ui.selectable_value(
             &mut camera.projection,
@@ -288,7 +288,7 @@ fn mesh(ui: &mut Ui, object: &mut ObjectSpec) {
             );
         }
         MeshSpec::Obj(path) => {
-            ui.horizontal(|ui| {
+            ui.horizontal_wrapped(|ui| {
                 ui.label("OBJ path");
                 ui.text_edit_singleline(path).on_hover_text(
                     "An OBJ file, relative to the diagram file; or drop one on the window.",
@@ -336,7 +336,7 @@ fn shading(ui: &mut Ui, object: &mut ObjectSpec) {
                 .clone()
                 .unwrap_or(["#ffff00".to_owned(), "#ff0000".to_owned()]);
             let mut changed = false;
-            ui.horizontal(|ui| {
+            ui.horizontal_wrapped(|ui| {
                 for (i, name) in ["Lit", "Unlit"].into_iter().enumerate() {
                     ui.label(name);
                     let mut bytes = Color::from_hex(&colors[i]).map_or([0; 3], |c| [c.r, c.g, c.b]);
@@ -356,7 +356,7 @@ fn shading(ui: &mut Ui, object: &mut ObjectSpec) {
         }
         _ => {}
     }
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         ui.label("Reflection");
         ui.selectable_value(&mut object.reflection, ReflectionSpec::Phong, "R·V (Phong)")
             .on_hover_text(
@@ -379,7 +379,7 @@ fn rgb_edit(ui: &mut Ui, name: &str, value: &mut [f64; 3], tip: &str) -> bool {
     let q = |c: f64| (c.clamp(0.0, 1.0) * 255.0).round() as u8;
     let mut bytes = [q(value[0]), q(value[1]), q(value[2])];
     let mut changed = false;
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         ui.label(name);
         if ui
             .color_edit_button_srgb(&mut bytes)
@@ -459,7 +459,7 @@ fn lights(ui: &mut Ui, doc: &mut Diagram) {
     let mut remove = None;
     for (i, light) in doc.lights.iter_mut().enumerate() {
         ui.push_id(("light", i), |ui| {
-            ui.horizontal(|ui| {
+            ui.horizontal_wrapped(|ui| {
                 ui.strong(format!("Light {}", i + 1));
                 egui::ComboBox::from_id_salt("type")
                     .selected_text(light_type_name(light.kind))
@@ -513,7 +513,7 @@ fn lights(ui: &mut Ui, doc: &mut Diagram) {
 
 fn light_controls(ui: &mut Ui, light: &mut LightSpec) {
     let vector = |ui: &mut Ui, name: &str, v: &mut [f64; 3], tip: &str| {
-        ui.horizontal(|ui| {
+        ui.horizontal_wrapped(|ui| {
             ui.label(name);
             for c in v.iter_mut() {
                 ui.add(egui::DragValue::new(c).speed(0.05).max_decimals(3))
@@ -578,7 +578,7 @@ fn light_controls(ui: &mut Ui, light: &mut LightSpec) {
     if matches!(light.kind, LightType::Point | LightType::Spot) {
         let mut a = light.attenuation.unwrap_or([1.0, 0.0, 0.0]);
         let mut changed = false;
-        ui.horizontal(|ui| {
+        ui.horizontal_wrapped(|ui| {
             ui.label("Attenuation");
             for (value, name) in a.iter_mut().zip(["kc", "kl", "kq"]) {
                 changed |= ui
@@ -623,7 +623,7 @@ fn probe(ui: &mut Ui, doc: &mut Diagram) {
         ui.label("Click the object in the view to probe a point.");
         return;
     };
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         ui.label("Arrows");
         let mut shown: Vec<String> = probe
             .vectors

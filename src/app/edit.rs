@@ -42,7 +42,7 @@ pub fn default_diagram() -> Diagram {
         probes: vec![ProbeSpec {
             at: [265.0, 150.0],
             vectors: None,
-            light: None,
+            light: Some(1),
             length: None,
         }],
         ..Diagram::default()
@@ -100,7 +100,10 @@ pub fn set_light_type(light: &mut LightSpec, kind: LightType) {
 
 fn toward_origin(position: Option<[f64; 3]>) -> [f64; 3] {
     let p = DVec3::from(position.unwrap_or([3.0, 3.0, 5.0]));
-    (-p).try_normalize().unwrap_or(DVec3::NEG_Z).to_array()
+    (-p).try_normalize()
+        .unwrap_or(DVec3::NEG_Z)
+        .to_array()
+        .map(short)
 }
 
 /// The coefficients a material spec stands for (presets looked up in the table; an

@@ -58,25 +58,33 @@ pub fn light_name(light: &Light, i: usize) -> String {
     format!("light {} ({kind})", i + 1)
 }
 
-/// The equation the readout's numbers fill in, with every factor it multiplies.
-pub fn equation(illumination: Illumination) -> String {
+/// The equation the readout's numbers fill in, with every factor it multiplies: the
+/// equation, then what its named factors stand for.
+pub fn equation(illumination: Illumination) -> [String; 2] {
     match illumination {
         Illumination::Phong(reflection) => {
             let closeness = match reflection {
                 Reflection::Phong => "R·V",
                 Reflection::BlinnPhong => "N·H",
             };
-            format!(
-                "I = Σ over lights [ ka·La + kd·Ld·(N·L)·att·spot + ks·Ls·({closeness})^n·att·spot ]"
-            )
+            [
+                "I = Σ over lights [ ka·La + kd·Ld·f_d + ks·Ls·f_s ]".to_owned(),
+                format!(
+                    "f_d = (N·L)·att·spot,  f_s = ({closeness})^n·att·spot; both 0 where N·L <= 0"
+                ),
+            ]
         }
-        Illumination::ToonBands { levels } => format!(
-            "I = Σ over lights [ ka·La + kd·Ld·band·att·spot ],  band = ceil((N·L)·{levels})/{levels}"
-        ),
-        Illumination::ToonTwoTone { threshold, .. } => format!(
-            "colour = lit if N·L > {} for some light with att·spot > 0, else unlit",
-            num(threshold)
-        ),
+        Illumination::ToonBands { levels } => [
+            "I = Σ over lights [ ka·La + kd·Ld·f_d ]".to_owned(),
+            format!("f_d = band·att·spot,  band = ceil((N·L)·{levels})/{levels}"),
+        ],
+        Illumination::ToonTwoTone { threshold, .. } => [
+            "colour = lit if some light passes, else unlit".to_owned(),
+            format!(
+                "a light passes where N·L > {} and att·spot > 0",
+                num(threshold)
+            ),
+        ],
     }
 }
 
@@ -130,7 +138,9 @@ pub fn readout(ui: &mut egui::Ui, figure: &Figure, readout: &ProbeReadout, arrow
         return;
     };
     let m = object.material;
-    ui.label(egui::RichText::new(equation(object.illumination)).strong());
+    let [law, factors] = equation(object.illumination);
+    ui.label(egui::RichText::new(law).strong());
+    ui.label(factors);
     let n = e.point.normal;
     let v = e.point.to_viewer;
     ui.label(format!(
@@ -315,12 +325,20 @@ fn light_block(
         return;
     }
     ui.label(format!(
-        "angle(N, L) = {:.1}°   angle(R, V) = {:.1}°   angle(N, H) = {:.1}°",
+        "angles (N, L) {:.1}°   (R, V) {:.1}°   (N, H) {:.1}°",
         angle_deg(n, t.to_light),
         angle_deg(t.reflected, v),
         angle_deg(n, t.halfway)
     ));
-    let falloff = format!("att = {}   spot = {}", num(t.attenuation), num(t.spot));
+    ui.label(format!(
+        "N·L = {}   att = {}   spot = {}",
+        num(t.n_dot_l),
+        num(t.attenuation),
+        num(t.spot)
+    ));
+    // The products exactly as the core forms them: `(N·L)·(att·spot)`.
+    let falloff = t.attenuation * t.spot;
+    let reaches = t.n_dot_l > 0.0 && falloff > 0.0;
     match illumination {
         Illumination::Phong(reflection) => {
             let (closeness_name, closeness) = match reflection {
@@ -329,13 +347,23 @@ fn light_block(
             };
             let highlight = closeness.max(0.0).powf(m.shininess);
             ui.label(format!(
-                "N·L = {}   ({closeness_name})^n = {}^{:.1} = {}   {falloff}",
-                num(t.n_dot_l),
+                "({closeness_name})^n = {}^{:.1} = {}",
                 num(closeness.max(0.0)),
                 m.shininess,
                 num(highlight),
             ));
-            unlit_note(ui, t);
+            if reaches {
+                ui.label(format!(
+                    "f_d = (N·L)·att·spot = {}",
+                    num(t.n_dot_l * falloff)
+                ));
+                ui.label(format!(
+                    "f_s = ({closeness_name})^n·att·spot = {}",
+                    num(highlight * falloff)
+                ));
+            } else {
+                unlit_note(ui, t);
+            }
             channel_grid(
                 ui,
                 ("probe-light", i),
@@ -343,21 +371,21 @@ fn light_block(
                     ("La".to_owned(), light.ambient),
                     ("ka·La".to_owned(), t.ambient),
                     ("Ld".to_owned(), light.diffuse),
-                    ("kd·Ld·(N·L)·att·spot".to_owned(), t.diffuse),
+                    ("kd·Ld·f_d".to_owned(), t.diffuse),
                     ("Ls".to_owned(), light.specular),
-                    (format!("ks·Ls·({closeness_name})^n·att·spot"), t.specular),
+                    ("ks·Ls·f_s".to_owned(), t.specular),
                     ("sum".to_owned(), t.total()),
                 ],
             );
         }
         Illumination::ToonBands { levels } => {
+            let b = band(t.n_dot_l, levels);
             ui.label(format!(
-                "N·L = {}   band = ceil({}·{levels})/{levels} = {}   {falloff}",
-                num(t.n_dot_l),
+                "band = ceil({}·{levels})/{levels} = {}",
                 num(t.n_dot_l.max(0.0)),
-                num(band(t.n_dot_l, levels)),
+                num(b),
             ));
-            unlit_note(ui, t);
+            ui.label(format!("f_d = band·att·spot = {}", num(b * falloff)));
             channel_grid(
                 ui,
                 ("probe-light", i),
@@ -365,7 +393,7 @@ fn light_block(
                     ("La".to_owned(), light.ambient),
                     ("ka·La".to_owned(), t.ambient),
                     ("Ld".to_owned(), light.diffuse),
-                    ("kd·Ld·band·att·spot".to_owned(), t.diffuse),
+                    ("kd·Ld·f_d".to_owned(), t.diffuse),
                     ("sum".to_owned(), t.total()),
                 ],
             );
@@ -374,10 +402,10 @@ fn light_block(
             let passes = passes_two_tone(light, t, threshold);
             let comparison = if t.n_dot_l > threshold { ">" } else { "<=" };
             ui.label(format!(
-                "N·L = {} {comparison} {}   att·spot = {}:  {}",
+                "N·L = {} {comparison} {},  att·spot = {}:  {}",
                 num(t.n_dot_l),
                 num(threshold),
-                num(t.attenuation * t.spot),
+                num(falloff),
                 if passes { "passes" } else { "does not pass" }
             ));
         }
@@ -386,9 +414,11 @@ fn light_block(
 
 fn unlit_note(ui: &mut egui::Ui, t: &LightTerms) {
     if t.n_dot_l <= 0.0 {
-        ui.weak("N·L <= 0: the light is behind the surface here, so it adds only ka·La.");
+        ui.weak("f_d = f_s = 0: N·L <= 0, the light is behind the surface here.");
     } else if t.spot == 0.0 {
-        ui.weak("Outside the spot's cone: spot = 0, so it adds only ka·La.");
+        ui.weak("f_d = f_s = 0: outside the spot's cone (spot = 0).");
+    } else {
+        ui.weak("f_d = f_s = 0: the attenuation is 0 here.");
     }
 }
 

@@ -251,9 +251,9 @@ pub fn draw(painter: &Painter, handle: &Handle, active: bool) {
         );
     }
     if let Some(direction) = handle.outside {
-        let tip = handle.at + direction * (HANDLE_RADIUS + 7.0);
+        let tip = handle.at + direction * (HANDLE_RADIUS + 10.0);
         let back = handle.at + direction * (HANDLE_RADIUS + 1.0);
-        let across = direction.rot90() * 4.5;
+        let across = direction.rot90() * 6.0;
         painter.add(egui::Shape::convex_polygon(
             vec![tip, back + across, back - across],
             ink,

@@ -629,15 +629,17 @@ impl ShadelabApp {
             {
                 self.show_controls = false;
             }
-            ui.toggle_value(&mut self.compare, "Compare").on_hover_text(
-                "Show flat, Gouraud and Phong shading side by side with the same settings (key C).",
-            );
-            if ui
-                .button("Reset view")
-                .on_hover_text("Put the camera back where the file (or the default scene) has it.")
-                .clicked()
-            {
-                self.reset_view();
+            if !narrow {
+                ui.toggle_value(&mut self.compare, "Compare").on_hover_text(
+                    "Show flat, Gouraud and Phong shading side by side with the same settings (key C).",
+                );
+                if ui
+                    .button("Reset view")
+                    .on_hover_text("Put the camera back where the file (or the default scene) has it.")
+                    .clicked()
+                {
+                    self.reset_view();
+                }
             }
             if panels > 1 {
                 ui.separator();
@@ -668,16 +670,22 @@ impl ShadelabApp {
         });
         if let Some(folder) = lecture_folder() {
             ui.menu_button("Lecture diagrams", |ui| {
-                egui::ScrollArea::vertical()
-                    .max_height(ui.ctx().content_rect().height() * 0.8)
-                    .show(ui, |ui| {
-                        for path in lecture_diagrams(&folder) {
-                            let name = path.file_stem().unwrap_or_default().to_string_lossy();
-                            if ui.button(name.as_ref()).clicked() {
-                                self.open_template(&path);
+                let files = lecture_diagrams(&folder);
+                // As many columns as the window's height needs.
+                let rows = ((ui.ctx().content_rect().height() - 80.0) / 24.0).max(4.0) as usize;
+                let per_column = rows.min(files.len().div_ceil(2)).max(1);
+                ui.horizontal_top(|ui| {
+                    for column in files.chunks(per_column) {
+                        ui.vertical(|ui| {
+                            for path in column {
+                                let name = path.file_stem().unwrap_or_default().to_string_lossy();
+                                if ui.button(name.as_ref()).clicked() {
+                                    self.open_template(path);
+                                }
                             }
-                        }
-                    });
+                        });
+                    }
+                });
             });
         }
         ui.separator();
