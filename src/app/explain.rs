@@ -240,42 +240,31 @@ fn totals(ui: &mut egui::Ui, rows: &[(&str, Vec3)]) {
 
 /// Compare mode's summary: for the flat, Gouraud and Phong panels, the colour the pixel
 /// at the probe shows and the model's colour at that point, side by side.
-pub fn compare_readouts(
-    ui: &mut egui::Ui,
-    readouts: &[Option<&ProbeReadout>],
-    light: Option<usize>,
-) {
+pub fn compare_readouts(ui: &mut egui::Ui, readouts: &[Option<&ProbeReadout>]) {
+    let rgb = |ui: &mut egui::Ui, c: Vec3, tip: &str| {
+        let [r, g, b] = to_rgb8(c);
+        ui.horizontal(|ui| {
+            swatch(ui, c, tip);
+            ui.monospace(format!("{r:>3} {g:>3} {b:>3}"));
+        });
+    };
     egui::Grid::new("compare-readouts")
-        .num_columns(4)
+        .num_columns(3)
         .striped(true)
         .show(ui, |ui| {
-            ui.label("");
+            ui.label("rgb8");
             ui.label("pixel shows");
-            ui.label("model at the point");
-            ui.label("N·L");
+            ui.label("model here");
             ui.end_row();
             for (readout, name) in readouts.iter().zip(COMPARE_NAMES) {
                 ui.strong(name);
                 match readout {
                     Some(r) => {
-                        let [red, green, blue] = to_rgb8(r.displayed);
-                        ui.horizontal(|ui| {
-                            swatch(ui, r.displayed, "the pixel's colour");
-                            ui.label(format!("({red}, {green}, {blue})"));
-                        });
-                        let [red, green, blue] = to_rgb8(r.explanation.color);
-                        ui.horizontal(|ui| {
-                            swatch(ui, r.explanation.color, "the model evaluated for this mode");
-                            ui.label(format!("({red}, {green}, {blue})"));
-                        });
-                        let n_dot_l = light
-                            .and_then(|i| r.explanation.lights.get(i))
-                            .map_or(String::new(), |t| num(t.n_dot_l));
-                        ui.label(n_dot_l);
+                        rgb(ui, r.displayed, "the pixel's colour");
+                        rgb(ui, r.explanation.color, "the model evaluated for this mode");
                     }
                     None => {
                         ui.label("missed");
-                        ui.label("");
                         ui.label("");
                     }
                 }

@@ -933,7 +933,7 @@ impl ShadelabApp {
                         .iter()
                         .map(|i| i.panels.first().and_then(|p| p.probes.first()?.as_ref()))
                         .collect();
-                    explain::compare_readouts(ui, &readouts, arrows);
+                    explain::compare_readouts(ui, &readouts);
                     ui.separator();
                 }
                 if doc.probes.is_empty() {
