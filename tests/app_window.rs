@@ -67,16 +67,21 @@ fn start_xvfb(xvfb: &Path) -> (Reaped, String) {
     panic!("could not start Xvfb on any display from :90 to :199");
 }
 
+/// One Xvfb at a time: the tests of this file would otherwise race for a display number.
+static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 /// A private XDG runtime folder and the environment the app runs in.
 struct Session {
     dir: PathBuf,
     display: String,
     _xvfb: Reaped,
+    _turn: std::sync::MutexGuard<'static, ()>,
 }
 
 impl Session {
     /// Starts Xvfb, or `None` (skipped) when it is missing outside CI.
     fn start(name: &str) -> Option<Self> {
+        let turn = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
         let Some(xvfb) = find_xvfb() else {
             let message = "Xvfb is not installed (apt-get install xvfb libgl1-mesa-dri \
                            libegl-mesa0 libxkbcommon-x11-0): the real-window test cannot run";
@@ -99,6 +104,7 @@ impl Session {
             dir,
             display,
             _xvfb: xvfb,
+            _turn: turn,
         })
     }
 
