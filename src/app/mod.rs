@@ -11,9 +11,9 @@
 //! Document edits can be undone ([`egui::util::undoer::Undoer`]).
 
 pub mod controls;
+pub mod dialogs;
 pub mod edit;
 pub mod explain;
-pub mod files;
 pub mod glyph;
 pub mod probe;
 pub mod render;
@@ -29,7 +29,7 @@ use eframe::egui::{self, Key, KeyboardShortcut, Modifiers};
 
 use crate::diagram::{self, CameraSpec, Diagram, PanelDocument, ReflectionSpec};
 use controls::{SHADING_MODES, Selection};
-use files::{FileChooser, Purpose};
+use dialogs::{FileChooser, Purpose};
 use probe::Anchor;
 use render::Renderer;
 
@@ -353,7 +353,7 @@ impl ShadelabApp {
 
     /// Saves the document as a diagram file at `path` (replacing it).
     pub fn save_to(&mut self, path: &Path) -> Result<(), String> {
-        let result = files::write(path, diagram::to_toml(&self.doc).as_bytes());
+        let result = dialogs::write(path, diagram::to_toml(&self.doc).as_bytes());
         self.report(&result, || format!("saved {}", path.display()));
         if result.is_ok() {
             self.save_path = Some(path.to_owned());
@@ -384,7 +384,7 @@ impl ShadelabApp {
     pub fn export_to(&mut self, format: ExportFormat, path: &Path) -> Result<(), String> {
         let result = self
             .export(format)
-            .and_then(|bytes| files::write(path, &bytes));
+            .and_then(|bytes| dialogs::write(path, &bytes));
         self.report(&result, || format!("exported {}", path.display()));
         result
     }
@@ -1177,7 +1177,7 @@ fn save_color_image(image: &egui::ColorImage, path: &Path) -> Result<(), String>
     let pixmap = tiny_skia::Pixmap::from_vec(data, size)
         .ok_or_else(|| "the screenshot has the wrong size".to_owned())?;
     let png = pixmap.encode_png().map_err(|e| e.to_string())?;
-    files::write(path, &png)
+    dialogs::write(path, &png)
 }
 
 impl eframe::App for ShadelabApp {
