@@ -8,6 +8,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use shadelab::app::edit::{default_diagram, set_shading};
+use shadelab::app::files::Files;
 use shadelab::app::render::{Request, render};
 use shadelab::diagram::{Diagram, ShadingSpec};
 
@@ -15,7 +16,8 @@ fn request(doc: Diagram, scale: f32, preview: bool) -> Request {
     Request {
         generation: 1,
         documents: vec![doc],
-        base_dir: ".".into(),
+        path: "shadelab.toml".into(),
+        files: Files::platform(),
         scale,
         preview,
         anchors: Vec::new(),

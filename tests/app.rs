@@ -110,8 +110,12 @@ fn drag(h: &mut Harness<'_, ShadelabApp>, from: egui::Pos2, to: egui::Pos2) {
     settle(h);
 }
 
+/// The bundled lecture diagrams, as files of the repository's `diagrams/` folder.
 fn bundled() -> Vec<PathBuf> {
-    shadelab::app::lecture_diagrams(&Path::new(env!("CARGO_MANIFEST_DIR")).join("diagrams"))
+    let folder = Path::new(env!("CARGO_MANIFEST_DIR")).join("diagrams");
+    diagram::bundled::names()
+        .map(|name| folder.join(format!("{name}.toml")))
+        .collect()
 }
 
 fn temp_dir(name: &str) -> PathBuf {
@@ -301,10 +305,18 @@ fn the_view_fills_the_window_at_every_size_and_panels_collapse_when_narrow() {
     h.get_by_role_and_label(Role::Button, "Controls").click();
     settle(&mut h);
     h.get_by_label("Scene");
+    assert!(
+        h.state().view_layout().is_empty(),
+        "the controls take the view's place"
+    );
     h.get_by_role_and_label(Role::Button, "Explanation").click();
     settle(&mut h);
     assert!(h.query_by_label("Scene").is_none(), "one panel at a time");
     h.get_by_label("Probe readout");
+    h.get_by_role_and_label(Role::Button, "Explanation").click();
+    settle(&mut h);
+    let back = h.state().view_layout()[0].rect;
+    assert_eq!(back, rect, "folding the panel brings the view back");
 }
 
 #[test]
@@ -942,4 +954,120 @@ fn dropping_a_diagram_file_opens_it() {
     assert_eq!(h.state().base_dir(), dir);
     assert_eq!(h.state().status(), format!("opened {}", file.display()));
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A tetrahedron, unlike any bundled model.
+const TETRAHEDRON: &str =
+    "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+
+#[test]
+fn files_read_by_the_browser_open_with_their_models() {
+    // What the browser's file picker and drops hand over: names and texts.
+    let folder = Path::new(env!("CARGO_MANIFEST_DIR")).join("diagrams");
+    let text = std::fs::read_to_string(folder.join("obj-soccer-ball.toml")).unwrap();
+    let mut h = harness(ShadelabApp::new(edit::default_diagram(), None));
+    h.state_mut().open_read(vec![
+        Ok(("obj-soccer-ball.toml".to_owned(), text.clone())),
+        Ok(("soccer_ball.obj".to_owned(), TETRAHEDRON.to_owned())),
+    ]);
+    settle(&mut h);
+    let app = h.state();
+    assert_eq!(app.error(), None);
+    assert_eq!(app.file(), Some(Path::new("obj-soccer-ball.toml")));
+    let path = Path::new("obj-soccer-ball.toml");
+    assert_eq!(app.document(), &diagram::parse(&text, path).unwrap());
+    assert_eq!(
+        figure(app).objects[0].mesh.triangles.len(),
+        4,
+        "the model picked with the diagram, not the one on disk"
+    );
+    let exported = h.state().export(ExportFormat::Svg).unwrap();
+    assert!(!exported.is_empty(), "exports read the same files");
+
+    // An OBJ on its own becomes the selected object's mesh; a broken one changes nothing.
+    let mut h = harness(ShadelabApp::new(edit::default_diagram(), None));
+    h.state_mut()
+        .open_read(vec![Ok(("tetra.obj".to_owned(), TETRAHEDRON.to_owned()))]);
+    settle(&mut h);
+    assert_eq!(
+        h.state().document().objects[0].mesh,
+        diagram::MeshSpec::Obj("tetra.obj".to_owned())
+    );
+    assert_eq!(figure(h.state()).objects[0].mesh.triangles.len(), 4);
+    let before = h.state().document().clone();
+    h.state_mut().open_read(vec![Ok((
+        "broken.obj".to_owned(),
+        "v 0 0\nf 1 2 9\n".to_owned(),
+    ))]);
+    settle(&mut h);
+    assert_eq!(h.state().document(), &before);
+    let error = h.state().error().expect("the error is shown");
+    assert!(error.contains("broken.obj"), "{error}");
+
+    // What cannot be read, or is neither a diagram nor a model, is named.
+    h.state_mut().open_read(vec![
+        Ok(("notes.txt".to_owned(), String::new())),
+        Err("cannot read huge.toml: it is 80 MB; the limit is 67 MB".to_owned()),
+    ]);
+    settle(&mut h);
+    assert_eq!(h.state().document(), &before);
+    assert!(
+        h.state().status().contains("huge.toml"),
+        "{}",
+        h.state().status()
+    );
+}
+
+#[test]
+fn a_dropped_obj_file_becomes_the_selected_objects_mesh() {
+    let dir = temp_dir("drop-obj");
+    let file = dir.join("tetra.obj");
+    std::fs::write(&file, TETRAHEDRON).unwrap();
+    let mut h = harness(ShadelabApp::new(edit::default_diagram(), None));
+    h.input_mut()
+        .dropped_files
+        .push(std::sync::Arc::new(Dropped(file.clone())));
+    settle(&mut h);
+    assert_eq!(
+        h.state().document().objects[0].mesh,
+        diagram::MeshSpec::Obj(file.display().to_string())
+    );
+    assert_eq!(figure(h.state()).objects[0].mesh.triangles.len(), 4);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn scene_links_reopen_the_scene_and_broken_ones_change_nothing() {
+    let mut h = harness(ShadelabApp::new(edit::default_diagram(), None));
+    assert_eq!(h.state_mut().open_link("#diagram=spot-floor"), Ok(true));
+    settle(&mut h);
+    let expected = diagram::load_sheet(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("diagrams/spot-floor.toml"),
+    )
+    .unwrap();
+    assert!(expected.panels.len() > 1);
+    assert_eq!(
+        images(h.state())[0].sheet.panels.len(),
+        expected.panels.len(),
+        "a linked sheet opens as a sheet"
+    );
+    assert_eq!(h.state().link_fragment(), "diagram=spot-floor");
+
+    h.state_mut().document_mut().objects[0].shading = ShadingSpec::Flat;
+    let changed = h.state().document().clone();
+    let fragment = h.state().link_fragment();
+    assert!(fragment.starts_with("scene="), "{fragment}");
+    let mut reopened = ShadelabApp::new(edit::default_diagram(), None);
+    assert_eq!(reopened.open_link(&format!("#{fragment}")), Ok(true));
+    assert_eq!(reopened.document(), &changed);
+
+    for broken in [
+        format!("#{}", &fragment[..fragment.len() / 2]),
+        "#diagram=no-such-figure".to_owned(),
+    ] {
+        let message = reopened.open_link(&broken).unwrap_err();
+        assert!(message.starts_with("This link"), "{message}");
+        assert_eq!(reopened.document(), &changed, "{broken}");
+    }
+    assert_eq!(reopened.open_link("#top"), Ok(false));
 }

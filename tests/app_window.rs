@@ -2,7 +2,8 @@
 //! frames, saves a screenshot and exits. At two window sizes the screenshot must contain
 //! the default scene's figure exactly as `backend::png` draws it at the scale the view
 //! shows it (up to egui's ±1 dithering; the light handle drawn over it is left out), where
-//! the app says it drew it; and every bundled diagram must open and finish. Needs `Xvfb`
+//! the app says it drew it; and every bundled diagram must open and finish (also from a
+//! folder without the repository's `diagrams/`: they are built in). Needs `Xvfb`
 //! and Mesa's GL; without Xvfb the test says so and passes, except under CI (env `CI`
 //! set), where it fails.
 
@@ -111,6 +112,16 @@ impl Session {
     /// Runs `shadelab app ARGS --screenshot FILE`; returns the screenshot and the app's
     /// report of where it drew the view (stderr).
     fn screenshot(&self, args: &[&str], name: &str) -> (tiny_skia::Pixmap, String, PathBuf) {
+        self.screenshot_in(Path::new(env!("CARGO_MANIFEST_DIR")), args, name)
+    }
+
+    /// [`Self::screenshot`] with `folder` as the working folder.
+    fn screenshot_in(
+        &self,
+        folder: &Path,
+        args: &[&str],
+        name: &str,
+    ) -> (tiny_skia::Pixmap, String, PathBuf) {
         let shot = self.dir.join(format!("{name}.png"));
         let mut app = Reaped(
             Command::new(env!("CARGO_BIN_EXE_shadelab"))
@@ -118,7 +129,7 @@ impl Session {
                 .args(args)
                 .arg("--screenshot")
                 .arg(&shot)
-                .current_dir(env!("CARGO_MANIFEST_DIR"))
+                .current_dir(folder)
                 .env("DISPLAY", &self.display)
                 .env("XDG_RUNTIME_DIR", self.dir.join("xdg"))
                 .env("HOME", &self.dir)
@@ -222,7 +233,9 @@ fn every_bundled_diagram_opens_in_a_real_window() {
         return;
     };
     let folder = Path::new(env!("CARGO_MANIFEST_DIR")).join("diagrams");
-    let files = shadelab::app::lecture_diagrams(&folder);
+    let files: Vec<_> = shadelab::diagram::bundled::names()
+        .map(|name| folder.join(format!("{name}.toml")))
+        .collect();
     assert_eq!(files.len(), 28);
     for file in files {
         let name = file.file_stem().unwrap().to_string_lossy().into_owned();
@@ -237,6 +250,13 @@ fn every_bundled_diagram_opens_in_a_real_window() {
             .collect();
         assert!(colours.len() > 50, "{name}: {} colours", colours.len());
     }
+    // Outside the repository the lecture diagrams and their models are built in.
+    let elsewhere = session.dir.join("elsewhere");
+    std::fs::create_dir_all(&elsewhere).unwrap();
+    let (_, stderr, _) =
+        session.screenshot_in(&elsewhere, &["diagrams/lit-obj-teapot.toml"], "elsewhere");
+    let (_, (w, h), _) = reported_view(&stderr);
+    assert!(w > 300 && h > 100, "built in: a {w}×{h} view");
 }
 
 fn rgb(p: &tiny_skia::Pixmap, x: u32, y: u32) -> [u8; 3] {

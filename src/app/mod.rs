@@ -14,12 +14,15 @@ pub mod controls;
 pub mod dialogs;
 pub mod edit;
 pub mod explain;
+pub mod files;
 pub mod glyph;
 pub mod probe;
 pub mod render;
 pub mod shader;
 pub mod sheet;
 mod view;
+#[cfg(target_arch = "wasm32")]
+pub mod web;
 
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
@@ -29,7 +32,8 @@ use eframe::egui::{self, Key, KeyboardShortcut, Modifiers};
 
 use crate::diagram::{self, CameraSpec, Diagram, PanelDocument, ReflectionSpec};
 use controls::{SHADING_MODES, Selection};
-use dialogs::{FileChooser, Purpose};
+use dialogs::{Chosen, FileChooser, Purpose};
+use files::Files;
 use probe::Anchor;
 use render::Renderer;
 
@@ -43,6 +47,8 @@ const STORAGE_RECENT: &str = "shadelab.recent";
 const RECENT_FILES: usize = 8;
 /// Below this window width (points) the side panels collapse to toggles.
 pub const NARROW: f32 = 900.0;
+/// The file name of a document that was never saved.
+const UNTITLED: &str = "shadelab.toml";
 
 /// A figure file format the app exports, as `shadelab render --format` names them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -104,6 +110,8 @@ pub struct ShadelabApp {
     file: Option<PathBuf>,
     /// Where Save writes without asking (`None`: Save asks, as Save as does).
     save_path: Option<PathBuf>,
+    /// What documents and models are read from (see [`files`]).
+    files: Files,
     selection: Selection,
     active: usize,
     panel_cache: Option<(Diagram, Result<Vec<PanelDocument>, String>)>,
@@ -130,6 +138,8 @@ pub struct ShadelabApp {
     /// A click on a panel that was not the active one: probed once it is.
     pending_probe: Option<(usize, glam::Vec2)>,
     next_active: Option<usize>,
+    #[cfg(target_arch = "wasm32")]
+    web: web::WebState,
 }
 
 fn undoer() -> Undoer<Diagram> {
@@ -149,6 +159,7 @@ impl ShadelabApp {
             doc,
             save_path: file.clone(),
             file,
+            files: Files::platform(),
             selection: Selection::default(),
             active: 0,
             panel_cache: None,
@@ -173,6 +184,8 @@ impl ShadelabApp {
             narrow: false,
             pending_probe: None,
             next_active: None,
+            #[cfg(target_arch = "wasm32")]
+            web: web::WebState::default(),
         }
     }
 
@@ -200,12 +213,13 @@ impl ShadelabApp {
 
     /// An app with the diagram file at `path` open (it must read, parse and resolve).
     pub fn open(path: &Path) -> Result<Self, String> {
-        let doc = load_diagram(path)?;
+        let doc = load_diagram(path, &Files::platform())?;
         Ok(Self::new(doc, Some(path.to_owned())))
     }
 
     /// Uses only the path box for file names, never a native dialog (tests; `why` is
     /// shown in the box).
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn without_native_dialogs(mut self, why: &str) -> Self {
         self.chooser = FileChooser::path_box_only(why);
         self
@@ -232,6 +246,12 @@ impl ShadelabApp {
     /// The open file, if any.
     pub fn file(&self) -> Option<&Path> {
         self.file.as_deref()
+    }
+
+    /// The path the document resolves under: the open file, or an untitled name in the
+    /// working folder.
+    fn document_path(&self) -> PathBuf {
+        self.file.clone().unwrap_or_else(|| PathBuf::from(UNTITLED))
     }
 
     /// Whether compare mode (flat | Gouraud | Phong) is on.
@@ -307,29 +327,144 @@ impl ShadelabApp {
         }
     }
 
-    /// Opens the diagram file at `path`, replacing the document; a file that does not
-    /// read, parse or resolve leaves everything as it was and shows why.
+    /// Opens the diagram file at `path` (read through [`files`]), replacing the document;
+    /// a file that does not read, parse or resolve leaves everything as it was and shows
+    /// why.
     pub fn open_file(&mut self, path: &Path) {
-        match load_diagram(path) {
+        match load_diagram(path, &self.files) {
             Ok(doc) => {
                 self.replace_document(doc, Some(path.to_owned()));
                 self.save_path = Some(path.to_owned());
                 self.status = format!("opened {}", path.display());
                 self.remember_recent(path);
             }
-            Err(e) => {
-                self.status = format!("could not open {}", path.display());
-                self.error = Some(e);
-            }
+            Err(e) => self.failed_to_open(path, e),
         }
     }
 
-    /// Opens a bundled lecture diagram as a template: Save then asks where to write.
-    pub fn open_template(&mut self, path: &Path) {
-        self.open_file(path);
-        if self.file.as_deref() == Some(path) {
+    /// Opens the bundled lecture diagram `name` (one of [`diagram::bundled::names`]) as a
+    /// template: Save then asks where to write. Natively a `diagrams/` folder in the
+    /// working folder comes first (see [`files`]). Returns whether it opened.
+    pub fn open_lecture_diagram(&mut self, name: &str) -> bool {
+        let path = Path::new(diagram::bundled::FOLDER).join(format!("{name}.toml"));
+        self.open_file(&path);
+        let opened = self.file.as_deref() == Some(path.as_path()) && self.error.is_none();
+        if opened {
             self.save_path = None;
         }
+        opened
+    }
+
+    /// Opens a file chosen by path: an OBJ file becomes the selected object's mesh, any
+    /// other file opens as a diagram.
+    pub fn open_path(&mut self, path: &Path) {
+        if !is_obj(path) {
+            self.open_file(path);
+            return;
+        }
+        let absolute = std::path::absolute(path).unwrap_or_else(|_| path.to_owned());
+        let files = self.files.clone();
+        self.open_mesh(absolute.display().to_string(), files);
+    }
+
+    /// Opens files the browser read, picked or dropped together (see
+    /// [`Self::open_texts`]); a file that could not be read is named in the status.
+    pub fn open_read(&mut self, read: Vec<Result<(String, String), String>>) {
+        let (texts, failed): (Vec<_>, Vec<_>) = read.into_iter().partition(Result::is_ok);
+        self.open_texts(texts.into_iter().flatten().collect());
+        if let Some(Err(message)) = failed.into_iter().next() {
+            self.status = message;
+        }
+    }
+
+    /// Opens files held as `(file name, text)` (read in the browser): the last diagram
+    /// (`.toml`) among them becomes the document, and OBJ files go where it refers to
+    /// them. OBJ files without a diagram: the last one becomes the selected object's
+    /// mesh. As with [`Self::open_file`], what does not parse or resolve changes nothing.
+    pub fn open_texts(&mut self, texts: Vec<(String, String)>) {
+        let (models, rest): (Vec<_>, Vec<_>) =
+            texts.into_iter().partition(|(n, _)| is_obj(Path::new(n)));
+        let (diagrams, others): (Vec<_>, Vec<_>) = rest
+            .into_iter()
+            .partition(|(n, _)| has_extension(Path::new(n), "toml"));
+        if let Some((name, text)) = diagrams.last() {
+            let path = PathBuf::from(name);
+            let mut files = self.files.clone();
+            files.insert(path.clone(), text.clone());
+            if let Ok(doc) = diagram::parse(text, &path) {
+                for (at, model) in files::place_models(&doc, &path, &files, &models) {
+                    files.insert(at, model);
+                }
+            }
+            match load_diagram(&path, &files) {
+                Ok(doc) => {
+                    self.files = files;
+                    self.replace_document(doc, Some(path.clone()));
+                    self.save_path = Some(path.clone());
+                    self.status = format!("opened {}", path.display());
+                }
+                Err(e) => self.failed_to_open(&path, e),
+            }
+        } else if let Some((name, text)) = models.last() {
+            let mut files = self.files.clone();
+            files.insert(self.document_path().with_file_name(name), text.clone());
+            self.open_mesh(name.clone(), files);
+        }
+        if let Some((name, _)) = others.first() {
+            self.status =
+                format!("cannot open {name}: only diagram (.toml) and OBJ (.obj) files open here");
+        }
+    }
+
+    /// Makes the OBJ file `mesh` (as the document names it, read from `files`) the
+    /// selected object's mesh, if the document then resolves.
+    fn open_mesh(&mut self, mesh: String, files: Files) {
+        let mut doc = self.doc.clone();
+        let Some(object) = doc.objects.get_mut(self.selection.object) else {
+            self.status = "there is no object to give the mesh to".to_owned();
+            return;
+        };
+        object.mesh = diagram::MeshSpec::Obj(mesh.clone());
+        match check_resolves(&doc, &self.document_path(), &files) {
+            Ok(()) => {
+                self.files = files;
+                self.doc = doc;
+                self.error = None;
+                self.status = format!("mesh {mesh}");
+            }
+            Err(e) => self.failed_to_open(Path::new(&mesh), e),
+        }
+    }
+
+    fn failed_to_open(&mut self, path: &Path, error: String) {
+        self.status = format!("could not open {}", path.display());
+        self.error = Some(error);
+    }
+
+    /// The URL fragment (without `#`) of a scene link that reopens the document exactly
+    /// (see [`files::link_fragment`]).
+    pub fn link_fragment(&self) -> String {
+        files::link_fragment(&self.doc, &self.document_path(), &self.files)
+    }
+
+    /// Opens the scene a URL fragment carries; `Ok(false)` when it asks for none. A link
+    /// that cannot be opened, or whose scene cannot be drawn, changes nothing and returns
+    /// the message to show.
+    pub fn open_link(&mut self, fragment: &str) -> Result<bool, String> {
+        let Some(scene) = files::open_fragment(fragment)? else {
+            return Ok(false);
+        };
+        let mut files = self.files.clone();
+        for (path, text) in scene.files {
+            files.insert(path, text);
+        }
+        check_resolves(&scene.doc, &scene.name, &files)
+            .map_err(|e| format!("This link's scene cannot be drawn:\n{e}"))?;
+        self.files = files;
+        self.replace_document(scene.doc, Some(scene.name.clone()));
+        self.save_path = None;
+        self.status = format!("opened the linked scene {}", scene.name.display());
+        Ok(true)
     }
 
     fn replace_document(&mut self, doc: Diagram, file: Option<PathBuf>) {
@@ -344,7 +479,12 @@ impl ShadelabApp {
         self.undoer = undoer();
     }
 
+    /// Adds `path` to the recent files, if it is a file on disk (not a bundled diagram
+    /// or a file in the browser's memory).
     fn remember_recent(&mut self, path: &Path) {
+        if !path.is_file() {
+            return;
+        }
         let path = std::path::absolute(path).unwrap_or_else(|_| path.to_owned());
         self.recent.retain(|p| p != &path);
         self.recent.insert(0, path);
@@ -353,8 +493,10 @@ impl ShadelabApp {
 
     /// Saves the document as a diagram file at `path` (replacing it).
     pub fn save_to(&mut self, path: &Path) -> Result<(), String> {
-        let result = dialogs::write(path, diagram::to_toml(&self.doc).as_bytes());
-        self.report(&result, || format!("saved {}", path.display()));
+        let result = files::write(path, diagram::to_toml(&self.doc).as_bytes());
+        self.report(&result, || {
+            format!("{} {}", files::written("saved"), path.display())
+        });
         if result.is_ok() {
             self.save_path = Some(path.to_owned());
             if self.file.as_deref() != Some(path) {
@@ -369,7 +511,7 @@ impl ShadelabApp {
     /// resolution (as a sheet), display list and encoder, PNG at scale 1 and SVG/PDF with
     /// the default vector options.
     pub fn export(&self, format: ExportFormat) -> Result<Vec<u8>, String> {
-        let sheet = render::resolve(&self.doc, &self.base_dir())?;
+        let sheet = render::resolve(&self.doc, &self.document_path(), &self.files)?;
         let list = sheet.display_list();
         let options = crate::backend::VectorOptions::default();
         match format {
@@ -384,8 +526,10 @@ impl ShadelabApp {
     pub fn export_to(&mut self, format: ExportFormat, path: &Path) -> Result<(), String> {
         let result = self
             .export(format)
-            .and_then(|bytes| dialogs::write(path, &bytes));
-        self.report(&result, || format!("exported {}", path.display()));
+            .and_then(|bytes| files::write(path, &bytes));
+        self.report(&result, || {
+            format!("{} {}", files::written("exported"), path.display())
+        });
         result
     }
 
@@ -402,24 +546,23 @@ impl ShadelabApp {
         }
     }
 
-    /// Where a dialog for `purpose` starts: the open file's folder and name.
+    /// Where a dialog for `purpose` starts: the document's folder and name, with the
+    /// purpose's extension (natively the working folder stands in for a folder that is
+    /// not on disk). In the browser it is the name of the download.
     fn suggestion(&self, purpose: Purpose) -> PathBuf {
-        let stem = self
-            .file
-            .as_deref()
-            .and_then(Path::file_stem)
-            .map_or_else(|| "figure".to_owned(), |s| s.to_string_lossy().into_owned());
-        let folder = match &self.file {
-            Some(_) => self.base_dir(),
-            None => std::env::current_dir().unwrap_or_else(|_| PathBuf::from(".")),
+        let document = self.document_path();
+        let folder = document.parent().map(Path::to_owned).unwrap_or_default();
+        #[cfg(not(target_arch = "wasm32"))]
+        let folder = if self.file.is_some() && folder.is_dir() {
+            folder
+        } else {
+            std::env::current_dir().unwrap_or(folder)
         };
-        let extension = match purpose {
-            Purpose::Open | Purpose::Save => "toml",
-            Purpose::Export(format) => format.extension(),
-        };
+        let stem = document.file_stem().unwrap_or_default().to_string_lossy();
         match purpose {
             Purpose::Open => folder.join(""),
-            _ => folder.join(format!("{stem}.{extension}")),
+            Purpose::Save => folder.join(format!("{stem}.toml")),
+            Purpose::Export(format) => folder.join(format!("{stem}.{}", format.extension())),
         }
     }
 
@@ -437,15 +580,16 @@ impl ShadelabApp {
         }
     }
 
-    fn file_chosen(&mut self, purpose: Purpose, path: &Path) {
-        match purpose {
-            Purpose::Open => self.open_file(path),
-            Purpose::Save => {
-                let _ = self.save_to(path);
+    fn file_chosen(&mut self, chosen: Chosen) {
+        match chosen {
+            Chosen::Path(Purpose::Open, path) => self.open_path(&path),
+            Chosen::Path(Purpose::Save, path) => {
+                let _ = self.save_to(&path);
             }
-            Purpose::Export(format) => {
-                let _ = self.export_to(format, path);
+            Chosen::Path(Purpose::Export(format), path) => {
+                let _ = self.export_to(format, &path);
             }
+            Chosen::Read(read) => self.open_read(read),
         }
     }
 
@@ -456,9 +600,8 @@ impl ShadelabApp {
         if self.renderer.is_none() {
             self.renderer = Some(Renderer::new(&ctx));
         }
-        self.dropped_files(&ctx);
-        if let Some((purpose, path)) = self.chooser.show(&ctx) {
-            self.file_chosen(purpose, &path);
+        for chosen in self.chooser.show(&ctx) {
+            self.file_chosen(chosen);
         }
         self.undo_shortcuts(&ctx);
         let width = ui.available_width();
@@ -493,11 +636,18 @@ impl ShadelabApp {
             self.shortcuts(&ctx, doc);
             self.side_panels(ui, doc, width);
         }
-        egui::CentralPanel::default().show(ui, |ui| {
-            if let Some(doc) = &mut edited {
-                self.view(ui, doc, count);
-            }
-        });
+        // On a narrow window a side panel, when shown, takes the view's place.
+        let view_shown = !(self.narrow && (self.show_controls || self.show_explanation));
+        if view_shown {
+            egui::CentralPanel::default().show(ui, |ui| {
+                if let Some(doc) = &mut edited {
+                    self.view(ui, doc, count);
+                }
+            });
+        } else {
+            self.layout.clear();
+            self.handles.clear();
+        }
         if let (Some(mut doc), Some(panel)) = (edited, original) {
             self.sync_anchors(&mut doc);
             if doc != panel.document {
@@ -516,6 +666,8 @@ impl ShadelabApp {
         if self.rendering() || self.undoer.is_in_flux() {
             ctx.request_repaint();
         }
+        #[cfg(target_arch = "wasm32")]
+        self.web_frame(&ctx);
         self.screenshot_step(&ctx);
     }
 
@@ -584,12 +736,14 @@ impl ShadelabApp {
     fn toolbar(&mut self, ui: &mut egui::Ui, panels: usize) {
         let ctx = ui.ctx().clone();
         egui::MenuBar::new().ui(ui, |ui| {
-            ui.menu_button("File", |ui| self.file_menu(ui, &ctx));
-            ui.menu_button("Edit", |ui| {
+            let file = ui.menu_button("File", |ui| self.file_menu(ui, &ctx));
+            self.target("file", &file.response);
+            let edit = ui.menu_button("Edit", |ui| {
                 let undo = ui.add_enabled(
                     self.undoer.has_undo(&self.doc),
                     egui::Button::new("Undo").shortcut_text("Ctrl+Z"),
                 );
+                self.target("undo", &undo);
                 if undo.clicked() {
                     self.undo();
                 }
@@ -597,47 +751,52 @@ impl ShadelabApp {
                     self.undoer.has_redo(&self.doc),
                     egui::Button::new("Redo").shortcut_text("Ctrl+Shift+Z"),
                 );
+                self.target("redo", &redo);
                 if redo.clicked() {
                     self.redo();
                 }
             });
-            ui.menu_button("View", |ui| {
-                ui.checkbox(&mut self.show_controls, "Controls panel");
-                ui.checkbox(&mut self.show_explanation, "Explanation panel");
-                ui.checkbox(&mut self.compare, "Compare flat, Gouraud, Phong (C)");
-                if ui.button("Reset view").clicked() {
+            self.target("edit", &edit.response);
+            let view = ui.menu_button("View", |ui| {
+                let controls = ui.checkbox(&mut self.show_controls, "Controls panel");
+                self.target("show-controls", &controls);
+                let explanation = ui.checkbox(&mut self.show_explanation, "Explanation panel");
+                self.target("show-explanation", &explanation);
+                let compare = ui.checkbox(&mut self.compare, "Compare flat, Gouraud, Phong (C)");
+                self.target("show-compare", &compare);
+                let reset = ui.button("Reset view");
+                self.target("menu-reset-view", &reset);
+                if reset.clicked() {
                     self.reset_view();
                 }
             });
+            self.target("view-menu", &view.response);
             ui.separator();
             let narrow = self.narrow;
-            if ui
+            let controls = ui
                 .toggle_value(&mut self.show_controls, "Controls")
-                .on_hover_text("Show or hide the controls panel.")
-                .changed()
-                && narrow
-                && self.show_controls
-            {
+                .on_hover_text("Show or hide the controls panel.");
+            self.target("controls", &controls);
+            if controls.changed() && narrow && self.show_controls {
                 self.show_explanation = false;
             }
-            if ui
+            let explanation = ui
                 .toggle_value(&mut self.show_explanation, "Explanation")
-                .on_hover_text("Show or hide the probe readout, lobe and shader panel.")
-                .changed()
-                && narrow
-                && self.show_explanation
-            {
+                .on_hover_text("Show or hide the probe readout, lobe and shader panel.");
+            self.target("explanation", &explanation);
+            if explanation.changed() && narrow && self.show_explanation {
                 self.show_controls = false;
             }
             if !narrow {
-                ui.toggle_value(&mut self.compare, "Compare").on_hover_text(
+                let compare = ui.toggle_value(&mut self.compare, "Compare").on_hover_text(
                     "Show flat, Gouraud and Phong shading side by side with the same settings (key C).",
                 );
-                if ui
+                self.target("compare", &compare);
+                let reset = ui
                     .button("Reset view")
-                    .on_hover_text("Put the camera back where the file (or the default scene) has it.")
-                    .clicked()
-                {
+                    .on_hover_text("Put the camera back where the file (or the default scene) has it.");
+                self.target("reset-view", &reset);
+                if reset.clicked() {
                     self.reset_view();
                 }
             }
@@ -652,12 +811,18 @@ impl ShadelabApp {
     }
 
     fn file_menu(&mut self, ui: &mut egui::Ui, ctx: &egui::Context) {
-        if ui
+        let open = ui
             .add(egui::Button::new("Open…").shortcut_text("Ctrl+O"))
-            .clicked()
-        {
+            .on_hover_text(
+                "Open a diagram (.toml), or an OBJ file as the selected object's mesh (or drop \
+                 one on the window). In the browser, pick a diagram and its OBJ files together.",
+            );
+        self.target("open", &open);
+        if open.clicked() {
             self.ask(ctx, Purpose::Open);
         }
+        // Files in the browser's memory cannot be reopened by name later.
+        #[cfg(not(target_arch = "wasm32"))]
         ui.menu_button("Open recent", |ui| {
             if self.recent.is_empty() {
                 ui.weak("No recent files");
@@ -668,33 +833,45 @@ impl ShadelabApp {
                 }
             }
         });
-        if let Some(folder) = lecture_folder() {
-            ui.menu_button("Lecture diagrams", |ui| {
-                let files = lecture_diagrams(&folder);
-                // As many columns as the window's height needs.
-                let rows = ((ui.ctx().content_rect().height() - 80.0) / 24.0).max(4.0) as usize;
-                let per_column = rows.min(files.len().div_ceil(2)).max(1);
-                ui.horizontal_top(|ui| {
-                    for column in files.chunks(per_column) {
-                        ui.vertical(|ui| {
-                            for path in column {
-                                let name = path.file_stem().unwrap_or_default().to_string_lossy();
-                                if ui.button(name.as_ref()).clicked() {
-                                    self.open_template(path);
-                                }
+        let lecture = ui.menu_button("Lecture diagrams", |ui| {
+            let names: Vec<&str> = diagram::bundled::names().collect();
+            // As many columns as the window's height needs.
+            let rows = ((ui.ctx().content_rect().height() - 80.0) / 24.0).max(4.0) as usize;
+            let per_column = rows.min(names.len().div_ceil(2)).max(1);
+            ui.horizontal_top(|ui| {
+                for column in names.chunks(per_column) {
+                    ui.vertical(|ui| {
+                        for name in column {
+                            let item = ui.button(*name);
+                            self.target(&format!("diagram-{name}"), &item);
+                            if item.clicked() && self.open_lecture_diagram(name) {
+                                // The address bar links to what is shown.
+                                #[cfg(target_arch = "wasm32")]
+                                web::replace_fragment(&format!("diagram={name}"));
                             }
-                        });
-                    }
-                });
+                        }
+                    });
+                }
             });
-        }
+        });
+        let lecture = lecture
+            .response
+            .on_hover_text("Open one of the lecture's figures; Save then asks where to keep it.");
+        self.target("lecture-diagrams", &lecture);
         ui.separator();
-        if ui
-            .add(egui::Button::new("Save").shortcut_text("Ctrl+S"))
-            .clicked()
-        {
+        let (save_label, export_label) = if cfg!(target_arch = "wasm32") {
+            ("Download diagram (.toml)", "Download")
+        } else {
+            ("Save", "Export")
+        };
+        let save = ui
+            .add(egui::Button::new(save_label).shortcut_text("Ctrl+S"))
+            .on_hover_text("The scene as a diagram file that `shadelab render` draws identically.");
+        self.target("save", &save);
+        if save.clicked() {
             self.save_action(ctx);
         }
+        #[cfg(not(target_arch = "wasm32"))]
         if ui
             .add(egui::Button::new("Save as…").shortcut_text("Ctrl+Shift+S"))
             .clicked()
@@ -703,19 +880,45 @@ impl ShadelabApp {
         }
         ui.separator();
         for format in ExportFormat::ALL {
-            let label = format!("Export {}…", format.extension().to_uppercase());
+            let ellipsis = if cfg!(target_arch = "wasm32") {
+                ""
+            } else {
+                "…"
+            };
+            let label = format!(
+                "{export_label} {}{ellipsis}",
+                format.extension().to_uppercase()
+            );
             let mut button = egui::Button::new(label);
             if format == ExportFormat::Png {
                 button = button.shortcut_text("Ctrl+E");
             }
-            if ui
+            let item = ui
                 .add(button)
-                .on_hover_text("Write the figure exactly as `shadelab render` would.")
-                .clicked()
-            {
+                .on_hover_text("The figure exactly as `shadelab render` writes it.");
+            self.target(&format!("export-{}", format.extension()), &item);
+            if item.clicked() {
                 self.ask(ctx, Purpose::Export(format));
             }
         }
+        #[cfg(target_arch = "wasm32")]
+        {
+            ui.separator();
+            let copy = ui.button("Copy link").on_hover_text(
+                "Copy a link that opens this exact scene (it also goes into the address bar).",
+            );
+            self.target("copy-link", &copy);
+            if copy.clicked() {
+                self.copy_link(ctx);
+            }
+        }
+    }
+
+    /// Names the rectangle of `response` in the page state the browser test reads (see
+    /// [`web`]); nothing natively.
+    fn target(&mut self, _name: &str, _response: &egui::Response) {
+        #[cfg(target_arch = "wasm32")]
+        self.web.target(_name, _response.rect);
     }
 
     /// Undoes the last document edit (Ctrl+Z).
@@ -788,28 +991,6 @@ impl ShadelabApp {
         }
         if ctx.input_mut(|i| i.consume_shortcut(&command(Key::E))) {
             self.ask(ctx, Purpose::Export(ExportFormat::Png));
-        }
-    }
-
-    fn dropped_files(&mut self, ctx: &egui::Context) {
-        let dropped = ctx.input(|i| i.raw.dropped_files.clone());
-        for file in dropped {
-            let path = file.path().to_owned();
-            if path.as_os_str().is_empty() {
-                continue;
-            }
-            if path
-                .extension()
-                .is_some_and(|e| e.eq_ignore_ascii_case("obj"))
-            {
-                let absolute = std::path::absolute(&path).unwrap_or(path);
-                if let Some(object) = self.doc.objects.get_mut(self.selection.object) {
-                    object.mesh = diagram::MeshSpec::Obj(absolute.display().to_string());
-                    self.status = format!("mesh {}", absolute.display());
-                }
-            } else {
-                self.open_file(&path);
-            }
         }
     }
 
@@ -1008,10 +1189,10 @@ impl ShadelabApp {
                 }
             });
         ui.separator();
-        if let (Some(millis), Some(image)) = (frame.millis, images.first()) {
+        if let Some(image) = images.first() {
             ui.weak(format!(
-                "Last frame: {millis:.1} ms, {}×{} px",
-                image.image.size[0], image.image.size[1]
+                "Last frame: {:.1} ms, {}×{} px",
+                frame.millis, image.image.size[0], image.image.size[1]
             ));
         }
     }
@@ -1134,38 +1315,32 @@ fn recent_files(storage: Option<&dyn eframe::Storage>) -> Vec<PathBuf> {
         .unwrap_or_default()
 }
 
-/// Reads, parses and resolves a diagram file (as a sheet, so files with panels open);
-/// the error names the file, line and column.
-fn load_diagram(path: &Path) -> Result<diagram::Diagram, String> {
-    let source = diagram::read(path).map_err(|e| e.to_string())?;
+/// Reads (through `files`), parses and resolves a diagram file (as a sheet, so files
+/// with panels open); the error names the file, line and column.
+fn load_diagram(path: &Path, files: &Files) -> Result<diagram::Diagram, String> {
+    let source = files.read_diagram(path)?;
     let doc = diagram::parse(&source, path).map_err(|e| e.to_string())?;
-    diagram::resolve_sheet(&doc, &source, path, &diagram::Disk).map_err(|e| e.to_string())?;
+    diagram::resolve_sheet(&doc, &source, path, files).map_err(|e| e.to_string())?;
     Ok(doc)
 }
 
-/// The bundled lecture diagrams' folder: `diagrams/` in the working folder, or in the
-/// source tree this binary was built from.
-fn lecture_folder() -> Option<PathBuf> {
-    [
-        PathBuf::from("diagrams"),
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("diagrams"),
-    ]
-    .into_iter()
-    .find(|p| p.is_dir())
+/// Whether `doc`, opened at `path`, resolves with `files`; the error names the file (an
+/// OBJ file it reads, say), line and column.
+fn check_resolves(doc: &Diagram, path: &Path, files: &Files) -> Result<(), String> {
+    let source = diagram::to_toml(doc);
+    diagram::resolve_sheet(doc, &source, path, files)
+        .map(drop)
+        .map_err(|e| e.to_string())
 }
 
-/// The diagram files of a folder, sorted by name.
-pub fn lecture_diagrams(folder: &Path) -> Vec<PathBuf> {
-    let mut found: Vec<PathBuf> = std::fs::read_dir(folder)
-        .map(|entries| {
-            entries
-                .filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-                .collect()
-        })
-        .unwrap_or_default();
-    found.sort();
-    found
+/// Whether `path` ends in `.extension` (in any case).
+fn has_extension(path: &Path, extension: &str) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case(extension))
+}
+
+fn is_obj(path: &Path) -> bool {
+    has_extension(path, "obj")
 }
 
 /// Writes an egui image (premultiplied RGBA) as PNG.
@@ -1177,11 +1352,13 @@ fn save_color_image(image: &egui::ColorImage, path: &Path) -> Result<(), String>
     let pixmap = tiny_skia::Pixmap::from_vec(data, size)
         .ok_or_else(|| "the screenshot has the wrong size".to_owned())?;
     let png = pixmap.encode_png().map_err(|e| e.to_string())?;
-    dialogs::write(path, &png)
+    files::write(path, &png)
 }
 
 impl eframe::App for ShadelabApp {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        #[cfg(target_arch = "wasm32")]
+        self.web_frame_time(_frame);
         self.show(ui);
     }
 

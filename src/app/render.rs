@@ -18,9 +18,10 @@ use std::path::{Path, PathBuf};
 use eframe::egui;
 use glam::{Vec2, Vec3};
 
+use super::files::Files;
 use crate::Sheet;
 use crate::camera::Camera;
-use crate::diagram::{self, Diagnostic, Diagram, Disk};
+use crate::diagram::{self, Diagnostic, Diagram};
 use crate::display::{Shape, Surface};
 use crate::lighting::{Light, LightKind};
 use crate::shading::ProbeReadout;
@@ -39,8 +40,10 @@ pub struct Request {
     pub generation: u64,
     /// The documents, one image each; each is resolved as a sheet.
     pub documents: Vec<Diagram>,
-    /// Folder that relative OBJ paths start from.
-    pub base_dir: PathBuf,
+    /// The document's path: relative OBJ paths start from its folder, and errors name it.
+    pub path: PathBuf,
+    /// Where OBJ files are read.
+    pub files: Files,
     /// Pixels per canvas unit.
     pub scale: f32,
     /// A reduced-resolution frame while the user drags (shown smoothed, replaced by a
@@ -88,9 +91,8 @@ pub struct Frame {
     pub documents: Vec<Diagram>,
     /// The images, or why the document cannot be drawn.
     pub images: Result<Vec<Image>, String>,
-    /// Time spent resolving, lowering and rasterizing, in milliseconds (`None` where
-    /// the platform has no clock: wasm32).
-    pub millis: Option<f32>,
+    /// Time spent resolving, lowering and rasterizing, in milliseconds.
+    pub millis: f32,
 }
 
 /// Renders a request with the CLI's pipeline (see the module docs).
@@ -99,7 +101,15 @@ pub fn render(request: &Request) -> Frame {
     let images = request
         .documents
         .iter()
-        .map(|doc| render_image(doc, &request.base_dir, request.scale, &request.anchors))
+        .map(|doc| {
+            render_image(
+                doc,
+                &request.path,
+                &request.files,
+                request.scale,
+                &request.anchors,
+            )
+        })
         .collect();
     Frame {
         generation: request.generation,
@@ -111,34 +121,29 @@ pub fn render(request: &Request) -> Frame {
     }
 }
 
-/// Starts timing; the closure returns the milliseconds since.
-#[cfg(not(target_arch = "wasm32"))]
-fn stopwatch() -> impl Fn() -> Option<f32> {
-    let start = std::time::Instant::now();
-    move || Some(start.elapsed().as_secs_f32() * 1000.0)
+/// Starts timing; the closure returns the milliseconds since. (`std::time::Instant`
+/// panics on wasm32-unknown-unknown; `web_time` is it natively and `performance.now()`
+/// in the browser.)
+fn stopwatch() -> impl Fn() -> f32 {
+    let start = web_time::Instant::now();
+    move || start.elapsed().as_secs_f32() * 1000.0
 }
 
-/// `std::time::Instant` panics on wasm32-unknown-unknown: no timing there.
-#[cfg(target_arch = "wasm32")]
-fn stopwatch() -> impl Fn() -> Option<f32> {
-    || None
-}
-
-/// Resolves `doc` as a sheet, as `shadelab render` does (the source text only serves the
-/// error message).
-pub fn resolve(doc: &Diagram, base_dir: &Path) -> Result<Sheet, String> {
+/// Resolves `doc`, opened at `path`, as a sheet, as `shadelab render` does, reading OBJ
+/// files from `files` (the source text only serves the error message).
+pub fn resolve(doc: &Diagram, path: &Path, files: &Files) -> Result<Sheet, String> {
     let source = diagram::to_toml(doc);
-    let path = base_dir.join("view.toml");
-    diagram::resolve_sheet(doc, &source, &path, &Disk).map_err(|e| describe(&e))
+    diagram::resolve_sheet(doc, &source, path, files).map_err(|e| describe(&e))
 }
 
 fn render_image(
     doc: &Diagram,
-    base_dir: &Path,
+    path: &Path,
+    files: &Files,
     scale: f32,
     anchors: &[Option<Vec3>],
 ) -> Result<Image, String> {
-    let mut sheet = resolve(doc, base_dir)?;
+    let mut sheet = resolve(doc, path, files)?;
     let (mut list, mut probes) = sheet.lower();
     let mut hidden_probes: Vec<Vec<bool>> = Vec::with_capacity(sheet.panels.len());
     let mut any_hidden = false;

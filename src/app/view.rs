@@ -61,7 +61,8 @@ impl ShadelabApp {
         let wanted = Request {
             generation: 0,
             documents,
-            base_dir: self.base_dir(),
+            path: self.document_path(),
+            files: self.files.clone(),
             scale,
             preview: preview || cap < 1.0,
             anchors,
@@ -71,7 +72,8 @@ impl ShadelabApp {
         };
         let same = self.requested.as_ref().is_some_and(|r| {
             r.documents == wanted.documents
-                && r.base_dir == wanted.base_dir
+                && r.path == wanted.path
+                && r.files == wanted.files
                 && r.scale == wanted.scale
                 && r.preview == wanted.preview
                 && r.anchors == wanted.anchors
@@ -305,7 +307,7 @@ impl ShadelabApp {
             ..Diagram::default()
         };
         if self.sheet_size.as_ref().is_none_or(|(k, _)| k != &key) {
-            let size = super::render::resolve(&self.doc, &self.base_dir())
+            let size = super::render::resolve(&self.doc, &self.document_path(), &self.files)
                 .map_or(canvas, |sheet| vec2(sheet.size.x, sheet.size.y));
             self.sheet_size = Some((key, size));
         }
