@@ -256,12 +256,12 @@ fn a_file_that_fails_to_load_leaves_the_previous_scene_in_place() {
         "the view still shows the old scene"
     );
     let error = app.error().expect("the error is shown");
-    assert!(error.contains("unknown material `unobtanium`"), "{error}");
+    assert!(error.contains("unknown material preset `unobtanium`"), "{error}");
     assert!(
         error.contains("broken.toml:6"),
         "names file and line: {error}"
     );
-    h.get_by_label_contains("unknown material `unobtanium`");
+    h.get_by_label_contains("unknown material preset `unobtanium`");
     // It opens once fixed.
     std::fs::write(
         &broken,
