@@ -256,7 +256,10 @@ fn a_file_that_fails_to_load_leaves_the_previous_scene_in_place() {
         "the view still shows the old scene"
     );
     let error = app.error().expect("the error is shown");
-    assert!(error.contains("unknown material preset `unobtanium`"), "{error}");
+    assert!(
+        error.contains("unknown material preset `unobtanium`"),
+        "{error}"
+    );
     assert!(
         error.contains("broken.toml:6"),
         "names file and line: {error}"
