@@ -234,7 +234,7 @@ test("dragging the light moves the highlight; previews are drawn while dragging"
     const before = await state(page);
     const spotBefore = highlight(surface(await view(page, "2-before-drag")));
     const handle = await target(page, "light-2");
-    const seen = await drag(page, handle, 150, 90);
+    const seen = await drag(page, handle, 320, 60);
     const afterDrag = await settled(page, Number(seen.at(-1).generation));
     const spotAfter = highlight(surface(await view(page, "2-after-drag")));
     const moved = Math.hypot(spotAfter.x - spotBefore.x, spotAfter.y - spotBefore.y);
@@ -286,7 +286,7 @@ test("a copied scene link reopens the same scene", async () => {
     const seen = await drag(page, handle, -60, 120, 6);
     s = await settled(page, Number(seen.at(-1).generation));
     assert.notEqual(s.document, defaultDocument);
-    await click(page, "copy-link");
+    await menu(page, "file", "copy-link");
     await page.waitForFunction(() => document.getElementById("shadelab-state").dataset.link !== "");
     s = await state(page);
     const copied = await page.evaluate(() => navigator.clipboard.readText());
@@ -353,7 +353,7 @@ test("downloads are byte for byte what shadelab render writes", async () => {
     const files = {};
     for (const kind of ["toml", "png", "svg", "pdf"]) {
         const started = page.waitForEvent("download");
-        await menu(page, "download", `download-${kind}`);
+        await menu(page, "file", kind === "toml" ? "save" : `export-${kind}`);
         const download = await started;
         files[kind] = path.join(folder, download.suggestedFilename());
         await download.saveAs(files[kind]);
@@ -376,7 +376,7 @@ test("diagrams and OBJ files open by file picker and by drag and drop", async ()
     const page = await open();
     let s = await state(page);
     const chooser = page.waitForEvent("filechooser");
-    await click(page, "open");
+    await menu(page, "file", "open");
     await (await chooser).setFiles([
         path.join(root, "diagrams/obj-soccer-ball.toml"),
         path.join(root, "diagrams/models/soccer_ball.obj"),
