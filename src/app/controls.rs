@@ -97,7 +97,7 @@ pub fn controls(ui: &mut Ui, doc: &mut Diagram, selection: &mut Selection) {
 }
 
 fn scene(ui: &mut Ui, doc: &mut Diagram) {
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         ui.label("Canvas");
         ui.add(
             egui::DragValue::new(&mut doc.canvas.width)
@@ -114,7 +114,7 @@ fn scene(ui: &mut Ui, doc: &mut Diagram) {
         )
         .on_hover_text("Height of the figure in canvas units.");
     });
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         let mut transparent = doc.canvas.background == "transparent";
         if ui
             .checkbox(&mut transparent, "Transparent")
@@ -141,7 +141,7 @@ fn scene(ui: &mut Ui, doc: &mut Diagram) {
         }
     });
     let camera = &mut doc.camera;
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         ui.label("Projection");
         ui.selectable_value(
             &mut camera.projection,
@@ -169,9 +169,9 @@ fn scene(ui: &mut Ui, doc: &mut Diagram) {
             .on_hover_text("How many world units the orthographic view shows from bottom to top."),
     };
     ui.label(
-        "Drag the view to orbit, scroll to zoom, drag a light's circle to move it, click to probe.",
+        "Drag the view to orbit, scroll to zoom, drag a light's circle to move it, click the object to probe it.",
     );
-    ui.label("Keys: F G P T W shading modes · B Phong/Blinn · C compare · Ctrl+S save · Ctrl+E export PNG, SVG, PDF");
+    ui.weak("Keys: F G P T W shading modes · B Phong/Blinn · C compare · Ctrl+Z undo · Ctrl+Shift+Z redo · Ctrl+O open · Ctrl+S save · Ctrl+E export");
 }
 
 fn mesh_name(mesh: &MeshSpec) -> &'static str {
@@ -288,7 +288,7 @@ fn mesh(ui: &mut Ui, object: &mut ObjectSpec) {
             );
         }
         MeshSpec::Obj(path) => {
-            ui.horizontal(|ui| {
+            ui.horizontal_wrapped(|ui| {
                 ui.label("OBJ path");
                 ui.text_edit_singleline(path).on_hover_text(
                     "An OBJ file, relative to the diagram file; or drop one on the window.",
@@ -336,7 +336,7 @@ fn shading(ui: &mut Ui, object: &mut ObjectSpec) {
                 .clone()
                 .unwrap_or(["#ffff00".to_owned(), "#ff0000".to_owned()]);
             let mut changed = false;
-            ui.horizontal(|ui| {
+            ui.horizontal_wrapped(|ui| {
                 for (i, name) in ["Lit", "Unlit"].into_iter().enumerate() {
                     ui.label(name);
                     let mut bytes = Color::from_hex(&colors[i]).map_or([0; 3], |c| [c.r, c.g, c.b]);
@@ -356,7 +356,7 @@ fn shading(ui: &mut Ui, object: &mut ObjectSpec) {
         }
         _ => {}
     }
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         ui.label("Reflection");
         ui.selectable_value(&mut object.reflection, ReflectionSpec::Phong, "R·V (Phong)")
             .on_hover_text(
@@ -379,14 +379,14 @@ fn rgb_edit(ui: &mut Ui, name: &str, value: &mut [f64; 3], tip: &str) -> bool {
     let q = |c: f64| (c.clamp(0.0, 1.0) * 255.0).round() as u8;
     let mut bytes = [q(value[0]), q(value[1]), q(value[2])];
     let mut changed = false;
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         ui.label(name);
         if ui
             .color_edit_button_srgb(&mut bytes)
             .on_hover_text(tip)
             .changed()
         {
-            *value = bytes.map(|b| f64::from(b) / 255.0);
+            *value = bytes.map(|b| edit::short(f64::from(b) / 255.0));
             changed = true;
         }
         ui.label(format!("{:.3} {:.3} {:.3}", value[0], value[1], value[2]));
@@ -459,7 +459,7 @@ fn lights(ui: &mut Ui, doc: &mut Diagram) {
     let mut remove = None;
     for (i, light) in doc.lights.iter_mut().enumerate() {
         ui.push_id(("light", i), |ui| {
-            ui.horizontal(|ui| {
+            ui.horizontal_wrapped(|ui| {
                 ui.strong(format!("Light {}", i + 1));
                 egui::ComboBox::from_id_salt("type")
                     .selected_text(light_type_name(light.kind))
@@ -500,18 +500,20 @@ fn lights(ui: &mut Ui, doc: &mut Diagram) {
     }
     if ui
         .button("Add light")
-        .on_hover_text("Add a white point light up and to the left of the camera.")
+        .on_hover_text(
+            "Add a white point light in view, up and to the left, in front of the object.",
+        )
         .clicked()
     {
         let mut light = LightSpec::new(LightType::Point);
-        light.position = Some([-3.0, 2.0, 4.0]);
+        light.position = Some(edit::new_light_position(&doc.camera));
         doc.lights.push(light);
     }
 }
 
 fn light_controls(ui: &mut Ui, light: &mut LightSpec) {
     let vector = |ui: &mut Ui, name: &str, v: &mut [f64; 3], tip: &str| {
-        ui.horizontal(|ui| {
+        ui.horizontal_wrapped(|ui| {
             ui.label(name);
             for c in v.iter_mut() {
                 ui.add(egui::DragValue::new(c).speed(0.05).max_decimals(3))
@@ -576,7 +578,7 @@ fn light_controls(ui: &mut Ui, light: &mut LightSpec) {
     if matches!(light.kind, LightType::Point | LightType::Spot) {
         let mut a = light.attenuation.unwrap_or([1.0, 0.0, 0.0]);
         let mut changed = false;
-        ui.horizontal(|ui| {
+        ui.horizontal_wrapped(|ui| {
             ui.label("Attenuation");
             for (value, name) in a.iter_mut().zip(["kc", "kl", "kq"]) {
                 changed |= ui
@@ -617,14 +619,11 @@ fn light_controls(ui: &mut Ui, light: &mut LightSpec) {
 }
 
 fn probe(ui: &mut Ui, doc: &mut Diagram) {
-    let lit: Vec<usize> = (0..doc.lights.len())
-        .filter(|&i| doc.lights[i].kind != LightType::Ambient)
-        .collect();
     let Some(probe) = doc.probes.first_mut() else {
         ui.label("Click the object in the view to probe a point.");
         return;
     };
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         ui.label("Arrows");
         let mut shown: Vec<String> = probe
             .vectors
@@ -658,24 +657,7 @@ fn probe(ui: &mut Ui, doc: &mut Diagram) {
             probe.vectors = (shown.len() != Vector::ALL.len()).then_some(shown);
         }
     });
-    if lit.len() > 1 {
-        let mut chosen = probe.light.unwrap_or(usize::MAX);
-        egui::ComboBox::from_label("Arrows of light")
-            .selected_text(
-                probe
-                    .light
-                    .map_or("first lit".to_owned(), |i| format!("light {}", i + 1)),
-            )
-            .show_ui(ui, |ui| {
-                ui.selectable_value(&mut chosen, usize::MAX, "first lit");
-                for &i in &lit {
-                    ui.selectable_value(&mut chosen, i, format!("light {}", i + 1));
-                }
-            })
-            .response
-            .on_hover_text("The light whose L, R and H the probe draws and the lobe uses.");
-        probe.light = (chosen != usize::MAX).then_some(chosen);
-    }
+    ui.weak("The readout on the right picks the light the arrows show.");
     if ui
         .button("Remove probe")
         .on_hover_text("Take the probe and its arrows off the figure.")

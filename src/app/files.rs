@@ -1,10 +1,16 @@
-//! The files the app resolves documents with, and scene links.
+//! The app's file I/O: what it reads documents and models from, where it writes, and
+//! scene links. (Which file the user means is [`super::dialogs`]' business.)
 //!
-//! [`Files`] holds files in memory in front of a fallback: the disk natively, the
-//! [bundled](crate::diagram::bundled) diagrams and models in the browser, where files
+//! Reading: [`Files`] holds files in memory in front of a fallback: the disk natively,
+//! the [bundled](crate::diagram::bundled) diagrams and models in the browser, where files
 //! opened with the file picker, dropped on the page or carried by a scene link live in
-//! memory. Rendering, exporting and making a link all read through the same [`Files`], so
-//! an export in the browser is the file `shadelab render` writes natively.
+//! memory. Opening, rendering, exporting and making a link all read through the same
+//! [`Files`], so an export in the browser is the file `shadelab render` writes natively.
+//! Natively the bundled files stand behind the disk for their own paths
+//! (`diagrams/…`), so the lecture diagrams open from any working folder.
+//!
+//! Writing: [`write`] puts a file on disk natively (all or nothing) and hands it to the
+//! browser as a download on the web.
 
 use std::cell::RefCell;
 use std::collections::BTreeMap;
@@ -16,7 +22,8 @@ use crate::diagram::{self, Diagram, FileSource, bundled, link};
 /// Where [`Files`] reads what it does not hold in memory.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Fallback {
-    /// The file system (native).
+    /// The file system, then the bundled files for a bundled path the disk lacks
+    /// (native).
     Disk,
     /// The bundled diagrams and models under `diagrams/…` (the browser).
     Bundled,
@@ -74,7 +81,9 @@ impl Files {
     pub fn read_diagram(&self, path: &Path) -> Result<String, String> {
         match (self.memory.get(path), self.fallback) {
             (Some(text), _) => Ok(text.clone()),
-            (None, Fallback::Disk) => diagram::read(path).map_err(|e| e.to_string()),
+            (None, Fallback::Disk) => diagram::read(path)
+                .map_err(|e| e.to_string())
+                .or_else(|error| bundled::file(path).map(str::to_owned).ok_or(error)),
             (None, Fallback::Bundled) => self.read(path),
         }
     }
@@ -86,12 +95,88 @@ impl FileSource for Files {
             return Ok(text.clone());
         }
         match self.fallback {
-            Fallback::Disk => diagram::Disk.read(path),
+            Fallback::Disk => diagram::Disk
+                .read(path)
+                .or_else(|error| bundled::file(path).map(str::to_owned).ok_or(error)),
             Fallback::Bundled => bundled::file(path).map(str::to_owned).ok_or_else(|| {
                 let name = path.file_name().unwrap_or_default().to_string_lossy();
                 format!("{name} is not open here: open it too, or drop it on the page")
             }),
         }
+    }
+}
+
+/// Writes `bytes` as the file at `path`, replacing it: natively through a temporary file
+/// in the same folder renamed into place, so a failed write never leaves half a file.
+#[cfg(not(target_arch = "wasm32"))]
+pub fn write(path: &Path, bytes: &[u8]) -> Result<(), String> {
+    let fail = |e: std::io::Error| format!("cannot write {}: {e}", path.display());
+    let name = path.file_name().unwrap_or_default().to_string_lossy();
+    let temporary = path.with_file_name(format!(".{name}.partial"));
+    std::fs::write(&temporary, bytes).map_err(fail)?;
+    std::fs::rename(&temporary, path).map_err(|e| {
+        let _ = std::fs::remove_file(&temporary);
+        fail(e)
+    })
+}
+
+/// Hands `bytes` to the browser as a download named as the file at `path` is.
+#[cfg(target_arch = "wasm32")]
+pub fn write(path: &Path, bytes: &[u8]) -> Result<(), String> {
+    let name = path.file_name().map_or_else(
+        || "shadelab".to_owned(),
+        |n| n.to_string_lossy().into_owned(),
+    );
+    let mime = match path.extension().and_then(|e| e.to_str()) {
+        Some("png") => "image/png",
+        Some("svg") => "image/svg+xml",
+        Some("pdf") => "application/pdf",
+        Some("toml") => "application/toml",
+        _ => "application/octet-stream",
+    };
+    download(&name, bytes, mime)
+}
+
+/// Hands `bytes` to the browser as a download named `name`.
+#[cfg(target_arch = "wasm32")]
+fn download(name: &str, bytes: &[u8], mime: &str) -> Result<(), String> {
+    use wasm_bindgen::JsCast as _;
+    use wasm_bindgen::prelude::*;
+
+    let failed = |e: JsValue| e.as_string().unwrap_or_else(|| format!("{e:?}"));
+    let window = web_sys::window().ok_or("no window")?;
+    let document = window.document().ok_or("no document")?;
+    let parts = js_sys::Array::of1(&js_sys::Uint8Array::from(bytes));
+    let options = web_sys::BlobPropertyBag::new();
+    options.set_type(mime);
+    let blob =
+        web_sys::Blob::new_with_u8_array_sequence_and_options(&parts, &options).map_err(failed)?;
+    let url = web_sys::Url::create_object_url_with_blob(&blob).map_err(failed)?;
+    let anchor = document
+        .create_element("a")
+        .map_err(failed)?
+        .dyn_into::<web_sys::HtmlAnchorElement>()
+        .map_err(|_| "no anchor element")?;
+    anchor.set_href(&url);
+    anchor.set_download(name);
+    anchor.click();
+    // Released a while later: some browsers read the blob after `click` returns.
+    let release = Closure::once_into_js(move || {
+        let _ = web_sys::Url::revoke_object_url(&url);
+    });
+    window
+        .set_timeout_with_callback_and_timeout_and_arguments_0(release.unchecked_ref(), 60_000)
+        .map_err(failed)?;
+    Ok(())
+}
+
+/// What [`write`] does, for messages: `saved`/`exported` files natively, downloads in the
+/// browser.
+pub fn written(natively: &'static str) -> &'static str {
+    if cfg!(target_arch = "wasm32") {
+        "downloaded"
+    } else {
+        natively
     }
 }
 
