@@ -1168,6 +1168,12 @@ fn misspelt_overlay_keys_get_a_suggestion_and_their_path() {
         "{e}"
     );
     assert!(e.message.contains("expected a number"), "{e}");
+    // The teapot is a bare name and a table.
+    let e = load("[[objects]]\nmesh = 5\n").unwrap_err();
+    assert!(
+        e.message.contains("\"cube\"") && e.message.contains("\"teapot\", { teapot = … }"),
+        "{e}"
+    );
     let e = load(&object("edges = \"silhouette\"")).unwrap_err();
     assert!(
         e.message.contains("a table { … } or a list of tables"),

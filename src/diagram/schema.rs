@@ -66,7 +66,8 @@ pub struct Variant {
     /// The name as written in files.
     pub name: &'static str,
     /// Whether the name stands alone (`mesh = "cube"`) rather than carrying contents
-    /// (`mesh = { sphere = { … } }`).
+    /// (`mesh = { sphere = { … } }`). A name may do both (`mesh = "teapot"` or
+    /// `{ teapot = { subdivisions = 16 } }`): then the schema also has keys under it.
     pub unit: bool,
 }
 
@@ -135,14 +136,15 @@ impl Schema {
             Shape::TableOrTables => "a table { … } or a list of tables [{ … }, …]".to_owned(),
             Shape::Any => "a value".to_owned(),
             Shape::OneOf(variants) => {
+                // A name that also opens a table (`"teapot"`, `{ teapot = … }`) is listed
+                // in both forms.
                 let names: Vec<String> = variants
                     .iter()
-                    .map(|v| {
-                        if v.unit {
-                            format!("\"{}\"", v.name)
-                        } else {
-                            format!("{{ {} = … }}", v.name)
-                        }
+                    .flat_map(|v| {
+                        let contents = self.shapes.contains_key(&format!("{path}.{}", v.name));
+                        let bare = v.unit.then(|| format!("\"{}\"", v.name));
+                        let table = (!v.unit || contents).then(|| format!("{{ {} = … }}", v.name));
+                        bare.into_iter().chain(table)
                     })
                     .collect();
                 format!("one of {}", super::messages::or_list(&names))
@@ -217,6 +219,10 @@ struct Probed {
     table: TableForm,
     /// Whether it also takes a list (asked only of `deserialize_any` tables), once known.
     list: Option<bool>,
+    /// For an enum read from a table by `deserialize_any`: how many of its names have
+    /// been offered as bare text, and which of them were taken (bit `i` for variant `i`):
+    /// `mesh = "teapot"` as well as `{ teapot = { … } }`.
+    names: (usize, u64),
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -253,6 +259,8 @@ enum TraceError {
     Opaque(Option<String>),
     /// Whether a visitor took a list when offered one.
     List(Option<String>, bool),
+    /// Whether a visitor took the next variant name of an enum as bare text.
+    Name(String, bool),
 }
 
 impl fmt::Display for TraceError {
@@ -263,6 +271,7 @@ impl fmt::Display for TraceError {
             Self::Variants(path, _) => write!(f, "variants of {path:?} not traced"),
             Self::Opaque(path) => write!(f, "value at {path:?} not traced"),
             Self::List(path, _) => write!(f, "list at {path:?} not traced"),
+            Self::Name(path, _) => write!(f, "names at {path:?} not traced"),
         }
     }
 }
@@ -324,6 +333,7 @@ fn trace_passes() -> Result<Schema> {
                 if !new && s.enums.values().all(|seen| seen.iter().all(|&b| b)) {
                     let mut schema = std::mem::take(&mut s.schema);
                     mark_variants_with_contents(&mut schema);
+                    mark_bare_names(&mut schema, &s.probed);
                     return Ok(schema);
                 }
             }
@@ -343,6 +353,12 @@ fn trace_passes() -> Result<Schema> {
                     p.list = Some(takes);
                 }
             }
+            Err(TraceError::Name(path, takes)) => {
+                if let Some(p) = s.probed.get_mut(&path) {
+                    let (offered, taken) = p.names;
+                    p.names = (offered + 1, taken | (u64::from(takes) << offered));
+                }
+            }
             Err(e) => return Err(e),
         }
     }
@@ -351,7 +367,11 @@ fn trace_passes() -> Result<Schema> {
 
 impl Probed {
     fn new(table: TableForm) -> Self {
-        Self { table, list: None }
+        Self {
+            table,
+            list: None,
+            names: (0, 0),
+        }
     }
 }
 
@@ -378,6 +398,19 @@ fn mark_variants_with_contents(schema: &mut Schema) {
             && let Some(v) = variants.iter_mut().find(|v| v.name == name)
         {
             v.unit = false;
+        }
+    }
+}
+
+/// Variants of enums read by a visitor of their own that also stand alone as names.
+fn mark_bare_names(schema: &mut Schema, probed: &HashMap<String, Probed>) {
+    for (path, p) in probed {
+        if let (TableForm::Variants(_), Some(Shape::OneOf(variants))) =
+            (p.table, schema.shapes.get_mut(path))
+        {
+            for (i, v) in variants.iter_mut().enumerate() {
+                v.unit |= i < 64 && p.names.1 & (1 << i) != 0;
+            }
         }
     }
 }
@@ -509,6 +542,11 @@ impl<'s> Tracer<'s> {
                     fields,
                     next: 0,
                 })
+            }
+            TableForm::Variants(variants) if any && probed.names.0 < variants.len() => {
+                let name = variants[probed.names.0];
+                let takes = visitor.visit_str::<TraceError>(name).is_ok();
+                Err(TraceError::Name(path, takes))
             }
             TableForm::Variants(variants) => {
                 let index = self.choose(variants);
