@@ -516,6 +516,17 @@ fn point_light_glyphs_stand_at_the_projected_light_positions_unless_hidden() {
     assert!((discs[0] - expected).length() < 1e-3);
 }
 
+/// The world point on the floor y = 0 that canvas point `p` shows.
+fn on_floor(viewport: &Viewport, p: Vec2) -> Vec3 {
+    let to_world = viewport.view.inverse();
+    let (origin, direction) = viewport.screen_ray(p);
+    let (origin, direction) = (
+        to_world.transform_point3(origin),
+        to_world.transform_vector3(direction),
+    );
+    origin + direction * (-origin.y / direction.y)
+}
+
 /// A spot light 1.6 above a floor, pointing straight down, with its glyph.
 fn spot_figure(cutoff: f32) -> Figure {
     Figure::new(520.0, 420.0)
@@ -555,14 +566,8 @@ fn a_spot_lights_cone_meets_the_floor_at_the_cutoff_angle() {
         assert!(foot.len() > 60, "{} points", foot.len());
         assert_eq!(foot.first(), foot.last(), "the foot is a closed curve");
         let viewport = Viewport::new(&figure.camera, figure.size);
-        let to_world = viewport.view.inverse();
         for &p in foot {
-            let (origin, direction) = viewport.screen_ray(p);
-            let (origin, direction) = (
-                to_world.transform_point3(origin),
-                to_world.transform_vector3(direction),
-            );
-            let floor = origin + direction * (-origin.y / direction.y);
+            let floor = on_floor(&viewport, p);
             let angle = (floor - apex).angle_between(Vec3::NEG_Y).to_degrees();
             assert!(
                 (angle - cutoff).abs() < 0.3,
@@ -612,18 +617,12 @@ fn a_spot_light_above_the_frame_still_draws_its_cone() {
     let foot = &lines[0].0;
     assert_eq!(foot.first(), foot.last(), "the foot is a closed curve");
     let viewport = Viewport::new(&figure.camera, figure.size);
-    let to_world = viewport.view.inverse();
     for &p in foot {
         assert!(
             p.cmpge(Vec2::ZERO).all() && p.cmple(figure.size).all(),
             "{p}"
         );
-        let (origin, direction) = viewport.screen_ray(p);
-        let (origin, direction) = (
-            to_world.transform_point3(origin),
-            to_world.transform_vector3(direction),
-        );
-        let floor = origin + direction * (-origin.y / direction.y);
+        let floor = on_floor(&viewport, p);
         let angle = (floor - apex).angle_between(Vec3::NEG_Y).to_degrees();
         assert!((angle - 12.0).abs() < 0.3, "{angle}°");
     }
@@ -1080,15 +1079,9 @@ fn a_sphere_through_a_floor_is_outlined_along_their_intersection_circle() {
     // Lift each point back onto the floor: it lies on the circle, to a fraction of a
     // floor cell's sag (the sphere is a mesh).
     let viewport = Viewport::new(&figure.camera, figure.size);
-    let to_world = viewport.view.inverse();
     let mut bins = [false; 36];
     for p in points {
-        let (origin, direction) = viewport.screen_ray(p);
-        let (origin, direction) = (
-            to_world.transform_point3(origin),
-            to_world.transform_vector3(direction),
-        );
-        let floor = origin + direction * (-origin.y / direction.y);
+        let floor = on_floor(&viewport, p);
         let radius = Vec2::new(floor.x, floor.z).length();
         assert!(
             (radius - 0.8).abs() < 0.01,
