@@ -1,19 +1,27 @@
-//! The app in a web page (wasm32): start-up, scene links in the page's URL fragment,
-//! files through the browser (file picker, drag and drop, downloads), and a few facts
-//! written into the page for tests.
+//! The app in a web page (wasm32): start-up, scene links in the page's URL fragment, and a
+//! few facts written into the page for tests. (Files in the browser, picked, dropped or
+//! downloaded, go through the same seams as natively: [`super::dialogs`] and
+//! [`super::files`].)
 //!
 //! The page (`web/index.html`) has a `<canvas id="shadelab-canvas">` and a hidden
 //! `<div id="shadelab-state">`, whose `data-*` attributes this module keeps current:
 //! `status` (`running`, or `failed: …` / `panicked: …`), `generation`, `preview`,
 //! `render-ms` and `frame-ms` of the last frame, `first-frame-ms` (from navigation start to
-//! the first full frame), `shading`, `compare`, `error` (why the document does not
-//! render), `notice`, `message`, `link` (the last copied link), `document` (the diagram
-//! text), and `targets`: `name:x,y,w,h;…` in CSS pixels for the file buttons and menu
-//! items, the view (`view`) and the light handles in it (`light-1`, …), so a test clicks
-//! what a user clicks. Each is written only when it changes.
+//! the first full frame), `shading` (of the selected object in the active panel),
+//! `compare`, `panels` (how many panels the view shows: more than one for a sheet),
+//! `active-panel`, `narrow` (the side panels are folded into toggles), `shown` (the side
+//! panels shown: `controls`, `explanation`, comma-separated), `error` (why a file did
+//! not open or the document does not render), `notice`, `message`, `link` (the last
+//! copied link), `document` (the diagram text), and `targets`: `name:x,y,w,h;…` in CSS
+//! pixels for the menus, their items and the toolbar's buttons as drawn this frame
+//! (`file`, `open`, `lecture-diagrams`, `diagram-<name>`, `save`, `export-png`,
+//! `copy-link`, `edit`, `undo`, `controls`, …), the view's images (`view`, and `view-2`,
+//! `view-3` in compare mode), a sheet's panels (`panel-1`, …) and the light handles
+//! (`light-1`, …, where they are drawn), so a test clicks what a user clicks. Each is written only when it changes.
 //!
-//! Browsers read files asynchronously: picked and dropped files, and URL fragments that
-//! change while the page is open, arrive in an inbox that the next frame empties.
+//! Browsers deliver URL fragments that change while the page is open (the user edits the
+//! address or follows a link) asynchronously: they arrive in an inbox that the next frame
+//! empties.
 
 use std::cell::RefCell;
 use std::path::Path;
@@ -23,28 +31,19 @@ use eframe::egui;
 use wasm_bindgen::JsCast as _;
 use wasm_bindgen::prelude::*;
 
-use super::{ExportFormat, ShadelabApp, edit};
-use crate::diagram::{self, bundled};
+use super::{ShadelabApp, edit};
+use crate::diagram;
 
 /// The id of the page's canvas.
 const CANVAS: &str = "shadelab-canvas";
 /// The id of the element whose `data-*` attributes describe the app's state.
 const STATE: &str = "shadelab-state";
-/// Largest file read from the browser, in bytes.
-const MAX_READ: f64 = 64.0 * 1024.0 * 1024.0;
-
-/// Something that arrived between frames.
-enum Arrival {
-    /// Files picked or dropped together: `(name, text)`, or why one could not be read.
-    Files(Vec<Result<(String, String), String>>),
-    /// The URL fragment changed (the user edited the address or followed a link).
-    Fragment(String),
-}
 
 /// The web side of [`ShadelabApp`].
 #[derive(Default)]
 pub(super) struct WebState {
-    inbox: Rc<RefCell<Vec<Arrival>>>,
+    /// URL fragments that arrived since the last frame.
+    fragments: Rc<RefCell<Vec<String>>>,
     /// A message shown in a dialog until dismissed (a link that cannot be opened).
     notice: Option<String>,
     /// CPU time of the last egui frame (eframe's `cpu_usage`), in milliseconds.
@@ -60,6 +59,13 @@ pub(super) struct WebState {
     /// Screen rectangles (points) of the controls drawn this frame, by name.
     targets: Vec<(String, egui::Rect)>,
     listening: bool,
+}
+
+impl WebState {
+    /// Names the rectangle of a control drawn this frame (for `data-targets`).
+    pub(super) fn target(&mut self, name: &str, rect: egui::Rect) {
+        self.targets.push((name.to_owned(), rect));
+    }
 }
 
 /// Starts the app on the page's canvas (the entry point of `shadelab-web`).
@@ -120,150 +126,23 @@ fn create(cc: &eframe::CreationContext<'_>) -> ShadelabApp {
 }
 
 impl ShadelabApp {
-    /// The web part of a frame: take what arrived, show a notice, describe the state.
+    /// The web part of a frame: take the fragments that arrived, show a notice, describe
+    /// the state.
     pub(super) fn web_frame(&mut self, ctx: &egui::Context) {
         if !self.web.listening {
             self.web.listening = true;
-            listen_for_fragments(&self.web.inbox, ctx);
+            listen_for_fragments(&self.web.fragments, ctx);
         }
-        let arrived: Vec<Arrival> = self.web.inbox.borrow_mut().drain(..).collect();
-        for arrival in arrived {
-            match arrival {
-                Arrival::Files(files) => {
-                    let mut texts = Vec::new();
-                    let mut failed = None;
-                    for file in files {
-                        match file {
-                            Ok(text) => texts.push(text),
-                            Err(message) => failed = Some(message),
-                        }
-                    }
-                    self.open_texts(texts);
-                    if let Some(message) = failed {
-                        self.status = message;
-                    }
-                }
-                Arrival::Fragment(fragment) => {
-                    if let Err(message) = self.open_link(&fragment) {
-                        self.web.notice = Some(format!(
-                            "{message}\n\nThe scene you had open is still shown."
-                        ));
-                    }
-                }
+        let arrived: Vec<String> = self.web.fragments.borrow_mut().drain(..).collect();
+        for fragment in arrived {
+            if let Err(message) = self.open_link(&fragment) {
+                self.web.notice = Some(format!(
+                    "{message}\n\nThe scene you had open is still shown."
+                ));
             }
         }
         self.show_notice(ctx);
-        self.show_drop_hint(ctx);
         self.publish();
-    }
-
-    /// The toolbar's file buttons in the browser: open (file picker), bundled diagrams,
-    /// downloads and the scene link.
-    pub(super) fn web_file_row(&mut self, ui: &mut egui::Ui) {
-        let open = ui.button("Open…").on_hover_text(
-            "Open a diagram (.toml) or OBJ file from this computer (or drop it on the page). \
-             Pick a diagram and its OBJ files together to open both.",
-        );
-        self.target("open", &open);
-        if open.clicked() {
-            pick_files(&self.web.inbox, ui.ctx());
-        }
-        let examples = ui.menu_button("Examples", |ui| {
-            let height = ui.ctx().content_rect().height() * 0.7;
-            egui::ScrollArea::vertical()
-                .max_height(height)
-                .show(ui, |ui| {
-                    for name in bundled::names() {
-                        let item = ui.button(name);
-                        self.target(&format!("example-{name}"), &item);
-                        if item.clicked() {
-                            let fragment = format!("diagram={name}");
-                            if self.open_link(&fragment).is_ok() {
-                                replace_fragment(&fragment);
-                            }
-                        }
-                    }
-                });
-        });
-        let examples = examples
-            .response
-            .on_hover_text("Open one of the lecture's diagrams.");
-        self.target("examples", &examples);
-        let downloads = ui.menu_button("Download", |ui| {
-            let item = ui.button("Diagram (.toml)").on_hover_text(
-                "The scene as a diagram file that `shadelab render` draws identically (Ctrl+S).",
-            );
-            self.target("download-toml", &item);
-            if item.clicked() {
-                self.save_action();
-            }
-            for format in ExportFormat::ALL {
-                let item = ui
-                    .button(format.extension().to_uppercase())
-                    .on_hover_text("The figure exactly as `shadelab render` writes it.");
-                self.target(&format!("download-{}", format.extension()), &item);
-                if item.clicked() {
-                    self.download_export(format);
-                }
-            }
-        });
-        let downloads = downloads
-            .response
-            .on_hover_text("Download the diagram or the figure (Ctrl+E: PNG, SVG and PDF).");
-        self.target("download", &downloads);
-        let copy = ui.button("Copy link").on_hover_text(
-            "Copy a link that opens this exact scene (it also goes into the address bar).",
-        );
-        self.target("copy-link", &copy);
-        if copy.clicked() {
-            self.copy_link(ui.ctx());
-        }
-    }
-
-    /// Downloads the document as a diagram file (Ctrl+S in the browser).
-    pub(super) fn save_action(&mut self) {
-        let name = self.download_name("toml");
-        let text = diagram::to_toml(&self.doc);
-        self.status = match download(&name, text.as_bytes(), "application/toml") {
-            Ok(()) => format!("downloaded {name}"),
-            Err(e) => format!("cannot download {name}: {e}"),
-        };
-    }
-
-    /// Downloads PNG, SVG and PDF (Ctrl+E in the browser).
-    pub(super) fn export_action(&mut self) {
-        for format in ExportFormat::ALL {
-            if !self.download_export(format) {
-                return;
-            }
-        }
-        self.status = format!("downloaded {}", self.download_name("{png,svg,pdf}"));
-    }
-
-    /// Files dropped on the page: read in the background, opened when they arrive.
-    pub(super) fn dropped_files(&mut self, ctx: &egui::Context) {
-        let dropped = ctx.input(|i| i.raw.dropped_files.clone());
-        if dropped.is_empty() {
-            return;
-        }
-        let inbox = Rc::clone(&self.web.inbox);
-        let ctx = ctx.clone();
-        wasm_bindgen_futures::spawn_local(async move {
-            let mut files = Vec::new();
-            for file in dropped {
-                let name = file.path().display().to_string();
-                let read = file
-                    .bytes_async()
-                    .await
-                    .and_then(|bytes| String::from_utf8(bytes).map_err(|e| e.to_string()));
-                files.push(
-                    read.map(|text| (name.clone(), text))
-                        .map_err(|e| format!("cannot read {name}: {e}")),
-                );
-            }
-            inbox.borrow_mut().push(Arrival::Files(files));
-            ctx.request_repaint();
-        });
     }
 
     /// Remembers eframe's CPU time of the frame (for `data-frame-ms`).
@@ -271,58 +150,8 @@ impl ShadelabApp {
         self.web.frame_ms = frame.info().cpu_usage.map(|s| s * 1000.0);
     }
 
-    fn target(&mut self, name: &str, response: &egui::Response) {
-        self.web.targets.push((name.to_owned(), response.rect));
-    }
-
-    /// The view's first panel and the light handles in it, where the view draws them.
-    fn view_targets(&mut self) {
-        let (Some(&rect), Some(frame)) = (self.layout.first(), self.frame()) else {
-            return;
-        };
-        let Ok(panels) = &frame.panels else { return };
-        let figure = &panels[0].figure;
-        let per_unit = rect.width() / figure.size.x;
-        let mut found = vec![("view".to_owned(), rect)];
-        for (i, light) in self.doc.lights.iter().enumerate() {
-            let screen = edit::light_handle(light, &self.doc.camera)
-                .and_then(|world| figure.world_to_screen(world.as_vec3()));
-            if let Some(screen) = screen {
-                let at = rect.min + egui::vec2(screen.x, screen.y) * per_unit;
-                let point = egui::Rect::from_center_size(at, egui::Vec2::ZERO);
-                found.push((format!("light-{}", i + 1), point));
-            }
-        }
-        self.web.targets.extend(found);
-    }
-
-    fn download_export(&mut self, format: ExportFormat) -> bool {
-        let name = self.download_name(format.extension());
-        let mime = match format {
-            ExportFormat::Png => "image/png",
-            ExportFormat::Svg => "image/svg+xml",
-            ExportFormat::Pdf => "application/pdf",
-        };
-        let result = self
-            .export(format)
-            .and_then(|bytes| download(&name, &bytes, mime));
-        self.status = match &result {
-            Ok(()) => format!("downloaded {name}"),
-            Err(e) => format!("cannot download {name}: {e}"),
-        };
-        result.is_ok()
-    }
-
-    /// The file name downloads get: the document's, with `extension`.
-    fn download_name(&self, extension: &str) -> String {
-        let path = self.target_path(extension);
-        path.file_name().map_or_else(
-            || format!("shadelab.{extension}"),
-            |n| n.to_string_lossy().into_owned(),
-        )
-    }
-
-    fn copy_link(&mut self, ctx: &egui::Context) {
+    /// Puts a link to the scene into the address bar and the clipboard.
+    pub(super) fn copy_link(&mut self, ctx: &egui::Context) {
         let fragment = self.link_fragment();
         replace_fragment(&fragment);
         let page = web_sys::window()
@@ -342,6 +171,35 @@ impl ShadelabApp {
         self.web.link = url;
     }
 
+    /// The view's images, a sheet's panels and the light handles, where the view drew
+    /// them.
+    fn view_targets(&mut self) {
+        let mut found = Vec::new();
+        for (i, image) in self.layout.iter().enumerate() {
+            let name = if i == 0 {
+                "view".to_owned()
+            } else {
+                format!("view-{}", i + 1)
+            };
+            found.push((name, image.rect));
+        }
+        if let Some(image) = self.layout.first().filter(|image| image.panels.len() > 1) {
+            for (k, rect) in image.panels.iter().enumerate() {
+                found.push((format!("panel-{}", k + 1), *rect));
+            }
+        }
+        for handle in &self.handles {
+            let name = format!("light-{}", handle.light + 1);
+            if !found.iter().any(|(n, _)| *n == name) {
+                found.push((
+                    name,
+                    egui::Rect::from_center_size(handle.at, egui::Vec2::ZERO),
+                ));
+            }
+        }
+        self.web.targets.extend(found);
+    }
+
     fn show_notice(&mut self, ctx: &egui::Context) {
         let Some(message) = &self.web.notice else {
             return;
@@ -358,25 +216,6 @@ impl ShadelabApp {
         }
     }
 
-    fn show_drop_hint(&self, ctx: &egui::Context) {
-        if ctx.input(|i| i.raw.hovered_files.is_empty()) {
-            return;
-        }
-        let painter = ctx.layer_painter(egui::LayerId::new(
-            egui::Order::Foreground,
-            egui::Id::unique("shadelab-drop"),
-        ));
-        let rect = ctx.content_rect();
-        painter.rect_filled(rect, 0.0, egui::Color32::from_black_alpha(150));
-        painter.text(
-            rect.center(),
-            egui::Align2::CENTER_CENTER,
-            "Drop a diagram (.toml) or OBJ file to open it",
-            egui::FontId::proportional(22.0),
-            egui::Color32::WHITE,
-        );
-    }
-
     /// Writes the state's `data-*` attributes (see the module docs) that changed.
     fn publish(&mut self) {
         if self.web.first_frame_ms.is_none() && self.frame().is_some_and(|f| !f.preview) {
@@ -391,20 +230,36 @@ impl ShadelabApp {
             })
             .collect::<Vec<_>>()
             .join(";");
-        let frame = self.frame();
+        let (active, selected) = (self.active, self.selection.object);
         let shading = self
-            .doc
-            .objects
-            .get(self.selection.object)
-            .and_then(|o| super::SHADING_MODES.iter().find(|m| m.0 == o.shading))
-            .map_or("none".to_owned(), |m| m.1.to_lowercase());
+            .panel_documents()
+            .ok()
+            .and_then(|panels| {
+                let object = panels.get(active)?.document.objects.get(selected)?;
+                let mode = super::SHADING_MODES
+                    .iter()
+                    .find(|m| m.0 == object.shading)?;
+                Some(mode.1.to_lowercase())
+            })
+            .unwrap_or_else(|| "none".to_owned());
+        let frame = self.frame();
         let number = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.1}"));
+        let panels = frame
+            .and_then(|f| f.images.as_ref().ok()?.first())
+            .map_or(0, |image| image.sheet.panels.len());
         let error = self
-            .renderer
-            .as_ref()
-            .and_then(|r| r.error())
+            .error
+            .as_deref()
+            .or_else(|| self.renderer.as_ref().and_then(|r| r.error()))
             .unwrap_or_default()
             .to_owned();
+        let shown: Vec<&str> = [
+            (self.show_controls, "controls"),
+            (self.show_explanation, "explanation"),
+        ]
+        .into_iter()
+        .filter_map(|(shown, name)| shown.then_some(name))
+        .collect();
         let mut values = vec![
             (
                 "generation",
@@ -416,6 +271,10 @@ impl ShadelabApp {
             ("first-frame-ms", number(self.web.first_frame_ms)),
             ("shading", shading),
             ("compare", self.compare.to_string()),
+            ("panels", panels.to_string()),
+            ("active-panel", (active + 1).to_string()),
+            ("narrow", self.narrow.to_string()),
+            ("shown", shown.join(",")),
             ("error", error),
             ("targets", targets),
             ("notice", self.web.notice.clone().unwrap_or_default()),
@@ -459,7 +318,7 @@ fn location_hash() -> String {
 }
 
 /// Puts `fragment` into the address bar without a new history entry or a `hashchange`.
-fn replace_fragment(fragment: &str) {
+pub(super) fn replace_fragment(fragment: &str) {
     if let Some(history) = web_sys::window().and_then(|w| w.history().ok()) {
         let _ = history.replace_state_with_url(&JsValue::NULL, "", Some(&format!("#{fragment}")));
     }
@@ -495,97 +354,18 @@ fn show_failure(message: &str) {
 }
 
 /// Queues the fragment whenever it changes while the page is open.
-fn listen_for_fragments(inbox: &Rc<RefCell<Vec<Arrival>>>, ctx: &egui::Context) {
+fn listen_for_fragments(inbox: &Rc<RefCell<Vec<String>>>, ctx: &egui::Context) {
     let Some(window) = web_sys::window() else {
         return;
     };
     let inbox = Rc::clone(inbox);
     let ctx = ctx.clone();
     let listener = Closure::<dyn FnMut()>::new(move || {
-        inbox.borrow_mut().push(Arrival::Fragment(location_hash()));
+        inbox.borrow_mut().push(location_hash());
         ctx.request_repaint();
     });
     let _ =
         window.add_event_listener_with_callback("hashchange", listener.as_ref().unchecked_ref());
     // The listener lives as long as the page.
     listener.forget();
-}
-
-/// Opens the browser's file picker; the chosen files arrive in `inbox`.
-fn pick_files(inbox: &Rc<RefCell<Vec<Arrival>>>, ctx: &egui::Context) {
-    let Some(input) = document()
-        .and_then(|d| d.create_element("input").ok())
-        .and_then(|e| e.dyn_into::<web_sys::HtmlInputElement>().ok())
-    else {
-        return;
-    };
-    input.set_type("file");
-    input.set_multiple(true);
-    input.set_accept(".toml,.obj");
-    let inbox = Rc::clone(inbox);
-    let ctx = ctx.clone();
-    let chosen = input.clone();
-    let on_change = Closure::once_into_js(move || {
-        let files: Vec<web_sys::File> = chosen
-            .files()
-            .map(|list| (0..list.length()).filter_map(|i| list.get(i)).collect())
-            .unwrap_or_default();
-        wasm_bindgen_futures::spawn_local(async move {
-            let mut read = Vec::new();
-            for file in files {
-                read.push(read_text(&file).await);
-            }
-            inbox.borrow_mut().push(Arrival::Files(read));
-            ctx.request_repaint();
-        });
-    });
-    input.set_onchange(Some(on_change.unchecked_ref()));
-    input.click();
-}
-
-async fn read_text(file: &web_sys::File) -> Result<(String, String), String> {
-    let name = file.name();
-    if file.size() > MAX_READ {
-        return Err(format!(
-            "cannot open {name}: it is {:.0} MB; the limit is {:.0} MB",
-            file.size() / 1e6,
-            MAX_READ / 1e6
-        ));
-    }
-    let text = wasm_bindgen_futures::JsFuture::from(file.text())
-        .await
-        .map_err(|e| format!("cannot read {name}: {e:?}"))?;
-    let text = text
-        .as_string()
-        .ok_or_else(|| format!("cannot read {name} as text"))?;
-    Ok((name, text))
-}
-
-/// Hands `bytes` to the browser as a download named `name`.
-fn download(name: &str, bytes: &[u8], mime: &str) -> Result<(), String> {
-    let failed = |e: JsValue| e.as_string().unwrap_or_else(|| format!("{e:?}"));
-    let document = document().ok_or("no document")?;
-    let parts = js_sys::Array::of1(&js_sys::Uint8Array::from(bytes));
-    let options = web_sys::BlobPropertyBag::new();
-    options.set_type(mime);
-    let blob =
-        web_sys::Blob::new_with_u8_array_sequence_and_options(&parts, &options).map_err(failed)?;
-    let url = web_sys::Url::create_object_url_with_blob(&blob).map_err(failed)?;
-    let anchor = document
-        .create_element("a")
-        .map_err(failed)?
-        .dyn_into::<web_sys::HtmlAnchorElement>()
-        .map_err(|_| "no anchor element")?;
-    anchor.set_href(&url);
-    anchor.set_download(name);
-    anchor.click();
-    // Released a while later: some browsers read the blob after `click` returns.
-    let release = Closure::once_into_js(move || {
-        let _ = web_sys::Url::revoke_object_url(&url);
-    });
-    web_sys::window()
-        .ok_or("no window")?
-        .set_timeout_with_callback_and_timeout_and_arguments_0(release.unchecked_ref(), 60_000)
-        .map_err(failed)?;
-    Ok(())
 }

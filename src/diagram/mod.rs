@@ -22,7 +22,7 @@ use toml::de::{DeTable, DeValue};
 pub use error::{Context, Diagnostic, Location, Note, Severity};
 pub use format::*;
 pub use lint::lint;
-pub use panels::resolve_sheet;
+pub use panels::{PanelDocument, PanelOverride, panel_documents, resolve_sheet};
 pub use resolve::{Disk, FileSource, Key, MAX_CANVAS, MAX_TRIANGLES, ResolveError, resolve};
 
 use crate::Figure;

@@ -76,6 +76,78 @@ impl Places<'_> {
     }
 }
 
+/// One panel of a diagram as the document it stands for, for editors (the app): the base
+/// document with the panel's keys replaced, and where each replaced key is written.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PanelDocument {
+    /// The panel's document: no title, layout, panels or sweep of its own.
+    pub document: Diagram,
+    /// The title the panel's figure gets.
+    pub title: Option<String>,
+    /// The dotted keys this panel replaces, in the order they are applied.
+    pub overrides: Vec<PanelOverride>,
+}
+
+/// A key a panel replaces and the place in the file that holds its value.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PanelOverride {
+    /// Dotted key path, e.g. `objects.0.material.shininess`.
+    pub key: String,
+    /// Where the value is written: `panels[i].set."key"` or `sweep.columns.values[i]`
+    /// (or `rows`).
+    pub written_at: Vec<Key>,
+}
+
+/// The documents of a diagram's panels, in sheet order (one, the diagram itself, when it
+/// has neither `[[panels]]` nor `[sweep]`), the same ones [`resolve_sheet`] resolves.
+///
+/// The diagram may have no file behind it (an editor's document), so an error is the
+/// message alone, without a place.
+pub fn panel_documents(diagram: &Diagram) -> Result<Vec<PanelDocument>, String> {
+    let base = Diagram {
+        title: None,
+        layout: None,
+        panels: Vec::new(),
+        sweep: None,
+        ..diagram.clone()
+    };
+    if diagram.panels.is_empty() && diagram.sweep.is_none() {
+        return Ok(vec![PanelDocument {
+            document: base,
+            title: diagram.title.clone(),
+            overrides: Vec::new(),
+        }]);
+    }
+    let source = toml::to_string(diagram).map_err(|e| e.to_string())?;
+    let places = Places {
+        source: &source,
+        path: Path::new("diagram"),
+    };
+    let base_table = toml::Table::try_from(&base).map_err(|e| e.to_string())?;
+    let layout = diagram.layout.clone().unwrap_or_default();
+    let plan = plan(diagram, &layout, &places).map_err(|e| e.message)?;
+    plan.panels
+        .into_iter()
+        .map(|panel| {
+            check_overlaps(&panel.overrides, &places).map_err(|e| e.message)?;
+            let document =
+                panel_document(&base_table, &panel.overrides, &places).map_err(|e| e.message)?;
+            Ok(PanelDocument {
+                document,
+                title: panel.title,
+                overrides: panel
+                    .overrides
+                    .into_iter()
+                    .map(|o| PanelOverride {
+                        key: o.key,
+                        written_at: o.written_at,
+                    })
+                    .collect(),
+            })
+        })
+        .collect()
+}
+
 /// Resolves a diagram with or without panels into a sheet.
 pub fn resolve_sheet(
     diagram: &Diagram,

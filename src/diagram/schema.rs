@@ -6,9 +6,17 @@
 //! added to the format is known to the error messages ("did you mean", "expected a list
 //! of 3 numbers") and to the README test the moment it is added.
 //!
+//! Keys read by a visitor of its own (`deserialize_any` or `deserialize_map`: a material
+//! that is a name or a table, `mesh = "cube"` or `{ sphere = { … } }`, `edges` as one
+//! table or a list of them) are probed: one pass offers a table whose only key is a
+//! probe, and the refusal names the fields or the enum's variants; another offers a list.
+//! A key that takes one table or a list of such tables keeps the tables' keys at
+//! `path.key`, and looks `path.N.key` up there.
+//!
 //! Paths are dotted as in a panel's `set`, with `N` for a list index:
 //! `objects.N.material.shininess`, `objects.N.mesh.sphere.stacks`.
 
+use std::borrow::Cow;
 use std::cell::RefCell;
 use std::collections::{BTreeMap, HashMap};
 use std::fmt;
@@ -45,6 +53,9 @@ pub enum Shape {
     OneOf(Vec<Variant>),
     /// Either text or a table of keys (a material: a preset name or coefficients).
     TextOrTable,
+    /// One table, or a list of such tables (`edges = { … }` or `edges = [{ … }, { … }]`).
+    /// The keys are at `path.key` for both forms: `path.N.key` is looked up there.
+    TableOrTables,
     /// Any TOML value (a panel's replacements, a sweep's values).
     Any,
 }
@@ -55,7 +66,8 @@ pub struct Variant {
     /// The name as written in files.
     pub name: &'static str,
     /// Whether the name stands alone (`mesh = "cube"`) rather than carrying contents
-    /// (`mesh = { sphere = { … } }`).
+    /// (`mesh = { sphere = { … } }`). A name may do both (`mesh = "teapot"` or
+    /// `{ teapot = { subdivisions = 16 } }`): then the schema also has keys under it.
     pub unit: bool,
 }
 
@@ -75,18 +87,45 @@ impl Schema {
 
     /// The shape at a dotted path (`N` for indices).
     pub fn shape(&self, path: &str) -> Option<&Shape> {
-        self.shapes.get(path)
+        let (path, item) = self.canonical(path);
+        let shape = self.shapes.get(path.as_ref())?;
+        Some(if item { &Shape::Table } else { shape })
     }
 
     /// The keys the table at `path` accepts (`""` is the top level).
     pub fn fields(&self, path: &str) -> &[&'static str] {
-        self.fields.get(path).map_or(&[], Vec::as_slice)
+        self.fields
+            .get(self.canonical(path).0.as_ref())
+            .map_or(&[], Vec::as_slice)
+    }
+
+    /// `path` with the index left out after every [`Shape::TableOrTables`] key (where
+    /// the schema keeps the keys of both forms), and whether it named an item of such
+    /// a list itself.
+    fn canonical<'p>(&self, path: &'p str) -> (Cow<'p, str>, bool) {
+        if !path.contains(".N") {
+            return (Cow::Borrowed(path), false);
+        }
+        let mut out = String::new();
+        let mut item = false;
+        for segment in path.split('.') {
+            item = segment == "N" && self.shapes.get(&out) == Some(&Shape::TableOrTables);
+            if item {
+                continue;
+            }
+            if !out.is_empty() {
+                out.push('.');
+            }
+            out.push_str(segment);
+        }
+        (Cow::Owned(out), item)
     }
 
     /// What the key at `path` takes, in plain words: "a number", "a list of 3 numbers",
     /// "one of "flat", "gouraud" or "phong"".
     pub fn describe(&self, path: &str) -> Option<String> {
         let shape = self.shape(path)?;
+        let path = self.canonical(path).0;
         Some(match shape {
             Shape::Number => "a number".to_owned(),
             Shape::Count => "a whole number (0 or more)".to_owned(),
@@ -94,16 +133,18 @@ impl Schema {
             Shape::Text => "text in quotes".to_owned(),
             Shape::Table => "a table { … }".to_owned(),
             Shape::TextOrTable => "a name in quotes or a table { … }".to_owned(),
+            Shape::TableOrTables => "a table { … } or a list of tables [{ … }, …]".to_owned(),
             Shape::Any => "a value".to_owned(),
             Shape::OneOf(variants) => {
+                // A name that also opens a table (`"teapot"`, `{ teapot = … }`) is listed
+                // in both forms.
                 let names: Vec<String> = variants
                     .iter()
-                    .map(|v| {
-                        if v.unit {
-                            format!("\"{}\"", v.name)
-                        } else {
-                            format!("{{ {} = … }}", v.name)
-                        }
+                    .flat_map(|v| {
+                        let contents = self.shapes.contains_key(&format!("{path}.{}", v.name));
+                        let bare = v.unit.then(|| format!("\"{}\"", v.name));
+                        let table = (!v.unit || contents).then(|| format!("{{ {} = … }}", v.name));
+                        bare.into_iter().chain(table)
                     })
                     .collect();
                 format!("one of {}", super::messages::or_list(&names))
@@ -170,6 +211,30 @@ pub fn schema_path<'a>(segments: impl IntoIterator<Item = &'a str>) -> String {
 /// The key a probing map offers to learn a table's fields from its "unknown field" error.
 const PROBE: &str = "\u{0}probe";
 
+/// What probing passes learnt of a value read by `deserialize_any` or
+/// `deserialize_map` (a visitor of its own: the tracer cannot see the type behind it).
+#[derive(Clone, Copy, Debug)]
+struct Probed {
+    /// What the visitor did with a table whose only key is the probe.
+    table: TableForm,
+    /// Whether it also takes a list (asked only of `deserialize_any` tables), once known.
+    list: Option<bool>,
+    /// For an enum read from a table by `deserialize_any`: how many of its names have
+    /// been offered as bare text, and which of them were taken (bit `i` for variant `i`):
+    /// `mesh = "teapot"` as well as `{ teapot = { … } }`.
+    names: (usize, u64),
+}
+
+#[derive(Clone, Copy, Debug)]
+enum TableForm {
+    /// A table with these keys.
+    Fields(&'static [&'static str]),
+    /// An enum read from a table of one key: `{ sphere = { … } }`.
+    Variants(&'static [&'static str]),
+    /// Nothing the tracer can walk (a free-form table, any TOML value).
+    Opaque,
+}
+
 /// What the tracer has learnt across passes.
 #[derive(Default)]
 struct State {
@@ -178,8 +243,8 @@ struct State {
     enums: HashMap<String, Vec<bool>>,
     /// Enum variants chosen in the current pass.
     chosen: Vec<(String, usize)>,
-    /// `deserialize_any` paths: the fields learnt (a table), or `None` (opaque).
-    any: HashMap<String, Option<&'static [&'static str]>>,
+    /// What each probed path takes.
+    probed: HashMap<String, Probed>,
 }
 
 #[derive(Debug)]
@@ -188,8 +253,14 @@ enum TraceError {
     Custom(String),
     /// The probe key was refused by a table with these fields (path filled in by the map).
     Fields(Option<String>, &'static [&'static str]),
-    /// A `deserialize_any` visitor that takes no table (path filled in by the tracer).
+    /// The probe key was refused as a variant name of these.
+    Variants(Option<String>, &'static [&'static str]),
+    /// A visitor that takes no table (path filled in by the tracer).
     Opaque(Option<String>),
+    /// Whether a visitor took a list when offered one.
+    List(Option<String>, bool),
+    /// Whether a visitor took the next variant name of an enum as bare text.
+    Name(String, bool),
 }
 
 impl fmt::Display for TraceError {
@@ -197,7 +268,10 @@ impl fmt::Display for TraceError {
         match self {
             Self::Custom(message) => f.write_str(message),
             Self::Fields(path, _) => write!(f, "fields of {path:?} not traced"),
+            Self::Variants(path, _) => write!(f, "variants of {path:?} not traced"),
             Self::Opaque(path) => write!(f, "value at {path:?} not traced"),
+            Self::List(path, _) => write!(f, "list at {path:?} not traced"),
+            Self::Name(path, _) => write!(f, "names at {path:?} not traced"),
         }
     }
 }
@@ -214,6 +288,14 @@ impl de::Error for TraceError {
             Self::Fields(None, expected)
         } else {
             Self::Custom(format!("unknown field {field}"))
+        }
+    }
+
+    fn unknown_variant(variant: &str, expected: &'static [&'static str]) -> Self {
+        if variant == PROBE {
+            Self::Variants(None, expected)
+        } else {
+            Self::Custom(format!("unknown variant {variant}"))
         }
     }
 
@@ -249,19 +331,88 @@ fn trace_passes() -> Result<Schema> {
                     }
                 }
                 if !new && s.enums.values().all(|seen| seen.iter().all(|&b| b)) {
-                    return Ok(std::mem::take(&mut s.schema));
+                    let mut schema = std::mem::take(&mut s.schema);
+                    mark_variants_with_contents(&mut schema);
+                    mark_bare_names(&mut schema, &s.probed);
+                    return Ok(schema);
                 }
             }
             Err(TraceError::Fields(Some(path), fields)) => {
-                s.any.insert(path, Some(fields));
+                s.probed
+                    .insert(path, Probed::new(TableForm::Fields(fields)));
+            }
+            Err(TraceError::Variants(Some(path), variants)) => {
+                s.probed
+                    .insert(path, Probed::new(TableForm::Variants(variants)));
             }
             Err(TraceError::Opaque(Some(path))) => {
-                s.any.insert(path, None);
+                s.probed.insert(path, Probed::new(TableForm::Opaque));
+            }
+            Err(TraceError::List(Some(path), takes)) => {
+                if let Some(p) = s.probed.get_mut(&path) {
+                    p.list = Some(takes);
+                }
+            }
+            Err(TraceError::Name(path, takes)) => {
+                if let Some(p) = s.probed.get_mut(&path) {
+                    let (offered, taken) = p.names;
+                    p.names = (offered + 1, taken | (u64::from(takes) << offered));
+                }
             }
             Err(e) => return Err(e),
         }
     }
     Err(TraceError::Custom("the trace did not finish".into()))
+}
+
+impl Probed {
+    fn new(table: TableForm) -> Self {
+        Self {
+            table,
+            list: None,
+            names: (0, 0),
+        }
+    }
+}
+
+/// Variants walked through a table (`{ obj = "…" }` read by a visitor of its own) are
+/// known to have contents once something was recorded under them.
+fn mark_variants_with_contents(schema: &mut Schema) {
+    let with_contents: Vec<(String, &'static str)> = schema
+        .shapes
+        .iter()
+        .filter_map(|(path, shape)| match shape {
+            Shape::OneOf(variants) => Some(
+                variants
+                    .iter()
+                    .filter(|v| schema.shapes.contains_key(&format!("{path}.{}", v.name)))
+                    .map(|v| (path.clone(), v.name))
+                    .collect::<Vec<_>>(),
+            ),
+            _ => None,
+        })
+        .flatten()
+        .collect();
+    for (path, name) in with_contents {
+        if let Some(Shape::OneOf(variants)) = schema.shapes.get_mut(&path)
+            && let Some(v) = variants.iter_mut().find(|v| v.name == name)
+        {
+            v.unit = false;
+        }
+    }
+}
+
+/// Variants of enums read by a visitor of their own that also stand alone as names.
+fn mark_bare_names(schema: &mut Schema, probed: &HashMap<String, Probed>) {
+    for (path, p) in probed {
+        if let (TableForm::Variants(_), Some(Shape::OneOf(variants))) =
+            (p.table, schema.shapes.get_mut(path))
+        {
+            for (i, v) in variants.iter_mut().enumerate() {
+                v.unit |= i < 64 && p.names.1 & (1 << i) != 0;
+            }
+        }
+    }
 }
 
 /// A deserializer that records what is asked of it at `path`.
@@ -299,6 +450,114 @@ impl<'s> Tracer<'s> {
             .fields
             .insert(self.path.clone(), fields.to_vec());
     }
+
+    /// Picks the variant of the enum at this path to walk in this pass: the first not yet
+    /// walked. Records the enum's names (unit until a variant shows contents).
+    fn choose(&self, variants: &'static [&'static str]) -> usize {
+        let mut s = self.state.borrow_mut();
+        let seen = s
+            .enums
+            .entry(self.path.clone())
+            .or_insert_with(|| vec![false; variants.len()]);
+        let index = seen.iter().position(|&b| !b).unwrap_or(0);
+        s.chosen.push((self.path.clone(), index));
+        let entry = s.schema.shapes.entry(self.path.clone()).or_insert_with(|| {
+            Shape::OneOf(
+                variants
+                    .iter()
+                    .map(|&name| Variant { name, unit: true })
+                    .collect(),
+            )
+        });
+        if !matches!(entry, Shape::OneOf(_)) {
+            *entry = Shape::OneOf(
+                variants
+                    .iter()
+                    .map(|&name| Variant { name, unit: true })
+                    .collect(),
+            );
+        }
+        index
+    }
+
+    /// A value read by a visitor of its own, through `deserialize_any` (`any`) or
+    /// `deserialize_map`. Unknown paths are probed first: a pass offers a table with the
+    /// probe key only (the refusal names the fields or variants), another offers a list.
+    fn walk_probed<'de, V: Visitor<'de>>(self, visitor: V, any: bool) -> Result<V::Value> {
+        let probed = self.state.borrow().probed.get(&self.path).copied();
+        let path = self.path.clone();
+        let Some(probed) = probed else {
+            return visitor
+                .visit_map(TraceMap {
+                    tracer: self,
+                    fields: &[PROBE],
+                    next: 0,
+                })
+                .map_err(|e| match e {
+                    TraceError::Fields(None, fields) => TraceError::Fields(Some(path), fields),
+                    TraceError::Variants(None, names) => TraceError::Variants(Some(path), names),
+                    TraceError::Opaque(None) => TraceError::Opaque(Some(path)),
+                    other => other,
+                });
+        };
+        match probed.table {
+            TableForm::Opaque => {
+                self.record(Shape::Any);
+                if any {
+                    visitor.visit_str("")
+                } else {
+                    visitor.visit_map(TraceMap {
+                        tracer: self,
+                        fields: &[],
+                        next: 0,
+                    })
+                }
+            }
+            TableForm::Fields(_) if any && probed.list.is_none() => {
+                visitor.visit_seq(ProbeSeq).map_err(|e| match e {
+                    TraceError::List(None, takes) => TraceError::List(Some(path), takes),
+                    TraceError::Opaque(None) => TraceError::List(Some(path), false),
+                    other => other,
+                })
+            }
+            TableForm::Fields(_) if probed.list == Some(true) => {
+                // The list's one item is traced at this path: its keys are the table's.
+                let state = self.state;
+                let value = visitor.visit_seq(TraceSeq {
+                    tracer: self,
+                    left: 1,
+                })?;
+                Tracer { state, path }.record(Shape::TableOrTables);
+                Ok(value)
+            }
+            TableForm::Fields(fields) => {
+                self.record(if any {
+                    Shape::TextOrTable
+                } else {
+                    Shape::Table
+                });
+                self.record_fields(fields);
+                visitor.visit_map(TraceMap {
+                    tracer: self,
+                    fields,
+                    next: 0,
+                })
+            }
+            TableForm::Variants(variants) if any && probed.names.0 < variants.len() => {
+                let name = variants[probed.names.0];
+                let takes = visitor.visit_str::<TraceError>(name).is_ok();
+                Err(TraceError::Name(path, takes))
+            }
+            TableForm::Variants(variants) => {
+                let index = self.choose(variants);
+                visitor.visit_map(TraceMap {
+                    tracer: self,
+                    fields: &variants[index..=index],
+                    next: 0,
+                })
+            }
+        }
+    }
 }
 
 macro_rules! number {
@@ -327,38 +586,7 @@ impl<'de> de::Deserializer<'de> for Tracer<'_> {
     count!(deserialize_u8 deserialize_u16 deserialize_u32 deserialize_u64);
 
     fn deserialize_any<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value> {
-        let known = self.state.borrow().any.get(&self.path).copied();
-        match known {
-            None => {
-                let path = self.path.clone();
-                visitor
-                    .visit_map(TraceMap {
-                        tracer: self,
-                        fields: &[PROBE],
-                        next: 0,
-                    })
-                    .map_err(|e| match e {
-                        TraceError::Fields(None, fields) => {
-                            TraceError::Fields(Some(path.clone()), fields)
-                        }
-                        TraceError::Opaque(None) => TraceError::Opaque(Some(path.clone())),
-                        other => other,
-                    })
-            }
-            Some(Some(fields)) => {
-                self.record(Shape::TextOrTable);
-                self.record_fields(fields);
-                visitor.visit_map(TraceMap {
-                    tracer: self,
-                    fields,
-                    next: 0,
-                })
-            }
-            Some(None) => {
-                self.record(Shape::Any);
-                visitor.visit_str("")
-            }
-        }
+        self.walk_probed(visitor, true)
     }
 
     fn deserialize_bool<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value> {
@@ -438,12 +666,7 @@ impl<'de> de::Deserializer<'de> for Tracer<'_> {
     }
 
     fn deserialize_map<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value> {
-        self.record(Shape::Any);
-        visitor.visit_map(TraceMap {
-            tracer: self,
-            fields: &[],
-            next: 0,
-        })
+        self.walk_probed(visitor, false)
     }
 
     fn deserialize_struct<V: Visitor<'de>>(
@@ -467,36 +690,7 @@ impl<'de> de::Deserializer<'de> for Tracer<'_> {
         variants: &'static [&'static str],
         visitor: V,
     ) -> Result<V::Value> {
-        let index = {
-            let mut s = self.state.borrow_mut();
-            let seen = s
-                .enums
-                .entry(self.path.clone())
-                .or_insert_with(|| vec![false; variants.len()]);
-            let index = seen.iter().position(|&b| !b).unwrap_or(0);
-            s.chosen.push((self.path.clone(), index));
-            index
-        };
-        // Unit variants are known only once walked; until then a variant counts as unit.
-        {
-            let mut s = self.state.borrow_mut();
-            let entry = s.schema.shapes.entry(self.path.clone()).or_insert_with(|| {
-                Shape::OneOf(
-                    variants
-                        .iter()
-                        .map(|&name| Variant { name, unit: true })
-                        .collect(),
-                )
-            });
-            if !matches!(entry, Shape::OneOf(_)) {
-                *entry = Shape::OneOf(
-                    variants
-                        .iter()
-                        .map(|&name| Variant { name, unit: true })
-                        .collect(),
-                );
-            }
-        }
+        let index = self.choose(variants);
         visitor.visit_enum(TraceEnum {
             tracer: self,
             name: variants[index],
@@ -509,6 +703,17 @@ impl<'de> de::Deserializer<'de> for Tracer<'_> {
 
     fn deserialize_ignored_any<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value> {
         visitor.visit_unit()
+    }
+}
+
+/// A list offered to learn whether a visitor takes one: its first item ends the pass.
+struct ProbeSeq;
+
+impl<'de> SeqAccess<'de> for ProbeSeq {
+    type Error = TraceError;
+
+    fn next_element_seed<T: DeserializeSeed<'de>>(&mut self, _: T) -> Result<Option<T::Value>> {
+        Err(TraceError::List(None, true))
     }
 }
 
