@@ -126,30 +126,22 @@ impl Worker {
             x1: region.x1.saturating_add(1),
             y1: y1.saturating_add(1),
         };
-        self.triangles.clear();
-        let setups = self.bins[local]
-            .iter()
-            .filter_map(|&t| Triangle::new(frame.surface, t, frame.scale, bounds));
-        self.triangles.extend(setups);
-        let stride = bounds.width() as usize + LANES;
-        let size = stride * bounds.height() as usize;
-        self.depth.clear();
-        self.depth.resize(size, f32::INFINITY);
-        self.ids.clear();
-        self.ids.resize(size, 0);
-        let mut buffer = Buffer {
+        let mut buffer = begin(
+            frame,
+            &self.bins[local],
             bounds,
-            stride,
-            depth: &mut self.depth,
-            ids: &mut self.ids,
-        };
+            &mut self.triangles,
+            &mut self.depth,
+            &mut self.ids,
+        );
+        let stride = buffer.stride;
         let rows = PixelRect { y0, y1, ..region };
         self.lookup.fill(&self.triangles);
         let overlap = rasterize_strip(frame, &self.triangles, &self.lookup, &mut buffer, rows, out);
         if overlap {
             self.owners.clear();
             for y in 0..bounds.height() as usize {
-                let row = &self.ids[y * stride..y * stride + bounds.width() as usize];
+                let row = &buffer.ids[y * stride..y * stride + bounds.width() as usize];
                 self.owners.extend(row.iter().map(|&id| {
                     if id > 0 {
                         self.triangles[id as usize - 1].index + 1
@@ -174,38 +166,59 @@ impl Worker {
         mut depths: Option<&mut [f32]>,
         covered: Option<&mut [u32]>,
     ) {
-        self.triangles.clear();
-        let setups = self.bins[local]
-            .iter()
-            .filter_map(|&t| Triangle::new(frame.surface, t, frame.scale, rows));
-        self.triangles.extend(setups);
-        let stride = rows.width() as usize + LANES;
-        let size = stride * rows.height() as usize;
-        self.depth.clear();
-        self.depth.resize(size, f32::INFINITY);
-        self.ids.clear();
-        self.ids.resize(size, 0);
-        let mut buffer = Buffer {
-            bounds: rows,
-            stride,
-            depth: &mut self.depth,
-            ids: &mut self.ids,
-        };
+        let mut buffer = begin(
+            frame,
+            &self.bins[local],
+            rows,
+            &mut self.triangles,
+            &mut self.depth,
+            &mut self.ids,
+        );
+        let stride = buffer.stride;
         depth_only(frame.simd, &self.triangles, &mut buffer, covered);
         let width = rows.width() as usize;
         for y in 0..rows.height() as usize {
             for x in 0..width {
-                let id = self.ids[y * stride + x];
+                let id = buffer.ids[y * stride + x];
                 ids[y * width + x] = if id > 0 {
                     self.triangles[id as usize - 1].index + 1
                 } else {
                     0
                 };
                 if let Some(depths) = depths.as_deref_mut() {
-                    depths[y * width + x] = self.depth[y * stride + x];
+                    depths[y * width + x] = buffer.depth[y * stride + x];
                 }
             }
         }
+    }
+}
+
+/// Sets up the triangles of `bin` for the pixels of `bounds` into `triangles`, and clears
+/// the visibility buffer (`depth`, `ids`) over `bounds`.
+fn begin<'a>(
+    frame: &Frame,
+    bin: &[u32],
+    bounds: PixelRect,
+    triangles: &mut Vec<Triangle>,
+    depth: &'a mut Vec<f32>,
+    ids: &'a mut Vec<i32>,
+) -> Buffer<'a> {
+    triangles.clear();
+    let setups = bin
+        .iter()
+        .filter_map(|&t| Triangle::new(frame.surface, t, frame.scale, bounds));
+    triangles.extend(setups);
+    let stride = bounds.width() as usize + LANES;
+    let size = stride * bounds.height() as usize;
+    depth.clear();
+    depth.resize(size, f32::INFINITY);
+    ids.clear();
+    ids.resize(size, 0);
+    Buffer {
+        bounds,
+        stride,
+        depth,
+        ids,
     }
 }
 
