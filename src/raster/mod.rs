@@ -52,10 +52,20 @@ impl RasterImage {
     /// instead of transparent black.
     pub fn dilate(&mut self) {
         let (w, h) = (self.width as usize, self.height as usize);
+        // Per column (shifted by one), whether rows y − 1 ..= y + 1 cover it: an uncovered
+        // pixel with no such column next to it has nothing to take, without a search.
+        let covered: Vec<bool> = self.pixels.iter().map(|p| p[3] != 0).collect();
+        let mut near = vec![false; w + 2];
         for y in 0..h {
             let rows = y.saturating_sub(1)..(y + 2).min(h);
+            let row = &covered[y * w..(y + 1) * w];
+            let above = &covered[rows.start * w..(rows.start + 1) * w];
+            let below = &covered[(rows.end - 1) * w..rows.end * w];
+            for (((near, a), r), b) in near[1..=w].iter_mut().zip(above).zip(row).zip(below) {
+                *near = *a | *r | *b;
+            }
             for x in 0..w {
-                if self.pixels[y * w + x][3] != 0 {
+                if row[x] || !(near[x] | near[x + 1] | near[x + 2]) {
                     continue;
                 }
                 // The first covered neighbour in row order gives its colour; dilated pixels
