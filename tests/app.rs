@@ -6,7 +6,7 @@
 //! camera orbits; undo and redo; lights are always in reach; the readout prints the
 //! lighting core's numbers for point and spot lights, toon and two-tone shading; save →
 //! load round-trips and `shadelab render` of the saved file equals the app's export byte
-//! for byte.
+//! for byte; the overlay toggles (edges, normals, light glyphs) write the document.
 
 use std::path::{Path, PathBuf};
 
@@ -18,7 +18,9 @@ use shadelab::app::explain::{band, num, passes_two_tone};
 use shadelab::app::glyph::Extent;
 use shadelab::app::render::Image;
 use shadelab::app::{ExportFormat, ShadelabApp, edit};
-use shadelab::diagram::{self, Diagram, Disk, LightSpec, LightType, MaterialSpec, ShadingSpec};
+use shadelab::diagram::{
+    self, Diagram, Disk, EdgeKind, LightSpec, LightType, MaterialSpec, NormalsAtSpec, ShadingSpec,
+};
 use shadelab::display::ShadingMode;
 use shadelab::lighting::{Illumination, to_rgb8};
 use shadelab::shading::ProbeReadout;
@@ -1077,4 +1079,49 @@ fn scene_links_reopen_the_scene_and_broken_ones_change_nothing() {
         assert_eq!(reopened.document(), &changed, "{broken}");
     }
     assert_eq!(reopened.open_link("#top"), Ok(false));
+}
+
+#[test]
+fn overlay_toggles_write_the_document_and_draw_in_the_view() {
+    let mut h = harness(ShadelabApp::new(edit::default_diagram(), None));
+    let plain = images(h.state())[0].image.clone();
+
+    h.get_by_label("Silhouette").click();
+    settle(&mut h);
+    let object = &h.state().document().objects[0];
+    assert_eq!(object.edges.len(), 1);
+    assert_eq!(object.edges[0].show, vec![EdgeKind::Silhouette]);
+    assert_eq!(figure(h.state()).objects[0].edges.len(), 1);
+    let outlined = images(h.state())[0].image.clone();
+    assert_ne!(outlined, plain, "the outline is drawn in the view");
+
+    h.get_by_label("Wireframe").click();
+    settle(&mut h);
+    assert_eq!(
+        h.state().document().objects[0].edges[0].show,
+        vec![EdgeKind::Silhouette, EdgeKind::Wireframe]
+    );
+    h.get_by_label("Wireframe").click();
+    h.get_by_label("Silhouette").click();
+    settle(&mut h);
+    assert!(
+        h.state().document().objects[0].edges.is_empty(),
+        "a table showing nothing is removed"
+    );
+    assert_eq!(images(h.state())[0].image, plain, "back to the plain view");
+
+    h.get_by_label("Normals").click();
+    h.run();
+    h.get_by_label("Face").click();
+    settle(&mut h);
+    let normals = h.state().document().objects[0].show_normals.clone();
+    assert_eq!(normals.map(|n| n.at), Some(NormalsAtSpec::Face));
+    assert!(figure(h.state()).objects[0].normals.is_some());
+
+    let glyphs_before = h.state().document().lights[1].glyph;
+    assert!(!glyphs_before);
+    h.get_by_label("Draw in the figure").click();
+    settle(&mut h);
+    assert!(h.state().document().lights[1].glyph);
+    assert_eq!(figure(h.state()).light_glyphs, vec![1]);
 }

@@ -6,8 +6,8 @@ use eframe::egui::{self, Ui};
 
 use super::edit;
 use crate::diagram::{
-    Diagram, LightSpec, LightType, MaterialSpec, MeshSpec, ObjectSpec, ProjectionKind,
-    ReflectionSpec, ShadingSpec,
+    Diagram, EdgeKind, EdgesSpec, LightSpec, LightType, MaterialSpec, MeshSpec, NormalsAtSpec,
+    ObjectSpec, ProjectionKind, ReflectionSpec, ShadingSpec, ShowNormalsSpec,
 };
 use crate::display::Color;
 use crate::figure::Vector;
@@ -87,6 +87,9 @@ pub fn controls(ui: &mut Ui, doc: &mut Diagram, selection: &mut Selection) {
         egui::CollapsingHeader::new("Material")
             .default_open(true)
             .show(ui, |ui| material(ui, object));
+        egui::CollapsingHeader::new("Overlays")
+            .default_open(true)
+            .show(ui, |ui| overlays(ui, object));
     }
     egui::CollapsingHeader::new("Lights")
         .default_open(true)
@@ -375,6 +378,115 @@ fn shading(ui: &mut Ui, object: &mut ObjectSpec) {
 
 /// A colour button for a linear triple with the file's 1/255 meaning; writes back only
 /// when the user picks a colour, so untouched values keep their precision.
+/// Which edges each checkbox toggles, with its tooltip.
+const EDGE_KINDS: [(EdgeKind, &str, &str); 5] = [
+    (
+        EdgeKind::Silhouette,
+        "Silhouette",
+        "Outline where front-facing and back-facing triangles meet, as a cel drawing has it.",
+    ),
+    (
+        EdgeKind::Creases,
+        "Creases",
+        "Edges where neighbouring faces bend by more than the crease angle.",
+    ),
+    (
+        EdgeKind::Wireframe,
+        "Wireframe",
+        "Every triangle edge: the triangles Gouraud shading interpolates over.",
+    ),
+    (
+        EdgeKind::Boundary,
+        "Boundary",
+        "Edges of one triangle only: the rim of an open mesh.",
+    ),
+    (
+        EdgeKind::Intersections,
+        "Intersections",
+        "Where the object passes through itself or another object.",
+    ),
+];
+
+/// What the normals menu offers: none, or one of the places they are drawn at.
+const NORMALS_AT: [(Option<NormalsAtSpec>, &str, &str); 4] = [
+    (None, "None", "Draw no normals."),
+    (
+        Some(NormalsAtSpec::Vertex),
+        "Vertex",
+        "The normal each vertex stores: a cube's corner, split per face, shows three.",
+    ),
+    (
+        Some(NormalsAtSpec::Averaged),
+        "Averaged",
+        "One normal per shared vertex, the faces' normals averaged.",
+    ),
+    (
+        Some(NormalsAtSpec::Face),
+        "Face",
+        "One normal per face, at its centroid: what flat shading uses.",
+    ),
+];
+
+/// The overlays drawn on the object: its edges and its normals. They are keys of the
+/// document, so the figure the app shows and the file `shadelab render` draws agree.
+fn overlays(ui: &mut Ui, object: &mut ObjectSpec) {
+    ui.horizontal_wrapped(|ui| {
+        ui.label("Edges");
+        for (kind, name, tip) in EDGE_KINDS {
+            let mut on = object.edges.iter().any(|e| e.show.contains(&kind));
+            if ui.checkbox(&mut on, name).on_hover_text(tip).changed() {
+                set_edge(object, kind, on);
+            }
+        }
+    });
+    let current = object.show_normals.as_ref().map(|n| n.at);
+    let name = NORMALS_AT
+        .iter()
+        .find(|(at, ..)| *at == current)
+        .map_or("None", |(_, name, _)| *name);
+    egui::ComboBox::from_label("Normals")
+        .selected_text(name)
+        .show_ui(ui, |ui| {
+            for (at, name, tip) in NORMALS_AT {
+                if ui
+                    .selectable_label(current == at, name)
+                    .on_hover_text(tip)
+                    .clicked()
+                {
+                    object.show_normals = at.map(|at| ShowNormalsSpec {
+                        at,
+                        ..object.show_normals.clone().unwrap_or_default()
+                    });
+                }
+            }
+        })
+        .response
+        .on_hover_text("The mesh's normals as arrows, the ones lighting uses.");
+}
+
+/// Turns one kind of edge on or off: in the first `edges` table that shows it (or the
+/// first table, when turning it on); a table left showing nothing is removed.
+fn set_edge(object: &mut ObjectSpec, kind: EdgeKind, on: bool) {
+    if on {
+        match object.edges.first_mut() {
+            Some(first) => first.show.push(kind),
+            None => object.edges.push(EdgesSpec {
+                show: vec![kind],
+                width: None,
+                color: None,
+                crease_angle: None,
+                wireframe: None,
+                hidden: None,
+            }),
+        }
+    } else {
+        for edges in &mut object.edges {
+            edges.show.retain(|k| *k != kind);
+        }
+        object.edges.retain(|e| !e.show.is_empty());
+    }
+}
+
 fn rgb_edit(ui: &mut Ui, name: &str, value: &mut [f64; 3], tip: &str) -> bool {
     let q = |c: f64| (c.clamp(0.0, 1.0) * 255.0).round() as u8;
     let mut bytes = [q(value[0]), q(value[1]), q(value[2])];
@@ -533,6 +645,11 @@ fn light_controls(ui: &mut Ui, light: &mut LightSpec) {
         }
         return;
     }
+    ui.checkbox(&mut light.glyph, "Draw in the figure")
+        .on_hover_text(
+            "Draw the light where it is, in the view and in exports: a sun for a point light, a \
+         spot light's axis and cone at its cutoff, a directional light's parallel rays.",
+        );
     if let Some(p) = &mut light.position {
         vector(
             ui,

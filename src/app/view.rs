@@ -193,8 +193,14 @@ impl ShadelabApp {
             let clipped = painter.with_clip_rect(rect.intersect(area));
             for (l, light) in doc.lights.iter().enumerate() {
                 let hidden = result.hidden_lights.get(l).copied().unwrap_or(false);
-                if let Some(h) = glyph::handle(l, light, &doc.camera, &placed.figure, *rect, hidden)
+                if let Some(mut h) =
+                    glyph::handle(l, light, &doc.camera, &placed.figure, *rect, hidden)
                 {
+                    // The figure draws the light's own glyph (cone, rays); the handle
+                    // only marks where to grab it.
+                    if light.glyph {
+                        h.extent = glyph::Extent::Point;
+                    }
                     glyph::draw(&clipped, &h, self.drag == Some(Drag::Light(l)));
                     handles.push((i, h));
                 }
