@@ -161,7 +161,7 @@ pub enum Simd {
     #[default]
     Best,
     /// The target's baseline only (SSE2 on x86-64; `simd128` on wasm32 when the build
-    /// enables it): for tests, benchmarks and tools that cannot run AVX2 (valgrind 3.19).
+    /// enables it): for tests and benchmarks of the portable path.
     Baseline,
 }
 
