@@ -220,7 +220,14 @@ pub fn draw(painter: &Painter, handle: &Handle, active: bool) {
         }
         Extent::Directional { to } => {
             let d = *to - start;
-            if d.length() > 4.0 {
+            if handle.outside.is_some() {
+                // Held at the panel's edge: one short arrow from the handle, so a corner
+                // does not fan lines across the figure.
+                if d.length() > 4.0 {
+                    painter.arrow(handle.at, d.normalized() * 36.0, line);
+                }
+            } else if d.length() > 4.0 {
+                // Three parallel arrows: parallel rays.
                 let across = d.rot90().normalized() * 9.0;
                 for offset in [-across, Vec2::ZERO, across] {
                     painter.arrow(start + offset, d, line);
