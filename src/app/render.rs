@@ -247,25 +247,13 @@ pub fn light_handle(light: &Light, camera: &Camera) -> Option<Vec3> {
 /// The eye-space position of the nearest surface point under a sheet position, as the
 /// depth buffer decides (panels never overlap, so at most one surface covers a point).
 fn nearest_hit(surfaces: &[&Surface], at: Vec2) -> Option<Vec3> {
-    let mut best: Option<(f32, Vec3)> = None;
-    for surface in surfaces {
-        for triangle in &surface.triangles {
-            let [a, b, c] = triangle.vertices.map(|i| &surface.vertices[i as usize]);
-            let area = surface.signed_area(triangle);
-            let w0 = (c.screen - b.screen).perp_dot(at - b.screen) / area;
-            let w1 = (a.screen - c.screen).perp_dot(at - c.screen) / area;
-            let w2 = 1.0 - w0 - w1;
-            if w0 < 0.0 || w1 < 0.0 || w2 < 0.0 {
-                continue;
-            }
-            let depth = w0 * a.depth + w1 * b.depth + w2 * c.depth;
-            if best.is_none_or(|(d, _)| depth < d) {
-                let bary = surface.perspective_correct(triangle, Vec3::new(w0, w1, w2));
-                best = Some((depth, surface.interpolate(triangle, bary).position));
-            }
-        }
-    }
-    best.map(|(_, position)| position)
+    let (surface, (index, screen_bary, _)) = surfaces
+        .iter()
+        .filter_map(|surface| Some((surface, surface.nearest_at(at)?)))
+        .min_by(|(_, (.., a)), (_, (.., b))| a.total_cmp(b))?;
+    let triangle = &surface.triangles[index];
+    let bary = surface.perspective_correct(triangle, screen_bary);
+    Some(surface.interpolate(triangle, bary).position)
 }
 
 /// A diagnostic as one line for the view: the message and the text it points at.

@@ -207,44 +207,38 @@ fn check_list_lengths(diagram: &Diagram, source: &str, path: &Path) -> Result<()
         read: &toml::Value,
         keys: &mut Vec<String>,
     ) -> Option<(Vec<String>, Range<usize>, usize, usize)> {
-        match (written, read) {
-            (DeValue::Table(w), toml::Value::Table(r)) => {
-                for (k, v) in w.iter() {
+        // The written children that the document read back also has, with their keys.
+        let children: Vec<(String, &DeValue<'_>, &toml::Value)> = match (written, read) {
+            (DeValue::Table(w), toml::Value::Table(r)) => w
+                .iter()
+                .filter_map(|(k, v)| {
                     let name = k.get_ref().to_string();
-                    if let Some(rv) = r.get(&name) {
-                        keys.push(name);
-                        if let DeValue::Array(a) = v.get_ref()
-                            && let toml::Value::Array(ra) = rv
-                            && a.len() > ra.len()
-                        {
-                            return Some((keys.clone(), a[ra.len()].span(), a.len(), ra.len()));
-                        }
-                        if let Some(found) = walk(v.get_ref(), rv, keys) {
-                            return Some(found);
-                        }
-                        keys.pop();
-                    }
-                }
-                None
+                    let rv = r.get(&name)?;
+                    Some((name, v.get_ref(), rv))
+                })
+                .collect(),
+            (DeValue::Array(w), toml::Value::Array(r)) => w
+                .iter()
+                .zip(r)
+                .enumerate()
+                .map(|(i, (v, rv))| (i.to_string(), v.get_ref(), rv))
+                .collect(),
+            _ => return None,
+        };
+        for (name, v, rv) in children {
+            keys.push(name);
+            if let DeValue::Array(a) = v
+                && let toml::Value::Array(ra) = rv
+                && a.len() > ra.len()
+            {
+                return Some((keys.clone(), a[ra.len()].span(), a.len(), ra.len()));
             }
-            (DeValue::Array(w), toml::Value::Array(r)) => {
-                for (i, (v, rv)) in w.iter().zip(r).enumerate() {
-                    keys.push(i.to_string());
-                    if let DeValue::Array(a) = v.get_ref()
-                        && let toml::Value::Array(ra) = rv
-                        && a.len() > ra.len()
-                    {
-                        return Some((keys.clone(), a[ra.len()].span(), a.len(), ra.len()));
-                    }
-                    if let Some(found) = walk(v.get_ref(), rv, keys) {
-                        return Some(found);
-                    }
-                    keys.pop();
-                }
-                None
+            if let Some(found) = walk(v, rv, keys) {
+                return Some(found);
             }
-            _ => None,
+            keys.pop();
         }
+        None
     }
     let written = DeValue::Table(root.get_ref().clone());
     match walk(&written, &toml::Value::Table(read), &mut Vec::new()) {

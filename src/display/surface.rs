@@ -146,6 +146,28 @@ impl Surface {
         (b - a).perp_dot(c - a)
     }
 
+    /// The triangle that covers canvas point `at` with the smallest depth, as the depth
+    /// buffer decides: its index, its screen-space (linear) barycentric weights at `at`
+    /// and its depth there.
+    pub fn nearest_at(&self, at: Vec2) -> Option<(usize, Vec3, f32)> {
+        let mut best: Option<(usize, Vec3, f32)> = None;
+        for (index, triangle) in self.triangles.iter().enumerate() {
+            let [a, b, c] = triangle.vertices.map(|i| &self.vertices[i as usize]);
+            let area = self.signed_area(triangle);
+            let w0 = (c.screen - b.screen).perp_dot(at - b.screen) / area;
+            let w1 = (a.screen - c.screen).perp_dot(at - c.screen) / area;
+            let w2 = 1.0 - w0 - w1;
+            if w0 < 0.0 || w1 < 0.0 || w2 < 0.0 {
+                continue;
+            }
+            let depth = w0 * a.depth + w1 * b.depth + w2 * c.depth;
+            if best.is_none_or(|(.., d)| depth < d) {
+                best = Some((index, Vec3::new(w0, w1, w2), depth));
+            }
+        }
+        best
+    }
+
     /// Moves the surface on the canvas by `offset` (panels); lighting is unaffected.
     pub fn translate(&mut self, offset: Vec2) {
         for v in &mut self.vertices {

@@ -460,22 +460,7 @@ fn face_frames(mesh: &crate::geometry::Mesh, eye: &[Vec3], normal_m: Mat3) -> Ve
 /// The nearest surface point under a screen position: the triangle that covers it with
 /// the smallest depth, exactly as the depth buffer decides.
 fn pick(surface: &Surface, at: Vec2) -> Option<ProbeReadout> {
-    let mut best: Option<(f32, usize, Vec3)> = None;
-    for (index, triangle) in surface.triangles.iter().enumerate() {
-        let [a, b, c] = triangle.vertices.map(|i| &surface.vertices[i as usize]);
-        let area = surface.signed_area(triangle);
-        let w0 = (c.screen - b.screen).perp_dot(at - b.screen) / area;
-        let w1 = (a.screen - c.screen).perp_dot(at - c.screen) / area;
-        let w2 = 1.0 - w0 - w1;
-        if w0 < 0.0 || w1 < 0.0 || w2 < 0.0 {
-            continue;
-        }
-        let depth = w0 * a.depth + w1 * b.depth + w2 * c.depth;
-        if best.is_none_or(|(d, _, _)| depth < d) {
-            best = Some((depth, index, Vec3::new(w0, w1, w2)));
-        }
-    }
-    let (_, index, screen_bary) = best?;
+    let (index, screen_bary, _) = surface.nearest_at(at)?;
     let triangle = &surface.triangles[index];
     let bary = surface.perspective_correct(triangle, screen_bary);
     let object = &surface.objects[triangle.object as usize];
