@@ -829,3 +829,17 @@ fn every_key_the_parser_knows_is_in_the_readme() {
         missing.join("\n")
     );
 }
+
+#[test]
+fn lists_longer_than_the_key_takes_are_errors_at_the_extra_value() {
+    let e = error(&ISSUE_EXAMPLE.replace("eye = [0.0, 0.0, 5.0]", "eye = [0.0, 0.0, 5.0, 1.0]"));
+    assert_eq!(e.context.field.as_deref(), Some("camera.eye"), "{e}");
+    assert!(e.message.contains("found a list of 4"), "{e}");
+    assert_eq!((e.line, e.column), (7, 23), "at the fourth value: {e}");
+    let e = error(&ISSUE_EXAMPLE.replace(
+        "position = [3.0, 3.0, 5.0]",
+        "position = [3.0, 3.0, 5.0, 9.0]",
+    ));
+    assert_eq!(e.context.field.as_deref(), Some("lights.0.position"), "{e}");
+    assert_eq!((e.line, e.column), (16, 28), "{e}");
+}
