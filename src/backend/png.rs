@@ -1,18 +1,18 @@
 //! The raster backend: tiny-skia draws the display list into a pixmap, and encodes PNG.
 //!
-//! Surfaces are rasterized by [`crate::raster`] (exact, seam-free interiors) into a scratch
-//! pixmap the size of their bounding box, which is then painted through the surface's
-//! anti-aliased silhouette path as a pattern: interior pixels keep their exact values and
-//! only the outline is blended. Edges where one part of a surface passes in front of
+//! Surfaces are rasterized by [`crate::raster`] (exact, seam-free interiors) over their
+//! bounding box, then composited through the anti-aliased coverage of the surface's
+//! silhouette (a tiny-skia mask): interior pixels keep their exact values and only the
+//! outline is blended. Edges where one part of a surface passes in front of
 //! another, inside the outline, are anti-aliased by the rasterizer itself.
 
 use tiny_skia::{
-    FillRule, IntSize, LineCap as SkiaCap, LineJoin, Paint, PathBuilder, Pattern, Pixmap,
-    SpreadMode, StrokeDash, Transform,
+    FillRule, IntSize, LineCap as SkiaCap, LineJoin, Mask, Paint, PathBuilder, Pixmap, StrokeDash,
+    Transform,
 };
 
 use crate::display::{Color, DisplayList, LineCap, Path, PathCommand, Shape, Stroke, Surface};
-use crate::raster::{PixelRect, RasterImage, RasterJob, Rasterizer, covered_region};
+use crate::raster::{PixelRect, RasterJob, Rasterizer, covered_neighbour, covered_region};
 
 /// The largest image side this backend draws, in pixels.
 pub const MAX_SIDE: u32 = 16_384;
@@ -29,34 +29,7 @@ pub fn render(list: &DisplayList, scale: f32) -> Option<Pixmap> {
 /// [`render`] with surfaces rasterized on `threads` threads (at least one; ignored on the
 /// web). The pixels are the same for every thread count.
 pub fn render_with_threads(list: &DisplayList, scale: f32, threads: usize) -> Option<Pixmap> {
-    let width = (list.size.x * scale).round();
-    let height = (list.size.y * scale).round();
-    if !(1.0..=MAX_SIDE as f32).contains(&width)
-        || !(1.0..=MAX_SIDE as f32).contains(&height)
-        || width * height > MAX_PIXELS
-    {
-        return None;
-    }
-    let mut pixmap = Pixmap::new(width as u32, height as u32)?;
-    if let Some(background) = list.background {
-        pixmap.fill(color(background));
-    }
-    let transform = Transform::from_scale(scale, scale);
-    for shape in &list.shapes {
-        match shape {
-            Shape::Surface(surface) => draw_surface(&mut pixmap, surface, scale, threads),
-            Shape::Path(p) => {
-                if let Some(fill) = p.fill {
-                    fill_path(&mut pixmap, &p.path, fill, transform);
-                }
-                if let Some(stroke) = &p.stroke {
-                    stroke_path(&mut pixmap, &p.path, stroke, transform);
-                }
-            }
-            Shape::Text(t) => fill_path(&mut pixmap, &t.outline, t.color, transform),
-        }
-    }
-    Some(pixmap)
+    Renderer::new().render(list, scale, threads)
 }
 
 /// Draws `list` and encodes it as PNG bytes.
@@ -64,69 +37,131 @@ pub fn encode(list: &DisplayList, scale: f32) -> Option<Vec<u8>> {
     render(list, scale)?.encode_png().ok()
 }
 
-fn draw_surface(pixmap: &mut Pixmap, surface: &Surface, scale: f32, threads: usize) {
-    let canvas = PixelRect::image(pixmap.width(), pixmap.height());
-    let Some(covered) = covered_region(surface, canvas.width(), canvas.height(), scale) else {
-        return;
-    };
-    // Only the surface's bounding box is rasterized, with a margin for the dilated ring
-    // and the anti-aliased silhouette (which lies inside the box, up to snapping).
-    let region = covered.expand(2, canvas);
-    let mut image = rasterize_in_parallel(surface, scale, region, threads);
-    image.dilate();
-    let mut data = image.pixels.into_flattened();
-    for alpha in data.iter_mut().skip(3).step_by(4) {
-        *alpha = 255;
-    }
-    let Some(size) = IntSize::from_wh(region.width(), region.height()) else {
-        return;
-    };
-    let Some(scratch) = Pixmap::from_vec(data, size) else {
-        return;
-    };
-    let Some(outline) = to_skia_path(&surface.outline())
-        .and_then(|p| p.transform(Transform::from_scale(scale, scale)))
-    else {
-        return;
-    };
-    let pattern = Pattern::new(
-        scratch.as_ref(),
-        SpreadMode::Pad,
-        tiny_skia::FilterQuality::Nearest,
-        1.0,
-        Transform::from_translate(region.x0 as f32, region.y0 as f32),
-    );
-    let paint = Paint {
-        shader: pattern,
-        anti_alias: true,
-        ..Paint::default()
-    };
-    pixmap.fill_path(
-        &outline,
-        &paint,
-        FillRule::Winding,
-        Transform::identity(),
-        None,
-    );
+/// Draws display lists frame after frame, keeping its buffers (the rasterizer's, each
+/// surface's pixels and its silhouette coverage) from one frame to the next, so that
+/// drawing at an unchanged size allocates only the returned pixmap. Hold one per thread
+/// of control that draws repeatedly (the app's renderer, a benchmark loop).
+#[derive(Clone, Debug, Default)]
+pub struct Renderer {
+    rasterizer: Rasterizer,
+    /// A surface's pixels over its covered region.
+    pixels: Vec<[u8; 4]>,
+    /// The anti-aliased coverage of a surface's silhouette over the same region.
+    coverage: Vec<u8>,
 }
 
-/// Rasterizes `region` of `surface` with `threads` threads (the rasterizer's jobs: strips
-/// of rows dealt out in turn). Every thread count gives the same pixels.
-fn rasterize_in_parallel(
-    surface: &Surface,
-    scale: f32,
-    region: PixelRect,
-    threads: usize,
-) -> RasterImage {
-    let mut pixels = vec![[0; 4]; region.width() as usize * region.height() as usize];
-    let mut rasterizer = Rasterizer::new();
-    let mut jobs = rasterizer.jobs(surface, scale, region, &mut pixels, threads);
-    let first = jobs.remove(0);
-    run_jobs(first, jobs);
-    RasterImage {
-        width: region.width(),
-        height: region.height(),
-        pixels,
+impl Renderer {
+    /// A renderer with no buffers yet.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// [`render_with_threads`], with this renderer's buffers.
+    pub fn render(&mut self, list: &DisplayList, scale: f32, threads: usize) -> Option<Pixmap> {
+        let width = (list.size.x * scale).round();
+        let height = (list.size.y * scale).round();
+        if !(1.0..=MAX_SIDE as f32).contains(&width)
+            || !(1.0..=MAX_SIDE as f32).contains(&height)
+            || width * height > MAX_PIXELS
+        {
+            return None;
+        }
+        let mut pixmap = Pixmap::new(width as u32, height as u32)?;
+        if let Some(background) = list.background {
+            pixmap.fill(color(background));
+        }
+        let transform = Transform::from_scale(scale, scale);
+        for shape in &list.shapes {
+            match shape {
+                Shape::Surface(surface) => self.draw_surface(&mut pixmap, surface, scale, threads),
+                Shape::Path(p) => {
+                    if let Some(fill) = p.fill {
+                        fill_path(&mut pixmap, &p.path, fill, transform);
+                    }
+                    if let Some(stroke) = &p.stroke {
+                        stroke_path(&mut pixmap, &p.path, stroke, transform);
+                    }
+                }
+                Shape::Text(t) => fill_path(&mut pixmap, &t.outline, t.color, transform),
+            }
+        }
+        Some(pixmap)
+    }
+
+    /// Rasterizes the surface over its covered region and composites it through the
+    /// anti-aliased coverage of its silhouette: interior pixels keep their exact values,
+    /// and only the outline is blended.
+    fn draw_surface(&mut self, pixmap: &mut Pixmap, surface: &Surface, scale: f32, threads: usize) {
+        let canvas = PixelRect::image(pixmap.width(), pixmap.height());
+        let Some(covered) = covered_region(surface, canvas.width(), canvas.height(), scale) else {
+            return;
+        };
+        // With a margin for the anti-aliased silhouette (which lies inside the box, up to
+        // snapping) and the neighbours its edge pixels take their colour from.
+        let region = covered.expand(2, canvas);
+        let Some(size) = IntSize::from_wh(region.width(), region.height()) else {
+            return;
+        };
+        let Some(outline) = to_skia_path(&surface.outline()).and_then(|p| {
+            p.transform(
+                Transform::from_scale(scale, scale)
+                    .post_translate(-(region.x0 as f32), -(region.y0 as f32)),
+            )
+        }) else {
+            return;
+        };
+        let count = region.width() as usize * region.height() as usize;
+        self.pixels.clear();
+        self.pixels.resize(count, [0; 4]);
+        let mut jobs = self
+            .rasterizer
+            .jobs(surface, scale, region, &mut self.pixels, threads);
+        let first = jobs.remove(0);
+        run_jobs(first, jobs);
+
+        let mut coverage = std::mem::take(&mut self.coverage);
+        coverage.clear();
+        coverage.resize(count, 0);
+        let Some(mut mask) = Mask::from_vec(coverage, size) else {
+            return;
+        };
+        mask.fill_path(&outline, FillRule::Winding, true, Transform::identity());
+        self.coverage = mask.take();
+        composite(pixmap, region, &self.pixels, &self.coverage);
+    }
+}
+
+/// Paints `pixels` (straight RGBA8 over `region`, alpha 255 where the surface covers the
+/// pixel centre) onto `pixmap` with the silhouette `coverage` of each pixel: source over,
+/// exact where the coverage is full. A partly covered pixel whose centre the surface
+/// misses takes the colour of its first covered neighbour in row order (as
+/// [`crate::raster::RasterImage::dilate`] gives it), and black when it has none.
+fn composite(pixmap: &mut Pixmap, region: PixelRect, pixels: &[[u8; 4]], coverage: &[u8]) {
+    let (width, rows) = (region.width() as usize, region.height() as usize);
+    let stride = pixmap.width() as usize;
+    let data = pixmap.data_mut();
+    for y in 0..rows {
+        let start = ((region.y0 as usize + y) * stride + region.x0 as usize) * 4;
+        let target = &mut data[start..start + width * 4];
+        let row_coverage = &coverage[y * width..(y + 1) * width];
+        for (x, (dst, &c)) in target.chunks_exact_mut(4).zip(row_coverage).enumerate() {
+            if c == 0 {
+                continue;
+            }
+            let mut source = pixels[y * width + x];
+            if source[3] == 0 {
+                let neighbour = covered_neighbour(pixels, width, rows, x, y);
+                source = neighbour.map_or([0, 0, 0, 255], |[r, g, b, _]| [r, g, b, 255]);
+            }
+            if c == 255 {
+                dst.copy_from_slice(&source);
+                continue;
+            }
+            let (c, rest) = (u32::from(c), 255 - u32::from(c));
+            for (d, s) in dst.iter_mut().zip(source) {
+                *d = ((u32::from(s) * c + u32::from(*d) * rest + 127) / 255) as u8;
+            }
+        }
     }
 }
 

@@ -68,25 +68,28 @@ impl RasterImage {
                 if row[x] || !(near[x] | near[x + 1] | near[x + 2]) {
                     continue;
                 }
-                // The first covered neighbour in row order gives its colour; dilated pixels
-                // keep alpha 0, so they never count as covered.
-                let columns = x.saturating_sub(1)..(x + 2).min(w);
-                let mut source = None;
-                'search: for ny in rows.clone() {
-                    for nx in columns.clone() {
-                        if self.pixels[ny * w + nx][3] != 0 {
-                            source = Some(ny * w + nx);
-                            break 'search;
-                        }
-                    }
-                }
-                if let Some(source) = source {
-                    let [r, g, b, _] = self.pixels[source];
+                // Dilated pixels keep alpha 0, so they never count as covered.
+                if let Some([r, g, b, _]) = covered_neighbour(&self.pixels, w, h, x, y) {
                     self.pixels[y * w + x] = [r, g, b, 0];
                 }
             }
         }
     }
+}
+
+/// The first pixel in row order of the 3 × 3 neighbourhood of (`x`, `y`) in `pixels`
+/// (`width × height`, row by row) whose alpha is not 0.
+pub fn covered_neighbour(
+    pixels: &[[u8; 4]],
+    width: usize,
+    height: usize,
+    x: usize,
+    y: usize,
+) -> Option<[u8; 4]> {
+    let columns = x.saturating_sub(1)..(x + 2).min(width);
+    (y.saturating_sub(1)..(y + 2).min(height))
+        .flat_map(|ny| columns.clone().map(move |nx| pixels[ny * width + nx]))
+        .find(|p| p[3] != 0)
 }
 
 /// A rectangle of whole pixels: columns `x0..x1` and rows `y0..y1`.
