@@ -663,10 +663,12 @@ mod bench {
         let source = diagram::read(file)?;
         let files = Cached::default();
         // The warm-up run also reports errors in the diagram before anything is timed.
-        let first = frame(args, threads, &source, &files)?;
+        // One renderer for every run, as the app keeps one: buffers are reused.
+        let mut renderer = shadelab::backend::png::Renderer::new();
+        let first = frame(args, threads, &source, &files, &mut renderer)?;
         let mut frames = Vec::with_capacity(args.runs);
         for _ in 0..args.runs {
-            frames.push(frame(args, threads, &source, &files)?.stages);
+            frames.push(frame(args, threads, &source, &files, &mut renderer)?.stages);
         }
         let surfaces: Vec<_> = first
             .list
@@ -728,6 +730,7 @@ mod bench {
         threads: usize,
         source: &str,
         files: &Cached,
+        renderer: &mut shadelab::backend::png::Renderer,
     ) -> Result<Frame, Diagnostic> {
         let file = &args.file;
         let mut stages = [None; 4];
@@ -750,9 +753,9 @@ mod bench {
         };
         let bytes = match args.format {
             BenchFormat::Raster | BenchFormat::Png => {
-                let pixmap =
-                    shadelab::backend::png::render_with_threads(&list, args.scale, threads)
-                        .ok_or_else(too_large)?;
+                let pixmap = renderer
+                    .render(&list, args.scale, threads)
+                    .ok_or_else(too_large)?;
                 lap(2, &mut clock);
                 if args.format == BenchFormat::Png {
                     let png = pixmap.encode_png().map_err(|e| {
