@@ -27,7 +27,7 @@ use super::setup::{Fill, Triangle, pixel_of, snap_coordinate};
 use super::{PixelRect, Simd};
 use crate::display::Surface;
 use crate::lanes::{F32s, I32s, Isa, LANES, Lanes, Mask, Portable, Vec3s};
-use crate::lighting::{LaneShader, SurfacePoints, direction_or, to_rgba8};
+use crate::lighting::{LaneShader, SurfacePoints, direction_or, finite_positive, to_rgba8};
 
 /// Rows per strip.
 pub(super) const STRIP_ROWS: u32 = 32;
@@ -392,9 +392,13 @@ fn visibility<S: Isa, const COUNT: bool>(
                         | (isa.i(e[2]) + s2)
                         | (isa.i(t.x1 - x) - lane);
                     let inside = values.gt(isa.i(-1));
-                    overlap = overlap | depth_test(isa, t, id, buffer, x, y, inside);
-                    if COUNT {
-                        count += inside.bits().count_ones();
+                    // A bounding box's runs often miss the triangle.
+                    let bits = inside.bits();
+                    if bits != 0 {
+                        overlap = overlap | depth_test(isa, t, id, buffer, x, y, inside);
+                        if COUNT {
+                            count += bits.count_ones();
+                        }
                     }
                     x += LANES as i32;
                     for (e, run) in e.iter_mut().zip(run) {
@@ -500,16 +504,17 @@ fn shade<S: Isa>(
             }
             let x = (rows.x0 as usize + run * LANES) as i32;
             let shown = lanes.gt(isa.i(0));
-            // Every id is 0 or `top` exactly where min(id, top − id) is 0 in every lane
-            // (ids are never negative).
-            let colors = if lanes.min(isa.i(top) - lanes).max_lane() == 0 {
+            let colors = if (lanes.eq(isa.i(top)) | !shown).all() {
                 let t = &triangles[top as usize - 1];
                 shown.select_i32(one_triangle(isa, frame, t, x, y as i32), isa.i(0))
             } else {
                 several_triangles(isa, frame, triangles, lookup, ids, x, y as i32)
             };
             let bytes = colors.to_array().map(|c| (c as u32).to_le_bytes());
-            pixels.copy_from_slice(&bytes[..pixels.len()]);
+            match <&mut [[u8; 4]; LANES]>::try_from(&mut *pixels) {
+                Ok(run) => *run = bytes,
+                Err(_) => pixels.copy_from_slice(&bytes[..pixels.len()]),
+            }
         }
     }
 }
@@ -520,12 +525,11 @@ fn one_triangle<S: Isa>(isa: S, frame: &Frame, t: &Triangle, x: i32, y: i32) -> 
     match t.fill {
         Fill::Flat(rgba) => isa.i(rgba as i32),
         Fill::Gouraud => gouraud(attributes::<S, 4>(isa, t, x, y)),
-        Fill::Phong { face_normal } => phong(
-            frame,
-            t.object,
-            attributes::<S, 7>(isa, t, x, y),
-            isa.vec3(face_normal),
-        ),
+        Fill::Phong { face_normal } => {
+            phong(frame, t.object, attributes::<S, 7>(isa, t, x, y), || {
+                isa.vec3(face_normal)
+            })
+        }
     }
 }
 
@@ -542,22 +546,25 @@ fn several_triangles<S: Isa>(
     x: i32,
     y: i32,
 ) -> I32s<S> {
-    let objects = ids.map(|id| lookup.objects[id as usize]);
     let lanes = isa.i_array(ids);
     let mut colors = isa.i(0);
-    let mut todo: u32 = (0..LANES).fold(0, |bits, k| bits | (u32::from(ids[k] > 0) << k));
+    let mut todo = lanes.gt(isa.i(0)).bits();
     while todo != 0 {
         let first = todo.trailing_zeros() as usize;
-        let object = objects[first];
-        let group = (0..LANES).fold(0u32, |bits, k| {
-            bits | (u32::from(objects[k] == object) << k)
-        });
+        let object = lookup.objects[ids[first] as usize];
+        // Most surfaces hold one object: then every shown lane is in the group.
+        let group = if frame.surface.objects.len() == 1 {
+            todo
+        } else {
+            let objects = isa.i_array(ids.map(|id| lookup.objects[id as usize] as i32));
+            objects.eq(isa.i(object as i32)).bits() & todo
+        };
         todo &= !group;
         let shaded = match triangles[ids[first] as usize - 1].fill {
             Fill::Flat(_) => isa.i_array(ids.map(|id| lookup.flat[id as usize] as i32)),
             Fill::Gouraud => {
                 let mut values = [isa.f(0.0); 4];
-                let (distinct, count) = distinct_ids(ids, group);
+                let (distinct, count) = distinct_ids(isa, ids, group);
                 for &id in &distinct[..count] {
                     let own = attributes::<S, 4>(isa, &triangles[id as usize - 1], x, y);
                     let mask = lanes.eq(isa.i(id));
@@ -569,19 +576,25 @@ fn several_triangles<S: Isa>(
             }
             Fill::Phong { .. } => {
                 let mut values = [isa.f(0.0); 7];
-                let mut fallback = isa.vec3(Vec3::Z);
-                let (distinct, count) = distinct_ids(ids, group);
+                let (distinct, count) = distinct_ids(isa, ids, group);
                 for &id in &distinct[..count] {
-                    let t = &triangles[id as usize - 1];
-                    let own = attributes::<S, 7>(isa, t, x, y);
+                    let own = attributes::<S, 7>(isa, &triangles[id as usize - 1], x, y);
                     let mask = lanes.eq(isa.i(id));
                     for j in 0..7 {
                         values[j] = mask.select(own[j], values[j]);
                     }
-                    if let Fill::Phong { face_normal } = t.fill {
-                        fallback = Vec3s::select(mask, isa.vec3(face_normal), fallback);
-                    }
                 }
+                // Each lane's own face normal where its interpolated normal vanishes.
+                let fallback = || {
+                    let mut normals = isa.vec3(Vec3::Z);
+                    for &id in &distinct[..count] {
+                        if let Fill::Phong { face_normal } = triangles[id as usize - 1].fill {
+                            let mask = lanes.eq(isa.i(id));
+                            normals = Vec3s::select(mask, isa.vec3(face_normal), normals);
+                        }
+                    }
+                    normals
+                };
                 phong(frame, object, values, fallback)
             }
         };
@@ -592,14 +605,15 @@ fn several_triangles<S: Isa>(
 
 /// The distinct ids among the lanes of `group`, and how many there are.
 #[inline(always)]
-fn distinct_ids(ids: [i32; LANES], mut group: u32) -> ([i32; LANES], usize) {
+fn distinct_ids<S: Isa>(isa: S, ids: [i32; LANES], mut group: u32) -> ([i32; LANES], usize) {
+    let lanes = isa.i_array(ids);
     let mut distinct = [0; LANES];
     let mut count = 0;
     while group != 0 {
         let id = ids[group.trailing_zeros() as usize];
         distinct[count] = id;
         count += 1;
-        group &= !(0..LANES).fold(0u32, |bits, k| bits | (u32::from(ids[k] == id) << k));
+        group &= !lanes.eq(isa.i(id)).bits();
     }
     (distinct, count)
 }
@@ -615,10 +629,16 @@ fn gouraud<S: Isa>(values: [F32s<S>; 4]) -> I32s<S> {
     })
 }
 
-/// Phong colours of `object` from planes `1/w`, `position/w` and `normal/w`, with
-/// `fallback` normals where the interpolated one vanishes.
+/// Phong colours of `object` from planes `1/w`, `position/w` and `normal/w`, with the
+/// `fallback` normals where the interpolated one vanishes (rare: the fallback is only
+/// built then).
 #[inline(always)]
-fn phong<S: Isa>(frame: &Frame, object: u32, values: [F32s<S>; 7], fallback: Vec3s<S>) -> I32s<S> {
+fn phong<S: Isa>(
+    frame: &Frame,
+    object: u32,
+    values: [F32s<S>; 7],
+    fallback: impl FnOnce() -> Vec3s<S>,
+) -> I32s<S> {
     let isa = values[0].isa();
     let inv = isa.f(1.0) / values[0];
     let position = Vec3s {
@@ -626,14 +646,19 @@ fn phong<S: Isa>(frame: &Frame, object: u32, values: [F32s<S>; 7], fallback: Vec
         y: values[2] * inv,
         z: values[3] * inv,
     };
-    let normal = direction_or(
-        Vec3s {
-            x: values[4],
-            y: values[5],
-            z: values[6],
-        },
-        fallback,
-    );
+    let interpolated = Vec3s {
+        x: values[4],
+        y: values[5],
+        z: values[6],
+    };
+    let squared = interpolated.dot(interpolated);
+    let unit = interpolated.scale(isa.f(1.0) / squared.sqrt());
+    let usable = finite_positive(squared);
+    let normal = if usable.all() {
+        unit
+    } else {
+        Vec3s::select(usable, unit, fallback())
+    };
     let to_viewer = if frame.surface.orthographic {
         isa.vec3(Vec3::Z)
     } else {
