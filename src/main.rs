@@ -754,7 +754,7 @@ mod bench {
         let bytes = match args.format {
             BenchFormat::Raster | BenchFormat::Png => {
                 let pixmap = renderer
-                    .render(&list, args.scale, threads)
+                    .draw(&list, args.scale, threads)
                     .ok_or_else(too_large)?;
                 lap(2, &mut clock);
                 if args.format == BenchFormat::Png {

@@ -20,6 +20,7 @@ use glam::{Vec2, Vec3};
 
 use super::files::Files;
 use crate::Sheet;
+use crate::backend::png;
 use crate::camera::Camera;
 use crate::diagram::{self, Diagnostic, Diagram};
 use crate::display::{Shape, Surface};
@@ -95,8 +96,9 @@ pub struct Frame {
     pub millis: f32,
 }
 
-/// Renders a request with the CLI's pipeline (see the module docs).
-pub fn render(request: &Request) -> Frame {
+/// Renders a request with the CLI's pipeline (see the module docs), with `renderer`'s
+/// buffers (kept by the caller from frame to frame).
+pub fn render(request: &Request, renderer: &mut png::Renderer) -> Frame {
     let elapsed = stopwatch();
     let images = request
         .documents
@@ -108,6 +110,7 @@ pub fn render(request: &Request) -> Frame {
                 &request.files,
                 request.scale,
                 &request.anchors,
+                renderer,
             )
         })
         .collect();
@@ -142,6 +145,7 @@ fn render_image(
     files: &Files,
     scale: f32,
     anchors: &[Option<Vec3>],
+    renderer: &mut png::Renderer,
 ) -> Result<Image, String> {
     let mut sheet = resolve(doc, path, files)?;
     let (mut list, mut probes) = sheet.lower();
@@ -215,7 +219,8 @@ fn render_image(
             }
         })
         .collect();
-    let pixmap = crate::backend::png::render(&list, scale)
+    let pixmap = renderer
+        .draw(&list, scale, png::default_threads())
         .ok_or_else(|| format!("the view at scale {scale:.2} is too large to draw"))?;
     let size = [pixmap.width() as usize, pixmap.height() as usize];
     Ok(Image {
@@ -398,7 +403,7 @@ mod threaded {
 
     use std::sync::mpsc::{Receiver, Sender, channel};
 
-    use super::{Frame, Request, egui, render};
+    use super::{Frame, Request, egui, png, render};
 
     pub struct Backend {
         requests: Sender<Request>,
@@ -413,11 +418,12 @@ mod threaded {
             std::thread::Builder::new()
                 .name("shadelab-render".into())
                 .spawn(move || {
+                    let mut renderer = png::Renderer::new();
                     while let Ok(mut request) = inbox.recv() {
                         while let Ok(newer) = inbox.try_recv() {
                             request = newer;
                         }
-                        if outbox.send(render(&request)).is_err() {
+                        if outbox.send(render(&request, &mut renderer)).is_err() {
                             break;
                         }
                         ctx.request_repaint();
@@ -448,17 +454,21 @@ mod threaded {
 mod synchronous {
     //! No threads: render at once.
 
-    use super::{Frame, Request, egui, render};
+    use super::{Frame, Request, egui, png, render};
 
-    pub struct Backend;
+    pub struct Backend {
+        renderer: png::Renderer,
+    }
 
     impl Backend {
         pub fn new(_ctx: &egui::Context) -> Self {
-            Self
+            Self {
+                renderer: png::Renderer::new(),
+            }
         }
 
         pub fn submit(&mut self, request: Request) -> Option<Frame> {
-            Some(render(&request))
+            Some(render(&request, &mut self.renderer))
         }
 
         pub fn try_receive(&mut self) -> Option<Frame> {

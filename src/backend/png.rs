@@ -29,7 +29,9 @@ pub fn render(list: &DisplayList, scale: f32) -> Option<Pixmap> {
 /// [`render`] with surfaces rasterized on `threads` threads (at least one; ignored on the
 /// web). The pixels are the same for every thread count.
 pub fn render_with_threads(list: &DisplayList, scale: f32, threads: usize) -> Option<Pixmap> {
-    Renderer::new().render(list, scale, threads)
+    let mut renderer = Renderer::new();
+    renderer.draw(list, scale, threads)?;
+    renderer.into_pixmap()
 }
 
 /// Draws `list` and encodes it as PNG bytes.
@@ -37,12 +39,13 @@ pub fn encode(list: &DisplayList, scale: f32) -> Option<Vec<u8>> {
     render(list, scale)?.encode_png().ok()
 }
 
-/// Draws display lists frame after frame, keeping its buffers (the rasterizer's, each
-/// surface's pixels and its silhouette coverage) from one frame to the next, so that
-/// drawing at an unchanged size allocates only the returned pixmap. Hold one per thread
-/// of control that draws repeatedly (the app's renderer, a benchmark loop).
+/// Draws display lists frame after frame into a pixmap it keeps, along with the other
+/// buffers (the rasterizer's, each surface's pixels and its silhouette coverage), so that
+/// drawing again at the same size allocates nothing. Hold one per thread of control that
+/// draws repeatedly (the app's renderer, a benchmark loop).
 #[derive(Clone, Debug, Default)]
 pub struct Renderer {
+    pixmap: Option<Pixmap>,
     rasterizer: Rasterizer,
     /// A surface's pixels over its covered region.
     pixels: Vec<[u8; 4]>,
@@ -56,8 +59,9 @@ impl Renderer {
         Self::default()
     }
 
-    /// [`render_with_threads`], with this renderer's buffers.
-    pub fn render(&mut self, list: &DisplayList, scale: f32, threads: usize) -> Option<Pixmap> {
+    /// Draws `list` as [`render_with_threads`] does into this renderer's pixmap, and
+    /// returns it; `None` when the image would be empty or too large.
+    pub fn draw(&mut self, list: &DisplayList, scale: f32, threads: usize) -> Option<&Pixmap> {
         let width = (list.size.x * scale).round();
         let height = (list.size.y * scale).round();
         if !(1.0..=MAX_SIDE as f32).contains(&width)
@@ -66,10 +70,12 @@ impl Renderer {
         {
             return None;
         }
-        let mut pixmap = Pixmap::new(width as u32, height as u32)?;
-        if let Some(background) = list.background {
-            pixmap.fill(color(background));
-        }
+        let (width, height) = (width as u32, height as u32);
+        let mut pixmap = match self.pixmap.take() {
+            Some(p) if p.width() == width && p.height() == height => p,
+            _ => Pixmap::new(width, height)?,
+        };
+        pixmap.fill(list.background.map_or(tiny_skia::Color::TRANSPARENT, color));
         let transform = Transform::from_scale(scale, scale);
         for shape in &list.shapes {
             match shape {
@@ -85,7 +91,12 @@ impl Renderer {
                 Shape::Text(t) => fill_path(&mut pixmap, &t.outline, t.color, transform),
             }
         }
-        Some(pixmap)
+        Some(self.pixmap.insert(pixmap))
+    }
+
+    /// The pixmap of the last [`Renderer::draw`], taken out of the renderer.
+    pub fn into_pixmap(self) -> Option<Pixmap> {
+        self.pixmap
     }
 
     /// Rasterizes the surface over its covered region and composites it through the
@@ -111,7 +122,7 @@ impl Renderer {
             return;
         };
         let count = region.width() as usize * region.height() as usize;
-        self.pixels.clear();
+        // The rasterizer writes every pixel of the region: no need to clear.
         self.pixels.resize(count, [0; 4]);
         let mut jobs = self
             .rasterizer
@@ -137,6 +148,7 @@ impl Renderer {
 /// misses takes the colour of its first covered neighbour in row order (as
 /// [`crate::raster::RasterImage::dilate`] gives it), and black when it has none.
 fn composite(pixmap: &mut Pixmap, region: PixelRect, pixels: &[[u8; 4]], coverage: &[u8]) {
+    const RUN: usize = 8;
     let (width, rows) = (region.width() as usize, region.height() as usize);
     let stride = pixmap.width() as usize;
     let data = pixmap.data_mut();
@@ -144,23 +156,42 @@ fn composite(pixmap: &mut Pixmap, region: PixelRect, pixels: &[[u8; 4]], coverag
         let start = ((region.y0 as usize + y) * stride + region.x0 as usize) * 4;
         let target = &mut data[start..start + width * 4];
         let row_coverage = &coverage[y * width..(y + 1) * width];
-        for (x, (dst, &c)) in target.chunks_exact_mut(4).zip(row_coverage).enumerate() {
-            if c == 0 {
+        let row_pixels = &pixels[y * width..(y + 1) * width];
+        let mut x = 0;
+        while x < width {
+            // Runs wholly outside, or wholly inside and covered, go in one step.
+            let end = (x + RUN).min(width);
+            let run = &row_coverage[x..end];
+            if run.iter().all(|&c| c == 0) {
+                x = end;
                 continue;
             }
-            let mut source = pixels[y * width + x];
-            if source[3] == 0 {
-                let neighbour = covered_neighbour(pixels, width, rows, x, y);
-                source = neighbour.map_or([0, 0, 0, 255], |[r, g, b, _]| [r, g, b, 255]);
-            }
-            if c == 255 {
-                dst.copy_from_slice(&source);
+            if run.iter().all(|&c| c == 255) && row_pixels[x..end].iter().all(|p| p[3] == 255) {
+                target[x * 4..end * 4].copy_from_slice(row_pixels[x..end].as_flattened());
+                x = end;
                 continue;
             }
-            let (c, rest) = (u32::from(c), 255 - u32::from(c));
-            for (d, s) in dst.iter_mut().zip(source) {
-                *d = ((u32::from(s) * c + u32::from(*d) * rest + 127) / 255) as u8;
+            for x in x..end {
+                let c = row_coverage[x];
+                if c == 0 {
+                    continue;
+                }
+                let mut source = row_pixels[x];
+                if source[3] == 0 {
+                    let neighbour = covered_neighbour(pixels, width, rows, x, y);
+                    source = neighbour.map_or([0, 0, 0, 255], |[r, g, b, _]| [r, g, b, 255]);
+                }
+                let dst = &mut target[x * 4..x * 4 + 4];
+                if c == 255 {
+                    dst.copy_from_slice(&source);
+                    continue;
+                }
+                let (c, rest) = (u32::from(c), 255 - u32::from(c));
+                for (d, s) in dst.iter_mut().zip(source) {
+                    *d = ((u32::from(s) * c + u32::from(*d) * rest + 127) / 255) as u8;
+                }
             }
+            x = end;
         }
     }
 }
