@@ -357,17 +357,21 @@ impl Surface {
         // Count each directed edge; an edge met in both directions is interior.
         let mut counts: HashMap<(SnappedPoint, SnappedPoint), (Vec2, i32), EdgeHash> =
             HashMap::with_capacity_and_hasher(self.triangles.len() * 2, EdgeHash);
+        // Each vertex is snapped once, not once per edge that meets it.
+        let keys: Vec<SnappedPoint> = self.vertices.iter().map(|v| snapped(v.screen)).collect();
         for t in &self.triangles {
-            let p = t.vertices.map(|i| self.vertices[i as usize].screen);
-            for k in 0..3 {
-                let (a, b) = (p[k], p[(k + 1) % 3]);
-                let (ka, kb) = (snapped(a), snapped(b));
+            let [i, j, k] = t.vertices.map(|i| i as usize);
+            for (a, b) in [(i, j), (j, k), (k, i)] {
+                let (ka, kb) = (keys[a], keys[b]);
                 if ka == kb {
                     continue;
                 }
                 match counts.get_mut(&(kb, ka)) {
                     Some(reverse) if reverse.1 > 0 => reverse.1 -= 1,
-                    _ => counts.entry((ka, kb)).or_insert((a, 0)).1 += 1,
+                    _ => {
+                        let from = self.vertices[a].screen;
+                        counts.entry((ka, kb)).or_insert((from, 0)).1 += 1;
+                    }
                 }
             }
         }
