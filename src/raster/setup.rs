@@ -100,7 +100,8 @@ pub(super) struct Planes {
 /// A triangle set up for the strip rasterizer.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Triangle {
-    /// Inclusive pixel bounds, clipped to the rows and columns being rasterized.
+    /// Inclusive bounds of the pixels whose centres lie in the bounding box, clipped to the
+    /// rows and columns being rasterized.
     pub x0: i32,
     pub x1: i32,
     pub y0: i32,
@@ -135,13 +136,18 @@ impl Triangle {
         if area <= 0 {
             return None;
         }
-        let lo = [0, 1].map(|k| pixel_of(q[0][k].min(q[1][k]).min(q[2][k])));
-        let hi = [0, 1].map(|k| pixel_of(q[0][k].max(q[1][k]).max(q[2][k])));
+        let min = [0, 1].map(|k| q[0][k].min(q[1][k]).min(q[2][k]));
+        let max = [0, 1].map(|k| q[0][k].max(q[1][k]).max(q[2][k]));
+        let (lo, hi) = (min.map(pixel_of), max.map(pixel_of));
         let small = hi[0] - lo[0] < SMALL_SIDE && hi[1] - lo[1] < SMALL_SIDE;
-        let x0 = lo[0].max(bounds.x0 as i64);
-        let x1 = hi[0].min(bounds.x1 as i64 - 1);
-        let y0 = lo[1].max(bounds.y0 as i64);
-        let y1 = hi[1].min(bounds.y1 as i64 - 1);
+        // Only pixels whose centres lie in the bounding box can be covered: the first
+        // centre at or after the minimum, the last at or before the maximum.
+        let first = min.map(|m| pixel_of(m - SUBPIXEL / 2 + SUBPIXEL - 1));
+        let last = max.map(|m| pixel_of(m - SUBPIXEL / 2));
+        let x0 = first[0].max(bounds.x0 as i64);
+        let x1 = last[0].min(bounds.x1 as i64 - 1);
+        let y0 = first[1].max(bounds.y0 as i64);
+        let y1 = last[1].min(bounds.y1 as i64 - 1);
         if x0 > x1 || y0 > y1 {
             return None;
         }
