@@ -418,6 +418,9 @@ fn render_file(
     let stem = file.file_stem().unwrap_or_default();
     let mut formats = args.format.clone();
     formats.dedup();
+    let vector_options = args.vector_options();
+    // The SVG and the PDF vectorize each surface once between them.
+    let figure = shadelab::backend::vector::VectorFigure::new(&list, &vector_options);
     let mut written = Vec::new();
     for format in formats {
         let mut note = None;
@@ -439,22 +442,19 @@ fn render_file(
                 ("png", bytes)
             }
             Format::Svg => {
-                let svg = shadelab::backend::svg::encode_with_report(&list, &args.vector_options());
-                if let Some(bytes) = svg.vector_bytes_over_limit {
+                let svg = shadelab::backend::svg::encode_figure(&figure);
+                if svg.vector_over_limit {
                     note = Some(format!(
-                        "surfaces as {} dpi images: as vectors it would be {:.1} MB; \
+                        "surfaces as {} dpi images: as vectors it would be over {:.1} MB; \
                          --surface vector keeps them",
                         args.dpi,
-                        bytes as f64 / 1e6
+                        AUTO_MAX_SVG_BYTES as f64 / 1e6
                     ));
                 }
                 *blended_svgs += svg.blend_modes as usize;
                 ("svg", svg.text.into_bytes())
             }
-            Format::Pdf => (
-                "pdf",
-                shadelab::backend::pdf::encode(&list, &args.vector_options()),
-            ),
+            Format::Pdf => ("pdf", shadelab::backend::pdf::encode_figure(&figure)),
         };
         let target = args.output.join(stem).with_extension(extension);
         write_atomically(&target, &bytes)

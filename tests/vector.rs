@@ -14,7 +14,7 @@ use std::process::Command;
 
 use glam::{Vec2, Vec3, vec3};
 use resvg::tiny_skia::{Pixmap, Transform};
-use shadelab::backend::vector::vectorize;
+use shadelab::backend::vector::{VectorFigure, vectorize};
 use shadelab::backend::{SurfaceMode, VectorOptions, pdf, png, svg};
 use shadelab::camera::Camera;
 use shadelab::display::{
@@ -863,7 +863,8 @@ fn image_mode_embeds_the_raster() {
 }
 
 /// `SurfaceMode::Auto` keeps an SVG within its limit all vector, and draws one over it
-/// with images, saying how large the vector form was; a PDF stays vector.
+/// with images, saying that the vector form was over it; a PDF stays vector. One figure
+/// shared by the SVG and the PDF gives the same files as encoding each on its own.
 #[test]
 fn auto_mode_turns_large_svgs_into_images() {
     let list = with_overlays(sphere_figure(
@@ -881,12 +882,12 @@ fn auto_mode_turns_large_svgs_into_images() {
         ..all_vector()
     };
     let within = svg::encode_with_report(&list, &auto(vector_text.len()));
-    assert_eq!(within.vector_bytes_over_limit, None);
+    assert!(!within.vector_over_limit);
     assert_eq!(within.text, vector_text);
     assert!(within.blend_modes, "Phong surfaces are channel layers");
 
     let over = svg::encode_with_report(&list, &auto(vector_text.len() - 1));
-    assert_eq!(over.vector_bytes_over_limit, Some(vector_text.len()));
+    assert!(over.vector_over_limit);
     assert!(!over.blend_modes, "images need no blend modes");
     let images = VectorOptions {
         surface: SurfaceMode::Image { dpi: 144.0 },
@@ -902,6 +903,12 @@ fn auto_mode_turns_large_svgs_into_images() {
         pdf::encode(&list, &auto(0)),
         pdf::encode(&list, &all_vector()),
         "a PDF stays vector"
+    );
+    let shared = VectorFigure::new(&list, &auto(vector_text.len() - 1));
+    assert_eq!(svg::encode_figure(&shared), over);
+    assert_eq!(
+        pdf::encode_figure(&shared),
+        pdf::encode(&list, &all_vector())
     );
     assert!(matches!(
         VectorOptions::default().surface,

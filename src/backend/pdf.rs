@@ -18,7 +18,7 @@ use pdf_writer::types::{LineCapStyle, LineJoinStyle};
 use pdf_writer::writers::StreamShadingType;
 use pdf_writer::{Content, Filter, Finish, Name, Pdf, Rect, Ref};
 
-use super::vector::{VectorSurface, surface_image, vectorize};
+use super::vector::{VectorFigure, VectorSurface, surface_image};
 use super::{SurfaceMode, VectorOptions};
 use crate::display::{Color, DisplayList, LineCap, Path, PathCommand, Shape, Surface};
 
@@ -27,6 +27,12 @@ const MAX_IMAGE_SIDE: u32 = 16_384;
 
 /// Writes `list` as a PDF document; one canvas unit is one point.
 pub fn encode(list: &DisplayList, options: &VectorOptions) -> Vec<u8> {
+    encode_figure(&VectorFigure::new(list, options))
+}
+
+/// [`encode`] for a figure whose surfaces the SVG backend may share.
+pub fn encode_figure(figure: &VectorFigure) -> Vec<u8> {
+    let (list, options) = (figure.list, &figure.options);
     let (w, h) = (finite(list.size.x), finite(list.size.y));
     let mut doc = Document {
         pdf: Pdf::new(),
@@ -45,11 +51,13 @@ pub fn encode(list: &DisplayList, options: &VectorOptions) -> Vec<u8> {
             c.fill_nonzero();
         });
     }
-    for shape in &list.shapes {
+    for (index, shape) in list.shapes.iter().enumerate() {
         match shape {
             Shape::Surface(surface) => match options.surface {
                 SurfaceMode::Vector | SurfaceMode::Auto { .. } => {
-                    doc.vector_surface(&vectorize(surface, options.max_color_error))
+                    if let Some(vector) = figure.surface(index) {
+                        doc.vector_surface(vector);
+                    }
                 }
                 SurfaceMode::Image { dpi } => doc.image_surface(surface, list.size, dpi),
             },

@@ -21,7 +21,8 @@
 //! - [`SurfaceMode::Image`] embeds the rasterized surface as a PNG `<image>`, clipped to
 //!   the silhouette.
 //! - [`SurfaceMode::Auto`] (the default) writes the all-vector document and keeps it when
-//!   it is within its byte limit; otherwise it writes the document again with images.
+//!   it is within its byte limit; once it passes the limit, it stops and writes the
+//!   document with images instead.
 //!
 //! References (gradients to their base, the exact fills to their underpaint, images to
 //! their data) are `xlink:href`, which SVG 1.1 consumers need (Inkscape 1.2 ignores SVG 2's
@@ -36,7 +37,7 @@ use std::ops::RangeInclusive;
 use glam::{DMat2, DVec2, Vec2};
 use tiny_skia::{IntSize, Pixmap};
 
-use super::vector::{VectorSurface, VectorTriangle, surface_image, vectorize};
+use super::vector::{VectorFigure, VectorSurface, VectorTriangle, surface_image};
 use super::{SurfaceMode, VectorOptions};
 use crate::display::{Color, DisplayList, LineCap, Path, PathCommand, Shape, Stroke, Surface};
 
@@ -59,9 +60,10 @@ pub fn encode(list: &DisplayList, options: &VectorOptions) -> String {
 pub struct Encoded {
     /// The document.
     pub text: String,
-    /// With [`SurfaceMode::Auto`], the size in bytes of the all-vector document when it
-    /// was over the limit and the surfaces became images instead; `None` otherwise.
-    pub vector_bytes_over_limit: Option<usize>,
+    /// With [`SurfaceMode::Auto`], whether the all-vector document was over its byte
+    /// limit, so the surfaces became images instead. Writing it stops where it passes the
+    /// limit, so how far over it would have been is not known.
+    pub vector_over_limit: bool,
     /// Whether a surface is drawn as channel layers combined with `mix-blend-mode` (every
     /// vector surface but one of flat faces or toon bands, whose one layer comes out
     /// right without blending). Browsers, resvg, librsvg and Inkscape draw them exactly;
@@ -73,35 +75,54 @@ pub struct Encoded {
 /// [`encode`], also saying whether [`SurfaceMode::Auto`] turned the surfaces into images
 /// and whether the document relies on blend modes.
 pub fn encode_with_report(list: &DisplayList, options: &VectorOptions) -> Encoded {
-    let SurfaceMode::Auto { dpi, max_svg_bytes } = options.surface else {
-        return encode_document(list, options);
+    encode_figure(&VectorFigure::new(list, options))
+}
+
+/// [`encode_with_report`] for a figure whose surfaces the PDF backend may share.
+///
+/// [`SurfaceMode::Auto`] writes the all-vector document until it passes `max_svg_bytes`
+/// (surfaces after that point are not vectorized); only then does it write the document
+/// with images.
+pub fn encode_figure(figure: &VectorFigure) -> Encoded {
+    let SurfaceMode::Auto { dpi, max_svg_bytes } = figure.options.surface else {
+        return encode_document(figure, Surfaces::AsOptions, usize::MAX)
+            .expect("a document without a limit is complete");
     };
-    let vector = encode_document(
-        list,
-        &VectorOptions {
-            surface: SurfaceMode::Vector,
-            ..*options
+    match encode_document(figure, Surfaces::Vector, max_svg_bytes) {
+        Some(vector) => vector,
+        None => Encoded {
+            vector_over_limit: true,
+            ..encode_document(figure, Surfaces::Image { dpi }, usize::MAX)
+                .expect("a document without a limit is complete")
         },
-    );
-    if vector.text.len() <= max_svg_bytes {
-        return vector;
-    }
-    Encoded {
-        vector_bytes_over_limit: Some(vector.text.len()),
-        ..encode_document(
-            list,
-            &VectorOptions {
-                surface: SurfaceMode::Image { dpi },
-                ..*options
-            },
-        )
     }
 }
 
-/// The document with surfaces drawn as `options` says ([`SurfaceMode::Auto`] is decided
-/// by the caller and counts as vector here).
-fn encode_document(list: &DisplayList, options: &VectorOptions) -> Encoded {
-    let mut svg = Svg::default();
+/// How [`encode_document`] draws surfaces.
+#[derive(Clone, Copy)]
+enum Surfaces {
+    /// As the figure's options say ([`SurfaceMode::Auto`] counts as vector).
+    AsOptions,
+    /// As vector triangles.
+    Vector,
+    /// As images at `dpi`.
+    Image { dpi: f32 },
+}
+
+/// The document with surfaces drawn as `surfaces` says; `None` when it is longer than
+/// `limit` bytes (writing stops as soon as it is).
+fn encode_document(figure: &VectorFigure, surfaces: Surfaces, limit: usize) -> Option<Encoded> {
+    let list = figure.list;
+    let image_dpi = match (surfaces, figure.options.surface) {
+        (Surfaces::Image { dpi }, _) | (Surfaces::AsOptions, SurfaceMode::Image { dpi }) => {
+            Some(dpi)
+        }
+        _ => None,
+    };
+    let mut svg = Svg {
+        limit,
+        ..Svg::default()
+    };
     let (w, h) = (list.size.x, list.size.y);
     svg.out.push_str(
         r#"<svg xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink" width=""#,
@@ -123,13 +144,18 @@ fn encode_document(list: &DisplayList, options: &VectorOptions) -> Encoded {
         paint(&mut svg.out, "fill", background);
         svg.out.push_str("/>\n");
     }
-    for shape in &list.shapes {
+    for (index, shape) in list.shapes.iter().enumerate() {
+        if svg.over_limit() {
+            return None;
+        }
         match shape {
-            Shape::Surface(surface) => match options.surface {
-                SurfaceMode::Vector | SurfaceMode::Auto { .. } => {
-                    svg.vector_surface(&vectorize(surface, options.max_color_error))
+            Shape::Surface(surface) => match image_dpi {
+                None => {
+                    if let Some(vector) = figure.surface(index) {
+                        svg.vector_surface(vector);
+                    }
                 }
-                SurfaceMode::Image { dpi } => svg.image_surface(surface, list.size, dpi),
+                Some(dpi) => svg.image_surface(surface, list.size, dpi),
             },
             Shape::Path(p) => {
                 if !p.path.is_empty() && (p.fill.is_some() || p.stroke.is_some()) {
@@ -160,17 +186,23 @@ fn encode_document(list: &DisplayList, options: &VectorOptions) -> Encoded {
         }
     }
     svg.out.push_str("</svg>\n");
-    Encoded {
-        text: svg.out,
-        vector_bytes_over_limit: None,
-        blend_modes: svg.has_base_gradient,
+    if svg.over_limit() {
+        return None;
     }
+    Some(Encoded {
+        text: svg.out,
+        vector_over_limit: false,
+        blend_modes: svg.has_base_gradient,
+    })
 }
 
 /// The document being written and its id counter.
 #[derive(Default)]
 struct Svg {
     out: String,
+    /// The most bytes the document may have: writing stops once `out` is longer (its
+    /// length only grows, so the finished document would be too).
+    limit: usize,
     next_id: usize,
     /// Whether the three channel gradients (black to full red, green, blue, in user space)
     /// that all triangle gradients inherit from are defined: whether channel layers, and
@@ -179,6 +211,11 @@ struct Svg {
 }
 
 impl Svg {
+    /// Whether the document is already longer than its limit.
+    fn over_limit(&self) -> bool {
+        self.out.len() > self.limit
+    }
+
     /// A fresh id with `prefix`.
     fn id(&mut self, prefix: char) -> String {
         let mut id = String::from(prefix);
@@ -278,6 +315,9 @@ impl Svg {
         num(&mut self.out, UNDERPAINT_WIDTH);
         let _ = writeln!(self.out, "\" stroke-linejoin=\"round\"><g id=\"{id}\">");
         for batch in paint_batches(points, paints) {
+            if self.over_limit() {
+                return;
+            }
             self.out.push_str("<path d=\"");
             for &i in &batch {
                 triangle_data(&mut self.out, points[i]);
@@ -305,6 +345,9 @@ impl Svg {
             self.has_base_gradient = true;
         }
         for channel in 0..3 {
+            if self.over_limit() {
+                return;
+            }
             self.out.push_str(if channel == 0 {
                 "<g>\n"
             } else {

@@ -34,10 +34,12 @@
 //! interpenetrate, or overlap cyclically).
 
 use std::collections::{BTreeMap, BTreeSet};
+use std::sync::OnceLock;
 
 use glam::{DMat2, DVec2, Vec2, Vec3};
 
-use crate::display::{Color, Path, Surface, SurfaceTriangle};
+use super::VectorOptions;
+use crate::display::{Color, DisplayList, Path, Shape, Surface, SurfaceTriangle};
 use crate::lighting::Rgb;
 use crate::raster::{Shown, Visibility, rasterize};
 use crate::triangulate::refine_convex;
@@ -100,6 +102,39 @@ pub struct VectorSurface {
     pub skirt: usize,
     /// The silhouette ([`Surface::outline`]); backends clip to it.
     pub outline: Path,
+}
+
+/// A display list to be written as vectors, with its options and the vector triangles of
+/// its surfaces, each vectorized the first time a backend asks for it and then kept: the
+/// SVG and the PDF of one figure share them, and an SVG that stops at its byte limit
+/// leaves the surfaces after that point undone.
+pub struct VectorFigure<'a> {
+    /// What is drawn.
+    pub list: &'a DisplayList,
+    /// How surfaces are drawn.
+    pub options: VectorOptions,
+    /// By shape index; empty cells for shapes that are not surfaces or not asked for yet.
+    surfaces: Vec<OnceLock<VectorSurface>>,
+}
+
+impl<'a> VectorFigure<'a> {
+    /// `list` with nothing vectorized yet.
+    pub fn new(list: &'a DisplayList, options: &VectorOptions) -> Self {
+        Self {
+            list,
+            options: *options,
+            surfaces: list.shapes.iter().map(|_| OnceLock::new()).collect(),
+        }
+    }
+
+    /// The vector triangles of shape `index` ([`vectorize`] at the options' colour error);
+    /// `None` when that shape is not a surface.
+    pub fn surface(&self, index: usize) -> Option<&VectorSurface> {
+        let Some(Shape::Surface(surface)) = self.list.shapes.get(index) else {
+            return None;
+        };
+        Some(self.surfaces[index].get_or_init(|| vectorize(surface, self.options.max_color_error)))
+    }
 }
 
 /// Converts `surface` to vector triangles whose affine colours are within
