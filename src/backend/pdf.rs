@@ -333,7 +333,17 @@ fn path_ops(content: &mut Content, path: &Path) {
     }
 }
 
-/// zlib (Flate) compression at a fixed level.
+/// zlib (Flate) compression at level 6 through zlib-rs: the figure set's PDFs are 0.3 %
+/// larger than at level 9 and take less time than miniz_oxide's level 9 did
+/// (BENCHMARKS.md).
 fn compress(data: &[u8]) -> Vec<u8> {
-    miniz_oxide::deflate::compress_to_vec_zlib(data, 9)
+    use std::io::Write as _;
+    let mut encoder = flate2::write::ZlibEncoder::new(
+        Vec::with_capacity(data.len() / 2),
+        flate2::Compression::new(6),
+    );
+    encoder
+        .write_all(data)
+        .and_then(|()| encoder.finish())
+        .expect("writing to a Vec cannot fail")
 }

@@ -61,7 +61,44 @@ pub fn render_with_threads(list: &DisplayList, scale: f32, threads: usize) -> Op
 
 /// Draws `list` and encodes it as PNG bytes.
 pub fn encode(list: &DisplayList, scale: f32) -> Option<Vec<u8>> {
-    render(list, scale)?.encode_png().ok()
+    encode_pixmap(&render(list, scale)?)
+}
+
+/// `pixmap` as PNG bytes: opaque images as RGB, others as RGBA (not premultiplied).
+pub fn encode_pixmap(pixmap: &Pixmap) -> Option<Vec<u8>> {
+    let (width, height) = (pixmap.width(), pixmap.height());
+    if pixmap.pixels().iter().all(|p| p.alpha() == 255) {
+        let rgb: Vec<u8> = pixmap
+            .data()
+            .chunks_exact(4)
+            .flat_map(|p| [p[0], p[1], p[2]])
+            .collect();
+        encode_image(&rgb, width, height, png::ColorType::Rgb)
+    } else {
+        let rgba = pixmap.clone().take_demultiplied();
+        encode_image(&rgba, width, height, png::ColorType::Rgba)
+    }
+}
+
+/// Opaque `width × height` RGB pixels, row by row, as PNG bytes.
+pub fn encode_rgb(rgb: &[u8], width: u32, height: u32) -> Option<Vec<u8>> {
+    encode_image(rgb, width, height, png::ColorType::Rgb)
+}
+
+/// PNG bytes at the png crate's default settings (adaptive filters, zlib level 6), which
+/// deflate through zlib-rs: about twice as fast as miniz_oxide at the same level, for
+/// files as small (the figure set's embedded images are 4 % smaller). The faster levels
+/// cost more size than they save time (level 4: 9 % larger, a fifth faster; fdeflate: half
+/// as large again); BENCHMARKS.md has the numbers.
+fn encode_image(data: &[u8], width: u32, height: u32, color: png::ColorType) -> Option<Vec<u8>> {
+    let mut out = Vec::new();
+    let mut encoder = png::Encoder::new(&mut out, width, height);
+    encoder.set_color(color);
+    encoder.set_depth(png::BitDepth::Eight);
+    let mut writer = encoder.write_header().ok()?;
+    writer.write_image_data(data).ok()?;
+    writer.finish().ok()?;
+    Some(out)
 }
 
 fn draw_surface(pixmap: &mut Pixmap, surface: &Surface, scale: f32, threads: usize) {

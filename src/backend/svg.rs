@@ -35,7 +35,6 @@ use std::fmt::Write;
 use std::ops::RangeInclusive;
 
 use glam::{DMat2, DVec2, Vec2};
-use tiny_skia::{IntSize, Pixmap};
 
 use super::vector::{VectorFigure, VectorSurface, VectorTriangle, surface_image};
 use super::{SurfaceMode, VectorOptions};
@@ -404,15 +403,7 @@ impl Svg {
         let Some(image) = surface_image(surface, canvas, dpi, MAX_IMAGE_SIDE) else {
             return;
         };
-        let data: Vec<u8> = image
-            .rgb
-            .chunks_exact(3)
-            .flat_map(|p| [p[0], p[1], p[2], 255])
-            .collect();
-        let Some(png) = IntSize::from_wh(image.width, image.height)
-            .and_then(|size| Pixmap::from_vec(data, size))
-            .and_then(|pixmap| pixmap.encode_png().ok())
-        else {
+        let Some(png) = super::png::encode_rgb(&image.rgb, image.width, image.height) else {
             return;
         };
         self.open_clip(&outline);
