@@ -91,6 +91,10 @@ struct RenderArgs {
     /// it loads changes.
     #[arg(long)]
     watch: bool,
+    /// Diagrams rendered at once, each on a thread of its own (default: one per core).
+    /// The files and messages are the same for every number.
+    #[arg(short, long)]
+    jobs: Option<usize>,
 }
 
 #[derive(clap::Args)]
@@ -253,11 +257,15 @@ fn render(args: RenderArgs) -> ExitCode {
     let mut failures = 0;
     let mut blended_svgs = 0;
     let mut rendered = Vec::with_capacity(files.len());
-    for file in files.iter() {
-        let (ok, objs) = render_and_report(file, &args, &mut blended_svgs);
-        failures += usize::from(!ok);
-        rendered.push((file.clone(), objs));
-    }
+    let jobs = args
+        .jobs
+        .unwrap_or_else(shadelab::backend::png::default_threads);
+    render_all(&files, &args, jobs, |file, report| {
+        report.print();
+        failures += usize::from(!report.ok);
+        blended_svgs += report.blended_svgs;
+        rendered.push((file.to_owned(), report.objs));
+    });
     if blended_svgs > 0 {
         let which = match blended_svgs {
             1 => "1 SVG draws".to_string(),
@@ -279,31 +287,100 @@ fn render(args: RenderArgs) -> ExitCode {
     }
 }
 
-/// Renders one diagram, printing what it wrote, its warnings and errors. Returns whether
-/// it succeeded, and the OBJ files it read (also when it failed); counts SVGs that rely on
-/// blend modes in `blended_svgs`.
-fn render_and_report(
-    file: &Path,
+/// Renders `files` on up to `jobs` threads at once and hands each one's report to `done`
+/// in the order of `files`, as soon as it and all before it are finished. What is
+/// written and printed does not depend on `jobs`.
+fn render_all(
+    files: &[PathBuf],
     args: &RenderArgs,
-    blended_svgs: &mut usize,
-) -> (bool, Vec<PathBuf>) {
+    jobs: usize,
+    mut done: impl FnMut(&Path, Report),
+) {
+    let jobs = jobs.clamp(1, files.len().max(1));
+    if jobs == 1 {
+        for file in files {
+            done(file, render_report(file, args));
+        }
+        return;
+    }
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let (sender, reports) = std::sync::mpsc::channel();
+    std::thread::scope(|scope| {
+        for _ in 0..jobs {
+            let (next, sender) = (&next, sender.clone());
+            scope.spawn(move || {
+                loop {
+                    let index = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                    let Some(file) = files.get(index) else { break };
+                    if sender.send((index, render_report(file, args))).is_err() {
+                        break;
+                    }
+                }
+            });
+        }
+        drop(sender);
+        let mut waiting = std::collections::BTreeMap::new();
+        let mut printed = 0;
+        for (index, report) in reports {
+            waiting.insert(index, report);
+            while let Some(report) = waiting.remove(&printed) {
+                done(&files[printed], report);
+                printed += 1;
+            }
+        }
+    });
+}
+
+/// What rendering one diagram did, to be printed in the order of the diagrams.
+struct Report {
+    /// Lines for stdout (`false`) and stderr (`true`), in the order they are printed.
+    lines: Vec<(bool, String)>,
+    /// Whether every format was written.
+    ok: bool,
+    /// The OBJ files the diagram read (also when it failed).
+    objs: Vec<PathBuf>,
+    /// How many of its SVGs rely on blend modes.
+    blended_svgs: usize,
+}
+
+impl Report {
+    fn print(&self) {
+        for (error, line) in &self.lines {
+            if *error {
+                eprintln!("{line}");
+            } else {
+                println!("{line}");
+            }
+        }
+    }
+}
+
+/// Renders one diagram: what it wrote, its warnings and errors.
+fn render_report(file: &Path, args: &RenderArgs) -> Report {
     let files = RecordingDisk::default();
-    let ok = match render_file(file, args, &files, blended_svgs) {
+    let mut report = Report {
+        lines: Vec::new(),
+        ok: false,
+        objs: Vec::new(),
+        blended_svgs: 0,
+    };
+    match render_file(file, args, &files, &mut report) {
         Ok(written) => {
             for (path, note) in written {
-                match note {
-                    Some(note) => println!("wrote {} ({note})", path.display()),
-                    None => println!("wrote {}", path.display()),
-                }
+                report.lines.push((
+                    false,
+                    match note {
+                        Some(note) => format!("wrote {} ({note})", path.display()),
+                        None => format!("wrote {}", path.display()),
+                    },
+                ));
             }
-            true
+            report.ok = true;
         }
-        Err(e) => {
-            eprintln!("{e}\n");
-            false
-        }
-    };
-    (ok, files.read.into_inner())
+        Err(e) => report.lines.push((true, format!("{e}\n"))),
+    }
+    report.objs = files.read.into_inner();
+    report
 }
 
 /// Reads OBJ files from disk and remembers which (for `--watch`).
@@ -389,17 +466,17 @@ fn collect_diagrams(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, Diagnostic> {
 }
 
 /// Renders one diagram in every requested format; returns each file written, with a note
-/// for the user when its surfaces were drawn differently than asked, and counts an SVG
-/// that relies on blend modes in `blended_svgs`.
+/// for the user when its surfaces were drawn differently than asked, and adds the
+/// diagram's warnings and SVGs that rely on blend modes to `report`.
 fn render_file(
     file: &Path,
     args: &RenderArgs,
     files: &dyn diagram::FileSource,
-    blended_svgs: &mut usize,
+    report: &mut Report,
 ) -> Result<Vec<(PathBuf, Option<String>)>, Diagnostic> {
     let checked = diagram::load_checked(file, files)?;
     for w in &checked.warnings {
-        eprintln!("{w}\n");
+        report.lines.push((true, format!("{w}\n")));
     }
     if args.deny_warnings && !checked.warnings.is_empty() {
         return Err(Diagnostic::whole_file(
@@ -451,7 +528,7 @@ fn render_file(
                         AUTO_MAX_SVG_BYTES as f64 / 1e6
                     ));
                 }
-                *blended_svgs += svg.blend_modes as usize;
+                report.blended_svgs += svg.blend_modes as usize;
                 ("svg", svg.text.into_bytes())
             }
             Format::Pdf => ("pdf", shadelab::backend::pdf::encode_figure(&figure)),
@@ -486,7 +563,7 @@ mod watch {
 
     use notify::{EventKind, RecursiveMode, Watcher as _};
 
-    use super::{RenderArgs, collect_diagrams, render_and_report};
+    use super::{RenderArgs, collect_diagrams, render_report};
 
     /// How long to wait for further events after one: one save by an editor is often
     /// several (write, rename, metadata), and they are rendered once.
@@ -576,8 +653,9 @@ mod watch {
                     }
                 };
                 if affected {
-                    let (_, objs) = render_and_report(&file, args, &mut 0);
-                    next.push((file, objs.iter().map(|o| absolute(o)).collect()));
+                    let report = render_report(&file, args);
+                    report.print();
+                    next.push((file, report.objs.iter().map(|o| absolute(o)).collect()));
                 } else if let Some(known) = known {
                     next.push(known.clone());
                 }

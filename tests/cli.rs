@@ -553,3 +553,68 @@ fn bench_times_each_stage_and_ends_with_the_total() {
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert!(stderr.contains("broken.toml:2:"), "{stderr}");
 }
+
+/// `--jobs` renders diagrams side by side; the files, the messages and their order are
+/// the same as one at a time, a failing diagram included.
+#[test]
+fn diagrams_rendered_at_once_write_and_say_the_same() {
+    let dir = scratch("jobs");
+    let inputs = dir.join("diagrams");
+    std::fs::create_dir_all(&inputs).unwrap();
+    for (i, shading) in ["flat", "gouraud", "phong", "phong", "gouraud"]
+        .iter()
+        .enumerate()
+    {
+        let diagram = GOOD
+            .replace("[30, 40, 0]", &format!("[{}, 40, 0]", 20 * i))
+            .replace(
+                "mesh = \"cube\"",
+                &format!(
+                    "mesh = {{ sphere = {{ stacks = 8, slices = 12 }} }}\nshading = \"{shading}\""
+                ),
+            );
+        std::fs::write(inputs.join(format!("d{i}.toml")), diagram).unwrap();
+    }
+    std::fs::write(
+        inputs.join("d2-broken.toml"),
+        "[canvas]\nwidth = \"wide\"\n",
+    )
+    .unwrap();
+    let render = |jobs: &str| {
+        let out = dir.join(format!("out-{jobs}"));
+        let run = shadelab()
+            .arg("render")
+            .arg(&inputs)
+            .arg("-o")
+            .arg(&out)
+            .args(["--jobs", jobs])
+            .output()
+            .unwrap();
+        let said = |bytes: &[u8]| {
+            String::from_utf8_lossy(bytes).replace(&out.display().to_string(), "OUT")
+        };
+        let files: Vec<(String, Vec<u8>)> = files_in(&out)
+            .into_iter()
+            .map(|name| {
+                let bytes = std::fs::read(out.join(&name)).unwrap();
+                (name, bytes)
+            })
+            .collect();
+        (
+            run.status.code(),
+            said(&run.stdout),
+            said(&run.stderr),
+            files,
+        )
+    };
+    let one = render("1");
+    assert_eq!(one.0, Some(1), "the broken diagram fails the run");
+    assert_eq!(
+        one.3.len(),
+        15,
+        "{:?}",
+        one.3.iter().map(|f| &f.0).collect::<Vec<_>>()
+    );
+    assert!(one.2.contains("d2-broken.toml"), "{}", one.2);
+    assert_eq!(render("3"), one);
+}
