@@ -33,13 +33,17 @@
 //! it shows in part are cut along the edge of what it shows, to the pixel (where meshes
 //! interpenetrate, or overlap cyclically).
 
-use std::collections::{BTreeMap, BTreeSet};
+use std::cell::RefCell;
+use std::collections::{BTreeMap, BTreeSet, HashMap};
+use std::hash::{BuildHasherDefault, Hasher};
 use std::sync::OnceLock;
 
 use glam::{DMat2, DVec2, Vec2, Vec3};
 
 use super::VectorOptions;
-use crate::display::{Color, DisplayList, Path, Shape, Surface, SurfaceTriangle};
+use crate::display::{
+    Color, DisplayList, Path, Shape, Surface, SurfaceTriangle, TriangleShading, perspective_correct,
+};
 use crate::lighting::Rgb;
 use crate::raster::{Shown, Visibility, rasterize};
 use crate::triangulate::refine_convex;
@@ -225,10 +229,10 @@ pub fn vectorize(surface: &Surface, max_color_error: f32) -> VectorSurface {
     }
 
     let mut triangles = Vec::with_capacity(surface.triangles.len());
-    for &index in &order {
-        let Some(parent) = &parents[index] else {
-            continue;
-        };
+    let mut visible = order.iter().filter_map(|&index| Some((index, parents[index].as_ref()?)));
+    let mut current = visible.next();
+    while let Some((index, parent)) = current {
+        current = visible.next();
         let mut boundary = Vec::with_capacity(3);
         for k in 0..3 {
             let (a, b) = (parent.corners[k], parent.corners[(k + 1) % 3]);
@@ -282,7 +286,7 @@ pub fn vectorize(surface: &Surface, max_color_error: f32) -> VectorSurface {
             });
         }
         triangles.extend(pieces.into_iter().map(|t| {
-            let centre = parent.color((t[0] + t[1] + t[2]) / 3.0);
+            let centre = parent.sample((t[0] + t[1] + t[2]) / 3.0);
             let corners = parent.corner_colors(t, tolerance);
             let mean = (corners[0] + corners[1] + corners[2]) / 3.0;
             let flat = unresolved.contains(&face_key(&t)) || difference(mean, centre) > tolerance;
@@ -291,6 +295,7 @@ pub fn vectorize(surface: &Surface, max_color_error: f32) -> VectorSurface {
                 colors: if flat { [centre; 3] } else { corners },
             }
         }));
+        parent.pass_samples_to(current.map(|(_, next)| next));
     }
     let mut painted = skirt(&triangles);
     let skirt = painted.len();
@@ -406,11 +411,17 @@ pub fn surface_image(
 
 /// A projected triangle with what is needed to colour any canvas point inside it.
 struct Parent<'a> {
-    surface: &'a Surface,
-    triangle: &'a SurfaceTriangle,
     corners: [DVec2; 3],
     /// Maps `p − corners[0]` to the screen-space weights of corners 1 and 2.
     inverse: DMat2,
+    /// The corners' 1/w, for perspective correction.
+    inv_w: Vec3,
+    /// The triangle's shading data, fetched once.
+    shading: TriangleShading<'a>,
+    /// Colours already computed at points of the refinement ([`Parent::sample`]), by the
+    /// points' bits: neighbouring candidate triangles share edge samples and corners, and
+    /// the accepted triangles' corner colours were computed while checking them.
+    samples: RefCell<HashMap<(u64, u64), Rgb, BuildHasherDefault<PointHasher>>>,
 }
 
 impl<'a> Parent<'a> {
@@ -424,10 +435,11 @@ impl<'a> Parent<'a> {
         let m = DMat2::from_cols(corners[1] - corners[0], corners[2] - corners[0]);
         let det = m.determinant();
         (det.is_finite() && det.abs() > 1e-12).then(|| Self {
-            surface,
-            triangle,
             corners,
             inverse: m.inverse(),
+            inv_w: Vec3::from(triangle.vertices.map(|i| surface.vertices[i as usize].inv_w)),
+            shading: surface.triangle_shading(triangle),
+            samples: RefCell::default(),
         })
     }
 
@@ -438,10 +450,29 @@ impl<'a> Parent<'a> {
         let w = Vec3::new((1.0 - l.x - l.y) as f32, l.x as f32, l.y as f32).max(Vec3::ZERO);
         let sum = w.x + w.y + w.z;
         let screen = if sum > 0.0 { w / sum } else { Vec3::X };
-        let bary = self.surface.perspective_correct(self.triangle, screen);
-        self.surface
-            .color_at(self.triangle, bary)
-            .clamp(Rgb::ZERO, Rgb::ONE)
+        let bary = perspective_correct(screen, self.inv_w);
+        self.shading.color_at(bary).clamp(Rgb::ZERO, Rgb::ONE)
+    }
+
+    /// [`Parent::color`], remembered for the points the refinement samples again.
+    fn sample(&self, p: DVec2) -> Rgb {
+        let key = (p.x.to_bits(), p.y.to_bits());
+        if let Some(&color) = self.samples.borrow().get(&key) {
+            return color;
+        }
+        let color = self.color(p);
+        self.samples.borrow_mut().insert(key, color);
+        color
+    }
+
+    /// Forgets the remembered samples (once the triangle is refined) and hands their
+    /// table, emptied, to `next` (it keeps its capacity).
+    fn pass_samples_to(&self, next: Option<&Parent>) {
+        let mut samples = self.samples.take();
+        samples.clear();
+        if let Some(next) = next {
+            next.samples.replace(samples);
+        }
     }
 
     /// The colours a vector triangle `t` inside this one gets at its corners: the colour
@@ -451,7 +482,7 @@ impl<'a> Parent<'a> {
     fn corner_colors(&self, t: [DVec2; 3], tolerance: f32) -> [Rgb; 3] {
         let centroid = (t[0] + t[1] + t[2]) / 3.0;
         t.map(|p| {
-            let (at, inside) = (self.color(p), self.color(p + (centroid - p) * NUDGE));
+            let (at, inside) = (self.sample(p), self.sample(p + (centroid - p) * NUDGE));
             if difference(at, inside) <= tolerance {
                 at
             } else {
@@ -554,7 +585,7 @@ impl<'a> Parent<'a> {
                 }
                 let w = Vec3::new(i as f32, j as f32, k as f32) / LEVEL as f32;
                 let p = (t[0] * i as f64 + t[1] * j as f64 + t[2] * k as f64) / LEVEL as f64;
-                let truth = self.color(p);
+                let truth = self.sample(p);
                 let approx = corners[0] * w.x + corners[1] * w.y + corners[2] * w.z;
                 let error = difference(truth, approx);
                 if error > tolerance && worst.is_none_or(|(e, _, _)| error > e) {
@@ -600,6 +631,28 @@ impl<'a> Parent<'a> {
             Some((s, _, _)) => Verdict::Insert(start + (sample - start) * s),
             None => Verdict::Insert(sample),
         }
+    }
+}
+
+/// Hashes the points' bits of [`Parent::samples`]: a multiply and a rotate per word (the
+/// standard hasher's DoS resistance is not needed for these keys, and costs more than
+/// a colour).
+#[derive(Default)]
+struct PointHasher(u64);
+
+impl Hasher for PointHasher {
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(b as u64);
+        }
+    }
+
+    fn write_u64(&mut self, word: u64) {
+        self.0 = (self.0.rotate_left(5) ^ word).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+
+    fn finish(&self) -> u64 {
+        self.0
     }
 }
 
