@@ -59,6 +59,13 @@ pub fn render_with_threads(list: &DisplayList, scale: f32, threads: usize) -> Op
     Some(pixmap)
 }
 
+/// The zlib level of PNG images (figures, and images in SVGs). Measured on the figure
+/// set (BENCHMARKS.md): zlib-rs at the default level 6 deflates about twice as fast as
+/// miniz_oxide at 6, for files 4 % smaller; level 4 takes half the instructions of 6 again,
+/// for files about 10 % larger than 6 (fdeflate, the png crate's `Fast`, is faster still
+/// but its files are half as large again).
+const DEFLATE_LEVEL: u8 = 4;
+
 /// Draws `list` and encodes it as PNG bytes.
 pub fn encode(list: &DisplayList, scale: f32) -> Option<Vec<u8>> {
     encode_pixmap(&render(list, scale)?)
@@ -85,16 +92,13 @@ pub fn encode_rgb(rgb: &[u8], width: u32, height: u32) -> Option<Vec<u8>> {
     encode_image(rgb, width, height, png::ColorType::Rgb)
 }
 
-/// PNG bytes at the png crate's default settings (adaptive filters, zlib level 6), which
-/// deflate through zlib-rs: about twice as fast as miniz_oxide at the same level, for
-/// files as small (the figure set's embedded images are 4 % smaller). The faster levels
-/// cost more size than they save time (level 4: 9 % larger, a fifth faster; fdeflate: half
-/// as large again); BENCHMARKS.md has the numbers.
+/// PNG bytes: adaptive row filters, then zlib at [`DEFLATE_LEVEL`] through zlib-rs.
 fn encode_image(data: &[u8], width: u32, height: u32, color: png::ColorType) -> Option<Vec<u8>> {
     let mut out = Vec::new();
     let mut encoder = png::Encoder::new(&mut out, width, height);
     encoder.set_color(color);
     encoder.set_depth(png::BitDepth::Eight);
+    encoder.set_deflate_compression(png::DeflateCompression::Level(DEFLATE_LEVEL));
     let mut writer = encoder.write_header().ok()?;
     writer.write_image_data(data).ok()?;
     writer.finish().ok()?;
