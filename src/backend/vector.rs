@@ -229,7 +229,9 @@ pub fn vectorize(surface: &Surface, max_color_error: f32) -> VectorSurface {
     }
 
     let mut triangles = Vec::with_capacity(surface.triangles.len());
-    let mut visible = order.iter().filter_map(|&index| Some((index, parents[index].as_ref()?)));
+    let mut visible = order
+        .iter()
+        .filter_map(|&index| Some((index, parents[index].as_ref()?)));
     let mut current = visible.next();
     while let Some((index, parent)) = current {
         current = visible.next();
@@ -437,7 +439,11 @@ impl<'a> Parent<'a> {
         (det.is_finite() && det.abs() > 1e-12).then(|| Self {
             corners,
             inverse: m.inverse(),
-            inv_w: Vec3::from(triangle.vertices.map(|i| surface.vertices[i as usize].inv_w)),
+            inv_w: Vec3::from(
+                triangle
+                    .vertices
+                    .map(|i| surface.vertices[i as usize].inv_w),
+            ),
             shading: surface.triangle_shading(triangle),
             samples: RefCell::default(),
         })
