@@ -18,7 +18,7 @@ use pdf_writer::types::{LineCapStyle, LineJoinStyle};
 use pdf_writer::writers::StreamShadingType;
 use pdf_writer::{Content, Filter, Finish, Name, Pdf, Rect, Ref};
 
-use super::vector::{VectorSurface, surface_image, vectorize};
+use super::vector::{VectorFigure, VectorSurface, surface_image};
 use super::{SurfaceMode, VectorOptions};
 use crate::display::{Color, DisplayList, LineCap, Path, PathCommand, Shape, Surface};
 
@@ -27,6 +27,12 @@ const MAX_IMAGE_SIDE: u32 = 16_384;
 
 /// Writes `list` as a PDF document; one canvas unit is one point.
 pub fn encode(list: &DisplayList, options: &VectorOptions) -> Vec<u8> {
+    encode_figure(&VectorFigure::new(list, options))
+}
+
+/// [`encode`] for a figure whose surfaces the SVG backend may share.
+pub fn encode_figure(figure: &VectorFigure) -> Vec<u8> {
+    let (list, options) = (figure.list, &figure.options);
     let (w, h) = (finite(list.size.x), finite(list.size.y));
     let mut doc = Document {
         pdf: Pdf::new(),
@@ -45,11 +51,13 @@ pub fn encode(list: &DisplayList, options: &VectorOptions) -> Vec<u8> {
             c.fill_nonzero();
         });
     }
-    for shape in &list.shapes {
+    for (index, shape) in list.shapes.iter().enumerate() {
         match shape {
             Shape::Surface(surface) => match options.surface {
                 SurfaceMode::Vector | SurfaceMode::Auto { .. } => {
-                    doc.vector_surface(&vectorize(surface, options.max_color_error))
+                    if let Some(vector) = figure.surface(index) {
+                        doc.vector_surface(vector);
+                    }
                 }
                 SurfaceMode::Image { dpi } => doc.image_surface(surface, list.size, dpi),
             },
@@ -325,7 +333,17 @@ fn path_ops(content: &mut Content, path: &Path) {
     }
 }
 
-/// zlib (Flate) compression at a fixed level.
+/// zlib (Flate) compression at level 6 through zlib-rs: the figure set's PDFs are 0.3 %
+/// larger than at level 9 and take less time than miniz_oxide's level 9 did
+/// (BENCHMARKS.md).
 fn compress(data: &[u8]) -> Vec<u8> {
-    miniz_oxide::deflate::compress_to_vec_zlib(data, 9)
+    use std::io::Write as _;
+    let mut encoder = flate2::write::ZlibEncoder::new(
+        Vec::with_capacity(data.len() / 2),
+        flate2::Compression::new(6),
+    );
+    encoder
+        .write_all(data)
+        .and_then(|()| encoder.finish())
+        .expect("writing to a Vec cannot fail")
 }

@@ -34,9 +34,50 @@ pub fn render_with_threads(list: &DisplayList, scale: f32, threads: usize) -> Op
     renderer.into_pixmap()
 }
 
+/// The zlib level of PNG images (figures, and images in SVGs). Measured on the figure
+/// set (BENCHMARKS.md): zlib-rs at the default level 6 deflates about twice as fast as
+/// miniz_oxide at 6, for files 4 % smaller; level 4 takes half the instructions of 6 again,
+/// for files about 10 % larger than 6 (fdeflate, the png crate's `Fast`, is faster still
+/// but its files are half as large again).
+const DEFLATE_LEVEL: u8 = 4;
+
 /// Draws `list` and encodes it as PNG bytes.
 pub fn encode(list: &DisplayList, scale: f32) -> Option<Vec<u8>> {
-    render(list, scale)?.encode_png().ok()
+    encode_pixmap(&render(list, scale)?)
+}
+
+/// `pixmap` as PNG bytes: opaque images as RGB, others as RGBA (not premultiplied).
+pub fn encode_pixmap(pixmap: &Pixmap) -> Option<Vec<u8>> {
+    let (width, height) = (pixmap.width(), pixmap.height());
+    if pixmap.pixels().iter().all(|p| p.alpha() == 255) {
+        let rgb: Vec<u8> = pixmap
+            .data()
+            .chunks_exact(4)
+            .flat_map(|p| [p[0], p[1], p[2]])
+            .collect();
+        encode_image(&rgb, width, height, png::ColorType::Rgb)
+    } else {
+        let rgba = pixmap.clone().take_demultiplied();
+        encode_image(&rgba, width, height, png::ColorType::Rgba)
+    }
+}
+
+/// Opaque `width × height` RGB pixels, row by row, as PNG bytes.
+pub fn encode_rgb(rgb: &[u8], width: u32, height: u32) -> Option<Vec<u8>> {
+    encode_image(rgb, width, height, png::ColorType::Rgb)
+}
+
+/// PNG bytes: adaptive row filters, then zlib at [`DEFLATE_LEVEL`] through zlib-rs.
+fn encode_image(data: &[u8], width: u32, height: u32, color: png::ColorType) -> Option<Vec<u8>> {
+    let mut out = Vec::new();
+    let mut encoder = png::Encoder::new(&mut out, width, height);
+    encoder.set_color(color);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder.set_deflate_compression(png::DeflateCompression::Level(DEFLATE_LEVEL));
+    let mut writer = encoder.write_header().ok()?;
+    writer.write_image_data(data).ok()?;
+    writer.finish().ok()?;
+    Some(out)
 }
 
 /// Draws display lists frame after frame into a pixmap it keeps, along with the other
