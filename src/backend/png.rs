@@ -163,23 +163,44 @@ impl Renderer {
             return;
         };
         let count = region.width() as usize * region.height() as usize;
+        let Self {
+            rasterizer,
+            pixels,
+            coverage,
+            ..
+        } = self;
         // The rasterizer writes every pixel of the region: no need to clear.
-        self.pixels.resize(count, [0; 4]);
-        let mut jobs = self
-            .rasterizer
-            .jobs(surface, scale, region, &mut self.pixels, threads);
+        pixels.resize(count, [0; 4]);
+        let mut jobs = rasterizer.jobs(surface, scale, region, pixels, threads);
         let first = jobs.remove(0);
-        run_jobs(first, jobs);
-
-        let mut coverage = std::mem::take(&mut self.coverage);
-        coverage.clear();
-        coverage.resize(count, 0);
-        let Some(mut mask) = Mask::from_vec(coverage, size) else {
+        let mut mask = std::mem::take(coverage);
+        // The silhouette's coverage is found on this thread while the others rasterize.
+        *coverage = run_jobs(first, jobs, move || {
+            mask.clear();
+            mask.resize(count, 0);
+            match Mask::from_vec(mask, size) {
+                Some(mut mask) => {
+                    mask.fill_path(&outline, FillRule::Winding, true, Transform::identity());
+                    mask.take()
+                }
+                None => Vec::new(),
+            }
+        });
+        if coverage.len() != count {
             return;
-        };
-        mask.fill_path(&outline, FillRule::Winding, true, Transform::identity());
-        self.coverage = mask.take();
-        composite(pixmap, region, &self.pixels, &self.coverage);
+        }
+        // Bands of rows composited side by side.
+        let stride = pixmap.width() as usize;
+        let rows = region.height() as usize;
+        let band = rows.div_ceil(threads.max(1)).max(1);
+        let start = region.y0 as usize * stride * 4;
+        let data = &mut pixmap.data_mut()[start..start + rows * stride * 4];
+        let (pixels, coverage) = (&pixels[..], &coverage[..]);
+        let composites = data
+            .chunks_mut(band * stride * 4)
+            .enumerate()
+            .map(|(k, rows)| move || composite(rows, stride, region, k * band, pixels, coverage));
+        run_all(composites.collect());
     }
 }
 
@@ -188,14 +209,20 @@ impl Renderer {
 /// exact where the coverage is full. A partly covered pixel whose centre the surface
 /// misses takes the colour of its first covered neighbour in row order (as
 /// [`crate::raster::RasterImage::dilate`] gives it), and black when it has none.
-fn composite(pixmap: &mut Pixmap, region: PixelRect, pixels: &[[u8; 4]], coverage: &[u8]) {
+fn composite(
+    target_rows: &mut [u8],
+    stride: usize,
+    region: PixelRect,
+    first_row: usize,
+    pixels: &[[u8; 4]],
+    coverage: &[u8],
+) {
     const RUN: usize = 8;
     let (width, rows) = (region.width() as usize, region.height() as usize);
-    let stride = pixmap.width() as usize;
-    let data = pixmap.data_mut();
-    for y in 0..rows {
-        let start = ((region.y0 as usize + y) * stride + region.x0 as usize) * 4;
-        let target = &mut data[start..start + width * 4];
+    for (k, target_row) in target_rows.chunks_exact_mut(stride * 4).enumerate() {
+        let y = first_row + k;
+        let start = region.x0 as usize * 4;
+        let target = &mut target_row[start..start + width * 4];
         let row_coverage = &coverage[y * width..(y + 1) * width];
         let row_pixels = &pixels[y * width..(y + 1) * width];
         let mut x = 0;
@@ -237,23 +264,51 @@ fn composite(pixmap: &mut Pixmap, region: PixelRect, pixels: &[[u8; 4]], coverag
     }
 }
 
-/// Runs `first` on this thread and each of `others` on a thread of its own.
+/// Runs `first` on this thread after `alongside`, and each of `others` on a thread of its
+/// own meanwhile; returns what `alongside` returns.
 #[cfg(not(target_arch = "wasm32"))]
-fn run_jobs(first: RasterJob, others: Vec<RasterJob>) {
+fn run_jobs<T>(first: RasterJob, others: Vec<RasterJob>, alongside: impl FnOnce() -> T) -> T {
     std::thread::scope(|scope| {
         for job in others {
             scope.spawn(move || job.run());
         }
+        let result = alongside();
         first.run();
+        result
+    })
+}
+
+/// On the web there are no threads: one after the other.
+#[cfg(target_arch = "wasm32")]
+fn run_jobs<T>(first: RasterJob, others: Vec<RasterJob>, alongside: impl FnOnce() -> T) -> T {
+    let result = alongside();
+    first.run();
+    for job in others {
+        job.run();
+    }
+    result
+}
+
+/// Runs the first of `work` on this thread and the others each on a thread of its own.
+#[cfg(not(target_arch = "wasm32"))]
+fn run_all(mut work: Vec<impl FnOnce() + Send>) {
+    if work.is_empty() {
+        return;
+    }
+    let first = work.remove(0);
+    std::thread::scope(|scope| {
+        for w in work {
+            scope.spawn(w);
+        }
+        first();
     });
 }
 
 /// On the web there are no threads: one after the other.
 #[cfg(target_arch = "wasm32")]
-fn run_jobs(first: RasterJob, others: Vec<RasterJob>) {
-    first.run();
-    for job in others {
-        job.run();
+fn run_all(work: Vec<impl FnOnce() + Send>) {
+    for w in work {
+        w();
     }
 }
 
