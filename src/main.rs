@@ -836,7 +836,7 @@ mod bench {
                     .ok_or_else(too_large)?;
                 lap(2, &mut clock);
                 if args.format == BenchFormat::Png {
-                    let png = shadelab::backend::png::encode_pixmap(&pixmap)
+                    let png = shadelab::backend::png::encode_pixmap(pixmap)
                         .ok_or_else(|| Diagnostic::whole_file(file, "cannot encode PNG"))?;
                     lap(3, &mut clock);
                     png.len()
