@@ -297,9 +297,11 @@ fn render_all(
     mut done: impl FnMut(&Path, Report),
 ) {
     let jobs = jobs.clamp(1, files.len().max(1));
+    // The cores are shared between the diagrams rendered at once.
+    let threads = (shadelab::backend::png::default_threads() / jobs).max(1);
     if jobs == 1 {
         for file in files {
-            done(file, render_report(file, args));
+            done(file, render_report(file, args, threads));
         }
         return;
     }
@@ -312,7 +314,10 @@ fn render_all(
                 loop {
                     let index = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
                     let Some(file) = files.get(index) else { break };
-                    if sender.send((index, render_report(file, args))).is_err() {
+                    if sender
+                        .send((index, render_report(file, args, threads)))
+                        .is_err()
+                    {
                         break;
                     }
                 }
@@ -355,8 +360,9 @@ impl Report {
     }
 }
 
-/// Renders one diagram: what it wrote, its warnings and errors.
-fn render_report(file: &Path, args: &RenderArgs) -> Report {
+/// Renders one diagram, rasterizing on `threads` threads: what it wrote, its warnings and
+/// errors.
+fn render_report(file: &Path, args: &RenderArgs, threads: usize) -> Report {
     let files = RecordingDisk::default();
     let mut report = Report {
         lines: Vec::new(),
@@ -364,7 +370,7 @@ fn render_report(file: &Path, args: &RenderArgs) -> Report {
         objs: Vec::new(),
         blended_svgs: 0,
     };
-    match render_file(file, args, &files, &mut report) {
+    match render_file(file, args, threads, &files, &mut report) {
         Ok(written) => {
             for (path, note) in written {
                 report.lines.push((
@@ -471,6 +477,7 @@ fn collect_diagrams(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, Diagnostic> {
 fn render_file(
     file: &Path,
     args: &RenderArgs,
+    threads: usize,
     files: &dyn diagram::FileSource,
     report: &mut Report,
 ) -> Result<Vec<(PathBuf, Option<String>)>, Diagnostic> {
@@ -503,19 +510,22 @@ fn render_file(
         let mut note = None;
         let (extension, bytes) = match format {
             Format::Png => {
-                let bytes = shadelab::backend::png::encode(&list, args.scale).ok_or_else(|| {
-                    let [w, h] = [list.size.x, list.size.y].map(|side| (side * args.scale).round());
-                    Diagnostic::whole_file(
-                        file,
-                        format!(
-                            "at --scale {} the image would be {w} × {h} pixels; each side must \
+                let bytes = shadelab::backend::png::render_with_threads(&list, args.scale, threads)
+                    .and_then(|pixmap| shadelab::backend::png::encode_pixmap(&pixmap))
+                    .ok_or_else(|| {
+                        let [w, h] =
+                            [list.size.x, list.size.y].map(|side| (side * args.scale).round());
+                        Diagnostic::whole_file(
+                            file,
+                            format!(
+                                "at --scale {} the image would be {w} × {h} pixels; each side must \
                              be 1 to {} pixels, and the whole at most {} pixels",
-                            args.scale,
-                            shadelab::backend::png::MAX_SIDE,
-                            shadelab::backend::png::MAX_PIXELS
-                        ),
-                    )
-                })?;
+                                args.scale,
+                                shadelab::backend::png::MAX_SIDE,
+                                shadelab::backend::png::MAX_PIXELS
+                            ),
+                        )
+                    })?;
                 ("png", bytes)
             }
             Format::Svg => {
@@ -653,7 +663,8 @@ mod watch {
                     }
                 };
                 if affected {
-                    let report = render_report(&file, args);
+                    let report =
+                        render_report(&file, args, shadelab::backend::png::default_threads());
                     report.print();
                     next.push((file, report.objs.iter().map(|o| absolute(o)).collect()));
                 } else if let Some(known) = known {
