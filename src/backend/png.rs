@@ -205,7 +205,8 @@ impl Renderer {
 }
 
 /// Paints `pixels` (straight RGBA8 over `region`, alpha 255 where the surface covers the
-/// pixel centre) onto `pixmap` with the silhouette `coverage` of each pixel: source over,
+/// pixel centre) with the silhouette `coverage` of each pixel onto `target_rows`: whole
+/// pixmap rows of `stride` pixels, the region's rows from `first_row` on. Source over,
 /// exact where the coverage is full. A partly covered pixel whose centre the surface
 /// misses takes the colour of its first covered neighbour in row order (as
 /// [`crate::raster::RasterImage::dilate`] gives it), and black when it has none.

@@ -493,6 +493,36 @@ mod tests {
     }
 
     #[test]
+    fn vanishing_normals_fall_back_to_each_triangles_face_normal() {
+        // Zero vertex normals interpolate to zero everywhere: every lane takes the face
+        // normal of its own triangle, in runs of one triangle and of several.
+        let mut s = surface();
+        for v in &mut s.vertices {
+            v.eye_normal = glam::Vec3::ZERO;
+        }
+        for object in &mut s.objects {
+            object.shading = ShadingMode::Phong;
+        }
+        let image = rasterize(&s, 120, 90, 1.0);
+        let reference = scalar_reference(&s, 120, 90);
+        let mut shaded = 0;
+        for (lanes, scalar) in image.pixels.iter().zip(&reference) {
+            assert_eq!(lanes[3], scalar[3]);
+            for c in 0..3 {
+                assert!(
+                    lanes[c].abs_diff(scalar[c]) <= 1,
+                    "{lanes:?} against {scalar:?}"
+                );
+            }
+            shaded += usize::from(scalar[3] == 255);
+        }
+        assert!(shaded > 1000, "only {shaded} pixels were covered");
+        // Faceted: the face normals differ, so neighbouring triangles differ in colour.
+        let colours: std::collections::HashSet<[u8; 4]> = image.pixels.iter().copied().collect();
+        assert!(colours.len() > 50, "{} colours", colours.len());
+    }
+
+    #[test]
     fn bands_join_into_the_whole_image() {
         let s = surface();
         let whole = rasterize(&s, 120, 90, 1.0);
