@@ -318,10 +318,12 @@ fn log2<S: Isa>(x: F32s<S>) -> F32s<S> {
     let exponent = exponent.to_f32() + big.select(isa.f(1.0), isa.f(0.0));
     let t = (mantissa + -1.0) / (mantissa + 1.0);
     let t2 = t * t;
-    let series = isa.f(C1 / 9.0) * t2 + C1 / 7.0;
-    let series = series * t2 + C1 / 5.0;
-    let series = series * t2 + C1 / 3.0;
-    let series = series * t2 + C1;
+    let t4 = t2 * t2;
+    // Grouped in pairs (Estrin's scheme) rather than nested (Horner's): the same terms
+    // with a shorter chain of dependent operations, which is what a lane set waits on.
+    let low = t2 * (C1 / 3.0) + C1;
+    let high = t2 * (C1 / 7.0) + C1 / 5.0 + t4 * (C1 / 9.0);
+    let series = low + t4 * high;
     exponent + t * series
 }
 
@@ -334,12 +336,12 @@ fn exp2<S: Isa>(y: F32s<S>) -> F32s<S> {
     let clamped = y.clamp(-126.0, 127.0);
     let whole = clamped.round_even();
     let u = (clamped - whole) * std::f32::consts::LN_2;
-    let series = isa.f(1.0 / 720.0) * u + 1.0 / 120.0;
-    let series = series * u + 1.0 / 24.0;
-    let series = series * u + 1.0 / 6.0;
-    let series = series * u + 0.5;
-    let series = series * u + 1.0;
-    let series = series * u + 1.0;
+    // Estrin's scheme, as in `log2`: (1 + u) + u²·(½ + u/6) + u⁴·(1/24 + u/120 + u²/720).
+    let u2 = u * u;
+    let u4 = u2 * u2;
+    let low = u + 1.0 + u2 * (u * (1.0 / 6.0) + 0.5);
+    let high = u * (1.0 / 120.0) + 1.0 / 24.0 + u2 * (1.0 / 720.0);
+    let series = low + u4 * high;
     let scaled = (series.to_bits() + clamped.round_even_i32().shl::<23>()).to_float_bits();
     let tiny = y.lt(isa.f(-125.0));
     let huge = y.gt(isa.f(127.0));
