@@ -122,6 +122,11 @@ async function click(page, name) {
 
 /** Clicks a menu, then an item in it. */
 async function menu(page, name, item) {
+    // The targets are those of the last frame drawn: a menu still open, or still listed
+    // while it closes, would turn the click on its name into a close. Wait until the item
+    // is gone, so the item found below is the one of the menu this click opens.
+    await page.waitForFunction((item) =>
+        !document.getElementById("shadelab-state").dataset.targets.includes(`${item}:`), item);
     await click(page, name);
     await page.waitForFunction((item) =>
         document.getElementById("shadelab-state").dataset.targets.includes(`${item}:`), item);
