@@ -353,16 +353,20 @@ test("malformed links say what is wrong and open the default scene", async () =>
 
 test("downloads are byte for byte what shadelab render writes", async () => {
     assert.ok(fs.existsSync(nativeBin), `no native shadelab at ${nativeBin}: cargo build --release`);
-    const page = await open(linked.hash);
     const folder = fs.mkdtempSync(path.join(shots, "downloads-"));
     const files = {};
     for (const kind of ["toml", "png", "svg", "pdf"]) {
+        // A page of its own for each file: Chromium holds back a page's further downloads
+        // that come too soon after its first without a user gesture, and the app starts a
+        // download in its next frame, not in the click's own event.
+        const page = await open(linked.hash);
         const started = page.waitForEvent("download");
         await menu(page, "file", kind === "toml" ? "save" : `export-${kind}`);
         const download = await started;
         files[kind] = path.join(folder, download.suggestedFilename());
         await download.saveAs(files[kind]);
-        await page.keyboard.press("Escape");
+        assert.deepEqual(page.problems, [], kind);
+        await page.context().close();
     }
     assert.equal(path.basename(files.toml), "shadelab.toml");
     assert.equal(fs.readFileSync(files.toml, "utf8"), linked.document);
@@ -374,7 +378,6 @@ test("downloads are byte for byte what shadelab render writes", async () => {
         assert.ok(browserBytes.equals(nativeBytes),
             `${kind}: ${browserBytes.length} bytes in the browser, ${nativeBytes.length} natively`);
     }
-    await page.context().close();
 });
 
 test("diagrams and OBJ files open by file picker and by drag and drop", async () => {
