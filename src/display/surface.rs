@@ -354,31 +354,77 @@ impl Surface {
     /// depend on hash order (figures are byte-for-byte reproducible).
     pub fn outline(&self) -> Path {
         use std::collections::{BTreeMap, HashMap};
-        // Count each directed edge; an edge met in both directions is interior.
-        let mut counts: HashMap<(SnappedPoint, SnappedPoint), (Vec2, i32), EdgeHash> =
-            HashMap::with_capacity_and_hasher(self.triangles.len() * 2, EdgeHash);
-        // Each vertex is snapped once, not once per edge that meets it.
-        let keys: Vec<SnappedPoint> = self.vertices.iter().map(|v| snapped(v.screen)).collect();
+        // Vertices that snap to the same point (a mesh's seams and poles) share one id,
+        // snapped once each.
+        let mut ids = vec![u32::MAX; self.vertices.len()];
+        let mut keys: Vec<SnappedPoint> = Vec::new();
+        let mut by_key: HashMap<SnappedPoint, u32, EdgeHash> = HashMap::with_capacity_and_hasher(
+            self.vertices.len().min(self.triangles.len() * 3),
+            EdgeHash,
+        );
         for t in &self.triangles {
-            let [i, j, k] = t.vertices.map(|i| i as usize);
-            for (a, b) in [(i, j), (j, k), (k, i)] {
-                let (ka, kb) = (keys[a], keys[b]);
-                if ka == kb {
-                    continue;
+            for &v in &t.vertices {
+                let id = &mut ids[v as usize];
+                if *id == u32::MAX {
+                    let key = snapped(self.vertices[v as usize].screen);
+                    *id = *by_key.entry(key).or_insert_with(|| {
+                        keys.push(key);
+                        (keys.len() - 1) as u32
+                    });
                 }
-                match counts.get_mut(&(kb, ka)) {
-                    Some(reverse) if reverse.1 > 0 => reverse.1 -= 1,
-                    _ => {
-                        let from = self.vertices[a].screen;
-                        counts.entry((ka, kb)).or_insert((from, 0)).1 += 1;
-                    }
+            }
+        }
+        let directed = |t: &SurfaceTriangle| {
+            let [i, j, k] = t.vertices;
+            [(i, j), (j, k), (k, i)].map(|(a, b)| (ids[a as usize], ids[b as usize], a))
+        };
+        // The directed edges grouped by start id (compressed rows): `first[s]..first[s + 1]`
+        // holds the (end id, start vertex) of each edge leaving `s`, in triangle order.
+        let mut first = vec![0u32; keys.len() + 1];
+        for t in &self.triangles {
+            for (from, to, _) in directed(t) {
+                if from != to {
+                    first[from as usize + 1] += 1;
+                }
+            }
+        }
+        for s in 1..first.len() {
+            first[s] += first[s - 1];
+        }
+        let mut cursor = first.clone();
+        let mut edges = vec![(0u32, 0u32); first[keys.len()] as usize];
+        for t in &self.triangles {
+            for (from, to, vertex) in directed(t) {
+                if from != to {
+                    edges[cursor[from as usize] as usize] = (to, vertex);
+                    cursor[from as usize] += 1;
+                }
+            }
+        }
+        let row = |s: usize| first[s] as usize..first[s + 1] as usize;
+        for s in 0..keys.len() {
+            // Stable, so among equal ends the first in triangle order stays first.
+            edges[row(s)].sort_by_key(|&(to, _)| to);
+        }
+        // An edge met in both directions is interior: what is left of each direction after
+        // cancelling against the other is boundary.
+        let mut boundary = Vec::new();
+        for s in 0..keys.len() {
+            for run in edges[row(s)].chunk_by(|a, b| a.0 == b.0) {
+                let (to, vertex) = run[0];
+                let back = &edges[row(to as usize)];
+                let reverse = back.partition_point(|e| e.0 <= s as u32)
+                    - back.partition_point(|e| e.0 < s as u32);
+                let net = run.len() as i32 - reverse as i32;
+                if net > 0 {
+                    let from = self.vertices[vertex as usize].screen;
+                    boundary.push(((keys[s], keys[to as usize]), (from, net)));
                 }
             }
         }
         let mut outgoing: BTreeMap<SnappedPoint, Vec<BoundaryEdge>> = BTreeMap::new();
-        let mut sorted: Vec<_> = counts.into_iter().filter(|(_, (_, n))| *n > 0).collect();
-        sorted.sort_unstable_by_key(|(key, _)| *key);
-        for ((ka, kb), (from, n)) in sorted.into_iter().rev() {
+        boundary.sort_unstable_by_key(|(key, _)| *key);
+        for ((ka, kb), (from, n)) in boundary.into_iter().rev() {
             for _ in 0..n {
                 outgoing
                     .entry(ka)
