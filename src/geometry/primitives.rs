@@ -16,15 +16,18 @@ use crate::math;
 pub fn sphere(stacks: u32, slices: u32) -> Mesh {
     let (stacks, slices) = (stacks.max(2), slices.max(3));
     let mut mesh = Mesh::default();
+    // Each ring's and each meridian's sine and cosine, computed once.
+    let azimuths: Vec<(f32, f32)> = (0..=slices)
+        .map(|j| {
+            let azimuth = TAU * j as f32 / slices as f32;
+            (math::sin(azimuth), math::cos(azimuth))
+        })
+        .collect();
     for i in 0..=stacks {
         let polar = PI * i as f32 / stacks as f32;
-        for j in 0..=slices {
-            let azimuth = TAU * j as f32 / slices as f32;
-            let n = vec3(
-                math::sin(polar) * math::sin(azimuth),
-                math::cos(polar),
-                math::sin(polar) * math::cos(azimuth),
-            );
+        let (sin_polar, cos_polar) = (math::sin(polar), math::cos(polar));
+        for &(sin_azimuth, cos_azimuth) in &azimuths {
+            let n = vec3(sin_polar * sin_azimuth, cos_polar, sin_polar * cos_azimuth);
             mesh.push_vertex(n, n);
         }
     }
