@@ -28,7 +28,7 @@ use crate::display::{
 };
 use crate::figure::{Figure, Label, Object};
 use crate::geometry::normal_matrix;
-use crate::lighting::{Explanation, Light, Rgb, SurfacePoint, explain};
+use crate::lighting::{Explanation, Rgb, SurfacePoint, explain};
 use crate::triangulate::triangulate_polygon;
 
 use clip::ClipVertex;
@@ -294,48 +294,34 @@ fn add_object(surface: &mut Surface, object: &Object, viewport: &Viewport) {
         .iter()
         .map(|&n| (normal_m * n).normalize_or(Vec3::Z))
         .collect();
-    let lights = &surface.lights;
-    let colors: Vec<Rgb> = if object.shading == ShadingMode::Gouraud {
-        eye.iter()
-            .zip(&normals)
-            .map(|(&p, &n)| surface_color(surface, &settings, lights, p, n))
-            .collect()
-    } else {
-        vec![Rgb::ZERO; eye.len()]
-    };
+    let gouraud = object.shading == ShadingMode::Gouraud;
     let faces = face_frames(mesh, &eye, normal_m);
-    let face_colors: Vec<Rgb> = if object.shading == ShadingMode::Flat {
-        faces
-            .iter()
-            .map(|f| surface_color(surface, &settings, lights, f.centroid, f.normal))
-            .collect()
-    } else {
-        vec![Rgb::ZERO; faces.len()]
-    };
     let clip: Vec<Vec4> = eye
         .iter()
         .map(|&p| viewport.projection * p.extend(1.0))
         .collect();
     let base = surface.vertices.len() as u32;
+    // Colours (Gouraud's per vertex, flat's per face) are lit below, only for what is drawn.
     surface
         .vertices
-        .extend(eye.iter().zip(&normals).zip(&colors).zip(&clip).map(
-            |(((&p, &n), &color), &c)| {
-                let (screen, depth) = if c.w > 0.0 {
-                    viewport.clip_to_screen(c)
-                } else {
-                    (Vec2::ZERO, 0.0)
-                };
-                SurfaceVertex {
-                    screen,
-                    depth,
-                    inv_w: 1.0 / c.w,
-                    eye_position: p,
-                    eye_normal: n,
-                    color,
-                }
-            },
-        ));
+        .extend(eye.iter().zip(&normals).zip(&clip).map(|((&p, &n), &c)| {
+            let (screen, depth) = if c.w > 0.0 {
+                viewport.clip_to_screen(c)
+            } else {
+                (Vec2::ZERO, 0.0)
+            };
+            SurfaceVertex {
+                screen,
+                depth,
+                inv_w: 1.0 / c.w,
+                eye_position: p,
+                eye_normal: n,
+                color: Rgb::ZERO,
+            }
+        }));
+    let first_triangle = surface.triangles.len();
+    // The face of each triangle drawn from `first_triangle` on.
+    let mut drawn_faces: Vec<u32> = Vec::new();
     for (t, &face) in mesh.triangles.iter().zip(&mesh.triangle_faces) {
         let frame = &faces[face as usize];
         let make = |vertices: [u32; 3]| SurfaceTriangle {
@@ -343,7 +329,7 @@ fn add_object(surface: &mut Surface, object: &Object, viewport: &Viewport) {
             object: index,
             face_normal: frame.normal,
             face_centroid: frame.centroid,
-            face_color: face_colors[face as usize],
+            face_color: Rgb::ZERO,
         };
         let corners = t.map(|i| clip[i as usize]);
         if clip::is_outside(&corners) {
@@ -351,6 +337,7 @@ fn add_object(surface: &mut Surface, object: &Object, viewport: &Viewport) {
         }
         if clip::is_inside(&corners) {
             push_front_facing(surface, make(t.map(|i| base + i)));
+            drawn_faces.resize(surface.triangles.len() - first_triangle, face);
             continue;
         }
         let polygon: Vec<ClipVertex> = t
@@ -361,7 +348,11 @@ fn add_object(surface: &mut Surface, object: &Object, viewport: &Viewport) {
                     clip: clip[i],
                     eye: eye[i],
                     normal: normals[i],
-                    color: colors[i],
+                    color: if gouraud {
+                        surface_color(surface, &settings, eye[i], normals[i])
+                    } else {
+                        Rgb::ZERO
+                    },
                 }
             })
             .collect();
@@ -388,6 +379,41 @@ fn add_object(surface: &mut Surface, object: &Object, viewport: &Viewport) {
         for [a, b, c] in triangulate_polygon(&screen) {
             push_front_facing(surface, make([a, b, c].map(|k| first + k as u32)));
         }
+        drawn_faces.resize(surface.triangles.len() - first_triangle, face);
+    }
+    match object.shading {
+        ShadingMode::Flat => {
+            let mut face_colors: Vec<Option<Rgb>> = vec![None; faces.len()];
+            for (i, &face) in drawn_faces.iter().enumerate() {
+                let triangle = &surface.triangles[first_triangle + i];
+                let color = *face_colors[face as usize].get_or_insert_with(|| {
+                    surface_color(
+                        surface,
+                        &settings,
+                        triangle.face_centroid,
+                        triangle.face_normal,
+                    )
+                });
+                surface.triangles[first_triangle + i].face_color = color;
+            }
+        }
+        ShadingMode::Gouraud => {
+            // The mesh's own vertices; those a clipped triangle added are lit already.
+            let own = base..base + eye.len() as u32;
+            let mut lit = vec![false; eye.len()];
+            for i in first_triangle..surface.triangles.len() {
+                for v in surface.triangles[i].vertices {
+                    if own.contains(&v) && !lit[(v - base) as usize] {
+                        lit[(v - base) as usize] = true;
+                        let vertex = &surface.vertices[v as usize];
+                        let color =
+                            surface_color(surface, &settings, vertex.eye_position, vertex.eye_normal);
+                        surface.vertices[v as usize].color = color;
+                    }
+                }
+            }
+        }
+        ShadingMode::Phong => {}
     }
 }
 
@@ -401,19 +427,13 @@ fn push_front_facing(surface: &mut Surface, mut triangle: SurfaceTriangle) {
     }
 }
 
-fn surface_color(
-    surface: &Surface,
-    object: &SurfaceObject,
-    lights: &[Light],
-    p: Vec3,
-    n: Vec3,
-) -> Rgb {
+fn surface_color(surface: &Surface, object: &SurfaceObject, p: Vec3, n: Vec3) -> Rgb {
     let point = SurfacePoint {
         position: p,
         normal: n,
         to_viewer: surface.to_viewer(p),
     };
-    crate::lighting::shade(&object.material, lights, object.illumination, &point)
+    crate::lighting::shade(&object.material, &surface.lights, object.illumination, &point)
 }
 
 /// A face's eye-space centroid and unit normal.
@@ -429,18 +449,29 @@ fn face_frames(mesh: &crate::geometry::Mesh, eye: &[Vec3], normal_m: Mat3) -> Ve
     let mut area_normal = vec![Vec3::ZERO; count];
     let mut weighted_centroid = vec![Vec3::ZERO; count];
     let mut area = vec![0.0f32; count];
-    let mut vertex_normal_sum = vec![Vec3::ZERO; count];
     for (t, &face) in mesh.triangles.iter().zip(&mesh.triangle_faces) {
         let [a, b, c] = t.map(|i| eye[i as usize]);
         let cross = (b - a).cross(c - a);
+        let length = cross.length();
         let f = face as usize;
         area_normal[f] += cross;
-        area[f] += cross.length();
-        weighted_centroid[f] += (a + b + c) / 3.0 * cross.length();
-        vertex_normal_sum[f] += t
-            .iter()
-            .map(|&i| normal_m * mesh.normals[i as usize])
-            .sum::<Vec3>();
+        area[f] += length;
+        weighted_centroid[f] += (a + b + c) / 3.0 * length;
+    }
+    let mut normals: Vec<Option<Vec3>> = area_normal.iter().map(|n| n.try_normalize()).collect();
+    if normals.iter().any(Option::is_none) {
+        let mut vertex_normal_sum = vec![Vec3::ZERO; count];
+        for (t, &face) in mesh.triangles.iter().zip(&mesh.triangle_faces) {
+            if normals[face as usize].is_none() {
+                vertex_normal_sum[face as usize] += t
+                    .iter()
+                    .map(|&i| normal_m * mesh.normals[i as usize])
+                    .sum::<Vec3>();
+            }
+        }
+        for (normal, sum) in normals.iter_mut().zip(&vertex_normal_sum) {
+            *normal = normal.or_else(|| sum.try_normalize());
+        }
     }
     (0..count)
         .map(|f| FaceFrame {
@@ -449,10 +480,7 @@ fn face_frames(mesh: &crate::geometry::Mesh, eye: &[Vec3], normal_m: Mat3) -> Ve
             } else {
                 Vec3::ZERO
             },
-            normal: area_normal[f]
-                .try_normalize()
-                .or_else(|| vertex_normal_sum[f].try_normalize())
-                .unwrap_or(Vec3::Z),
+            normal: normals[f].unwrap_or(Vec3::Z),
         })
         .collect()
 }
