@@ -178,6 +178,7 @@ impl RenderArgs {
 }
 
 fn main() -> ExitCode {
+    heap::keep_freed_memory();
     let cli = Cli::parse();
     match cli.command {
         Some(Command::Materials) => {
@@ -563,6 +564,31 @@ fn write_atomically(target: &Path, bytes: &[u8]) -> std::io::Result<()> {
 }
 
 /// `render --watch`: renders a diagram again when it or an OBJ file it loads changes.
+/// The one `unsafe` of the package, outside the library (which forbids it).
+mod heap {
+    /// Asks glibc to keep freed memory for the next frame instead of handing it back to
+    /// the kernel. By default, blocks above a dynamic threshold are mapped afresh and the
+    /// heap's free top is trimmed, so each frame's vectors (a mesh, its projection, the
+    /// outline's tables) were page-faulted and zeroed again: a 200 k-triangle frame took
+    /// about 3,500 page faults and spent a fifth of its time in the kernel. With blocks up
+    /// to 32 MiB from the heap and up to 256 MiB of free heap kept, it takes none after the
+    /// first (`perf stat -e page-faults shadelab bench …`; BENCHMARKS.md).
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    pub fn keep_freed_memory() {
+        // SAFETY: `mallopt` only sets two of the allocator's parameters; it is called
+        // before any other thread exists.
+        #[allow(unsafe_code)]
+        unsafe {
+            libc::mallopt(libc::M_MMAP_THRESHOLD, 32 << 20);
+            libc::mallopt(libc::M_TRIM_THRESHOLD, 256 << 20);
+        }
+    }
+
+    /// Other allocators keep freed memory on their own.
+    #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+    pub fn keep_freed_memory() {}
+}
+
 mod watch {
     use std::collections::BTreeSet;
     use std::io::Write as _;

@@ -406,8 +406,12 @@ fn add_object(surface: &mut Surface, object: &Object, viewport: &Viewport) {
                     if own.contains(&v) && !lit[(v - base) as usize] {
                         lit[(v - base) as usize] = true;
                         let vertex = &surface.vertices[v as usize];
-                        let color =
-                            surface_color(surface, &settings, vertex.eye_position, vertex.eye_normal);
+                        let color = surface_color(
+                            surface,
+                            &settings,
+                            vertex.eye_position,
+                            vertex.eye_normal,
+                        );
                         surface.vertices[v as usize].color = color;
                     }
                 }
@@ -433,7 +437,12 @@ fn surface_color(surface: &Surface, object: &SurfaceObject, p: Vec3, n: Vec3) ->
         normal: n,
         to_viewer: surface.to_viewer(p),
     };
-    crate::lighting::shade(&object.material, &surface.lights, object.illumination, &point)
+    crate::lighting::shade(
+        &object.material,
+        &surface.lights,
+        object.illumination,
+        &point,
+    )
 }
 
 /// A face's eye-space centroid and unit normal.
