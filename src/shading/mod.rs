@@ -332,6 +332,14 @@ fn add_object(surface: &mut Surface, object: &Object, viewport: &Viewport) {
             face_color: Rgb::ZERO,
         };
         let corners = t.map(|i| clip[i as usize]);
+        // In front of the eye, a triangle facing away stays facing away however it is
+        // clipped: culled before the clip tests (half of a closed mesh).
+        if corners.iter().all(|c| c.w > 0.0) {
+            let [a, b, c] = t.map(|i| surface.vertices[(base + i) as usize].screen);
+            if (b - a).perp_dot(c - a) >= 0.0 {
+                continue;
+            }
+        }
         if clip::is_outside(&corners) {
             continue;
         }
