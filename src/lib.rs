@@ -44,6 +44,7 @@ pub mod display;
 pub mod explain;
 pub mod figure;
 pub mod geometry;
+mod hash;
 pub mod lanes;
 pub mod lighting;
 pub mod math;

@@ -4,8 +4,12 @@
 //! This is the only module that imports spade. Per-vertex data travels inside spade's
 //! vertex type ([`Site`]), because spade reorders and deduplicates vertices.
 
+use std::collections::HashSet;
+
 use glam::{DVec2, Vec2};
 use spade::{ConstrainedDelaunayTriangulation, HasPosition, Point2, Triangulation};
+
+use crate::hash::FastHash;
 
 /// A triangulation vertex: a 2D position and the index of the caller's vertex it stands
 /// for (`None` for Steiner points inserted by refinement).
@@ -172,7 +176,7 @@ pub fn refine_convex(
         k.sort_unstable();
         k
     };
-    let mut accepted = std::collections::HashSet::new();
+    let mut accepted = HashSet::with_hasher(FastHash);
     let mut added = 0usize;
     loop {
         let mut points = Vec::new();
@@ -215,7 +219,7 @@ pub fn refine_convex(
     // Split points are collinear only up to rounding, so the convex hull can bridge a
     // slightly concave stretch of the boundary: faces reachable from the outside without
     // crossing a constraint lie outside the polygon.
-    let mut outside = std::collections::HashSet::new();
+    let mut outside = HashSet::with_hasher(FastHash);
     let mut stack: Vec<_> = cdt
         .inner_faces()
         .filter(|face| {

@@ -20,8 +20,6 @@ pub use surface::{
 };
 pub use text::{Anchor, FontStyle, TextShape, text_width};
 
-pub(crate) use surface::EdgeHash;
-
 use glam::Vec2;
 
 /// One drawable item.

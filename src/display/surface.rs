@@ -8,6 +8,7 @@ use glam::{Vec2, Vec3, Vec3A};
 
 use super::Path;
 
+use crate::hash::FastHash;
 use crate::lighting::{Illumination, Light, Material, Rgb, SurfacePoint, shade, unit_or};
 
 /// Where the lighting equation is evaluated.
@@ -299,45 +300,6 @@ fn snapped(p: Vec2) -> SnappedPoint {
     ((p.x * 256.0).round() as i64, (p.y * 256.0).round() as i64)
 }
 
-/// A fast hash for edge keys (multiply-rotate, as rustc's FxHash): the keys are not
-/// adversarial, and [`Surface::outline`] does not depend on hash order (nor do the
-/// overlays' vertex welding, which use it too).
-#[derive(Clone, Copy, Default)]
-pub(crate) struct EdgeHash;
-
-impl std::hash::BuildHasher for EdgeHash {
-    type Hasher = EdgeHasher;
-
-    fn build_hasher(&self) -> EdgeHasher {
-        EdgeHasher(0)
-    }
-}
-
-/// The state of [`EdgeHash`].
-pub(crate) struct EdgeHasher(u64);
-
-impl EdgeHasher {
-    fn add(&mut self, word: u64) {
-        self.0 = (self.0.rotate_left(5) ^ word).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
-    }
-}
-
-impl std::hash::Hasher for EdgeHasher {
-    fn finish(&self) -> u64 {
-        self.0
-    }
-
-    fn write(&mut self, bytes: &[u8]) {
-        for &byte in bytes {
-            self.add(u64::from(byte));
-        }
-    }
-
-    fn write_i64(&mut self, value: i64) {
-        self.add(value as u64);
-    }
-}
-
 /// A directed boundary edge waiting to be chained: its start point and its end key.
 #[derive(Clone, Copy)]
 struct BoundaryEdge {
@@ -358,9 +320,9 @@ impl Surface {
         // snapped once each.
         let mut ids = vec![u32::MAX; self.vertices.len()];
         let mut keys: Vec<SnappedPoint> = Vec::new();
-        let mut by_key: HashMap<SnappedPoint, u32, EdgeHash> = HashMap::with_capacity_and_hasher(
+        let mut by_key: HashMap<SnappedPoint, u32, FastHash> = HashMap::with_capacity_and_hasher(
             self.vertices.len().min(self.triangles.len() * 3),
-            EdgeHash,
+            FastHash,
         );
         for t in &self.triangles {
             for &v in &t.vertices {

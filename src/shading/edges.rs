@@ -6,8 +6,9 @@ use std::collections::HashMap;
 
 use glam::Vec2;
 
-use crate::display::{Color, EdgeHash, LineCap, Path, PathShape, Shape, Stroke};
+use crate::display::{Color, LineCap, Path, PathShape, Shape, Stroke};
 use crate::figure::{Edges, HiddenLines, Wireframe};
+use crate::hash::FastHash;
 use crate::math;
 
 use super::depth::{Piece, SceneDepth};
@@ -77,7 +78,7 @@ pub(super) fn edge_shapes(
     if style.intersections {
         // Pieces of one curve meet where neighbouring triangle pairs computed the same
         // point; they are joined at the point snapped to 1/256 unit.
-        let mut nodes: HashMap<(i64, i64), u32, EdgeHash> = HashMap::with_hasher(EdgeHash);
+        let mut nodes: HashMap<(i64, i64), u32, FastHash> = HashMap::with_hasher(FastHash);
         let first_node = topology.positions.len() as u32;
         let mut node = |p: Vec2| {
             let key = ((p.x * 256.0).round() as i64, (p.y * 256.0).round() as i64);
@@ -149,7 +150,7 @@ fn creases(mesh: &EyeTopology<'_>, angle_deg: f32) -> Vec<bool> {
     let bends: Vec<f32> = topology.edges.iter().map(bend).collect();
     let mut crease: Vec<bool> = bends.iter().map(|&b| b < strong).collect();
     // Grow from strong creases along weak ones, through shared vertices.
-    let mut at_vertex: HashMap<u32, Vec<usize>, EdgeHash> = HashMap::with_hasher(EdgeHash);
+    let mut at_vertex: HashMap<u32, Vec<usize>, FastHash> = HashMap::with_hasher(FastHash);
     for (index, edge) in topology.edges.iter().enumerate() {
         if bends[index] < weak {
             at_vertex.entry(edge.a).or_default().push(index);

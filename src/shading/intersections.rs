@@ -10,7 +10,8 @@ use std::collections::HashSet;
 
 use glam::{DVec2, Vec3};
 
-use crate::display::{EdgeHash, Surface};
+use crate::display::Surface;
+use crate::hash::FastHash;
 
 use super::depth::SceneDepth;
 
@@ -34,7 +35,7 @@ pub(crate) fn crossings(depth: &SceneDepth<'_>) -> Vec<Crossing> {
             .triangle_at(DVec2::new(x as f64 + 0.5, y as f64 + 0.5))
             .map(|t| t as u32)
     };
-    let mut pairs: HashSet<(u32, u32), EdgeHash> = HashSet::with_hasher(EdgeHash);
+    let mut pairs: HashSet<(u32, u32), FastHash> = HashSet::with_hasher(FastHash);
     let mut found = Vec::new();
     for y in 0..height {
         for x in 0..width {

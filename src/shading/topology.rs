@@ -8,8 +8,8 @@ use std::collections::HashMap;
 
 use glam::{Mat4, Vec3};
 
-use crate::display::EdgeHash;
 use crate::geometry::Mesh;
+use crate::hash::FastHash;
 
 /// Vertices closer than this fraction of the mesh's extent are one vertex.
 const WELD_TOLERANCE: f32 = 1e-5;
@@ -52,8 +52,8 @@ impl Topology {
             .fold(0.0f32, |m, p| m.max(p.abs().max_element()));
         let tolerance = (extent * WELD_TOLERANCE).max(f32::MIN_POSITIVE);
         let cell = 2.0 * tolerance;
-        let mut cells: HashMap<(i64, i64, i64), Vec<u32>, EdgeHash> =
-            HashMap::with_capacity_and_hasher(mesh.positions.len(), EdgeHash);
+        let mut cells: HashMap<(i64, i64, i64), Vec<u32>, FastHash> =
+            HashMap::with_capacity_and_hasher(mesh.positions.len(), FastHash);
         let mut positions: Vec<Vec3> = Vec::new();
         let mut welded = Vec::with_capacity(mesh.positions.len());
         for &p in &mesh.positions {
