@@ -2,8 +2,10 @@
 //!
 //! A vector format can fill a triangle with one colour (SVG paths, PDF fills) or with a
 //! colour that is affine in canvas space (SVG channel gradients, PDF Type 4 shading). This
-//! module turns a [`Surface`] into such triangles, each colour taken from
-//! [`Surface::color_at`] with perspective-corrected weights, so the lighting core is the
+//! module turns a [`Surface`] into such triangles, each colour taken with
+//! perspective-corrected weights from the colours the PNG backend uses (flat and Gouraud
+//! from [`Surface::color_at`], Phong points through the same lane kernel as pixels,
+//! [`crate::lighting::LaneShader`], several points per call), so the lighting core is the
 //! only formula:
 //!
 //! - Every projected triangle is kept as long as the affine interpolation of its corner
@@ -44,7 +46,8 @@ use super::VectorOptions;
 use crate::display::{
     Color, DisplayList, Path, Shape, Surface, SurfaceTriangle, TriangleShading, perspective_correct,
 };
-use crate::lighting::Rgb;
+use crate::lanes::{LANES, Lanes, Portable, Vec3s};
+use crate::lighting::{LaneShader, Rgb, SurfacePoints};
 use crate::raster::{Shown, Visibility, rasterize};
 use crate::triangulate::refine_convex;
 
@@ -167,6 +170,11 @@ pub fn vectorize(surface: &Surface, max_color_error: f32) -> VectorSurface {
     // buffer hides are left out, and those it shows in part are cut along the boundary of
     // what it shows, to the pixel.
     let visibility = Visibility::new(surface);
+    let shaders: Vec<LaneShader> = surface
+        .objects
+        .iter()
+        .map(|o| LaneShader::new(&o.material, &surface.lights, o.illumination))
+        .collect();
     let parents: Vec<Option<Parent>> = surface
         .triangles
         .iter()
@@ -179,7 +187,7 @@ pub fn vectorize(surface: &Surface, max_color_error: f32) -> VectorSurface {
                 let p = surface.vertices[i as usize].screen.as_dvec2();
                 *canonical.entry(snap(p)).or_insert(p)
             });
-            Parent::new(surface, t, corners)
+            Parent::new(surface, t, corners, &shaders[t.object as usize])
         })
         .collect();
 
@@ -203,7 +211,7 @@ pub fn vectorize(surface: &Surface, max_color_error: f32) -> VectorSurface {
             let along = |t: f64| parent.color(start + (end - start) * t);
             let length = (end - start).length();
             let inset = (JUMP_PRECISION / length).min(0.25);
-            let (c0, c1) = (along(inset), along(1.0 - inset));
+            let [c0, c1] = parent.colors([inset, 1.0 - inset].map(|t| start + (end - start) * t));
             split_segment(
                 &along,
                 (0.0, c0),
@@ -420,6 +428,9 @@ struct Parent<'a> {
     inv_w: Vec3,
     /// The triangle's shading data, fetched once.
     shading: TriangleShading<'a>,
+    /// Its object's model in lanes: Phong-shaded points are lit as the PNG backend lights
+    /// pixels, [`LANES`] at a time.
+    shader: &'a LaneShader,
     /// Colours already computed at points of the refinement ([`Parent::sample`]), by the
     /// points' bits: neighbouring candidate triangles share edge samples and corners, and
     /// the accepted triangles' corner colours were computed while checking them.
@@ -433,6 +444,7 @@ impl<'a> Parent<'a> {
         surface: &'a Surface,
         triangle: &'a SurfaceTriangle,
         corners: [DVec2; 3],
+        shader: &'a LaneShader,
     ) -> Option<Self> {
         let m = DMat2::from_cols(corners[1] - corners[0], corners[2] - corners[0]);
         let det = m.determinant();
@@ -445,30 +457,114 @@ impl<'a> Parent<'a> {
                     .map(|i| surface.vertices[i as usize].inv_w),
             ),
             shading: surface.triangle_shading(triangle),
+            shader,
             samples: RefCell::default(),
         })
     }
 
-    /// The per-pixel colour at canvas point `p` (clamped to [0, 1]), exactly as the
-    /// rasterizer computes it for a pixel centre there.
+    /// The per-pixel colour at canvas point `p` (in [0, 1]), as the rasterizer computes
+    /// it for a pixel centre there.
     fn color(&self, p: DVec2) -> Rgb {
+        self.colors([p])[0]
+    }
+
+    /// [`Parent::color`] at each of `points`; Phong-shaded points go through the lane
+    /// kernel together.
+    fn colors<const N: usize>(&self, points: [DVec2; N]) -> [Rgb; N] {
+        let mut out = [Rgb::ZERO; N];
+        self.colors_into(&points, &mut out);
+        out
+    }
+
+    /// [`Parent::colors`] for a slice of points, into `out` (as long).
+    fn colors_into(&self, points: &[DVec2], out: &mut [Rgb]) {
+        let TriangleShading::Phong(triangle) = &self.shading else {
+            for (p, color) in points.iter().zip(out) {
+                *color = self
+                    .shading
+                    .color_at(self.bary(*p))
+                    .clamp(Rgb::ZERO, Rgb::ONE);
+            }
+            return;
+        };
+        let isa = Portable;
+        for (chunk, out) in points.chunks(LANES).zip(out.chunks_mut(LANES)) {
+            // Lanes past the chunk repeat its last point.
+            let mut lanes = [[0.0; LANES]; 9];
+            for (k, &p) in chunk.iter().enumerate() {
+                let point = triangle.attributes.point(self.bary(p));
+                let values = [point.position, point.normal, point.to_viewer];
+                for (v, value) in values.iter().enumerate() {
+                    for (axis, &component) in value.to_array().iter().enumerate() {
+                        lanes[3 * v + axis][k] = component;
+                    }
+                }
+            }
+            for lane in &mut lanes {
+                let last = lane[chunk.len() - 1];
+                lane[chunk.len()..].fill(last);
+            }
+            let vector = |v: usize| Vec3s {
+                x: isa.f_array(lanes[3 * v]),
+                y: isa.f_array(lanes[3 * v + 1]),
+                z: isa.f_array(lanes[3 * v + 2]),
+            };
+            let lit = self.shader.shade(&SurfacePoints {
+                position: vector(0),
+                normal: vector(1),
+                to_viewer: vector(2),
+            });
+            let [r, g, b] = [lit.x, lit.y, lit.z].map(|c| c.to_array());
+            for (k, color) in out.iter_mut().enumerate() {
+                *color = Rgb::new(r[k], g[k], b[k]);
+            }
+        }
+    }
+
+    /// The perspective-corrected barycentric weights of canvas point `p` (clamped to the
+    /// triangle).
+    fn bary(&self, p: DVec2) -> Vec3 {
         let l = self.inverse * (p - self.corners[0]);
         let w = Vec3::new((1.0 - l.x - l.y) as f32, l.x as f32, l.y as f32).max(Vec3::ZERO);
         let sum = w.x + w.y + w.z;
         let screen = if sum > 0.0 { w / sum } else { Vec3::X };
-        let bary = perspective_correct(screen, self.inv_w);
-        self.shading.color_at(bary).clamp(Rgb::ZERO, Rgb::ONE)
+        perspective_correct(screen, self.inv_w)
     }
 
-    /// [`Parent::color`], remembered for the points the refinement samples again.
-    fn sample(&self, p: DVec2) -> Rgb {
-        let key = (p.x.to_bits(), p.y.to_bits());
-        if let Some(&color) = self.samples.borrow().get(&key) {
-            return color;
+    /// [`Parent::colors`], remembered for the points the refinement samples again: only
+    /// the points not seen before are lit.
+    fn samples<const N: usize>(&self, points: [DVec2; N]) -> [Rgb; N] {
+        let key = |p: DVec2| (p.x.to_bits(), p.y.to_bits());
+        let mut out = [Rgb::ZERO; N];
+        let mut missing = [DVec2::ZERO; N];
+        let mut slots = [0usize; N];
+        let mut count = 0;
+        {
+            let samples = self.samples.borrow();
+            for (i, &p) in points.iter().enumerate() {
+                match samples.get(&key(p)) {
+                    Some(&color) => out[i] = color,
+                    None => {
+                        missing[count] = p;
+                        slots[count] = i;
+                        count += 1;
+                    }
+                }
+            }
         }
-        let color = self.color(p);
-        self.samples.borrow_mut().insert(key, color);
-        color
+        let mut lit = [Rgb::ZERO; N];
+        self.colors_into(&missing[..count], &mut lit[..count]);
+        let mut samples = self.samples.borrow_mut();
+        for k in 0..count {
+            out[slots[k]] = lit[k];
+            samples.insert(key(missing[k]), lit[k]);
+        }
+        out
+    }
+
+    /// [`Parent::samples`] at one point.
+    fn sample(&self, p: DVec2) -> Rgb {
+        self.samples([p])[0]
     }
 
     /// Forgets the remembered samples (once the triangle is refined) and hands their
@@ -487,8 +583,10 @@ impl<'a> Parent<'a> {
     /// the colour of the triangle's own side.
     fn corner_colors(&self, t: [DVec2; 3], tolerance: f32) -> [Rgb; 3] {
         let centroid = (t[0] + t[1] + t[2]) / 3.0;
-        t.map(|p| {
-            let (at, inside) = (self.sample(p), self.sample(p + (centroid - p) * NUDGE));
+        let nudged = t.map(|p| p + (centroid - p) * NUDGE);
+        let c = self.samples([t[0], t[1], t[2], nudged[0], nudged[1], nudged[2]]);
+        [0, 1, 2].map(|k| {
+            let (at, inside) = (c[k], c[k + 3]);
             if difference(at, inside) <= tolerance {
                 at
             } else {
@@ -504,16 +602,26 @@ impl<'a> Parent<'a> {
     /// constraint edges, so the band edge is a crisp boundary of the triangulation).
     fn trace_jumps(&self, boundary: &[DVec2], tolerance: f32) -> Vec<[DVec2; 2]> {
         let n = boundary.len();
+        // Just before and just after each boundary point, lit together.
+        let step = 10.0 * JUMP_PRECISION;
+        let around: Vec<DVec2> = (0..n)
+            .flat_map(|i| {
+                let (prev, p, next) = (
+                    boundary[(i + n - 1) % n],
+                    boundary[i],
+                    boundary[(i + 1) % n],
+                );
+                [
+                    p + (prev - p).normalize_or_zero() * step,
+                    p + (next - p).normalize_or_zero() * step,
+                ]
+            })
+            .collect();
+        let mut colors = vec![Rgb::ZERO; around.len()];
+        self.colors_into(&around, &mut colors);
         let mut jumps: Vec<(DVec2, Rgb, Rgb)> = Vec::new();
-        for i in 0..n {
-            let (prev, p, next) = (
-                boundary[(i + n - 1) % n],
-                boundary[i],
-                boundary[(i + 1) % n],
-            );
-            let step = 10.0 * JUMP_PRECISION;
-            let before = self.color(p + (prev - p).normalize_or_zero() * step);
-            let after = self.color(p + (next - p).normalize_or_zero() * step);
+        for (&p, pair) in boundary.iter().zip(colors.chunks_exact(2)) {
+            let (before, after) = (pair[0], pair[1]);
             if difference(before, after) > tolerance {
                 jumps.push((p, before, after));
             }
@@ -551,11 +659,14 @@ impl<'a> Parent<'a> {
         let normal = d.perp() / length;
         let middle = (a + b) * 0.5;
         const STEPS: i32 = 16;
-        let samples: Vec<(f64, Rgb)> = (0..=STEPS)
+        let offsets: Vec<f64> = (0..=STEPS)
             .map(|k| (k as f64 / STEPS as f64 - 0.5) * length)
             .filter(|&s| self.contains(middle + normal * s))
-            .map(|s| (s, self.color(middle + normal * s)))
             .collect();
+        let points: Vec<DVec2> = offsets.iter().map(|&s| middle + normal * s).collect();
+        let mut colors = vec![Rgb::ZERO; points.len()];
+        self.colors_into(&points, &mut colors);
+        let samples: Vec<(f64, Rgb)> = offsets.into_iter().zip(colors).collect();
         let along = |s: f64| self.color(middle + normal * s);
         let crossing = samples
             .windows(2)
@@ -580,23 +691,34 @@ impl<'a> Parent<'a> {
     /// Whether the affine colours of `t` are within `tolerance` at the samples, and if not,
     /// where to split it.
     fn split(&self, t: [DVec2; 3], tolerance: f32, curves: &[[DVec2; 2]]) -> Verdict {
-        const LEVEL: u32 = 4;
+        // The points of a 4 × 4 grid of barycentric weights strictly inside `t`.
+        const LEVEL: f64 = 4.0;
+        const INTERIOR: [[u8; 3]; 12] = [
+            [0, 1, 3],
+            [0, 2, 2],
+            [0, 3, 1],
+            [1, 0, 3],
+            [1, 1, 2],
+            [1, 2, 1],
+            [1, 3, 0],
+            [2, 0, 2],
+            [2, 1, 1],
+            [2, 2, 0],
+            [3, 0, 1],
+            [3, 1, 0],
+        ];
         let corners = self.corner_colors(t, tolerance);
+        let points = INTERIOR.map(|[i, j, k]| {
+            (t[0] * f64::from(i) + t[1] * f64::from(j) + t[2] * f64::from(k)) / LEVEL
+        });
+        let truths = self.samples(points);
         let mut worst: Option<(f32, DVec2, Rgb)> = None;
-        for i in 0..=LEVEL {
-            for j in 0..=LEVEL - i {
-                let k = LEVEL - i - j;
-                if i == LEVEL || j == LEVEL || k == LEVEL {
-                    continue;
-                }
-                let w = Vec3::new(i as f32, j as f32, k as f32) / LEVEL as f32;
-                let p = (t[0] * i as f64 + t[1] * j as f64 + t[2] * k as f64) / LEVEL as f64;
-                let truth = self.sample(p);
-                let approx = corners[0] * w.x + corners[1] * w.y + corners[2] * w.z;
-                let error = difference(truth, approx);
-                if error > tolerance && worst.is_none_or(|(e, _, _)| error > e) {
-                    worst = Some((error, p, truth));
-                }
+        for ((weights, p), truth) in INTERIOR.iter().zip(points).zip(truths) {
+            let w = Vec3::from(weights.map(f32::from)) / LEVEL as f32;
+            let approx = corners[0] * w.x + corners[1] * w.y + corners[2] * w.z;
+            let error = difference(truth, approx);
+            if error > tolerance && worst.is_none_or(|(e, _, _)| error > e) {
+                worst = Some((error, p, truth));
             }
         }
         let Some((_, sample, truth)) = worst else {
