@@ -46,8 +46,8 @@ use super::VectorOptions;
 use crate::display::{
     Color, DisplayList, Path, Shape, Surface, SurfaceTriangle, TriangleShading, perspective_correct,
 };
-use crate::lanes::{LANES, Lanes, Portable, Vec3s};
-use crate::lighting::{LaneShader, Rgb, SurfacePoints};
+use crate::lanes::{F32s, LANES, Lanes, Portable, Vec3s};
+use crate::lighting::{LaneShader, Rgb, SurfacePoints, direction_or};
 use crate::raster::{Shown, Visibility, rasterize};
 use crate::triangulate::refine_convex;
 
@@ -488,31 +488,44 @@ impl<'a> Parent<'a> {
             return;
         };
         let isa = Portable;
+        let attributes = &triangle.attributes;
+        // Interpolated and normalized in lanes, as the rasterizer does per pixel.
+        let interpolate = |corners: &[glam::Vec3A; 3], weights: &[F32s<Portable>; 3]| {
+            let [a, b, c] = corners;
+            let [wa, wb, wc] = weights;
+            Vec3s {
+                x: *wa * a.x + *wb * b.x + *wc * c.x,
+                y: *wa * a.y + *wb * b.y + *wc * c.y,
+                z: *wa * a.z + *wb * b.z + *wc * c.z,
+            }
+        };
         for (chunk, out) in points.chunks(LANES).zip(out.chunks_mut(LANES)) {
             // Lanes past the chunk repeat its last point.
-            let mut lanes = [[0.0; LANES]; 9];
+            let mut weights = [[0.0; LANES]; 3];
             for (k, &p) in chunk.iter().enumerate() {
-                let point = triangle.attributes.point(self.bary(p));
-                let values = [point.position, point.normal, point.to_viewer];
-                for (v, value) in values.iter().enumerate() {
-                    for (axis, &component) in value.to_array().iter().enumerate() {
-                        lanes[3 * v + axis][k] = component;
-                    }
+                for (corner, &weight) in self.bary(p).to_array().iter().enumerate() {
+                    weights[corner][k] = weight;
                 }
             }
-            for lane in &mut lanes {
+            for lane in &mut weights {
                 let last = lane[chunk.len() - 1];
                 lane[chunk.len()..].fill(last);
             }
-            let vector = |v: usize| Vec3s {
-                x: isa.f_array(lanes[3 * v]),
-                y: isa.f_array(lanes[3 * v + 1]),
-                z: isa.f_array(lanes[3 * v + 2]),
+            let weights = weights.map(|w| isa.f_array(w));
+            let position = interpolate(&attributes.positions, &weights);
+            let normal = direction_or(
+                interpolate(&attributes.normals, &weights),
+                isa.vec3(attributes.face_normal),
+            );
+            let to_viewer = if attributes.orthographic {
+                isa.vec3(Vec3::Z)
+            } else {
+                direction_or(-position, isa.vec3(Vec3::Z))
             };
             let lit = self.shader.shade(&SurfacePoints {
-                position: vector(0),
-                normal: vector(1),
-                to_viewer: vector(2),
+                position,
+                normal,
+                to_viewer,
             });
             let [r, g, b] = [lit.x, lit.y, lit.z].map(|c| c.to_array());
             for (k, color) in out.iter_mut().enumerate() {
