@@ -178,6 +178,8 @@ pub struct Rasterizer {
     shaders: Vec<LaneShader>,
     /// One set of buffers per job.
     workers: Vec<Worker>,
+    /// The surface's vertices in fixed point ([`Frame::snapped`]).
+    snapped: Vec<[i64; 2]>,
     simd: Simd,
 }
 
@@ -249,9 +251,11 @@ impl Rasterizer {
         if self.workers.len() < parts {
             self.workers.resize_with(parts, Worker::default);
         }
+        snap_vertices(surface, scale, &mut self.snapped);
         let frame = Frame {
             surface,
             scale,
+            snapped: &self.snapped,
             region,
             shaders: &self.shaders,
             simd: self.simd,
@@ -276,6 +280,12 @@ impl Rasterizer {
         }
         jobs
     }
+}
+
+/// Every vertex of `surface` at `scale` in fixed point, into `snapped`.
+fn snap_vertices(surface: &Surface, scale: f32, snapped: &mut Vec<[i64; 2]>) {
+    snapped.clear();
+    snapped.extend(surface.vertices.iter().map(|v| snap(v.screen, scale)));
 }
 
 /// One part of a frame from [`Rasterizer::jobs`]: some strips of its rows.

@@ -125,13 +125,18 @@ pub(super) struct Triangle {
 }
 
 impl Triangle {
-    /// Sets up triangle `index` of `surface` at `scale` for the pixels of `bounds`;
-    /// `None` when it has no area or lies outside.
+    /// Sets up triangle `index` of `surface` for the pixels of `bounds`, given every
+    /// vertex's [`snap`]ped position (`snapped`); `None` when it has no area or lies
+    /// outside.
     #[inline(always)]
-    pub fn new(surface: &Surface, index: u32, scale: f32, bounds: PixelRect) -> Option<Self> {
+    pub fn new(
+        surface: &Surface,
+        index: u32,
+        snapped: &[[i64; 2]],
+        bounds: PixelRect,
+    ) -> Option<Self> {
         let triangle = &surface.triangles[index as usize];
-        let vertices = triangle.vertices.map(|i| &surface.vertices[i as usize]);
-        let q = vertices.map(|v| snap(v.screen, scale));
+        let q = triangle.vertices.map(|i| snapped[i as usize]);
         let area = doubled_area(q);
         if area <= 0 {
             return None;

@@ -23,7 +23,7 @@
 use glam::Vec3;
 
 use super::edges::smooth_occlusion_edges;
-use super::setup::{Fill, Triangle, pixel_of, snap_coordinate};
+use super::setup::{Fill, Triangle, pixel_of};
 use super::{PixelRect, Simd};
 use crate::display::Surface;
 use crate::lanes::{F32s, I32s, Isa, LANES, Lanes, Mask, Portable, Vec3s};
@@ -37,6 +37,9 @@ pub(super) const STRIP_ROWS: u32 = 32;
 pub(super) struct Frame<'a> {
     pub surface: &'a Surface,
     pub scale: f32,
+    /// Each surface vertex's screen position at `scale` in fixed point
+    /// ([`super::setup::snap`]), snapped once per frame.
+    pub snapped: &'a [[i64; 2]],
     /// The pixels being rasterized.
     pub region: PixelRect,
     /// One prepared kernel per object of the surface.
@@ -99,9 +102,7 @@ impl Worker {
         let rows = STRIP_ROWS as i64;
         let surface = frame.surface;
         for (index, triangle) in surface.triangles.iter().enumerate() {
-            let [a, b, c] = triangle
-                .vertices
-                .map(|i| snap_coordinate(surface.vertices[i as usize].screen.y, frame.scale));
+            let [a, b, c] = triangle.vertices.map(|i| frame.snapped[i as usize][1]);
             let (top, bottom) = (pixel_of(a.min(b).min(c)), pixel_of(a.max(b).max(c)));
             // Strips whose rows, with a border row on each side, meet the triangle's.
             let first = (top - y0 - 1).div_euclid(rows).max(0);
@@ -206,7 +207,7 @@ fn begin<'a>(
     triangles.clear();
     let setups = bin
         .iter()
-        .filter_map(|&t| Triangle::new(frame.surface, t, frame.scale, bounds));
+        .filter_map(|&t| Triangle::new(frame.surface, t, frame.snapped, bounds));
     triangles.extend(setups);
     let stride = bounds.width() as usize + LANES;
     let size = stride * bounds.height() as usize;

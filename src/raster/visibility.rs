@@ -4,7 +4,7 @@
 use glam::{DVec2, Vec2};
 
 use super::strip::{Frame, Worker};
-use super::{PixelRect, Simd, covered_region};
+use super::{PixelRect, Simd, covered_region, snap_vertices};
 use crate::display::Surface;
 
 /// The depth buffer of a surface over a region: at each pixel centre, the triangle the
@@ -70,9 +70,12 @@ fn sample(
     mut depths: Option<&mut [f32]>,
     mut covered: Option<&mut [u32]>,
 ) {
+    let mut snapped = Vec::new();
+    snap_vertices(surface, scale, &mut snapped);
     let frame = Frame {
         surface,
         scale,
+        snapped: &snapped,
         region,
         shaders: &[],
         simd: Simd::Best,
