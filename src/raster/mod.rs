@@ -22,6 +22,8 @@ mod setup;
 mod strip;
 mod visibility;
 
+use glam::Vec2;
+
 use crate::display::Surface;
 use crate::lighting::LaneShader;
 use setup::{pixel_of, snap};
@@ -318,15 +320,23 @@ impl RasterJob<'_> {
 /// can cover at `scale` (the pixels under its triangles' bounding box); `None` when the
 /// surface covers no pixel of the image.
 pub fn covered_region(surface: &Surface, width: u32, height: u32, scale: f32) -> Option<PixelRect> {
-    let mut bounds: Option<[i64; 4]> = None;
+    // Snapping is monotonic, so the box of the snapped corners is the snapped box (NaN
+    // snaps to 0, so it counts as 0 here).
+    let mut min = Vec2::INFINITY;
+    let mut max = Vec2::NEG_INFINITY;
     for triangle in &surface.triangles {
         for &i in &triangle.vertices {
-            let [x, y] = snap(surface.vertices[i as usize].screen, scale).map(pixel_of);
-            let b = bounds.get_or_insert([x, y, x, y]);
-            *b = [b[0].min(x), b[1].min(y), b[2].max(x), b[3].max(y)];
+            let p = surface.vertices[i as usize].screen;
+            let p = Vec2::select(p.is_nan_mask(), Vec2::ZERO, p);
+            min = min.min(p);
+            max = max.max(p);
         }
     }
-    let [x0, y0, x1, y1] = bounds?;
+    if surface.triangles.is_empty() {
+        return None;
+    }
+    let [x0, y0] = snap(min, scale).map(pixel_of);
+    let [x1, y1] = snap(max, scale).map(pixel_of);
     let clamp = |v: i64, size: u32| v.clamp(0, size as i64) as u32;
     let rect = PixelRect {
         x0: clamp(x0, width),
@@ -550,6 +560,39 @@ mod tests {
             .collect();
         assert_eq!(joined, whole.pixels);
         assert!(whole.pixels.iter().filter(|p| p[3] == 255).count() > 1000);
+    }
+
+    #[test]
+    fn the_covered_region_is_the_box_of_the_triangles_snapped_vertices() {
+        // Each vertex's pixel, snapped one by one: the definition the box is taken from.
+        let by_vertex = |s: &Surface, scale: f32| {
+            let pixels: Vec<[i64; 2]> = s
+                .triangles
+                .iter()
+                .flat_map(|t| t.vertices)
+                .map(|i| snap(s.vertices[i as usize].screen, scale).map(pixel_of))
+                .collect();
+            let low = |k: usize| pixels.iter().map(|p| p[k]).min().unwrap();
+            let high = |k: usize| pixels.iter().map(|p| p[k]).max().unwrap();
+            let clamp = |v: i64, size: i64| v.clamp(0, size) as u32;
+            PixelRect {
+                x0: clamp(low(0), 500),
+                y0: clamp(low(1), 400),
+                x1: clamp(high(0) + 1, 500),
+                y1: clamp(high(1) + 1, 400),
+            }
+        };
+        let mut s = surface();
+        for scale in [1.0, 2.5] {
+            assert_eq!(covered_region(&s, 500, 400, scale), Some(by_vertex(&s, scale)));
+        }
+        // A vertex at NaN snaps to the origin; one at infinity to the snapping limit.
+        let [a, b, ..] = s.triangles[0].vertices;
+        s.vertices[a as usize].screen = glam::vec2(f32::NAN, 30.0);
+        s.vertices[b as usize].screen = glam::vec2(50.0, f32::INFINITY);
+        let region = covered_region(&s, 500, 400, 1.0);
+        assert_eq!(region, Some(by_vertex(&s, 1.0)));
+        assert_eq!(region.map(|r| (r.x0, r.y1)), Some((0, 400)));
     }
 
     #[test]
