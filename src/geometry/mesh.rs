@@ -71,6 +71,16 @@ impl std::fmt::Display for MeshError {
 impl std::error::Error for MeshError {}
 
 impl Mesh {
+    /// An empty mesh with room for `vertices` vertices and `triangles` triangles.
+    pub fn with_capacity(vertices: usize, triangles: usize) -> Self {
+        Self {
+            positions: Vec::with_capacity(vertices),
+            normals: Vec::with_capacity(vertices),
+            triangles: Vec::with_capacity(triangles),
+            triangle_faces: Vec::with_capacity(triangles),
+        }
+    }
+
     /// Appends a vertex and returns its index.
     pub fn push_vertex(&mut self, position: Vec3, normal: Vec3) -> u32 {
         self.positions.push(position);

@@ -15,7 +15,8 @@ use crate::math;
 /// (y up). Each band cell is one face, so flat shading shows the classic quads.
 pub fn sphere(stacks: u32, slices: u32) -> Mesh {
     let (stacks, slices) = (stacks.max(2), slices.max(3));
-    let mut mesh = Mesh::default();
+    let (rings, meridians) = (stacks as usize + 1, slices as usize + 1);
+    let mut mesh = Mesh::with_capacity(rings * meridians, 2 * (rings - 2) * (meridians - 1));
     // Each ring's and each meridian's sine and cosine, computed once.
     let azimuths: Vec<(f32, f32)> = (0..=slices)
         .map(|j| {

@@ -584,7 +584,10 @@ mod tests {
         };
         let mut s = surface();
         for scale in [1.0, 2.5] {
-            assert_eq!(covered_region(&s, 500, 400, scale), Some(by_vertex(&s, scale)));
+            assert_eq!(
+                covered_region(&s, 500, 400, scale),
+                Some(by_vertex(&s, scale))
+            );
         }
         // A vertex at NaN snaps to the origin; one at infinity to the snapping limit.
         let [a, b, ..] = s.triangles[0].vertices;
