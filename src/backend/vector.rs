@@ -208,10 +208,14 @@ pub fn vectorize(surface: &Surface, max_color_error: f32) -> VectorSurface {
                 }
             });
             let (start, end) = (entry.start, entry.end);
-            let along = |t: f64| parent.color(start + (end - start) * t);
+            let along = Line {
+                parent,
+                origin: start,
+                direction: end - start,
+            };
             let length = (end - start).length();
             let inset = (JUMP_PRECISION / length).min(0.25);
-            let [c0, c1] = parent.colors([inset, 1.0 - inset].map(|t| start + (end - start) * t));
+            let [c0, c1] = along.colors([inset, 1.0 - inset]);
             split_segment(
                 &along,
                 (0.0, c0),
@@ -462,13 +466,8 @@ impl<'a> Parent<'a> {
         })
     }
 
-    /// The per-pixel colour at canvas point `p` (in [0, 1]), as the rasterizer computes
-    /// it for a pixel centre there.
-    fn color(&self, p: DVec2) -> Rgb {
-        self.colors([p])[0]
-    }
-
-    /// [`Parent::color`] at each of `points`; Phong-shaded points go through the lane
+    /// The per-pixel colours at canvas points `points` (in [0, 1]), as the rasterizer
+    /// computes them for pixel centres there; Phong-shaded points go through the lane
     /// kernel together.
     fn colors<const N: usize>(&self, points: [DVec2; N]) -> [Rgb; N] {
         let mut out = [Rgb::ZERO; N];
@@ -680,7 +679,11 @@ impl<'a> Parent<'a> {
         let mut colors = vec![Rgb::ZERO; points.len()];
         self.colors_into(&points, &mut colors);
         let samples: Vec<(f64, Rgb)> = offsets.into_iter().zip(colors).collect();
-        let along = |s: f64| self.color(middle + normal * s);
+        let along = Line {
+            parent: self,
+            origin: middle,
+            direction: normal,
+        };
         let crossing = samples
             .windows(2)
             .filter_map(|w| find_jump(&along, w[0], w[1], 1.0, tolerance))
@@ -750,7 +753,11 @@ impl<'a> Parent<'a> {
             .unwrap_or(0);
         let centroid = (t[0] + t[1] + t[2]) / 3.0;
         let start = t[corner] + (centroid - t[corner]) * NUDGE;
-        let along = |s: f64| self.color(start + (sample - start) * s);
+        let along = Line {
+            parent: self,
+            origin: start,
+            direction: sample - start,
+        };
         let length = (sample - start).length();
         match find_jump(
             &along,
@@ -837,7 +844,7 @@ fn difference(a: Rgb, b: Rgb) -> f32 {
 /// parameter, `length` canvas units for a parameter range of 1) must be split so that
 /// linear interpolation is within `tolerance`: at colour jumps, else in the middle.
 fn split_segment(
-    f: &impl Fn(f64) -> Rgb,
+    f: &Line,
     a: (f64, Rgb),
     b: (f64, Rgb),
     length: f64,
@@ -849,7 +856,9 @@ fn split_segment(
     if span * length < MIN_EDGE || depth > 24 {
         return;
     }
-    let samples = [0.25, 0.5, 0.75].map(|s| (a.0 + span * s, f(a.0 + span * s)));
+    let at = [0.25, 0.5, 0.75].map(|s| a.0 + span * s);
+    let colors = f.colors(at);
+    let samples = [0, 1, 2].map(|k| (at[k], colors[k]));
     let error = samples
         .iter()
         .zip([0.25, 0.5, 0.75])
@@ -879,16 +888,19 @@ fn split_segment(
     }
 }
 
-/// Bisects towards a jump of more than `tolerance` between `a` and `b`: `Some((t, colour
-/// just before, colour just after))` when the difference survives down to
-/// [`JUMP_PRECISION`], `None` when it fades (the function is merely steep).
+/// Narrows `[a, b]` towards a jump of more than `tolerance`: `Some((t, colour just before,
+/// colour just after))` when the difference survives down to [`JUMP_PRECISION`], `None`
+/// when it fades (the function is merely steep). Each step lights seven points between
+/// the ends in one call and keeps the eighth of the interval whose ends differ most (the
+/// first of equals), a bisection three halvings at a time.
 fn find_jump(
-    f: &impl Fn(f64) -> Rgb,
+    f: &Line,
     a: (f64, Rgb),
     b: (f64, Rgb),
     length: f64,
     tolerance: f32,
 ) -> Option<(f64, Rgb, Rgb)> {
+    const PARTS: usize = 8;
     let ((mut ta, mut ca), (mut tb, mut cb)) = (a, b);
     loop {
         if difference(ca, cb) <= tolerance {
@@ -897,13 +909,44 @@ fn find_jump(
         if (tb - ta) * length < JUMP_PRECISION {
             return Some((0.5 * (ta + tb), ca, cb));
         }
-        let tm = 0.5 * (ta + tb);
-        let cm = f(tm);
-        if difference(ca, cm) >= difference(cm, cb) {
-            (tb, cb) = (tm, cm);
-        } else {
-            (ta, ca) = (tm, cm);
-        }
+        let span = tb - ta;
+        let inner: [f64; PARTS - 1] =
+            std::array::from_fn(|k| ta + span * (k + 1) as f64 / PARTS as f64);
+        let colors = f.colors(inner);
+        let t = |k: usize| match k {
+            0 => ta,
+            PARTS => tb,
+            _ => inner[k - 1],
+        };
+        let c = |k: usize| match k {
+            0 => ca,
+            PARTS => cb,
+            _ => colors[k - 1],
+        };
+        let widest = (0..PARTS).fold(0, |best, k| {
+            if difference(c(k), c(k + 1)) > difference(c(best), c(best + 1)) {
+                k
+            } else {
+                best
+            }
+        });
+        (ta, ca, tb, cb) = (t(widest), c(widest), t(widest + 1), c(widest + 1));
+    }
+}
+
+/// The colours of a triangle along the line `origin + direction · t`, several values of
+/// `t` per call.
+#[derive(Clone, Copy)]
+struct Line<'p, 'a> {
+    parent: &'p Parent<'a>,
+    origin: DVec2,
+    direction: DVec2,
+}
+
+impl Line<'_, '_> {
+    fn colors<const N: usize>(&self, at: [f64; N]) -> [Rgb; N] {
+        self.parent
+            .colors(at.map(|t| self.origin + self.direction * t))
     }
 }
 
