@@ -19,12 +19,12 @@
 //!   a shared edge at identical points (no T-junctions). Then the interior is triangulated
 //!   with the split edges as constraints ([`refine_convex`]) and refined where samples
 //!   exceed the tolerance.
-//! - Colour jumps (toon band edges) are located by bisection to [`JUMP_PRECISION`]: on
-//!   the edges first, then each band edge crossing a triangle is traced between its two
-//!   boundary crossings into a polyline within `JUMP_HEIGHT`/2 of the true curve, which
-//!   becomes constraint edges. A corner on a jump takes the colour of its own triangle's
-//!   side, so both sides of a band edge keep their own flat colour and the edge comes out
-//!   crisp. Jumps not reached this way (a band closing inside one triangle) are refined
+//! - Colour jumps (toon band edges) are narrowed down to [`JUMP_PRECISION`], to an eighth
+//!   of the interval per step: on the edges first, then each band edge crossing a triangle
+//!   is traced between its two boundary crossings into a polyline within `JUMP_HEIGHT`/2
+//!   of the true curve, which becomes constraint edges. A corner on a jump takes the
+//!   colour of its own triangle's side, so both sides of a band edge keep their own flat
+//!   colour and the edge comes out crisp. Jumps not reached this way (a band closing inside one triangle) are refined
 //!   until the triangles across them are thinner than `JUMP_HEIGHT`, and such unresolved
 //!   triangles are painted flat.
 //!
