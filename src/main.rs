@@ -563,7 +563,6 @@ fn write_atomically(target: &Path, bytes: &[u8]) -> std::io::Result<()> {
     })
 }
 
-/// `render --watch`: renders a diagram again when it or an OBJ file it loads changes.
 /// The one `unsafe` of the package, outside the library (which forbids it).
 mod heap {
     /// Asks glibc to keep freed memory for the next frame instead of handing it back to
@@ -589,6 +588,7 @@ mod heap {
     pub fn keep_freed_memory() {}
 }
 
+/// `render --watch`: renders a diagram again when it or an OBJ file it loads changes.
 mod watch {
     use std::collections::BTreeSet;
     use std::io::Write as _;

@@ -709,19 +709,10 @@ impl<'a> Parent<'a> {
     fn split(&self, t: [DVec2; 3], tolerance: f32, curves: &[[DVec2; 2]]) -> Verdict {
         // The points of a 4 × 4 grid of barycentric weights strictly inside `t`.
         const LEVEL: f64 = 4.0;
+        #[rustfmt::skip]
         const INTERIOR: [[u8; 3]; 12] = [
-            [0, 1, 3],
-            [0, 2, 2],
-            [0, 3, 1],
-            [1, 0, 3],
-            [1, 1, 2],
-            [1, 2, 1],
-            [1, 3, 0],
-            [2, 0, 2],
-            [2, 1, 1],
-            [2, 2, 0],
-            [3, 0, 1],
-            [3, 1, 0],
+            [0, 1, 3], [0, 2, 2], [0, 3, 1], [1, 0, 3], [1, 1, 2], [1, 2, 1],
+            [1, 3, 0], [2, 0, 2], [2, 1, 1], [2, 2, 0], [3, 0, 1], [3, 1, 0],
         ];
         let corners = self.corner_colors(t, tolerance);
         let points = INTERIOR.map(|[i, j, k]| {
@@ -912,25 +903,20 @@ fn find_jump(
         let span = tb - ta;
         let inner: [f64; PARTS - 1] =
             std::array::from_fn(|k| ta + span * (k + 1) as f64 / PARTS as f64);
-        let colors = f.colors(inner);
-        let t = |k: usize| match k {
+        let lit = f.colors(inner);
+        let t: [f64; PARTS + 1] = std::array::from_fn(|k| match k {
             0 => ta,
             PARTS => tb,
             _ => inner[k - 1],
-        };
-        let c = |k: usize| match k {
+        });
+        let c: [Rgb; PARTS + 1] = std::array::from_fn(|k| match k {
             0 => ca,
             PARTS => cb,
-            _ => colors[k - 1],
-        };
-        let widest = (0..PARTS).fold(0, |best, k| {
-            if difference(c(k), c(k + 1)) > difference(c(best), c(best + 1)) {
-                k
-            } else {
-                best
-            }
+            _ => lit[k - 1],
         });
-        (ta, ca, tb, cb) = (t(widest), c(widest), t(widest + 1), c(widest + 1));
+        let gap = |k: usize| difference(c[k], c[k + 1]);
+        let widest = (1..PARTS).fold(0, |best, k| if gap(k) > gap(best) { k } else { best });
+        (ta, ca, tb, cb) = (t[widest], c[widest], t[widest + 1], c[widest + 1]);
     }
 }
 

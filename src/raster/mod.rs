@@ -320,6 +320,9 @@ impl RasterJob<'_> {
 /// can cover at `scale` (the pixels under its triangles' bounding box); `None` when the
 /// surface covers no pixel of the image.
 pub fn covered_region(surface: &Surface, width: u32, height: u32, scale: f32) -> Option<PixelRect> {
+    if surface.triangles.is_empty() {
+        return None;
+    }
     // Snapping is monotonic, so the box of the snapped corners is the snapped box (NaN
     // snaps to 0, so it counts as 0 here).
     let mut min = Vec2::INFINITY;
@@ -331,9 +334,6 @@ pub fn covered_region(surface: &Surface, width: u32, height: u32, scale: f32) ->
             min = min.min(p);
             max = max.max(p);
         }
-    }
-    if surface.triangles.is_empty() {
-        return None;
     }
     let [x0, y0] = snap(min, scale).map(pixel_of);
     let [x1, y1] = snap(max, scale).map(pixel_of);

@@ -332,19 +332,17 @@ fn add_object(surface: &mut Surface, object: &Object, viewport: &Viewport) {
             face_color: Rgb::ZERO,
         };
         let corners = t.map(|i| clip[i as usize]);
+        let unclipped = make(t.map(|i| base + i));
         // In front of the eye, a triangle facing away stays facing away however it is
         // clipped: culled before the clip tests (half of a closed mesh).
-        if corners.iter().all(|c| c.w > 0.0) {
-            let [a, b, c] = t.map(|i| surface.vertices[(base + i) as usize].screen);
-            if (b - a).perp_dot(c - a) >= 0.0 {
-                continue;
-            }
+        if corners.iter().all(|c| c.w > 0.0) && surface.signed_area(&unclipped) >= 0.0 {
+            continue;
         }
         if clip::is_outside(&corners) {
             continue;
         }
         if clip::is_inside(&corners) {
-            push_front_facing(surface, make(t.map(|i| base + i)));
+            push_front_facing(surface, unclipped);
             drawn_faces.resize(surface.triangles.len() - first_triangle, face);
             continue;
         }
