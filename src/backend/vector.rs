@@ -44,9 +44,10 @@ use glam::{DMat2, DVec2, Vec2, Vec3};
 
 use super::VectorOptions;
 use crate::display::{
-    Color, DisplayList, Path, Shape, Surface, SurfaceTriangle, TriangleShading, perspective_correct,
+    Color, DisplayList, Path, Shape, Surface, SurfaceTriangle, TriangleAttributes, TriangleShading,
+    perspective_correct,
 };
-use crate::lanes::{F32s, LANES, Lanes, Portable, Vec3s};
+use crate::lanes::{F32s, Isa, LANES, Lanes, Portable, Vec3s};
 use crate::lighting::{LaneShader, Rgb, SurfacePoints, direction_or};
 use crate::raster::{Shown, Visibility, rasterize};
 use crate::triangulate::refine_convex;
@@ -423,6 +424,82 @@ pub fn surface_image(
     })
 }
 
+/// The Phong colours of points inside one triangle, from their perspective-corrected
+/// barycentric weights, [`LANES`] at a time (the work of [`Parent::colors_into`]), with
+/// AVX2 where the CPU has it: the lanes give the same bits either way.
+struct PhongChunks<'a> {
+    parent: &'a Parent<'a>,
+    attributes: &'a TriangleAttributes,
+    points: &'a [DVec2],
+    out: &'a mut [Rgb],
+}
+
+impl PhongChunks<'_> {
+    #[inline(always)]
+    fn run_with<S: Isa>(self, isa: S) {
+        let attributes = self.attributes;
+        let chunks = self.points.chunks(LANES).zip(self.out.chunks_mut(LANES));
+        for (points, out) in chunks {
+            // Lanes past the chunk repeat its last point.
+            let mut weights = [[0.0; LANES]; 3];
+            for (k, &p) in points.iter().enumerate() {
+                for (corner, &weight) in self.parent.bary(p).to_array().iter().enumerate() {
+                    weights[corner][k] = weight;
+                }
+            }
+            for lane in &mut weights {
+                let last = lane[points.len() - 1];
+                lane[points.len()..].fill(last);
+            }
+            let weights = [
+                isa.f_array(weights[0]),
+                isa.f_array(weights[1]),
+                isa.f_array(weights[2]),
+            ];
+            let position = interpolate(&attributes.positions, &weights);
+            let normal = direction_or(
+                interpolate(&attributes.normals, &weights),
+                isa.vec3(attributes.face_normal),
+            );
+            let to_viewer = if attributes.orthographic {
+                isa.vec3(Vec3::Z)
+            } else {
+                direction_or(-position, isa.vec3(Vec3::Z))
+            };
+            let lit = self.parent.shader.shade(&SurfacePoints {
+                position,
+                normal,
+                to_viewer,
+            });
+            let (r, g, b) = (lit.x.to_array(), lit.y.to_array(), lit.z.to_array());
+            for (k, color) in out.iter_mut().enumerate() {
+                *color = Rgb::new(r[k], g[k], b[k]);
+            }
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+impl crate::lanes::Avx2Kernel for PhongChunks<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn run(self, isa: crate::lanes::Avx2) {
+        self.run_with(isa)
+    }
+}
+
+/// The point of each lane at the lanes' barycentric `weights` of the three `corners`.
+#[inline(always)]
+fn interpolate<S: Isa>(corners: &[glam::Vec3A; 3], weights: &[F32s<S>; 3]) -> Vec3s<S> {
+    let [a, b, c] = corners;
+    let [wa, wb, wc] = *weights;
+    Vec3s {
+        x: wa * a.x + wb * b.x + wc * c.x,
+        y: wa * a.y + wb * b.y + wc * c.y,
+        z: wa * a.z + wb * b.z + wc * c.z,
+    }
+}
+
 /// A projected triangle with what is needed to colour any canvas point inside it.
 struct Parent<'a> {
     corners: [DVec2; 3],
@@ -486,51 +563,17 @@ impl<'a> Parent<'a> {
             }
             return;
         };
-        let isa = Portable;
-        let attributes = &triangle.attributes;
-        // Interpolated and normalized in lanes, as the rasterizer does per pixel.
-        let interpolate = |corners: &[glam::Vec3A; 3], weights: &[F32s<Portable>; 3]| {
-            let [a, b, c] = corners;
-            let [wa, wb, wc] = weights;
-            Vec3s {
-                x: *wa * a.x + *wb * b.x + *wc * c.x,
-                y: *wa * a.y + *wb * b.y + *wc * c.y,
-                z: *wa * a.z + *wb * b.z + *wc * c.z,
-            }
+        let chunks = PhongChunks {
+            parent: self,
+            attributes: &triangle.attributes,
+            points,
+            out,
         };
-        for (chunk, out) in points.chunks(LANES).zip(out.chunks_mut(LANES)) {
-            // Lanes past the chunk repeat its last point.
-            let mut weights = [[0.0; LANES]; 3];
-            for (k, &p) in chunk.iter().enumerate() {
-                for (corner, &weight) in self.bary(p).to_array().iter().enumerate() {
-                    weights[corner][k] = weight;
-                }
-            }
-            for lane in &mut weights {
-                let last = lane[chunk.len() - 1];
-                lane[chunk.len()..].fill(last);
-            }
-            let weights = weights.map(|w| isa.f_array(w));
-            let position = interpolate(&attributes.positions, &weights);
-            let normal = direction_or(
-                interpolate(&attributes.normals, &weights),
-                isa.vec3(attributes.face_normal),
-            );
-            let to_viewer = if attributes.orthographic {
-                isa.vec3(Vec3::Z)
-            } else {
-                direction_or(-position, isa.vec3(Vec3::Z))
-            };
-            let lit = self.shader.shade(&SurfacePoints {
-                position,
-                normal,
-                to_viewer,
-            });
-            let [r, g, b] = [lit.x, lit.y, lit.z].map(|c| c.to_array());
-            for (k, color) in out.iter_mut().enumerate() {
-                *color = Rgb::new(r[k], g[k], b[k]);
-            }
+        #[cfg(target_arch = "x86_64")]
+        if let Some(isa) = crate::lanes::Avx2::detect() {
+            return isa.run(chunks);
         }
+        chunks.run_with(Portable);
     }
 
     /// The perspective-corrected barycentric weights of canvas point `p` (clamped to the
