@@ -67,7 +67,15 @@ struct LaneLight {
     specular: Rgb,
     /// `None` when the factor is 1 at every distance.
     attenuation: Option<Attenuation>,
+    /// The closeness (`R·V` or `N·H`) below which this light's specular term is under
+    /// [`NEGLIGIBLE`] in every channel, whatever the point: a set of points all below it
+    /// skips the power.
+    faint_highlight: f32,
 }
+
+/// A term this small changes no 8-bit channel: it is 2⁶ times smaller than the error
+/// of the lanes' `x^n` itself (relative 4·10⁻⁶, see [`pow_unit`]).
+const NEGLIGIBLE: f32 = 1.0 / (1 << 24) as f32;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum LaneLightKind {
@@ -122,11 +130,14 @@ impl LaneShader {
                     cos_cutoff,
                 },
             };
+            let specular = material.specular * light.specular;
+            let attenuation = (light.attenuation != Attenuation::NONE).then_some(light.attenuation);
             Some(LaneLight {
                 kind,
                 diffuse: material.diffuse * light.diffuse,
-                specular: material.specular * light.specular,
-                attenuation: (light.attenuation != Attenuation::NONE).then_some(light.attenuation),
+                specular,
+                attenuation,
+                faint_highlight: faint_highlight(specular, attenuation, material.shininess),
             })
         }));
         self.form = match illumination {
@@ -189,26 +200,36 @@ impl LaneShader {
             let n_dot_l = n.dot(l);
             match self.form {
                 Form::Phong { blinn, shininess } => {
+                    // The model's condition is `N·L > 0` and a positive falloff; the
+                    // falloff is never negative or NaN, and where it is 0 both terms
+                    // below are 0 anyway. (One compare: LLVM handles masks combined with
+                    // `&` badly, through 16-bit lanes.)
+                    let lit = n_dot_l.gt(isa.f(0.0));
+                    // No lit point: both terms are 0, and adding 0 changes nothing.
+                    if !lit.any() {
+                        continue;
+                    }
+                    let zero = isa.f(0.0);
+                    let diffuse = lit.select(n_dot_l * falloff, zero);
+                    sum = sum + isa.vec3(light.diffuse).scale(diffuse);
                     let closeness = if blinn {
                         n.dot(direction_or_zero(l + v))
                     } else {
                         let reflected = n.scale(n_dot_l * 2.0) - l;
                         reflected.dot(v)
                     };
-                    // The model's condition is `N·L > 0` and a positive falloff; the
-                    // falloff is never negative or NaN, and where it is 0 both terms
-                    // below are 0 anyway. (One compare: LLVM handles masks combined with
-                    // `&` badly, through 16-bit lanes.)
-                    let lit = n_dot_l.gt(isa.f(0.0));
-                    let highlight = pow_unit(closeness.max(isa.f(0.0)), shininess);
-                    let zero = isa.f(0.0);
-                    let diffuse = lit.select(n_dot_l * falloff, zero);
-                    let specular = lit.select(highlight * falloff, zero);
-                    sum = sum
-                        + isa.vec3(light.diffuse).scale(diffuse)
-                        + isa.vec3(light.specular).scale(specular);
+                    let bright = closeness.ge(isa.f(light.faint_highlight)).bits() & lit.bits();
+                    if bright != 0 {
+                        let highlight = pow_unit(closeness.max(zero), shininess);
+                        let specular = lit.select(highlight * falloff, zero);
+                        sum = sum + isa.vec3(light.specular).scale(specular);
+                    }
                 }
                 Form::ToonBands { levels } => {
+                    // Unlit everywhere: every band is 0.
+                    if !n_dot_l.gt(isa.f(0.0)).any() {
+                        continue;
+                    }
                     let band = (n_dot_l.max(isa.f(0.0)) * levels).ceil() / isa.f(levels);
                     sum = sum + isa.vec3(light.diffuse).scale(band * falloff);
                 }
@@ -272,6 +293,31 @@ pub(crate) fn finite_positive<S: Isa>(x: F32s<S>) -> Mask<S> {
     let flip = isa.i(i32::MIN);
     let shifted = (x.to_bits() - isa.i(1)) ^ flip;
     isa.i(f32::MAX.to_bits() as i32 ^ i32::MIN).gt(shifted)
+}
+
+/// [`LaneLight::faint_highlight`] for a light of `specular` colour (`ks·Ls`) and
+/// `attenuation` on a material of exponent `shininess`: where `x^n · peak` is below
+/// [`NEGLIGIBLE`], `peak` being the largest channel times the largest falloff (spot
+/// factors are at most 1; `1/kc` bounds an attenuation without negative terms).
+fn faint_highlight(specular: Rgb, attenuation: Option<Attenuation>, shininess: f32) -> f32 {
+    let falloff = match attenuation {
+        None => 1.0,
+        Some(a) if a.constant > 0.0 && a.linear >= 0.0 && a.quadratic >= 0.0 => 1.0 / a.constant,
+        Some(_) => f32::INFINITY,
+    };
+    let peak = specular.max_element() * falloff;
+    if shininess.is_nan() || shininess <= 0.0 || peak.is_nan() || peak < 0.0 {
+        // `x^0` is 1 everywhere, and the rest gives no bound.
+        f32::NEG_INFINITY
+    } else if peak == 0.0 {
+        // No specular colour: the term is 0 at every point.
+        f32::INFINITY
+    } else if peak.is_infinite() {
+        // Only `x ≤ 0` is known to give 0.
+        0.0
+    } else {
+        (NEGLIGIBLE / peak).powf(1.0 / shininess)
+    }
 }
 
 /// `1 / (kc + kl·d + kq·d²)`, 0 where the denominator is not positive.
