@@ -11,7 +11,9 @@
 //! - `x^n` is `2^(n·log2 x)` with short polynomials (relative error below 4·10⁻⁶, far below
 //!   what an 8-bit channel shows) instead of `powf`;
 //! - lanes that are not lit compute the same formulas and are masked off, so there is no
-//!   branch per point, only per light.
+//!   branch per point, only per light and lane set: a set with no lit point skips the
+//!   light (exactly: its terms are 0), and one whose highlights are all below 2⁻²⁴ skips
+//!   the power (far below the power's own error).
 
 use glam::Vec3;
 
