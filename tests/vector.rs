@@ -20,6 +20,7 @@ use shadelab::camera::Camera;
 use shadelab::display::{
     Color, DisplayList, ShadingMode, Shape, Surface, SurfaceObject, SurfaceTriangle, SurfaceVertex,
 };
+use shadelab::explain::{LightTypeParams, ShownLight, light_type};
 use shadelab::figure::{Edges, HiddenLines, NormalArrows, NormalsAt, Wireframe};
 use shadelab::lighting::{Illumination, Light, Material};
 use shadelab::raster::rasterize;
@@ -1197,4 +1198,50 @@ fn interpenetrating_meshes_show_what_the_depth_buffer_shows() {
         "interpenetrating spheres: {wrong} of {inside} interior pixels show the other surface"
     );
     assert!(wrong <= 40, "{wrong} pixels show the wrong surface");
+}
+
+/// The floor under the light-types figure's spot light is a smooth ramp up to the
+/// cone's cutoff, where it drops to black along a straight line. The refinement makes
+/// triangles with an edge along that line; their samples on the edge used to read the
+/// black side, so the lit side next to the cutoff was split into fans of slivers painted
+/// flat, up to 14/255 off (wedges that every SVG renderer showed).
+#[test]
+fn a_spot_floor_stays_smooth_up_to_its_cutoff() {
+    let params = LightTypeParams {
+        light: ShownLight::Spot {
+            exponent: 8.0,
+            cutoff_deg: 35.0,
+        },
+        height: 1.1,
+        ..LightTypeParams::default()
+    };
+    let list = light_type(&params, Vec2::new(840.0, 640.0));
+    let reference = png::render(&list, 1.0).expect("png");
+    let text = svg::encode(&list, &all_vector());
+    let back = render_svg(&text, list.size);
+    // The interior, without the pixels at the cutoff (whose colour depends on where in
+    // the pixel the jump falls: the PNG takes the centre's, a renderer blends).
+    let mut mask = interior(&list);
+    let w = reference.width() as usize;
+    let grey = |i: usize| reference.pixels()[i].demultiply().red();
+    for (i, m) in mask.iter_mut().enumerate() {
+        if *m
+            && (i % w == 0
+                || i % w == w - 1
+                || [i - 1, i + 1]
+                    .iter()
+                    .any(|&j| grey(j).abs_diff(grey(i)) > 8))
+        {
+            *m = false;
+        }
+    }
+    let floor = compare(&reference, &back, Some(&mask));
+    let vector = vectorize(surface(&list), 2.0 / 255.0);
+    eprintln!(
+        "spot floor: {} vector triangles, SVG {} bytes, interior {floor:?}",
+        vector.triangles.len(),
+        text.len()
+    );
+    assert!(floor.count > 10_000, "{floor:?}");
+    assert!(floor.max <= 3, "{floor:?}");
 }

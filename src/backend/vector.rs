@@ -750,23 +750,42 @@ impl<'a> Parent<'a> {
     /// Whether the affine colours of `t` are within `tolerance` at the samples, and if not,
     /// where to split it.
     fn split(&self, t: [DVec2; 3], tolerance: f32, curves: &[[DVec2; 2]]) -> Verdict {
-        // The points of a 4 × 4 grid of barycentric weights strictly inside `t`.
+        // The points of a 4 × 4 grid of barycentric weights in `t`, corners left out: three
+        // inside, nine on the edges.
         const LEVEL: f64 = 4.0;
         #[rustfmt::skip]
-        const INTERIOR: [[u8; 3]; 12] = [
+        const GRID: [[u8; 3]; 12] = [
             [0, 1, 3], [0, 2, 2], [0, 3, 1], [1, 0, 3], [1, 1, 2], [1, 2, 1],
             [1, 3, 0], [2, 0, 2], [2, 1, 1], [2, 2, 0], [3, 0, 1], [3, 1, 0],
         ];
         let corners = self.corner_colors(t, tolerance);
-        let points = INTERIOR.map(|[i, j, k]| {
+        let affine = |w: Vec3| corners[0] * w.x + corners[1] * w.y + corners[2] * w.z;
+        let weights = GRID.map(|w| Vec3::from(w.map(f32::from)) / LEVEL as f32);
+        let points = GRID.map(|[i, j, k]| {
             (t[0] * f64::from(i) + t[1] * f64::from(j) + t[2] * f64::from(k)) / LEVEL
         });
         let truths = self.samples(points);
+        let mut errors: [f32; 12] =
+            std::array::from_fn(|s| difference(truths[s], affine(weights[s])));
+        // An edge that runs along a jump (two corners on a traced band edge, as the jump
+        // points of the refinement are) has samples that may read the colour across it.
+        // Such a sample passes when the colour a little way towards the centroid, on the
+        // triangle's own side, does, as a corner takes that colour (see `corner_colors`).
+        let on_edge = |s: usize| GRID[s].contains(&0);
+        if (0..GRID.len()).any(|s| on_edge(s) && errors[s] > tolerance) {
+            let centroid = (t[0] + t[1] + t[2]) / 3.0;
+            let inside = points.map(|p| p + (centroid - p) * NUDGE);
+            let colors = self.samples(inside);
+            for s in (0..GRID.len()).filter(|&s| on_edge(s)) {
+                let w = weights[s] + (Vec3::splat(1.0 / 3.0) - weights[s]) * NUDGE as f32;
+                let error = difference(colors[s], affine(w));
+                if error <= tolerance {
+                    errors[s] = error;
+                }
+            }
+        }
         let mut worst: Option<(f32, DVec2, Rgb)> = None;
-        for ((weights, p), truth) in INTERIOR.iter().zip(points).zip(truths) {
-            let w = Vec3::from(weights.map(f32::from)) / LEVEL as f32;
-            let approx = corners[0] * w.x + corners[1] * w.y + corners[2] * w.z;
-            let error = difference(truth, approx);
+        for ((error, p), truth) in errors.into_iter().zip(points).zip(truths) {
             if error > tolerance && worst.is_none_or(|(e, _, _)| error > e) {
                 worst = Some((error, p, truth));
             }
