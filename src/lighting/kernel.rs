@@ -663,6 +663,46 @@ mod tests {
     }
 
     #[test]
+    fn highlights_below_the_faint_threshold_are_negligible() {
+        let attenuations = [
+            None,
+            Some(Attenuation {
+                constant: 0.25,
+                linear: 0.1,
+                quadratic: 0.02,
+            }),
+        ];
+        for specular in [Rgb::splat(0.01), Rgb::new(0.2, 0.9, 0.4), Rgb::splat(3.0)] {
+            for attenuation in attenuations {
+                let falloff = attenuation.map_or(1.0, |a| 1.0 / a.constant);
+                for n in [0.5f32, 1.0, 8.0, 51.2, 128.0, 1000.0] {
+                    let faint = faint_highlight(specular, attenuation, n);
+                    assert!(faint > 0.0 && faint < 1.0, "{faint} for n = {n}");
+                    // The largest term a skipped point can have (the lanes' power just
+                    // below the threshold, at the brightest falloff).
+                    let below = f32::from_bits(faint.to_bits() - 1);
+                    let power = pow_unit(Portable.f(below), n).to_array()[0];
+                    let term = power * specular.max_element() * falloff;
+                    assert!(term < NEGLIGIBLE * 1.0001, "{term:e} for n = {n}");
+                    // And not far below it: the threshold skips what it can.
+                    let at = pow_unit(Portable.f(faint), n).to_array()[0];
+                    assert!(at * specular.max_element() * falloff > NEGLIGIBLE * 0.999);
+                }
+            }
+        }
+        // No specular colour: always skipped; no exponent: never; an unbounded falloff:
+        // only where the power is 0 anyway.
+        assert_eq!(faint_highlight(Rgb::ZERO, None, 32.0), f32::INFINITY);
+        assert_eq!(faint_highlight(Rgb::ONE, None, 0.0), f32::NEG_INFINITY);
+        let inverse_square = Attenuation {
+            constant: 0.0,
+            linear: 0.0,
+            quadratic: 1.0,
+        };
+        assert_eq!(faint_highlight(Rgb::ONE, Some(inverse_square), 8.0), 0.0);
+    }
+
+    #[test]
     fn to_rgba8_is_to_rgb8_lane_by_lane() {
         for k in -20..=2600 {
             let c = k as f32 / 2550.0 + 1e-7 * (k % 7) as f32;
