@@ -564,9 +564,11 @@ fn several_triangles<S: Isa>(
         let shaded = match triangles[ids[first] as usize - 1].fill {
             Fill::Flat(_) => isa.i_array(ids.map(|id| lookup.flat[id as usize] as i32)),
             Fill::Gouraud => {
-                let mut values = [isa.f(0.0); 4];
                 let (distinct, count) = distinct_ids(isa, ids, group);
-                for &id in &distinct[..count] {
+                // The first triangle's values in every lane, then each other's in its own.
+                let leading = &triangles[distinct[0] as usize - 1];
+                let mut values = attributes::<S, 4>(isa, leading, x, y);
+                for &id in &distinct[1..count] {
                     let own = attributes::<S, 4>(isa, &triangles[id as usize - 1], x, y);
                     let mask = lanes.eq(isa.i(id));
                     for j in 0..4 {
@@ -576,9 +578,10 @@ fn several_triangles<S: Isa>(
                 gouraud(values)
             }
             Fill::Phong { .. } => {
-                let mut values = [isa.f(0.0); 7];
                 let (distinct, count) = distinct_ids(isa, ids, group);
-                for &id in &distinct[..count] {
+                let leading = &triangles[distinct[0] as usize - 1];
+                let mut values = attributes::<S, 7>(isa, leading, x, y);
+                for &id in &distinct[1..count] {
                     let own = attributes::<S, 7>(isa, &triangles[id as usize - 1], x, y);
                     let mask = lanes.eq(isa.i(id));
                     for j in 0..7 {
