@@ -154,14 +154,6 @@ impl Renderer {
         let Some(size) = IntSize::from_wh(region.width(), region.height()) else {
             return;
         };
-        let Some(outline) = to_skia_path(&surface.outline()).and_then(|p| {
-            p.transform(
-                Transform::from_scale(scale, scale)
-                    .post_translate(-(region.x0 as f32), -(region.y0 as f32)),
-            )
-        }) else {
-            return;
-        };
         let count = region.width() as usize * region.height() as usize;
         let Self {
             rasterizer,
@@ -174,8 +166,17 @@ impl Renderer {
         let mut jobs = rasterizer.jobs(surface, scale, region, pixels, threads);
         let first = jobs.remove(0);
         let mut mask = std::mem::take(coverage);
-        // The silhouette's coverage is found on this thread while the others rasterize.
+        // The silhouette and its coverage are found on this thread while the others
+        // rasterize. (Without an outline nothing is composited.)
         *coverage = run_jobs(first, jobs, move || {
+            let Some(outline) = to_skia_path(&surface.outline()).and_then(|p| {
+                p.transform(
+                    Transform::from_scale(scale, scale)
+                        .post_translate(-(region.x0 as f32), -(region.y0 as f32)),
+                )
+            }) else {
+                return Vec::new();
+            };
             mask.clear();
             mask.resize(count, 0);
             match Mask::from_vec(mask, size) {
