@@ -36,7 +36,7 @@
 //! interpenetrate, or overlap cyclically).
 
 use std::cell::RefCell;
-use std::collections::{BTreeMap, BTreeSet, HashMap};
+use std::collections::{BTreeMap, HashMap, HashSet};
 use std::hash::{BuildHasherDefault, Hasher};
 use std::sync::OnceLock;
 
@@ -47,6 +47,7 @@ use crate::display::{
     Color, DisplayList, Path, Shape, Surface, SurfaceTriangle, TriangleAttributes, TriangleShading,
     perspective_correct,
 };
+use crate::hash::FastHash;
 use crate::lanes::{F32s, Isa, LANES, Lanes, Portable, Vec3s};
 use crate::lighting::{LaneShader, Rgb, SurfacePoints, direction_or};
 use crate::raster::{Shown, Visibility, rasterize};
@@ -165,7 +166,7 @@ pub fn vectorize(surface: &Surface, max_color_error: f32) -> VectorSurface {
     order.sort_by(|&a, &b| depth(&surface.triangles[b]).total_cmp(&depth(&surface.triangles[a])));
     // Vertices that coincide up to 1/256 unit (duplicates along a mesh's seams, whose
     // projections differ in the last bits) get one position, so shared edges match exactly.
-    let mut canonical: BTreeMap<[i64; 2], DVec2> = BTreeMap::new();
+    let mut canonical: HashMap<[i64; 2], DVec2, FastHash> = HashMap::default();
     // Painted in depth order, a triangle could land on top of one in front of it (where
     // meshes interpenetrate, as the teapot's spout does the body). So triangles the depth
     // buffer hides are left out, and those it shows in part are cut along the boundary of
@@ -193,7 +194,7 @@ pub fn vectorize(surface: &Surface, max_color_error: f32) -> VectorSurface {
         .collect();
 
     // Edge splits: the union of what every triangle using an edge needs.
-    let mut edges: BTreeMap<EdgeKey, EdgeSplits> = BTreeMap::new();
+    let mut edges: HashMap<EdgeKey, EdgeSplits, FastHash> = HashMap::default();
     for parent in parents.iter().flatten() {
         for k in 0..3 {
             let (a, b) = (parent.corners[k], parent.corners[(k + 1) % 3]);
@@ -269,7 +270,7 @@ pub fn vectorize(surface: &Surface, max_color_error: f32) -> VectorSurface {
         // colour: across a band edge that keeps the edge crisp instead of a ramp.
         let curves = parent.trace_jumps(&boundary, tolerance);
         let partly_shown = visibility.triangle(index) == Shown::Part;
-        let mut unresolved = BTreeSet::new();
+        let mut unresolved: HashSet<_, FastHash> = HashSet::default();
         let mut split = |t: [DVec2; 3]| {
             if partly_shown
                 && visibility.piece(index, t, parent.corners) == Shown::Part
@@ -1005,7 +1006,7 @@ fn snap(p: DVec2) -> [i64; 2] {
 
 /// An undirected edge, keyed by its end points snapped to 1/256 canvas unit (as
 /// [`Surface::outline`] matches them), smaller end first.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 struct EdgeKey([i64; 2], [i64; 2]);
 
 impl EdgeKey {
