@@ -667,45 +667,111 @@ fn the_set_draws_inside_each_panel_so_panels_never_overlap() {
     }
 }
 
+/// How an SVG rendered back with resvg differs from the PNG of the same list.
+#[derive(Debug)]
+struct RenderBack {
+    pixels: usize,
+    /// Mean over pixels of the largest channel difference.
+    mean: f64,
+    /// Pixels off by more than 32.
+    far: usize,
+    /// Pixels off by more than 4 where the PNG is smooth: no pixel of the 5 × 5 around
+    /// differs by more than 6 (away from text, lines and edges, inside gradients). A
+    /// patch of wrong colour there is a visible defect, whatever the mean.
+    off_where_smooth: usize,
+}
+
+fn render_back(list: &DisplayList, options: &shadelab::backend::VectorOptions) -> RenderBack {
+    use resvg::tiny_skia::PremultipliedColorU8;
+    let reference = shadelab::backend::png::render(list, 1.0).expect("png");
+    let text = shadelab::backend::svg::encode(list, options);
+    let tree = resvg::usvg::Tree::from_str(&text, &resvg::usvg::Options::default())
+        .expect("resvg parses our SVG");
+    let mut back = resvg::tiny_skia::Pixmap::new(reference.width(), reference.height()).unwrap();
+    resvg::render(
+        &tree,
+        resvg::tiny_skia::Transform::identity(),
+        &mut back.as_mut(),
+    );
+    let difference = |p: PremultipliedColorU8, q: PremultipliedColorU8| {
+        let (p, q) = (p.demultiply(), q.demultiply());
+        [
+            p.red().abs_diff(q.red()),
+            p.green().abs_diff(q.green()),
+            p.blue().abs_diff(q.blue()),
+        ]
+        .into_iter()
+        .max()
+        .unwrap_or(0)
+    };
+    let (width, height) = (reference.width() as usize, reference.height() as usize);
+    let (pixels, back) = (reference.pixels(), back.pixels());
+    let smooth = |x: usize, y: usize| {
+        let columns = x.saturating_sub(2)..(x + 3).min(width);
+        (y.saturating_sub(2)..(y + 3).min(height))
+            .flat_map(|v| columns.clone().map(move |u| (u, v)))
+            .all(|(u, v)| difference(pixels[y * width + x], pixels[v * width + u]) <= 6)
+    };
+    let (mut sum, mut far, mut off_where_smooth) = (0u64, 0usize, 0usize);
+    for (i, (&p, &q)) in pixels.iter().zip(back).enumerate() {
+        let d = difference(p, q);
+        sum += d as u64;
+        far += usize::from(d > 32);
+        off_where_smooth += usize::from(d > 4 && smooth(i % width, i / width));
+    }
+    RenderBack {
+        pixels: pixels.len(),
+        mean: sum as f64 / pixels.len() as f64,
+        far,
+        off_where_smooth,
+    }
+}
+
 #[test]
 fn the_set_exports_as_svg_that_renders_like_the_png() {
-    use shadelab::backend::{VectorOptions, svg};
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("diagrams");
     for (name, _) in SET {
         let list = diagram::load_sheet(&dir.join(format!("{name}.toml")))
             .unwrap()
             .display_list();
-        let reference = shadelab::backend::png::render(&list, 1.0).expect("png");
-        let text = svg::encode(&list, &VectorOptions::default());
-        let tree = resvg::usvg::Tree::from_str(&text, &resvg::usvg::Options::default())
-            .expect("resvg parses our SVG");
-        let mut back =
-            resvg::tiny_skia::Pixmap::new(reference.width(), reference.height()).unwrap();
-        resvg::render(
-            &tree,
-            resvg::tiny_skia::Transform::identity(),
-            &mut back.as_mut(),
-        );
-        let (mut sum, mut far) = (0u64, 0usize);
-        for (p, q) in reference.pixels().iter().zip(back.pixels()) {
-            let (p, q) = (p.demultiply(), q.demultiply());
-            let d = [
-                p.red().abs_diff(q.red()),
-                p.green().abs_diff(q.green()),
-                p.blue().abs_diff(q.blue()),
-            ]
-            .into_iter()
-            .max()
-            .unwrap_or(0);
-            sum += d as u64;
-            far += usize::from(d > 32);
-        }
-        let n = reference.pixels().len();
-        let mean = sum as f64 / n as f64;
-        eprintln!("{name}: mean {mean:.3}, {far} of {n} pixels differ by more than 32");
+        let back = render_back(&list, &shadelab::backend::VectorOptions::default());
+        eprintln!("{name}: {back:?}");
         assert!(
-            mean < 0.2 && far * 5000 < n,
-            "{name}: mean {mean}, {far} far"
+            back.mean < 0.2 && back.far * 5000 < back.pixels,
+            "{name}: {back:?}"
+        );
+        assert!(
+            back.off_where_smooth * 20_000 < back.pixels,
+            "{name}: {back:?}"
+        );
+    }
+}
+
+/// Every bundled diagram, its surfaces as vectors: where the PNG is smooth, the SVG shows
+/// its colours. (The spot-light floors once had wedges of flat slivers there, up to
+/// 29/255 off.)
+#[test]
+fn every_bundled_svg_matches_its_png_where_the_png_is_smooth() {
+    let options = shadelab::backend::VectorOptions {
+        surface: shadelab::backend::SurfaceMode::Vector,
+        ..shadelab::backend::VectorOptions::default()
+    };
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("diagrams");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 30, "{} diagrams", files.len());
+    for file in files {
+        let list = diagram::load_sheet(&file).unwrap().display_list();
+        let back = render_back(&list, &options);
+        eprintln!("{}: {back:?}", file.display());
+        assert!(
+            back.off_where_smooth * 20_000 < back.pixels,
+            "{}: {back:?}",
+            file.display()
         );
     }
 }
