@@ -23,10 +23,11 @@
 //!   of the interval per step: on the edges first, then each band edge crossing a triangle
 //!   is traced between its two boundary crossings into a polyline within `JUMP_HEIGHT`/2
 //!   of the true curve, which becomes constraint edges. A corner on a jump takes the
-//!   colour of its own triangle's side, and so is an edge along a jump judged, so both
-//!   sides of a band edge keep their own colours and the edge comes out crisp. Jumps not reached this way (a band closing
-//!   inside one triangle) are refined until the triangles across them are thinner than
-//!   `JUMP_HEIGHT`, and such unresolved triangles are painted flat.
+//!   colour of its own triangle's side, and an edge along a jump is judged on that side,
+//!   so both sides of a band edge keep their own colours and the edge comes out crisp.
+//!   Jumps not reached this way (a band closing inside one triangle) are refined until
+//!   the triangles across them are thinner than `JUMP_HEIGHT`, and such unresolved
+//!   triangles are painted flat.
 //!
 //! Triangles are returned back to front (painter's algorithm on the mean depth of each
 //! projected triangle). On its own that is exact only when projected triangles do not
