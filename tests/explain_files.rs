@@ -757,14 +757,8 @@ fn every_bundled_svg_matches_its_png_where_the_png_is_smooth() {
         ..shadelab::backend::VectorOptions::default()
     };
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("diagrams");
-    let mut files: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-        .collect();
-    files.sort();
-    assert!(files.len() >= 30, "{} diagrams", files.len());
-    for file in files {
+    for name in diagram::bundled::names() {
+        let file = dir.join(format!("{name}.toml"));
         let list = diagram::load_sheet(&file).unwrap().display_list();
         let back = render_back(&list, &options);
         eprintln!("{}: {back:?}", file.display());

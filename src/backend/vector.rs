@@ -50,7 +50,7 @@ use crate::display::{
 };
 use crate::hash::FastHash;
 use crate::lanes::{F32s, Isa, LANES, Lanes, Portable, Vec3s};
-use crate::lighting::{LaneShader, Rgb, SurfacePoints, direction_or};
+use crate::lighting::{LaneShader, Rgb, SurfacePoints};
 use crate::raster::{Shown, Visibility, rasterize};
 use crate::triangulate::refine_convex;
 
@@ -458,21 +458,13 @@ impl PhongChunks<'_> {
                 isa.f_array(weights[1]),
                 isa.f_array(weights[2]),
             ];
-            let position = interpolate(&attributes.positions, &weights);
-            let normal = direction_or(
+            let points = SurfacePoints::interpolated(
+                interpolate(&attributes.positions, &weights),
                 interpolate(&attributes.normals, &weights),
-                isa.vec3(attributes.face_normal),
+                || isa.vec3(attributes.face_normal),
+                attributes.orthographic,
             );
-            let to_viewer = if attributes.orthographic {
-                isa.vec3(Vec3::Z)
-            } else {
-                direction_or(-position, isa.vec3(Vec3::Z))
-            };
-            let lit = self.parent.shader.shade(&SurfacePoints {
-                position,
-                normal,
-                to_viewer,
-            });
+            let lit = self.parent.shader.shade(&points);
             let (r, g, b) = (lit.x.to_array(), lit.y.to_array(), lit.z.to_array());
             for (k, color) in out.iter_mut().enumerate() {
                 *color = Rgb::new(r[k], g[k], b[k]);
@@ -773,12 +765,21 @@ impl<'a> Parent<'a> {
         // points of the refinement are) has samples that may read the colour across it.
         // Such a sample passes when the colour a little way towards the centroid, on the
         // triangle's own side, does, as a corner takes that colour (see `corner_colors`).
-        let on_edge = |s: usize| GRID[s].contains(&0);
-        if (0..GRID.len()).any(|s| on_edge(s) && errors[s] > tolerance) {
+        let failing: [bool; 12] =
+            std::array::from_fn(|s| GRID[s].contains(&0) && errors[s] > tolerance);
+        if failing.contains(&true) {
             let centroid = (t[0] + t[1] + t[2]) / 3.0;
-            let inside = points.map(|p| p + (centroid - p) * NUDGE);
+            // The other samples stay where they are (and are remembered: no new colour).
+            let inside: [DVec2; 12] = std::array::from_fn(|s| {
+                let p = points[s];
+                if failing[s] {
+                    p + (centroid - p) * NUDGE
+                } else {
+                    p
+                }
+            });
             let colors = self.samples(inside);
-            for s in (0..GRID.len()).filter(|&s| on_edge(s)) {
+            for s in (0..GRID.len()).filter(|&s| failing[s]) {
                 let w = weights[s] + (Vec3::splat(1.0 / 3.0) - weights[s]) * NUDGE as f32;
                 let error = difference(colors[s], affine(w));
                 if error <= tolerance {

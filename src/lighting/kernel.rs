@@ -32,6 +32,40 @@ pub struct SurfacePoints<S: Isa> {
     pub to_viewer: Vec3s<S>,
 }
 
+impl<S: Isa> SurfacePoints<S> {
+    /// The points at `position`, with the interpolated `normal` made unit (the `fallback`
+    /// normals where it vanishes; they are built only then, which is rare) and V towards
+    /// an eye at the origin, or the constant (0, 0, 1) when `orthographic`: what both the
+    /// rasterizer and the vector refinement light at a Phong-shaded point.
+    #[inline(always)]
+    pub(crate) fn interpolated(
+        position: Vec3s<S>,
+        normal: Vec3s<S>,
+        fallback: impl FnOnce() -> Vec3s<S>,
+        orthographic: bool,
+    ) -> Self {
+        let isa = position.x.isa();
+        let squared = normal.dot(normal);
+        let unit = normal.scale(isa.f(1.0) / squared.sqrt());
+        let usable = finite_positive(squared);
+        let normal = if usable.all() {
+            unit
+        } else {
+            Vec3s::select(usable, unit, fallback())
+        };
+        let to_viewer = if orthographic {
+            isa.vec3(Vec3::Z)
+        } else {
+            direction_or(-position, isa.vec3(Vec3::Z))
+        };
+        Self {
+            position,
+            normal,
+            to_viewer,
+        }
+    }
+}
+
 /// The model's settings for one object, prepared for [`LaneShader::shade`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct LaneShader {
@@ -279,7 +313,7 @@ fn direction_or_zero<S: Isa>(v: Vec3s<S>) -> Vec3s<S> {
 
 /// `v / |v|`, `fallback` where `|v|` is zero or not finite.
 #[inline(always)]
-pub(crate) fn direction_or<S: Isa>(v: Vec3s<S>, fallback: Vec3s<S>) -> Vec3s<S> {
+fn direction_or<S: Isa>(v: Vec3s<S>, fallback: Vec3s<S>) -> Vec3s<S> {
     let isa = v.x.isa();
     let squared = v.dot(v);
     let unit = v.scale(isa.f(1.0) / squared.sqrt());
@@ -290,7 +324,7 @@ pub(crate) fn direction_or<S: Isa>(v: Vec3s<S>, fallback: Vec3s<S>) -> Vec3s<S> 
 /// exactly the bit patterns 1 ..= 0x7f7f_ffff, one unsigned comparison (as the scalar
 /// model tests them).
 #[inline(always)]
-pub(crate) fn finite_positive<S: Isa>(x: F32s<S>) -> Mask<S> {
+fn finite_positive<S: Isa>(x: F32s<S>) -> Mask<S> {
     let isa = x.isa();
     let flip = isa.i(i32::MIN);
     let shifted = (x.to_bits() - isa.i(1)) ^ flip;

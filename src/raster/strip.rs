@@ -27,7 +27,7 @@ use super::setup::{Fill, Triangle, pixel_of};
 use super::{PixelRect, Simd};
 use crate::display::Surface;
 use crate::lanes::{F32s, I32s, Isa, LANES, Lanes, Mask, Portable, Vec3s};
-use crate::lighting::{LaneShader, SurfacePoints, direction_or, finite_positive, to_rgba8};
+use crate::lighting::{LaneShader, SurfacePoints, to_rgba8};
 
 /// Rows per strip.
 pub(super) const STRIP_ROWS: u32 = 32;
@@ -650,27 +650,12 @@ fn phong<S: Isa>(
         y: values[2] * inv,
         z: values[3] * inv,
     };
-    let interpolated = Vec3s {
+    let normal = Vec3s {
         x: values[4],
         y: values[5],
         z: values[6],
     };
-    let squared = interpolated.dot(interpolated);
-    let unit = interpolated.scale(isa.f(1.0) / squared.sqrt());
-    let usable = finite_positive(squared);
-    let normal = if usable.all() {
-        unit
-    } else {
-        Vec3s::select(usable, unit, fallback())
-    };
-    let to_viewer = if frame.surface.orthographic {
-        isa.vec3(Vec3::Z)
-    } else {
-        direction_or(-position, isa.vec3(Vec3::Z))
-    };
-    to_rgba8(frame.shaders[object as usize].shade(&SurfacePoints {
-        position,
-        normal,
-        to_viewer,
-    }))
+    let points =
+        SurfacePoints::interpolated(position, normal, fallback, frame.surface.orthographic);
+    to_rgba8(frame.shaders[object as usize].shade(&points))
 }
