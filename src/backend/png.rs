@@ -229,17 +229,25 @@ fn composite(
         let row_pixels = &pixels[y * width..(y + 1) * width];
         let mut x = 0;
         while x < width {
-            // Runs wholly outside, or wholly inside and covered, go in one step.
+            // Runs wholly outside, or wholly inside and covered, go in one step: their
+            // coverage read as one word, their alphas and-ed together.
             let end = (x + RUN).min(width);
-            let run = &row_coverage[x..end];
-            if run.iter().all(|&c| c == 0) {
-                x = end;
-                continue;
-            }
-            if run.iter().all(|&c| c == 255) && row_pixels[x..end].iter().all(|p| p[3] == 255) {
-                target[x * 4..end * 4].copy_from_slice(row_pixels[x..end].as_flattened());
-                x = end;
-                continue;
+            if let (Ok(run), Ok(source)) = (
+                <[u8; RUN]>::try_from(&row_coverage[x..end]),
+                <&[[u8; 4]; RUN]>::try_from(&row_pixels[x..end]),
+            ) {
+                let run = u64::from_ne_bytes(run);
+                if run == 0 {
+                    x = end;
+                    continue;
+                }
+                if run == u64::MAX && source.iter().fold(255, |a, p| a & p[3]) == 255 {
+                    let target: &mut [u8; RUN * 4] =
+                        (&mut target[x * 4..end * 4]).try_into().unwrap();
+                    *target = bytemuck::cast(*source);
+                    x = end;
+                    continue;
+                }
             }
             for x in x..end {
                 let c = row_coverage[x];
