@@ -336,17 +336,22 @@ impl Surface {
                 }
             }
         }
-        let directed = |t: &SurfaceTriangle| {
+        // Each edge between two distinct ids, in the row of its smaller id: (smaller id,
+        // (larger id, whether it runs from the smaller one, its start vertex)).
+        let undirected = |t: &SurfaceTriangle| {
             let [i, j, k] = t.vertices;
-            [(i, j), (j, k), (k, i)].map(|(a, b)| (ids[a as usize], ids[b as usize], a))
+            [(i, j), (j, k), (k, i)].map(|(a, b)| {
+                let (from, to) = (ids[a as usize], ids[b as usize]);
+                (from.min(to), (from.max(to), from < to, a))
+            })
         };
-        // The directed edges grouped by start id (compressed rows): `first[s]..first[s + 1]`
-        // holds the (end id, start vertex) of each edge leaving `s`, in triangle order.
+        // Compressed rows: `first[s]..first[s + 1]` holds the edges of row `s`, in
+        // triangle order.
         let mut first = vec![0u32; keys.len() + 1];
         for t in &self.triangles {
-            for (from, to, _) in directed(t) {
-                if from != to {
-                    first[from as usize + 1] += 1;
+            for (row, (other, _, _)) in undirected(t) {
+                if row != other {
+                    first[row as usize + 1] += 1;
                 }
             }
         }
@@ -354,33 +359,35 @@ impl Surface {
             first[s] += first[s - 1];
         }
         let mut cursor = first.clone();
-        let mut edges = vec![(0u32, 0u32); first[keys.len()] as usize];
+        let mut edges = vec![(0u32, false, 0u32); first[keys.len()] as usize];
         for t in &self.triangles {
-            for (from, to, vertex) in directed(t) {
-                if from != to {
-                    edges[cursor[from as usize] as usize] = (to, vertex);
-                    cursor[from as usize] += 1;
+            for (row, edge) in undirected(t) {
+                if row != edge.0 {
+                    edges[cursor[row as usize] as usize] = edge;
+                    cursor[row as usize] += 1;
                 }
             }
         }
-        let row = |s: usize| first[s] as usize..first[s + 1] as usize;
-        for s in 0..keys.len() {
-            // Stable, so among equal ends the first in triangle order stays first.
-            edges[row(s)].sort_by_key(|&(to, _)| to);
-        }
-        // An edge met in both directions is interior: what is left of each direction after
-        // cancelling against the other is boundary.
+        // An edge met as often in both directions is interior; what one direction has
+        // more of is boundary, starting at that direction's first vertex in triangle
+        // order (the sort is stable).
         let mut boundary = Vec::new();
         for s in 0..keys.len() {
-            for run in edges[row(s)].chunk_by(|a, b| a.0 == b.0) {
-                let (to, vertex) = run[0];
-                let back = &edges[row(to as usize)];
-                let reverse = back.partition_point(|e| e.0 <= s as u32)
-                    - back.partition_point(|e| e.0 < s as u32);
-                let net = run.len() as i32 - reverse as i32;
-                if net > 0 {
+            let row = &mut edges[first[s] as usize..first[s + 1] as usize];
+            row.sort_by_key(|&(other, _, _)| other);
+            for run in row.chunk_by(|a, b| a.0 == b.0) {
+                let forward = run.iter().filter(|e| e.1).count() as i32;
+                let net = 2 * forward - run.len() as i32;
+                if net != 0
+                    && let Some(&(other, _, vertex)) = run.iter().find(|e| e.1 == (net > 0))
+                {
+                    let (a, b) = if net > 0 {
+                        (s as u32, other)
+                    } else {
+                        (other, s as u32)
+                    };
                     let from = self.vertices[vertex as usize].screen;
-                    boundary.push(((keys[s], keys[to as usize]), (from, net)));
+                    boundary.push(((keys[a as usize], keys[b as usize]), (from, net.abs())));
                 }
             }
         }
