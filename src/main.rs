@@ -9,6 +9,31 @@ use shadelab::backend::{AUTO_MAX_SVG_BYTES, SurfaceMode, VectorOptions};
 use shadelab::diagram::{self, Diagnostic};
 use shadelab::lighting::{Material, PRESETS};
 
+/// `println!` for output a reader may stop reading (`shadelab bench … | head -3`): once
+/// stdout is closed, later lines are dropped and the work goes on, so every file being
+/// written is finished; other failures to write are reported once on stderr.
+macro_rules! outln {
+    ($($arg:tt)*) => {
+        $crate::write_line(format_args!($($arg)*))
+    };
+}
+
+/// Writes one line of [`outln!`] to stdout, unless writing to it has failed before.
+fn write_line(line: std::fmt::Arguments) {
+    use std::io::Write as _;
+    use std::sync::atomic::{AtomicBool, Ordering};
+    static FAILED: AtomicBool = AtomicBool::new(false);
+    if FAILED.load(Ordering::Relaxed) {
+        return;
+    }
+    if let Err(e) = writeln!(std::io::stdout().lock(), "{line}")
+        && !FAILED.swap(true, Ordering::Relaxed)
+        && e.kind() != std::io::ErrorKind::BrokenPipe
+    {
+        eprintln!("error: cannot write to stdout: {e}");
+    }
+}
+
 /// Correctly lit shading and illumination figures for teaching.
 #[derive(Parser)]
 #[command(version, about)]
@@ -208,16 +233,20 @@ fn main() -> ExitCode {
 }
 
 fn print_materials() {
-    println!(
+    outln!(
         "{:<15} {:<26} {:<26} {:<26} {:>9}",
-        "name", "ambient (ka)", "diffuse (kd)", "specular (ks)", "shininess"
+        "name",
+        "ambient (ka)",
+        "diffuse (kd)",
+        "specular (ks)",
+        "shininess"
     );
     let triple = |v: glam::Vec3| format!("{:.6} {:.6} {:.6}", v.x, v.y, v.z);
     // `default` is what an object without `material` gets; files may name it too.
     let rows = std::iter::once(("default", Material::DEFAULT))
         .chain(PRESETS.iter().map(|p| (p.name, p.material)));
     for (name, m) in rows {
-        println!(
+        outln!(
             "{:<15} {:<26} {:<26} {:<26} {:>9.3}",
             name,
             triple(m.ambient),
@@ -272,7 +301,7 @@ fn render(args: RenderArgs) -> ExitCode {
             1 => "1 SVG draws".to_string(),
             n => format!("{n} SVGs draw"),
         };
-        println!(
+        outln!(
             "note: {which} shaded surfaces with blend modes, which PowerPoint, Keynote and \
              LibreOffice drop: use the PDF there, or an SVG with --surface image"
         );
@@ -355,7 +384,7 @@ impl Report {
             if *error {
                 eprintln!("{line}");
             } else {
-                println!("{line}");
+                outln!("{line}");
             }
         }
     }
@@ -437,7 +466,7 @@ fn check(args: CheckArgs) -> ExitCode {
     }
     let plural =
         |n: usize, one: &str, many: &str| format!("{n} {}", if n == 1 { one } else { many });
-    println!(
+    outln!(
         "checked {}: {}, {}",
         plural(files.len(), "diagram", "diagrams"),
         plural(errors, "error", "errors"),
@@ -649,7 +678,7 @@ mod watch {
                 }
             }
             let files: usize = diagrams.iter().map(|(_, objs)| 1 + objs.len()).sum();
-            println!(
+            outln!(
                 "watching {files} file{}; save one to render again (Ctrl-C stops)",
                 if files == 1 { "" } else { "s" }
             );
@@ -794,7 +823,7 @@ mod bench {
                 _ => None,
             })
             .collect();
-        println!(
+        outln!(
             "{}: {} × {} canvas at scale {}, {} surface{} with {} triangles, {}",
             file.display(),
             first.list.size.x,
@@ -808,19 +837,19 @@ mod bench {
                 _ => format!("{} bytes of {:?}", first.bytes, args.format).to_lowercase(),
             }
         );
-        println!("{:<15} {:>10} {:>10}", "stage (ms)", "median", "min");
+        outln!("{:<15} {:>10} {:>10}", "stage (ms)", "median", "min");
         for (k, name) in STAGES.iter().enumerate() {
             let mut times: Vec<f64> = frames.iter().filter_map(|f| f[k]).collect();
             if times.is_empty() {
                 continue;
             }
             let (median, min) = median_and_min(&mut times);
-            println!("{name:<15} {median:>10.3} {min:>10.3}");
+            outln!("{name:<15} {median:>10.3} {min:>10.3}");
         }
         let mut totals: Vec<f64> = frames.iter().map(|f| f.iter().flatten().sum()).collect();
         let (median, min) = median_and_min(&mut totals);
-        println!("{:<15} {median:>10.3} {min:>10.3}", "frame");
-        println!(
+        outln!("{:<15} {median:>10.3} {min:>10.3}", "frame");
+        outln!(
             "total: {median:.3} ms per frame ({} runs, {threads} threads)",
             args.runs
         );

@@ -618,3 +618,52 @@ fn diagrams_rendered_at_once_write_and_say_the_same() {
     assert!(one.2.contains("d2-broken.toml"), "{}", one.2);
     assert_eq!(render("3"), one);
 }
+
+#[test]
+fn a_reader_that_stops_reading_ends_nothing_early() {
+    let dir = scratch("closed-stdout");
+    let inputs = dir.join("diagrams");
+    std::fs::create_dir_all(&inputs).unwrap();
+    for i in 0..3 {
+        std::fs::write(inputs.join(format!("d{i}.toml")), GOOD).unwrap();
+    }
+    let out = dir.join("out");
+    // The read end of stdout is closed before the first line is written, as `| head -0`
+    // would close it.
+    let mut child = shadelab()
+        .arg("render")
+        .arg(&inputs)
+        .arg("-o")
+        .arg(&out)
+        .args(["--jobs", "2"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let run = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(run.status.success(), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(files_in(&out).len(), 9, "{:?}", files_in(&out));
+    let png = std::fs::read(out.join("d2.png")).unwrap();
+    assert_eq!(
+        &png[png.len() - 8..png.len() - 4],
+        b"IEND",
+        "the last PNG is whole"
+    );
+
+    let mut bench = shadelab()
+        .arg("bench")
+        .arg(inputs.join("d0.toml"))
+        .args(["--runs", "2"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(bench.stdout.take());
+    let run = bench.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(run.status.success(), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
