@@ -189,7 +189,8 @@ fn scene_overlays(
                 .iter()
                 .map(|&p| model_view.transform_point3(p))
                 .collect();
-            let faces = face_frames(&object.mesh, &eye, normal_m);
+            let every = vec![true; object.mesh.face_count() as usize];
+            let faces = face_frames(&object.mesh, &eye, normal_m, &every);
             shapes.extend(normals::normal_shapes(
                 style, object, &mesh, &faces, normal_m, &depth,
             ));
@@ -295,7 +296,6 @@ fn add_object(surface: &mut Surface, object: &Object, viewport: &Viewport) {
         .map(|&n| (normal_m * n).normalize_or(Vec3::Z))
         .collect();
     let gouraud = object.shading == ShadingMode::Gouraud;
-    let faces = face_frames(mesh, &eye, normal_m);
     let clip: Vec<Vec4> = eye
         .iter()
         .map(|&p| viewport.projection * p.extend(1.0))
@@ -320,15 +320,16 @@ fn add_object(surface: &mut Surface, object: &Object, viewport: &Viewport) {
             }
         }));
     let first_triangle = surface.triangles.len();
-    // The face of each triangle drawn from `first_triangle` on.
+    // The face of each triangle drawn from `first_triangle` on, whose frame is set below.
     let mut drawn_faces: Vec<u32> = Vec::new();
+    // Vertices of clipped triangles whose normal vanished, to get their face's normal.
+    let mut without_normal: Vec<(u32, u32)> = Vec::new();
     for (t, &face) in mesh.triangles.iter().zip(&mesh.triangle_faces) {
-        let frame = &faces[face as usize];
         let make = |vertices: [u32; 3]| SurfaceTriangle {
             vertices,
             object: index,
-            face_normal: frame.normal,
-            face_centroid: frame.centroid,
+            face_normal: Vec3::ZERO,
+            face_centroid: Vec3::ZERO,
             face_color: Rgb::ZERO,
         };
         let corners = t.map(|i| clip[i as usize]);
@@ -369,12 +370,17 @@ fn add_object(surface: &mut Surface, object: &Object, viewport: &Viewport) {
         let first = surface.vertices.len() as u32;
         for v in &clipped {
             let (screen, depth) = viewport.clip_to_screen(v.clip);
+            // A unit normal is never zero: zero marks the fallback.
+            let eye_normal = v.normal.normalize_or(Vec3::ZERO);
+            if eye_normal == Vec3::ZERO {
+                without_normal.push((surface.vertices.len() as u32, face));
+            }
             surface.vertices.push(SurfaceVertex {
                 screen,
                 depth,
                 inv_w: 1.0 / v.clip.w,
                 eye_position: v.eye,
-                eye_normal: v.normal.normalize_or(frame.normal),
+                eye_normal,
                 color: v.color,
             });
         }
@@ -386,6 +392,25 @@ fn add_object(surface: &mut Surface, object: &Object, viewport: &Viewport) {
             push_front_facing(surface, make([a, b, c].map(|k| first + k as u32)));
         }
         drawn_faces.resize(surface.triangles.len() - first_triangle, face);
+    }
+    let mut drawn = vec![false; mesh.face_count() as usize];
+    for &face in drawn_faces
+        .iter()
+        .chain(without_normal.iter().map(|(_, f)| f))
+    {
+        drawn[face as usize] = true;
+    }
+    let faces = face_frames(mesh, &eye, normal_m, &drawn);
+    for (triangle, &face) in surface.triangles[first_triangle..]
+        .iter_mut()
+        .zip(&drawn_faces)
+    {
+        let frame = &faces[face as usize];
+        triangle.face_normal = frame.normal;
+        triangle.face_centroid = frame.centroid;
+    }
+    for &(vertex, face) in &without_normal {
+        surface.vertices[vertex as usize].eye_normal = faces[face as usize].normal;
     }
     match object.shading {
         ShadingMode::Flat => {
@@ -457,14 +482,23 @@ struct FaceFrame {
     normal: Vec3,
 }
 
-/// Eye-space centroid (area-weighted over the face's triangles) and unit normal of every
-/// face. A face with zero area falls back to its mean vertex normal.
-fn face_frames(mesh: &crate::geometry::Mesh, eye: &[Vec3], normal_m: Mat3) -> Vec<FaceFrame> {
+/// Eye-space centroid (area-weighted over the face's triangles) and unit normal of each
+/// face `f` with `wanted[f]` (the others get placeholders). A face with zero area falls
+/// back to its mean vertex normal.
+fn face_frames(
+    mesh: &crate::geometry::Mesh,
+    eye: &[Vec3],
+    normal_m: Mat3,
+    wanted: &[bool],
+) -> Vec<FaceFrame> {
     let count = mesh.face_count() as usize;
     let mut area_normal = vec![Vec3::ZERO; count];
     let mut weighted_centroid = vec![Vec3::ZERO; count];
     let mut area = vec![0.0f32; count];
     for (t, &face) in mesh.triangles.iter().zip(&mesh.triangle_faces) {
+        if !wanted[face as usize] {
+            continue;
+        }
         let [a, b, c] = t.map(|i| eye[i as usize]);
         let cross = (b - a).cross(c - a);
         let length = cross.length();
@@ -473,7 +507,17 @@ fn face_frames(mesh: &crate::geometry::Mesh, eye: &[Vec3], normal_m: Mat3) -> Ve
         area[f] += length;
         weighted_centroid[f] += (a + b + c) / 3.0 * length;
     }
-    let mut normals: Vec<Option<Vec3>> = area_normal.iter().map(|n| n.try_normalize()).collect();
+    let mut normals: Vec<Option<Vec3>> = area_normal
+        .iter()
+        .zip(wanted)
+        .map(|(n, &wanted)| {
+            if wanted {
+                n.try_normalize()
+            } else {
+                Some(Vec3::Z)
+            }
+        })
+        .collect();
     if normals.iter().any(Option::is_none) {
         let mut vertex_normal_sum = vec![Vec3::ZERO; count];
         for (t, &face) in mesh.triangles.iter().zip(&mesh.triangle_faces) {
