@@ -338,35 +338,30 @@ impl Surface {
         }
         // Each edge between two distinct ids, in the row of its smaller id: (smaller id,
         // (larger id, whether it runs from the smaller one, its start vertex)).
-        let undirected = |t: &SurfaceTriangle| {
+        let mut undirected = Vec::with_capacity(self.triangles.len() * 3);
+        for t in &self.triangles {
             let [i, j, k] = t.vertices;
-            [(i, j), (j, k), (k, i)].map(|(a, b)| {
+            for (a, b) in [(i, j), (j, k), (k, i)] {
                 let (from, to) = (ids[a as usize], ids[b as usize]);
-                (from.min(to), (from.max(to), from < to, a))
-            })
-        };
+                if from != to {
+                    undirected.push((from.min(to), (from.max(to), from < to, a)));
+                }
+            }
+        }
         // Compressed rows: `first[s]..first[s + 1]` holds the edges of row `s`, in
         // triangle order.
         let mut first = vec![0u32; keys.len() + 1];
-        for t in &self.triangles {
-            for (row, (other, _, _)) in undirected(t) {
-                if row != other {
-                    first[row as usize + 1] += 1;
-                }
-            }
+        for &(row, _) in &undirected {
+            first[row as usize + 1] += 1;
         }
         for s in 1..first.len() {
             first[s] += first[s - 1];
         }
         let mut cursor = first.clone();
-        let mut edges = vec![(0u32, false, 0u32); first[keys.len()] as usize];
-        for t in &self.triangles {
-            for (row, edge) in undirected(t) {
-                if row != edge.0 {
-                    edges[cursor[row as usize] as usize] = edge;
-                    cursor[row as usize] += 1;
-                }
-            }
+        let mut edges = vec![(0u32, false, 0u32); undirected.len()];
+        for &(row, edge) in &undirected {
+            edges[cursor[row as usize] as usize] = edge;
+            cursor[row as usize] += 1;
         }
         // An edge met as often in both directions is interior; what one direction has
         // more of is boundary, starting at that direction's first vertex in triangle
