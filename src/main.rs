@@ -11,27 +11,38 @@ use shadelab::lighting::{Material, PRESETS};
 
 /// `println!` for output a reader may stop reading (`shadelab bench … | head -3`): once
 /// stdout is closed, later lines are dropped and the work goes on, so every file being
-/// written is finished; other failures to write are reported once on stderr.
+/// written is finished. Other failures to write (a full disk) are reported once on
+/// stderr, and the process then exits non-zero ([`stdout_failed`]).
 macro_rules! outln {
     ($($arg:tt)*) => {
         $crate::write_line(format_args!($($arg)*))
     };
 }
 
+/// Whether writing to stdout has failed: closed by its reader, or for any other reason.
+static STDOUT_CLOSED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+/// Whether writing to stdout has failed for a reason other than a closed pipe.
+static STDOUT_FAILED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
 /// Writes one line of [`outln!`] to stdout, unless writing to it has failed before.
 fn write_line(line: std::fmt::Arguments) {
     use std::io::Write as _;
-    use std::sync::atomic::{AtomicBool, Ordering};
-    static FAILED: AtomicBool = AtomicBool::new(false);
-    if FAILED.load(Ordering::Relaxed) {
+    use std::sync::atomic::Ordering;
+    if STDOUT_CLOSED.load(Ordering::Relaxed) {
         return;
     }
     if let Err(e) = writeln!(std::io::stdout().lock(), "{line}")
-        && !FAILED.swap(true, Ordering::Relaxed)
+        && !STDOUT_CLOSED.swap(true, Ordering::Relaxed)
         && e.kind() != std::io::ErrorKind::BrokenPipe
     {
+        STDOUT_FAILED.store(true, Ordering::Relaxed);
         eprintln!("error: cannot write to stdout: {e}");
     }
+}
+
+/// Whether some output was lost to an error other than a closed pipe.
+fn stdout_failed() -> bool {
+    STDOUT_FAILED.load(std::sync::atomic::Ordering::Relaxed)
 }
 
 /// Correctly lit shading and illumination figures for teaching.
@@ -205,7 +216,7 @@ impl RenderArgs {
 fn main() -> ExitCode {
     heap::keep_freed_memory();
     let cli = Cli::parse();
-    match cli.command {
+    let code = match cli.command {
         Some(Command::Materials) => {
             print_materials();
             ExitCode::SUCCESS
@@ -229,6 +240,11 @@ fn main() -> ExitCode {
             Some(Command::Render(defaults)) => render(defaults),
             _ => unreachable!("`shadelab render` parses as the render command"),
         },
+    };
+    if stdout_failed() {
+        ExitCode::FAILURE
+    } else {
+        code
     }
 }
 

@@ -629,13 +629,13 @@ fn a_reader_that_stops_reading_ends_nothing_early() {
     }
     let out = dir.join("out");
     // The read end of stdout is closed before the first line is written, as `| head -0`
-    // would close it.
+    // would close it; with one job, output lost after the first diagram would show.
     let mut child = shadelab()
         .arg("render")
         .arg(&inputs)
         .arg("-o")
         .arg(&out)
-        .args(["--jobs", "2"])
+        .args(["--jobs", "1"])
         .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::piped())
         .spawn()
@@ -666,4 +666,16 @@ fn a_reader_that_stops_reading_ends_nothing_early() {
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert!(run.status.success(), "{stderr}");
     assert!(!stderr.contains("panicked"), "{stderr}");
+
+    // Output lost for another reason fails the run.
+    if Path::new("/dev/full").exists() {
+        let run = shadelab()
+            .arg("materials")
+            .stdout(std::fs::File::create("/dev/full").unwrap())
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert_eq!(run.status.code(), Some(1), "{stderr}");
+        assert!(stderr.contains("cannot write to stdout"), "{stderr}");
+    }
 }

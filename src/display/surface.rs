@@ -373,6 +373,7 @@ impl Surface {
             for run in row.chunk_by(|a, b| a.0 == b.0) {
                 let forward = run.iter().filter(|e| e.1).count() as i32;
                 let net = 2 * forward - run.len() as i32;
+                // The direction with more edges has one in the run.
                 if net != 0
                     && let Some(&(other, _, vertex)) = run.iter().find(|e| e.1 == (net > 0))
                 {

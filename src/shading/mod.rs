@@ -370,11 +370,13 @@ fn add_object(surface: &mut Surface, object: &Object, viewport: &Viewport) {
         let first = surface.vertices.len() as u32;
         for v in &clipped {
             let (screen, depth) = viewport.clip_to_screen(v.clip);
-            // A unit normal is never zero: zero marks the fallback.
-            let eye_normal = v.normal.normalize_or(Vec3::ZERO);
-            if eye_normal == Vec3::ZERO {
-                without_normal.push((surface.vertices.len() as u32, face));
-            }
+            let eye_normal = match v.normal.try_normalize() {
+                Some(normal) => normal,
+                None => {
+                    without_normal.push((surface.vertices.len() as u32, face));
+                    Vec3::ZERO
+                }
+            };
             surface.vertices.push(SurfaceVertex {
                 screen,
                 depth,
