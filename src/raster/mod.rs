@@ -22,6 +22,8 @@ mod setup;
 mod strip;
 mod visibility;
 
+use std::sync::{Arc, Mutex, PoisonError};
+
 use glam::Vec2;
 
 use crate::display::Surface;
@@ -216,9 +218,10 @@ impl Rasterizer {
         }
     }
 
-    /// The work of [`Rasterizer::rasterize_into`] as `parts` independent jobs (at least
-    /// one; strips of rows dealt out in turn), to be run on as many threads, in any order.
-    /// The pixels are the same whatever `parts` is.
+    /// The work of [`Rasterizer::rasterize_into`] as `parts` jobs (at least one), to be
+    /// run on as many threads, in any order and at any time: each takes strips of rows
+    /// from a queue they share until none is left. The pixels are the same whatever
+    /// `parts` is and whichever job rasterizes which strip.
     ///
     /// # Panics
     /// If `out` does not hold exactly the region's pixels.
@@ -262,25 +265,27 @@ impl Rasterizer {
             shaders: &self.shaders,
             simd: self.simd,
         };
-        let mut jobs: Vec<RasterJob<'a>> = self
-            .workers
+        // Strips are taken from one queue as jobs get to them (the first strip first), so
+        // a job that starts late, or whose thread has other work, takes fewer.
+        let mut strips: Vec<(u32, &'a mut [[u8; 4]])> = if width > 0 {
+            out.chunks_mut(STRIP_ROWS as usize * width)
+                .enumerate()
+                .map(|(strip, rows)| (strip as u32, rows))
+                .collect()
+        } else {
+            Vec::new()
+        };
+        strips.reverse();
+        let queue = Arc::new(Mutex::new(strips));
+        self.workers
             .iter_mut()
             .take(parts)
-            .enumerate()
-            .map(|(part, worker)| RasterJob {
+            .map(|worker| RasterJob {
                 frame,
                 worker,
-                part: part as u32,
-                parts: parts as u32,
-                strips: Vec::new(),
+                queue: Arc::clone(&queue),
             })
-            .collect();
-        if width > 0 {
-            for (strip, rows) in out.chunks_mut(STRIP_ROWS as usize * width).enumerate() {
-                jobs[strip % parts].strips.push((strip as u32, rows));
-            }
-        }
-        jobs
+            .collect()
     }
 }
 
@@ -290,28 +295,31 @@ fn snap_vertices(surface: &Surface, scale: f32, snapped: &mut Vec<[i64; 2]>) {
     snapped.extend(surface.vertices.iter().map(|v| snap(v.screen, scale)));
 }
 
-/// One part of a frame from [`Rasterizer::jobs`]: some strips of its rows.
+/// One part of a frame from [`Rasterizer::jobs`]: strips of its rows, taken from a queue
+/// the frame's jobs share.
 pub struct RasterJob<'a> {
     frame: Frame<'a>,
     worker: &'a mut Worker,
-    part: u32,
-    parts: u32,
-    strips: Vec<(u32, &'a mut [[u8; 4]])>,
+    queue: Arc<StripQueue<'a>>,
 }
 
+/// The strips of a frame no job has taken yet (index and rows of the output), the next
+/// one last.
+type StripQueue<'a> = Mutex<Vec<(u32, &'a mut [[u8; 4]])>>;
+
 impl RasterJob<'_> {
-    /// Rasterizes this job's strips into their rows of the output.
+    /// Rasterizes strips into their rows of the output until none is left.
     pub fn run(self) {
         let RasterJob {
             frame,
             worker,
-            part,
-            parts,
-            strips,
+            queue,
         } = self;
-        worker.bin(&frame, part, parts);
-        for (local, (strip, rows)) in strips.into_iter().enumerate() {
-            worker.strip(&frame, strip, local, rows);
+        worker.bin(&frame);
+        // A job that panicked while holding the lock took only its strip.
+        let next = || queue.lock().unwrap_or_else(PoisonError::into_inner).pop();
+        while let Some((strip, rows)) = next() {
+            worker.strip(&frame, strip, rows);
         }
     }
 }
@@ -481,16 +489,20 @@ mod tests {
                     portable, image.pixels,
                     "scene {scene}: baseline and best lanes"
                 );
+                // Three jobs on three threads, which take the strips as they come.
                 let mut split = vec![[0; 4]; image.pixels.len()];
-                for job in threads.jobs(
+                let jobs = threads.jobs(
                     &surface,
                     1.0,
                     PixelRect::image(width, height),
                     &mut split,
                     3,
-                ) {
-                    job.run();
-                }
+                );
+                std::thread::scope(|scope| {
+                    for job in jobs {
+                        scope.spawn(move || job.run());
+                    }
+                });
                 assert_eq!(split, image.pixels, "scene {scene}: three jobs");
                 let reference = scalar_reference(&surface, width, height);
                 for (i, (lanes, scalar)) in image.pixels.iter().zip(&reference).enumerate() {

@@ -63,7 +63,7 @@ impl Frame<'_> {
 /// One worker's buffers, kept from frame to frame.
 #[derive(Clone, Debug, Default)]
 pub(super) struct Worker {
-    /// Per strip the worker owns, the triangles overlapping it (in surface order).
+    /// Per strip of the frame, the triangles overlapping it (in surface order).
     bins: Vec<Vec<u32>>,
     /// The current strip's set-up triangles.
     triangles: Vec<Triangle>,
@@ -86,19 +86,17 @@ struct Buffer<'a> {
 }
 
 impl Worker {
-    /// Distributes the triangles of `frame` over the strips `part`, `part + parts`, …
-    /// that this worker renders.
-    pub fn bin(&mut self, frame: &Frame, part: u32, parts: u32) {
-        let strips = frame.strips();
-        let owned = strips.saturating_sub(part).div_ceil(parts) as usize;
-        self.bins.resize_with(owned.max(self.bins.len()), Vec::new);
+    /// Distributes the triangles of `frame` over its strips.
+    pub fn bin(&mut self, frame: &Frame) {
+        let strips = frame.strips() as usize;
+        self.bins.resize_with(strips.max(self.bins.len()), Vec::new);
         for bin in &mut self.bins {
             bin.clear();
         }
-        if owned == 0 {
+        if strips == 0 {
             return;
         }
-        let (y0, last) = (i64::from(frame.region.y0), i64::from(strips) - 1);
+        let (y0, last) = (i64::from(frame.region.y0), strips as i64 - 1);
         let rows = STRIP_ROWS as i64;
         let surface = frame.surface;
         for (index, triangle) in surface.triangles.iter().enumerate() {
@@ -107,18 +105,14 @@ impl Worker {
             // Strips whose rows, with a border row on each side, meet the triangle's.
             let first = (top - y0 - 1).div_euclid(rows).max(0);
             let end = (bottom + 1 - y0).div_euclid(rows).min(last);
-            let parts = i64::from(parts);
-            let mut strip = first + (i64::from(part) - first).rem_euclid(parts);
-            while strip <= end {
-                self.bins[(strip / parts) as usize].push(index as u32);
-                strip += parts;
+            for strip in first..=end {
+                self.bins[strip as usize].push(index as u32);
             }
         }
     }
 
-    /// Rasterizes strip `strip` (the `local`-th this worker owns) into `out`, its rows of
-    /// the region.
-    pub fn strip(&mut self, frame: &Frame, strip: u32, local: usize, out: &mut [[u8; 4]]) {
+    /// Rasterizes strip `strip` into `out`, its rows of the region.
+    pub fn strip(&mut self, frame: &Frame, strip: u32, out: &mut [[u8; 4]]) {
         let (y0, y1) = frame.strip_rows(strip);
         let region = frame.region;
         let bounds = PixelRect {
@@ -129,7 +123,7 @@ impl Worker {
         };
         let mut buffer = begin(
             frame,
-            &self.bins[local],
+            &self.bins[strip as usize],
             bounds,
             &mut self.triangles,
             &mut self.depth,
@@ -155,13 +149,13 @@ impl Worker {
         }
     }
 
-    /// The depth buffer of `rows` (no border) of strip `local`: for each pixel the
+    /// The depth buffer of `rows` (no border) of strip `strip`: for each pixel the
     /// surface triangle plus one (0: none) and, if asked, its depth; adds each triangle's
     /// covered pixel centres to `covered`, if given.
     pub fn depth_rows(
         &mut self,
         frame: &Frame,
-        local: usize,
+        strip: usize,
         rows: PixelRect,
         ids: &mut [u32],
         mut depths: Option<&mut [f32]>,
@@ -169,7 +163,7 @@ impl Worker {
     ) {
         let mut buffer = begin(
             frame,
-            &self.bins[local],
+            &self.bins[strip],
             rows,
             &mut self.triangles,
             &mut self.depth,

@@ -81,7 +81,7 @@ fn sample(
         simd: Simd::Best,
     };
     let mut worker = Worker::default();
-    worker.bin(&frame, 0, 1);
+    worker.bin(&frame);
     let width = region.width() as usize;
     for strip in 0..frame.strips() {
         let (y0, y1) = frame.strip_rows(strip);
