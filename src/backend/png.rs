@@ -116,7 +116,11 @@ impl Renderer {
             Some(p) if p.width() == width && p.height() == height => p,
             _ => Pixmap::new(width, height)?,
         };
-        pixmap.fill(list.background.map_or(tiny_skia::Color::TRANSPARENT, color));
+        fill(
+            &mut pixmap,
+            list.background.map_or(tiny_skia::Color::TRANSPARENT, color),
+            threads,
+        );
         let transform = Transform::from_scale(scale, scale);
         for shape in &list.shapes {
             match shape {
@@ -272,6 +276,19 @@ fn composite(
             x = end;
         }
     }
+}
+
+/// [`Pixmap::fill`] in bands of rows side by side on up to `threads` threads.
+fn fill(pixmap: &mut Pixmap, color: tiny_skia::Color, threads: usize) {
+    let c = color.premultiply().to_color_u8();
+    let pixel = [c.red(), c.green(), c.blue(), c.alpha()];
+    let row = pixmap.width() as usize * 4;
+    let band = (pixmap.height() as usize).div_ceil(threads.max(1)).max(1) * row;
+    let bands = pixmap
+        .data_mut()
+        .chunks_mut(band)
+        .map(|band| move || bytemuck::cast_slice_mut::<u8, [u8; 4]>(band).fill(pixel));
+    run_all(bands.collect());
 }
 
 /// Runs `first` on this thread after `alongside`, and each of `others` on a thread of its
