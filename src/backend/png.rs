@@ -167,7 +167,8 @@ impl Renderer {
         } = self;
         // The rasterizer writes every pixel of the region: no need to clear.
         pixels.resize(count, [0; 4]);
-        let mut jobs = rasterizer.jobs(surface, scale, region, pixels, threads);
+        let parts = worth_splitting(threads, count, RASTER_PIXELS_PER_THREAD);
+        let mut jobs = rasterizer.jobs(surface, scale, region, pixels, parts);
         let first = jobs.remove(0);
         let mut mask = std::mem::take(coverage);
         // The silhouette and its coverage are found on this thread while the others
@@ -197,7 +198,8 @@ impl Renderer {
         // Bands of rows composited side by side.
         let stride = pixmap.width() as usize;
         let rows = region.height() as usize;
-        let band = rows.div_ceil(threads.max(1)).max(1);
+        let bands = worth_splitting(threads, count, COPY_PIXELS_PER_THREAD);
+        let band = rows.div_ceil(bands).max(1);
         let start = region.y0 as usize * stride * 4;
         let data = &mut pixmap.data_mut()[start..start + rows * stride * 4];
         let (pixels, coverage) = (&pixels[..], &coverage[..]);
@@ -278,12 +280,27 @@ fn composite(
     }
 }
 
+/// The fewest pixels of a surface's region a rasterizing thread is started for. Starting
+/// a thread costs about 35 µs (a 64 × 48 frame took 0.03 ms on one thread and 0.14 ms on
+/// two); a Phong-shaded pixel about 7 ns.
+const RASTER_PIXELS_PER_THREAD: usize = 1 << 13;
+/// The same for the background fill and compositing, which write a few bytes a pixel.
+const COPY_PIXELS_PER_THREAD: usize = 1 << 16;
+
+/// How many of `threads` to share the work on `pixels` pixels between, at least
+/// `per_thread` pixels each (and at least one thread).
+fn worth_splitting(threads: usize, pixels: usize, per_thread: usize) -> usize {
+    threads.min(pixels / per_thread).max(1)
+}
+
 /// [`Pixmap::fill`] in bands of rows side by side on up to `threads` threads.
 fn fill(pixmap: &mut Pixmap, color: tiny_skia::Color, threads: usize) {
     let c = color.premultiply().to_color_u8();
     let pixel = [c.red(), c.green(), c.blue(), c.alpha()];
     let row = pixmap.width() as usize * 4;
-    let band = (pixmap.height() as usize).div_ceil(threads.max(1)).max(1) * row;
+    let pixels = pixmap.width() as usize * pixmap.height() as usize;
+    let bands = worth_splitting(threads, pixels, COPY_PIXELS_PER_THREAD);
+    let band = (pixmap.height() as usize).div_ceil(bands).max(1) * row;
     let bands = pixmap
         .data_mut()
         .chunks_mut(band)
