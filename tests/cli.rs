@@ -619,23 +619,10 @@ fn diagrams_rendered_at_once_write_and_say_the_same() {
     assert_eq!(render("3"), one);
 }
 
-#[test]
-fn a_reader_that_stops_reading_ends_nothing_early() {
-    let dir = scratch("closed-stdout");
-    let inputs = dir.join("diagrams");
-    std::fs::create_dir_all(&inputs).unwrap();
-    for i in 0..3 {
-        std::fs::write(inputs.join(format!("d{i}.toml")), GOOD).unwrap();
-    }
-    let out = dir.join("out");
-    // The read end of stdout is closed before the first line is written, as `| head -0`
-    // would close it; with one job, output lost after the first diagram would show.
-    let mut child = shadelab()
-        .arg("render")
-        .arg(&inputs)
-        .arg("-o")
-        .arg(&out)
-        .args(["--jobs", "1"])
+/// Runs `command` with the read end of its stdout closed before it writes its first line
+/// (as `| head -0` would close it), and asserts that it succeeds without a panic.
+fn with_stdout_closed(command: &mut Command) {
+    let mut child = command
         .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::piped())
         .spawn()
@@ -645,6 +632,26 @@ fn a_reader_that_stops_reading_ends_nothing_early() {
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert!(run.status.success(), "{stderr}");
     assert!(!stderr.contains("panicked"), "{stderr}");
+}
+
+#[test]
+fn a_reader_that_stops_reading_ends_nothing_early() {
+    let dir = scratch("closed-stdout");
+    let inputs = dir.join("diagrams");
+    std::fs::create_dir_all(&inputs).unwrap();
+    for i in 0..3 {
+        std::fs::write(inputs.join(format!("d{i}.toml")), GOOD).unwrap();
+    }
+    let out = dir.join("out");
+    // With one job, output lost after the first diagram would show.
+    with_stdout_closed(
+        shadelab()
+            .arg("render")
+            .arg(&inputs)
+            .arg("-o")
+            .arg(&out)
+            .args(["--jobs", "1"]),
+    );
     assert_eq!(files_in(&out).len(), 9, "{:?}", files_in(&out));
     let png = std::fs::read(out.join("d2.png")).unwrap();
     assert_eq!(
@@ -653,19 +660,12 @@ fn a_reader_that_stops_reading_ends_nothing_early() {
         "the last PNG is whole"
     );
 
-    let mut bench = shadelab()
-        .arg("bench")
-        .arg(inputs.join("d0.toml"))
-        .args(["--runs", "2"])
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    drop(bench.stdout.take());
-    let run = bench.wait_with_output().unwrap();
-    let stderr = String::from_utf8_lossy(&run.stderr);
-    assert!(run.status.success(), "{stderr}");
-    assert!(!stderr.contains("panicked"), "{stderr}");
+    with_stdout_closed(
+        shadelab()
+            .arg("bench")
+            .arg(inputs.join("d0.toml"))
+            .args(["--runs", "2"]),
+    );
 
     // Output lost for another reason fails the run.
     if Path::new("/dev/full").exists() {
