@@ -29,7 +29,7 @@ use glam::Vec2;
 use crate::display::Surface;
 use crate::lighting::LaneShader;
 use setup::{pixel_of, snap};
-use strip::{Frame, STRIP_ROWS, Worker};
+use strip::{Frame, STRIP_ROWS, Worker, bin};
 pub use visibility::{DepthBuffer, Shown, Visibility, depth_buffer};
 
 /// A rasterized surface: straight RGBA8 pixels, row 0 at the top; alpha is 255 where a
@@ -184,6 +184,8 @@ pub struct Rasterizer {
     workers: Vec<Worker>,
     /// The surface's vertices in fixed point ([`Frame::snapped`]).
     snapped: Vec<[i64; 2]>,
+    /// The triangles of each strip ([`Frame::bins`]).
+    bins: Vec<Vec<u32>>,
     simd: Simd,
 }
 
@@ -257,11 +259,13 @@ impl Rasterizer {
             self.workers.resize_with(parts, Worker::default);
         }
         snap_vertices(surface, scale, &mut self.snapped);
+        bin(surface, &self.snapped, region, &mut self.bins);
         let frame = Frame {
             surface,
             scale,
             snapped: &self.snapped,
             region,
+            bins: &self.bins,
             shaders: &self.shaders,
             simd: self.simd,
         };
@@ -315,7 +319,6 @@ impl RasterJob<'_> {
             worker,
             queue,
         } = self;
-        worker.bin(&frame);
         // A job that panicked while holding the lock took only its strip.
         let next = || queue.lock().unwrap_or_else(PoisonError::into_inner).pop();
         while let Some((strip, rows)) = next() {

@@ -42,6 +42,8 @@ pub(super) struct Frame<'a> {
     pub snapped: &'a [[i64; 2]],
     /// The pixels being rasterized.
     pub region: PixelRect,
+    /// Per strip of the region, the triangles overlapping it ([`bin`]).
+    pub bins: &'a [Vec<u32>],
     /// One prepared kernel per object of the surface.
     pub shaders: &'a [LaneShader],
     pub simd: Simd,
@@ -63,8 +65,6 @@ impl Frame<'_> {
 /// One worker's buffers, kept from frame to frame.
 #[derive(Clone, Debug, Default)]
 pub(super) struct Worker {
-    /// Per strip of the frame, the triangles overlapping it (in surface order).
-    bins: Vec<Vec<u32>>,
     /// The current strip's set-up triangles.
     triangles: Vec<Triangle>,
     /// Visibility buffer of the current strip, with a border of one pixel: depth, and the
@@ -86,31 +86,6 @@ struct Buffer<'a> {
 }
 
 impl Worker {
-    /// Distributes the triangles of `frame` over its strips.
-    pub fn bin(&mut self, frame: &Frame) {
-        let strips = frame.strips() as usize;
-        self.bins.resize_with(strips.max(self.bins.len()), Vec::new);
-        for bin in &mut self.bins {
-            bin.clear();
-        }
-        if strips == 0 {
-            return;
-        }
-        let (y0, last) = (i64::from(frame.region.y0), strips as i64 - 1);
-        let rows = STRIP_ROWS as i64;
-        let surface = frame.surface;
-        for (index, triangle) in surface.triangles.iter().enumerate() {
-            let [a, b, c] = triangle.vertices.map(|i| frame.snapped[i as usize][1]);
-            let (top, bottom) = (pixel_of(a.min(b).min(c)), pixel_of(a.max(b).max(c)));
-            // Strips whose rows, with a border row on each side, meet the triangle's.
-            let first = (top - y0 - 1).div_euclid(rows).max(0);
-            let end = (bottom + 1 - y0).div_euclid(rows).min(last);
-            for strip in first..=end {
-                self.bins[strip as usize].push(index as u32);
-            }
-        }
-    }
-
     /// Rasterizes strip `strip` into `out`, its rows of the region.
     pub fn strip(&mut self, frame: &Frame, strip: u32, out: &mut [[u8; 4]]) {
         let (y0, y1) = frame.strip_rows(strip);
@@ -123,7 +98,7 @@ impl Worker {
         };
         let mut buffer = begin(
             frame,
-            &self.bins[strip as usize],
+            &frame.bins[strip as usize],
             bounds,
             &mut self.triangles,
             &mut self.depth,
@@ -163,7 +138,7 @@ impl Worker {
     ) {
         let mut buffer = begin(
             frame,
-            &self.bins[strip],
+            &frame.bins[strip],
             rows,
             &mut self.triangles,
             &mut self.depth,
@@ -184,6 +159,38 @@ impl Worker {
                     depths[y * width + x] = buffer.depth[y * stride + x];
                 }
             }
+        }
+    }
+}
+
+/// Distributes the triangles of `surface` (vertices `snapped`, see [`Frame::snapped`])
+/// over the strips of `region`: `bins[s]` gets the triangles overlapping strip `s`, in
+/// surface order. Done once per frame, for all of its jobs.
+pub(super) fn bin(
+    surface: &Surface,
+    snapped: &[[i64; 2]],
+    region: PixelRect,
+    bins: &mut Vec<Vec<u32>>,
+) {
+    let strips = region.height().div_ceil(STRIP_ROWS) as usize;
+    // Longer lists are kept, with their buffers, for larger frames.
+    bins.resize_with(strips.max(bins.len()), Vec::new);
+    for bin in bins.iter_mut() {
+        bin.clear();
+    }
+    if strips == 0 {
+        return;
+    }
+    let (y0, last) = (i64::from(region.y0), strips as i64 - 1);
+    let rows = STRIP_ROWS as i64;
+    for (index, triangle) in surface.triangles.iter().enumerate() {
+        let [a, b, c] = triangle.vertices.map(|i| snapped[i as usize][1]);
+        let (top, bottom) = (pixel_of(a.min(b).min(c)), pixel_of(a.max(b).max(c)));
+        // Strips whose rows, with a border row on each side, meet the triangle's.
+        let first = (top - y0 - 1).div_euclid(rows).max(0);
+        let end = (bottom + 1 - y0).div_euclid(rows).min(last);
+        for strip in first..=end {
+            bins[strip as usize].push(index as u32);
         }
     }
 }

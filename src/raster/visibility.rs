@@ -3,7 +3,7 @@
 
 use glam::{DVec2, Vec2};
 
-use super::strip::{Frame, Worker};
+use super::strip::{Frame, Worker, bin};
 use super::{PixelRect, Simd, covered_region, snap_vertices};
 use crate::display::Surface;
 
@@ -72,16 +72,18 @@ fn sample(
 ) {
     let mut snapped = Vec::new();
     snap_vertices(surface, scale, &mut snapped);
+    let mut bins = Vec::new();
+    bin(surface, &snapped, region, &mut bins);
     let frame = Frame {
         surface,
         scale,
         snapped: &snapped,
         region,
+        bins: &bins,
         shaders: &[],
         simd: Simd::Best,
     };
     let mut worker = Worker::default();
-    worker.bin(&frame);
     let width = region.width() as usize;
     for strip in 0..frame.strips() {
         let (y0, y1) = frame.strip_rows(strip);
