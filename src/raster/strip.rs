@@ -457,7 +457,10 @@ fn depth_test<S: Isa>(
     // Lanes outside get an infinite depth, which never passes.
     let z = inside.select(z, isa.f(f32::INFINITY));
     let pass = z.lt(stored);
-    *depth = pass.select(z, stored).to_array();
+    // `min` is `select(z < stored, z, stored)` lane by lane. Written as a select, LLVM
+    // turns the store into a masked store (`vmaskmovps`), which is microcoded and slow on
+    // AMD cores: a tenth of the Phong frame.
+    *depth = z.min(stored).to_array();
     *ids = pass.select_i32(isa.i(id), stored_id).to_array();
     inside.select_i32(stored_id, isa.i(0))
 }
