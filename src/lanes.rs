@@ -76,6 +76,9 @@ pub trait Isa: Copy + Send + Sync + 'static {
     fn i_bits(self, a: Self::I) -> Self::F;
     /// `a as f32`.
     fn i_to_f(self, a: Self::I) -> Self::F;
+    /// `a` rounded towards zero, for `a` in the `i32` range (elsewhere each instruction set
+    /// gives its own value).
+    fn f_to_i_truncated(self, a: Self::F) -> Self::I;
     /// `a + b`, wrapping.
     fn i_add(self, a: Self::I, b: Self::I) -> Self::I;
     /// `a − b`, wrapping.
@@ -230,6 +233,10 @@ impl Isa for Portable {
     #[inline(always)]
     fn i_to_f(self, a: Bits) -> Bits {
         self.f_load(Self::i(a).map(|v| v as f32))
+    }
+    #[inline(always)]
+    fn f_to_i_truncated(self, a: Bits) -> Bits {
+        self.i_load(Self::f(a).map(|v| v as i32))
     }
     #[inline(always)]
     fn i_add(self, a: Bits, b: Bits) -> Bits {
@@ -430,6 +437,10 @@ mod avx2 {
         #[inline(always)]
         fn i_to_f(self, a: __m256i) -> __m256 {
             self.0.avx._mm256_cvtepi32_ps(a)
+        }
+        #[inline(always)]
+        fn f_to_i_truncated(self, a: __m256) -> __m256i {
+            self.0.avx._mm256_cvttps_epi32(a)
         }
         #[inline(always)]
         fn i_add(self, a: __m256i, b: __m256i) -> __m256i {
@@ -684,6 +695,16 @@ impl<S: Isa> F32s<S> {
     #[inline(always)]
     pub fn round_even(self) -> Self {
         (self + ROUNDING) - self.isa.f(ROUNDING)
+    }
+
+    /// Rounded towards zero, as integers, for values in the `i32` range (outside it,
+    /// instruction sets differ).
+    #[inline(always)]
+    pub fn truncate_i32(self) -> I32s<S> {
+        I32s {
+            v: self.isa.f_to_i_truncated(self.v),
+            isa: self.isa,
+        }
     }
 
     /// [`F32s::round_even`] as integers, for |v| ≤ 2²².
@@ -985,7 +1006,9 @@ mod tests {
             let v = isa.f_array(lanes);
             let (ceil, floor) = (v.ceil().to_array(), v.floor().to_array());
             let rounded = v.round_even_i32().to_array();
+            let truncated = v.truncate_i32().to_array();
             for (i, &x) in chunk.iter().enumerate() {
+                assert_eq!(truncated[i], x as i32, "truncate {x}");
                 assert_eq!(ceil[i], x.ceil(), "ceil {x}");
                 assert_eq!(floor[i], x.floor(), "floor {x}");
                 assert_eq!(rounded[i], x.round_ties_even() as i32, "round {x}");

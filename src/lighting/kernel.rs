@@ -17,6 +17,7 @@
 
 use glam::Vec3;
 
+use super::model::ROUND_UP;
 use super::{Attenuation, Illumination, Light, LightKind, Material, Reflection, Rgb};
 use crate::lanes::{F32s, I32s, Isa, Lanes, Mask, Vec3s};
 
@@ -440,18 +441,12 @@ pub(crate) fn to_rgba8<S: Isa>(color: Vec3s<S>) -> I32s<S> {
     r | g.shl::<8>() | b.shl::<16>() | color.x.isa().i(0xff00_0000_u32 as i32)
 }
 
-/// `round(255·clamp(c, 0, 1))` in the low byte of each lane, 0 above it. (A function, not
-/// a closure in [`to_rgba8`]: closures are not inlined for certain, and one compiled on its
-/// own has no AVX2, so each lane operation in it became a call.)
+/// `round(255·clamp(c, 0, 1))` in each lane. (A function, not a closure in
+/// [`to_rgba8`]: closures are not inlined for certain, and one compiled on its own has no
+/// AVX2, so each lane operation in it became a call.)
 #[inline(always)]
 fn byte<S: Isa>(c: F32s<S>) -> I32s<S> {
-    const BIAS: f32 = 8_388_608.0;
-    let isa = c.isa();
-    let scaled = c.clamp(0.0, 1.0) * 255.0;
-    let even = (scaled + BIAS) - isa.f(BIAS);
-    let tie = (scaled - even).eq(isa.f(0.5));
-    let rounded = even + tie.select(isa.f(1.0), isa.f(0.0));
-    (rounded + BIAS).to_bits() & isa.i(0xff)
+    (c.clamp(0.0, 1.0) * 255.0 + ROUND_UP).truncate_i32()
 }
 
 /// Random lights, materials and formulas for the tests that hold the lane kernel (and the
