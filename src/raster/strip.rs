@@ -567,37 +567,18 @@ fn several_triangles<S: Isa>(
         todo &= !group;
         let shaded = match triangles[ids[first] as usize - 1].fill {
             Fill::Flat(_) => isa.i_array(ids.map(|id| lookup.flat[id as usize] as i32)),
-            Fill::Gouraud => {
-                let (distinct, count) = distinct_ids(isa, ids, group);
-                // The first triangle's values in every lane, then each other's in its own.
-                let leading = &triangles[distinct[0] as usize - 1];
-                let mut values = attributes::<S, 4>(isa, leading, x, y);
-                for &id in &distinct[1..count] {
-                    let own = attributes::<S, 4>(isa, &triangles[id as usize - 1], x, y);
-                    let mask = lanes.eq(isa.i(id));
-                    for j in 0..4 {
-                        values[j] = mask.select(own[j], values[j]);
-                    }
-                }
-                gouraud(values)
-            }
+            Fill::Gouraud => gouraud(own_attributes::<S, 4>(isa, triangles, ids, group, x, y)),
             Fill::Phong { .. } => {
-                let (distinct, count) = distinct_ids(isa, ids, group);
-                let leading = &triangles[distinct[0] as usize - 1];
-                let mut values = attributes::<S, 7>(isa, leading, x, y);
-                for &id in &distinct[1..count] {
-                    let own = attributes::<S, 7>(isa, &triangles[id as usize - 1], x, y);
-                    let mask = lanes.eq(isa.i(id));
-                    for j in 0..7 {
-                        values[j] = mask.select(own[j], values[j]);
-                    }
-                }
+                let values = own_attributes::<S, 7>(isa, triangles, ids, group, x, y);
                 // Each lane's own face normal where its interpolated normal vanishes.
                 let fallback = || {
                     let mut normals = isa.vec3(Vec3::Z);
-                    for &id in &distinct[..count] {
+                    let mut rest = group;
+                    while rest != 0 {
+                        let id = ids[rest.trailing_zeros() as usize];
+                        let mask = lanes.eq(isa.i(id));
+                        rest &= !mask.bits();
                         if let Fill::Phong { face_normal } = triangles[id as usize - 1].fill {
-                            let mask = lanes.eq(isa.i(id));
                             normals = Vec3s::select(mask, isa.vec3(face_normal), normals);
                         }
                     }
@@ -611,19 +592,32 @@ fn several_triangles<S: Isa>(
     colors
 }
 
-/// The distinct ids among the lanes of `group`, and how many there are.
+/// Planes 1 ..= N (see [`attributes`]) of the triangles the lanes of `group` show
+/// (`ids`), each lane its own triangle's; lanes outside `group` get the first one's.
 #[inline(always)]
-fn distinct_ids<S: Isa>(isa: S, ids: [i32; LANES], mut group: u32) -> ([i32; LANES], usize) {
+fn own_attributes<S: Isa, const N: usize>(
+    isa: S,
+    triangles: &[Triangle],
+    ids: [i32; LANES],
+    group: u32,
+    x: i32,
+    y: i32,
+) -> [F32s<S>; N] {
     let lanes = isa.i_array(ids);
-    let mut distinct = [0; LANES];
-    let mut count = 0;
-    while group != 0 {
-        let id = ids[group.trailing_zeros() as usize];
-        distinct[count] = id;
-        count += 1;
-        group &= !lanes.eq(isa.i(id)).bits();
+    // The first triangle's values in every lane, then each other's in its own.
+    let first = ids[group.trailing_zeros() as usize];
+    let mut values = attributes::<S, N>(isa, &triangles[first as usize - 1], x, y);
+    let mut rest = group & !lanes.eq(isa.i(first)).bits();
+    while rest != 0 {
+        let id = ids[rest.trailing_zeros() as usize];
+        let mask = lanes.eq(isa.i(id));
+        rest &= !mask.bits();
+        let own = attributes::<S, N>(isa, &triangles[id as usize - 1], x, y);
+        for j in 0..N {
+            values[j] = mask.select(own[j], values[j]);
+        }
     }
-    (distinct, count)
+    values
 }
 
 /// Gouraud colours from planes `1/w` and `colour/w`.
