@@ -116,15 +116,20 @@ impl Renderer {
             Some(p) if p.width() == width && p.height() == height => p,
             _ => Pixmap::new(width, height)?,
         };
-        fill(
-            &mut pixmap,
-            list.background.map_or(tiny_skia::Color::TRANSPARENT, color),
-            threads,
-        );
+        // The background is filled before the first shape is drawn; when that is a surface,
+        // while other threads rasterize it (the fill is memory-bound, the raster is not).
+        let mut background = Some(list.background.map_or(tiny_skia::Color::TRANSPARENT, color));
         let transform = Transform::from_scale(scale, scale);
         for shape in &list.shapes {
+            if !matches!(shape, Shape::Surface(_))
+                && let Some(background) = background.take()
+            {
+                fill(&mut pixmap, background, threads);
+            }
             match shape {
-                Shape::Surface(surface) => self.draw_surface(&mut pixmap, surface, scale, threads),
+                Shape::Surface(surface) => {
+                    self.draw_surface(&mut pixmap, surface, scale, threads, background.take())
+                }
                 Shape::Path(p) => {
                     if let Some(fill) = p.fill {
                         fill_path(&mut pixmap, &p.path, fill, transform);
@@ -136,6 +141,9 @@ impl Renderer {
                 Shape::Text(t) => fill_path(&mut pixmap, &t.outline, t.color, transform),
             }
         }
+        if let Some(background) = background {
+            fill(&mut pixmap, background, threads);
+        }
         Some(self.pixmap.insert(pixmap))
     }
 
@@ -146,16 +154,26 @@ impl Renderer {
 
     /// Rasterizes the surface over its covered region and composites it through the
     /// anti-aliased coverage of its silhouette: interior pixels keep their exact values,
-    /// and only the outline is blended.
-    fn draw_surface(&mut self, pixmap: &mut Pixmap, surface: &Surface, scale: f32, threads: usize) {
+    /// and only the outline is blended. Fills the pixmap with `background` first, if
+    /// given.
+    fn draw_surface(
+        &mut self,
+        pixmap: &mut Pixmap,
+        surface: &Surface,
+        scale: f32,
+        threads: usize,
+        background: Option<tiny_skia::Color>,
+    ) {
         let canvas = PixelRect::image(pixmap.width(), pixmap.height());
-        let Some(covered) = covered_region(surface, canvas.width(), canvas.height(), scale) else {
-            return;
-        };
         // With a margin for the anti-aliased silhouette (which lies inside the box, up to
         // snapping) and the neighbours its edge pixels take their colour from.
-        let region = covered.expand(2, canvas);
-        let Some(size) = IntSize::from_wh(region.width(), region.height()) else {
+        let area = covered_region(surface, canvas.width(), canvas.height(), scale)
+            .map(|covered| covered.expand(2, canvas))
+            .and_then(|region| Some((region, IntSize::from_wh(region.width(), region.height())?)));
+        let Some((region, size)) = area else {
+            if let Some(background) = background {
+                fill(pixmap, background, threads);
+            }
             return;
         };
         let count = region.width() as usize * region.height() as usize;
@@ -168,12 +186,24 @@ impl Renderer {
         // The rasterizer writes every pixel of the region: no need to clear.
         pixels.resize(count, [0; 4]);
         let parts = worth_splitting(threads, count, RASTER_PIXELS_PER_THREAD);
+        // With no other thread rasterizing, the background is filled in bands first.
+        let background = match background {
+            Some(background) if parts == 1 => {
+                fill(pixmap, background, threads);
+                None
+            }
+            background => background,
+        };
         let mut jobs = rasterizer.jobs(surface, scale, region, pixels, parts);
         let first = jobs.remove(0);
         let mut mask = std::mem::take(coverage);
-        // The silhouette and its coverage are found on this thread while the others
-        // rasterize. (Without an outline nothing is composited.)
+        let target = &mut *pixmap;
+        // The background, the silhouette and its coverage are done on this thread while
+        // the others rasterize. (Without an outline nothing is composited.)
         *coverage = run_jobs(first, jobs, move || {
+            if let Some(background) = background {
+                target.fill(background);
+            }
             let Some(outline) = to_skia_path(&surface.outline()).and_then(|p| {
                 p.transform(
                     Transform::from_scale(scale, scale)
