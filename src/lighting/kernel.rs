@@ -17,7 +17,6 @@
 
 use glam::Vec3;
 
-use super::model::ROUND_UP;
 use super::{Attenuation, Illumination, Light, LightKind, Material, Reflection, Rgb};
 use crate::lanes::{F32s, I32s, Isa, Lanes, Mask, Vec3s};
 
@@ -432,9 +431,17 @@ fn exp2<S: Isa>(y: F32s<S>) -> F32s<S> {
     huge.select(isa.f(f32::INFINITY), result)
 }
 
-/// The 8-bit values of clamped colours, `round(255·c)` per channel exactly as
-/// [`to_rgb8`](super::to_rgb8) (the same operations, lane by lane), packed as
-/// little-endian RGBA words with alpha 255.
+/// ½ − 2⁻²⁵, the float just below ½. For a float `x` in [0, 2²²], `x + ROUND_UP` rounded
+/// (to nearest, ties to even, as every float addition is) and then truncated is `x`
+/// rounded with ties away from zero (`f32::round`): below a half the sum stays below the
+/// next integer, because it is closer to the float below that integer than to it; at a
+/// half or above it reaches the next integer. (Adding ½ instead is wrong at the float
+/// below ½, whose sum ties up to 1.)
+const ROUND_UP: f32 = f32::from_bits(0x3eff_ffff);
+
+/// The 8-bit values of clamped colours, `round(255·c)` per channel as
+/// [`to_rgb8`](super::to_rgb8) gives them (by other steps, which are fewer in lanes),
+/// packed as little-endian RGBA words with alpha 255.
 #[inline(always)]
 pub(crate) fn to_rgba8<S: Isa>(color: Vec3s<S>) -> I32s<S> {
     let (r, g, b) = (byte(color.x), byte(color.y), byte(color.z));
@@ -729,6 +736,27 @@ mod tests {
             quadratic: 1.0,
         };
         assert_eq!(faint_highlight(Rgb::ONE, Some(inverse_square), 8.0), 0.0);
+    }
+
+    #[test]
+    fn adding_round_up_then_truncating_rounds_ties_away_from_zero() {
+        let round = |x: f32| (x + ROUND_UP) as u32;
+        // Every float in [0.25, 0.75] (where adding ½ itself goes wrong), and every float
+        // within 8 units in the last place of each k + ½ and each k up to 256.
+        let dense = (0.25f32.to_bits()..=0.75f32.to_bits()).map(f32::from_bits);
+        let near = (0..=256u32).flat_map(|k| {
+            [k as f32, k as f32 + 0.5].into_iter().flat_map(|centre| {
+                let bits = centre.to_bits();
+                (bits.saturating_sub(8)..=bits + 8).map(f32::from_bits)
+            })
+        });
+        let mut checked = 0;
+        for x in dense.chain(near) {
+            assert_eq!(round(x), x.round() as u32, "{x:e}");
+            checked += 1;
+        }
+        assert!(checked > 8_000_000, "{checked}");
+        assert_eq!(round(0.5f32.next_down()), 0, "adding ½ gives 1 here");
     }
 
     #[test]

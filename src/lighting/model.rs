@@ -293,20 +293,18 @@ fn finish(sum: Rgb, any_lit: bool, illumination: Illumination) -> Rgb {
     }
 }
 
-/// ½ − 2⁻²⁵, the float just below ½. For a float `x` in [0, 2²²], `x + ROUND_UP` rounded
-/// (to nearest, ties to even, as every float addition is) and then truncated is `x`
-/// rounded with ties away from zero (`f32::round`): below a half the sum stays below the
-/// next integer, because it is closer to the float below that integer than to it; at a
-/// half or above it reaches the next integer. (Adding ½ instead is wrong at the float
-/// below ½, whose sum ties up to 1.)
-pub(crate) const ROUND_UP: f32 = f32::from_bits(0x3eff_ffff);
-
 /// The 8-bit value of a clamped colour, `round(255·c)` per channel, as OpenGL writes it.
 /// NaN channels become 0.
 pub fn to_rgb8(color: Rgb) -> [u8; 3] {
-    // All three channels at once, without libm (see `ROUND_UP`).
+    // 2^23: adding it to a value in [0, 255] rounds to an integer (ties to even), which is
+    // then the low byte of the sum's bits. All three channels at once, without libm.
+    const BIAS: f32 = 8_388_608.0;
     let scaled = Vec3A::from(color).clamp(Vec3A::ZERO, Vec3A::ONE) * 255.0;
-    (scaled + ROUND_UP).to_array().map(|c| c as u8)
+    let even = (scaled + BIAS) - BIAS;
+    // `round` takes ties away from zero: one more where the fraction was exactly ½.
+    let tie = (scaled - even).cmpeq(Vec3A::splat(0.5));
+    let rounded = even + Vec3A::select(tie, Vec3A::ONE, Vec3A::ZERO);
+    (rounded + BIAS).to_array().map(|c| c.to_bits() as u8)
 }
 
 #[cfg(test)]
@@ -316,27 +314,6 @@ mod tests {
     /// The definition `to_rgb8` implements without libm.
     fn reference(c: f32) -> u8 {
         (c.clamp(0.0, 1.0) * 255.0).round() as u8
-    }
-
-    #[test]
-    fn adding_round_up_then_truncating_rounds_ties_away_from_zero() {
-        let round = |x: f32| (x + ROUND_UP) as u32;
-        // Every float in [0.25, 0.75] (where adding ½ itself goes wrong), and every float
-        // within 8 units in the last place of each k + ½ and each k up to 256.
-        let dense = (0.25f32.to_bits()..=0.75f32.to_bits()).map(f32::from_bits);
-        let near = (0..=256u32).flat_map(|k| {
-            [k as f32, k as f32 + 0.5].into_iter().flat_map(|centre| {
-                let bits = centre.to_bits();
-                (bits.saturating_sub(8)..=bits + 8).map(f32::from_bits)
-            })
-        });
-        let mut checked = 0;
-        for x in dense.chain(near) {
-            assert_eq!(round(x), x.round() as u32, "{x:e}");
-            checked += 1;
-        }
-        assert!(checked > 8_000_000, "{checked}");
-        assert_eq!(round(0.5f32.next_down()), 0, "adding ½ gives 1 here");
     }
 
     #[test]
