@@ -128,7 +128,8 @@ impl Renderer {
             }
             match shape {
                 Shape::Surface(surface) => {
-                    self.draw_surface(&mut pixmap, surface, scale, threads, background.take())
+                    background =
+                        self.draw_surface(&mut pixmap, surface, scale, threads, background.take());
                 }
                 Shape::Path(p) => {
                     if let Some(fill) = p.fill {
@@ -155,7 +156,7 @@ impl Renderer {
     /// Rasterizes the surface over its covered region and composites it through the
     /// anti-aliased coverage of its silhouette: interior pixels keep their exact values,
     /// and only the outline is blended. Fills the pixmap with `background` first, if
-    /// given.
+    /// given and the surface covers a pixel; returns the background still to be filled.
     fn draw_surface(
         &mut self,
         pixmap: &mut Pixmap,
@@ -163,7 +164,7 @@ impl Renderer {
         scale: f32,
         threads: usize,
         background: Option<tiny_skia::Color>,
-    ) {
+    ) -> Option<tiny_skia::Color> {
         let canvas = PixelRect::image(pixmap.width(), pixmap.height());
         // With a margin for the anti-aliased silhouette (which lies inside the box, up to
         // snapping) and the neighbours its edge pixels take their colour from.
@@ -171,10 +172,7 @@ impl Renderer {
             .map(|covered| covered.expand(2, canvas))
             .and_then(|region| Some((region, IntSize::from_wh(region.width(), region.height())?)));
         let Some((region, size)) = area else {
-            if let Some(background) = background {
-                fill(pixmap, background, threads);
-            }
-            return;
+            return background;
         };
         let count = region.width() as usize * region.height() as usize;
         let Self {
@@ -223,7 +221,7 @@ impl Renderer {
             }
         });
         if coverage.len() != count {
-            return;
+            return None;
         }
         // Bands of rows composited side by side.
         let stride = pixmap.width() as usize;
@@ -238,6 +236,7 @@ impl Renderer {
             .enumerate()
             .map(|(k, rows)| move || composite(rows, stride, region, k * band, pixels, coverage));
         run_all(composites.collect());
+        None
     }
 }
 

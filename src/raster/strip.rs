@@ -574,10 +574,7 @@ fn several_triangles<S: Isa>(
                 let fallback = || {
                     let mut normals = isa.vec3(Vec3::Z);
                     let mut rest = group;
-                    while rest != 0 {
-                        let id = ids[rest.trailing_zeros() as usize];
-                        let mask = lanes.eq(isa.i(id));
-                        rest &= !mask.bits();
+                    while let Some((id, mask)) = next_triangle(isa, lanes, ids, &mut rest) {
                         if let Fill::Phong { face_normal } = triangles[id as usize - 1].fill {
                             normals = Vec3s::select(mask, isa.vec3(face_normal), normals);
                         }
@@ -604,20 +601,35 @@ fn own_attributes<S: Isa, const N: usize>(
     y: i32,
 ) -> [F32s<S>; N] {
     let lanes = isa.i_array(ids);
+    let mut rest = group;
     // The first triangle's values in every lane, then each other's in its own.
-    let first = ids[group.trailing_zeros() as usize];
+    let (first, _) = next_triangle(isa, lanes, ids, &mut rest).expect("the group shows lanes");
     let mut values = attributes::<S, N>(isa, &triangles[first as usize - 1], x, y);
-    let mut rest = group & !lanes.eq(isa.i(first)).bits();
-    while rest != 0 {
-        let id = ids[rest.trailing_zeros() as usize];
-        let mask = lanes.eq(isa.i(id));
-        rest &= !mask.bits();
+    while let Some((id, mask)) = next_triangle(isa, lanes, ids, &mut rest) {
         let own = attributes::<S, N>(isa, &triangles[id as usize - 1], x, y);
         for j in 0..N {
             values[j] = mask.select(own[j], values[j]);
         }
     }
     values
+}
+
+/// The id (`ids`, as lanes `lanes`) of the first lane in `rest` and the lanes showing it,
+/// which leave `rest`; `None` once `rest` is empty.
+#[inline(always)]
+fn next_triangle<S: Isa>(
+    isa: S,
+    lanes: I32s<S>,
+    ids: [i32; LANES],
+    rest: &mut u32,
+) -> Option<(i32, Mask<S>)> {
+    if *rest == 0 {
+        return None;
+    }
+    let id = ids[rest.trailing_zeros() as usize];
+    let mask = lanes.eq(isa.i(id));
+    *rest &= !mask.bits();
+    Some((id, mask))
 }
 
 /// Gouraud colours from planes `1/w` and `colour/w`.
