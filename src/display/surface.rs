@@ -8,7 +8,6 @@ use glam::{Vec2, Vec3, Vec3A};
 
 use super::Path;
 
-use crate::hash::FastHash;
 use crate::lighting::{Illumination, Light, Material, Rgb, SurfacePoint, shade, unit_or};
 
 /// Where the lighting equation is evaluated.
@@ -315,26 +314,43 @@ impl Surface {
     /// vertices with different normals) do not count as boundaries. The result does not
     /// depend on hash order (figures are byte-for-byte reproducible).
     pub fn outline(&self) -> Path {
-        use std::collections::{BTreeMap, HashMap};
-        // Vertices that snap to the same point (a mesh's seams and poles) share one id,
-        // snapped once each.
+        use std::collections::BTreeMap;
+        // Vertices that snap to the same point (a mesh's seams and poles) share one id.
+        // Ids are numbered in the order the triangles first use them, so that the rows
+        // below are filled in nearly the order of the triangles. Each used vertex is
+        // snapped once and sorted with its point: a hash map of a dense mesh's points
+        // misses the cache on almost every vertex.
         let mut ids = vec![u32::MAX; self.vertices.len()];
-        let mut keys: Vec<SnappedPoint> = Vec::new();
-        let mut by_key: HashMap<SnappedPoint, u32, FastHash> = HashMap::with_capacity_and_hasher(
-            self.vertices.len().min(self.triangles.len() * 3),
-            FastHash,
-        );
+        // The used vertices in first use, then, once sorted, (point, place in first use).
+        let mut used: Vec<u32> = Vec::new();
         for t in &self.triangles {
             for &v in &t.vertices {
-                let id = &mut ids[v as usize];
-                if *id == u32::MAX {
-                    let key = snapped(self.vertices[v as usize].screen);
-                    *id = *by_key.entry(key).or_insert_with(|| {
-                        keys.push(key);
-                        (keys.len() - 1) as u32
-                    });
+                if ids[v as usize] == u32::MAX {
+                    ids[v as usize] = 0;
+                    used.push(v);
                 }
             }
+        }
+        let mut points: Vec<(SnappedPoint, u32)> = (used.iter().enumerate())
+            .map(|(place, &v)| (snapped(self.vertices[v as usize].screen), place as u32))
+            .collect();
+        points.sort_unstable();
+        // For each place, the first place of its point.
+        let mut first_place = vec![0u32; used.len()];
+        for same in points.chunk_by(|a, b| a.0 == b.0) {
+            for &(_, place) in same {
+                first_place[place as usize] = same[0].1;
+            }
+        }
+        let mut keys: Vec<SnappedPoint> = Vec::new();
+        let mut place_ids = vec![0u32; used.len()];
+        for (place, &v) in used.iter().enumerate() {
+            let first = first_place[place] as usize;
+            if first == place {
+                place_ids[place] = keys.len() as u32;
+                keys.push(snapped(self.vertices[v as usize].screen));
+            }
+            ids[v as usize] = place_ids[first];
         }
         // Each edge between two distinct ids, in the row of its smaller id: (smaller id,
         // (larger id, whether it runs from the smaller one, its start vertex)).
@@ -416,5 +432,121 @@ impl Surface {
             }
         }
         path
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::display::PathCommand;
+
+    /// A surface of `triangles` over vertices at `points` (positive signed area each).
+    fn surface(points: &[[f32; 2]], triangles: &[[u32; 3]]) -> Surface {
+        let vertex = |&[x, y]: &[f32; 2]| SurfaceVertex {
+            screen: Vec2::new(x, y),
+            depth: 0.5,
+            inv_w: 1.0,
+            eye_position: Vec3::ZERO,
+            eye_normal: Vec3::Z,
+            color: Rgb::ZERO,
+        };
+        let triangle = |&vertices: &[u32; 3]| SurfaceTriangle {
+            vertices,
+            object: 0,
+            face_normal: Vec3::Z,
+            face_centroid: Vec3::ZERO,
+            face_color: Rgb::ZERO,
+        };
+        let surface = Surface {
+            vertices: points.iter().map(vertex).collect(),
+            triangles: triangles.iter().map(triangle).collect(),
+            ..Surface::default()
+        };
+        for t in &surface.triangles {
+            assert!(surface.signed_area(t) > 0.0, "test triangles are oriented");
+        }
+        surface
+    }
+
+    /// The outline's loops, each as the points it visits.
+    fn loops(path: &Path) -> Vec<Vec<[f32; 2]>> {
+        let mut loops: Vec<Vec<[f32; 2]>> = Vec::new();
+        for command in &path.commands {
+            match *command {
+                PathCommand::MoveTo(p) => loops.push(vec![p.to_array()]),
+                PathCommand::LineTo(p) => loops.last_mut().unwrap().push(p.to_array()),
+                PathCommand::Close => {}
+                other => panic!("an outline has only straight segments, not {other:?}"),
+            }
+        }
+        loops
+    }
+
+    #[test]
+    fn a_seam_of_duplicated_vertices_is_not_part_of_the_outline() {
+        // A square as two triangles whose shared edge has its own vertices on each side
+        // (2 and 4, 0 and 5 share points), as a mesh's seam does.
+        let square = surface(
+            &[
+                [0.0, 0.0],
+                [10.0, 0.0],
+                [10.0, 10.0],
+                [0.0, 10.0],
+                [10.0, 10.0],
+                [0.0, 0.0],
+            ],
+            &[[0, 1, 2], [5, 4, 3]],
+        );
+        let loops = loops(&square.outline());
+        assert_eq!(loops.len(), 1, "{loops:?}");
+        let mut corners = loops[0].clone();
+        corners.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        assert_eq!(
+            corners,
+            [[0.0, 0.0], [0.0, 10.0], [10.0, 0.0], [10.0, 10.0]],
+            "{loops:?}"
+        );
+    }
+
+    #[test]
+    fn points_within_a_snapping_step_are_one_vertex_and_apart_ones_are_two() {
+        // Vertex 3 is 1/1000 unit from vertex 2: the same point. Vertex 5 is 1/100 unit
+        // from vertex 2, so the second pair of triangles leaves a slit.
+        let points = [
+            [0.0, 0.0],
+            [10.0, 0.0],
+            [10.0, 10.0],
+            [10.001, 10.0],
+            [0.0, 10.0],
+            [10.01, 10.0],
+        ];
+        let joined = surface(&points, &[[0, 1, 2], [0, 3, 4]]);
+        assert_eq!(
+            loops(&joined.outline()).iter().map(Vec::len).sum::<usize>(),
+            4
+        );
+        let slit = surface(&points, &[[0, 1, 2], [0, 5, 4]]);
+        assert_eq!(
+            loops(&slit.outline()).iter().map(Vec::len).sum::<usize>(),
+            6
+        );
+    }
+
+    #[test]
+    fn separate_pieces_give_one_loop_each_and_overlaps_count_twice() {
+        let points = [
+            [0.0, 0.0],
+            [4.0, 0.0],
+            [0.0, 4.0],
+            [10.0, 0.0],
+            [14.0, 0.0],
+            [10.0, 4.0],
+        ];
+        let two = surface(&points, &[[0, 1, 2], [3, 4, 5]]);
+        assert_eq!(loops(&two.outline()).len(), 2);
+        // The same triangle twice: its boundary twice, so the non-zero fill still covers it.
+        let twice = surface(&points, &[[0, 1, 2], [0, 1, 2]]);
+        let loops = loops(&twice.outline());
+        assert_eq!(loops.iter().map(Vec::len).sum::<usize>(), 6, "{loops:?}");
     }
 }
