@@ -394,13 +394,12 @@ fn visibility<S: Isa, const COUNT: bool>(
                         | (isa.i(e[2]) + s2)
                         | (isa.i(t.x1 - x) - lane);
                     let inside = values.gt(isa.i(-1));
-                    // A bounding box's runs often miss the triangle.
-                    let bits = inside.bits();
-                    if bits != 0 {
-                        overlap = overlap | depth_test(isa, t, id, buffer, x, y, inside);
-                        if COUNT {
-                            count += bits.count_ones();
-                        }
+                    // Runs that miss the triangle are tested too (no lane passes): a
+                    // branch on them mispredicts more than the test costs, even for a
+                    // sliver's box whose runs mostly miss it.
+                    overlap = overlap | depth_test(isa, t, id, buffer, x, y, inside);
+                    if COUNT {
+                        count += inside.bits().count_ones();
                     }
                     x += LANES as i32;
                     for (e, run) in e.iter_mut().zip(run) {
