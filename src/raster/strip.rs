@@ -296,6 +296,9 @@ struct Lookup {
     objects: Vec<u32>,
     /// The packed colour of flat triangles (0 for others).
     flat: Vec<u32>,
+    /// Whether every triangle of the strip is flat: then a pixel's colour is its id's
+    /// entry of `flat`, 0 where none.
+    all_flat: bool,
 }
 
 impl Lookup {
@@ -304,11 +307,15 @@ impl Lookup {
         self.flat.clear();
         self.objects.push(u32::MAX);
         self.flat.push(0);
+        self.all_flat = true;
         for t in triangles {
             self.objects.push(t.object);
             self.flat.push(match t.fill {
                 Fill::Flat(rgba) => rgba,
-                _ => 0,
+                _ => {
+                    self.all_flat = false;
+                    0
+                }
             });
         }
     }
@@ -495,6 +502,13 @@ fn shade<S: Isa>(
         let out_row = &mut out[(y - rows.y0) as usize * width..][..width];
         let start =
             (y - buffer.bounds.y0) as usize * buffer.stride + (rows.x0 - buffer.bounds.x0) as usize;
+        if lookup.all_flat {
+            // A look-up per pixel, without branches.
+            for (pixel, &id) in out_row.iter_mut().zip(&buffer.ids[start..start + width]) {
+                *pixel = lookup.flat[id as usize].to_le_bytes();
+            }
+            continue;
+        }
         for (run, pixels) in out_row.chunks_mut(LANES).enumerate() {
             let i = start + run * LANES;
             // The buffer holds a border column and slack past the row: lanes past the
