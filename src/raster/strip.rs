@@ -503,10 +503,7 @@ fn shade<S: Isa>(
         let start =
             (y - buffer.bounds.y0) as usize * buffer.stride + (rows.x0 - buffer.bounds.x0) as usize;
         if lookup.all_flat {
-            // A look-up per pixel, without branches.
-            for (pixel, &id) in out_row.iter_mut().zip(&buffer.ids[start..start + width]) {
-                *pixel = lookup.flat[id as usize].to_le_bytes();
-            }
+            flat_row(&lookup.flat, &buffer.ids[start..start + width], out_row);
             continue;
         }
         for (run, pixels) in out_row.chunks_mut(LANES).enumerate() {
@@ -533,6 +530,21 @@ fn shade<S: Isa>(
                 Ok(run) => *run = bytes,
                 Err(_) => pixels.copy_from_slice(&bytes[..pixels.len()]),
             }
+        }
+    }
+}
+
+/// The pixels of a row whose triangles are all flat: each id's colour in `flat`.
+#[inline(always)]
+fn flat_row(flat: &[u32], ids: &[i32], out: &mut [[u8; 4]]) {
+    for (pixels, ids) in out.chunks_mut(LANES).zip(ids.chunks(LANES)) {
+        // Runs outside the surface in one step.
+        if ids.iter().all(|&id| id == 0) {
+            pixels.fill([0; 4]);
+            continue;
+        }
+        for (pixel, &id) in pixels.iter_mut().zip(ids) {
+            *pixel = flat[id as usize].to_le_bytes();
         }
     }
 }
