@@ -206,10 +206,12 @@ fn begin<'a>(
     ids: &'a mut Vec<i32>,
 ) -> Buffer<'a> {
     triangles.clear();
-    let setups = bin
-        .iter()
-        .filter_map(|&t| Triangle::new(frame.surface, t, frame.snapped, bounds));
-    triangles.extend(setups);
+    triangles.reserve(bin.len());
+    for &t in bin {
+        if let Some(triangle) = Triangle::new(frame.surface, t, frame.snapped, bounds) {
+            triangles.push(triangle);
+        }
+    }
     let stride = bounds.width() as usize + LANES;
     let size = stride * bounds.height() as usize;
     depth.clear();
