@@ -389,36 +389,17 @@ fn visibility<S: Isa, const COUNT: bool>(
         let id = k as i32 + 1;
         let mut count = 0;
         if t.small {
-            let [s0, s1, s2] = t.lane_steps().map(|s| isa.i_array(s));
-            let run = t.step_x.map(|s| (s * LANES as i64) as i32);
-            let mut row = t.e0.map(|e| e as i32);
-            for y in t.y0..=t.y1 {
-                let mut e = row;
-                let mut x = t.x0;
-                while x <= t.x1 {
-                    // Lane k is inside when its three edge values and `x1 − x − k` are all
-                    // ≥ 0: one sign test of their bitwise or.
-                    let values = (isa.i(e[0]) + s0)
-                        | (isa.i(e[1]) + s1)
-                        | (isa.i(e[2]) + s2)
-                        | (isa.i(t.x1 - x) - lane);
-                    let inside = values.gt(isa.i(-1));
-                    // Runs that miss the triangle are tested too (no lane passes): a
-                    // branch on them mispredicts more than the test costs, even for a
-                    // sliver's box whose runs mostly miss it.
-                    overlap = overlap | depth_test(isa, t, id, buffer, x, y, inside);
-                    if COUNT {
-                        count += inside.bits().count_ones();
-                    }
-                    x += LANES as i32;
-                    for (e, run) in e.iter_mut().zip(run) {
-                        *e = e.wrapping_add(run);
-                    }
-                }
-                for (row, step) in row.iter_mut().zip(t.step_y) {
-                    *row = row.wrapping_add(step as i32);
-                }
-            }
+            // Every row of the box has the same number of runs: for the usual one to three,
+            // a loop of that many steps unrolled (no loop exit to mispredict per row).
+            let runs = (t.x1 - t.x0) / LANES as i32 + 1;
+            let (seen, n) = match runs {
+                1 => scan_box::<S, COUNT, 1>(isa, t, id, buffer),
+                2 => scan_box::<S, COUNT, 2>(isa, t, id, buffer),
+                3 => scan_box::<S, COUNT, 3>(isa, t, id, buffer),
+                _ => scan_box::<S, COUNT, 0>(isa, t, id, buffer),
+            };
+            overlap = overlap | seen;
+            count += n;
         } else {
             for y in t.y0..=t.y1 {
                 let (first, last) = t.row_span(y);
@@ -438,6 +419,54 @@ fn visibility<S: Isa, const COUNT: bool>(
         }
     }
     overlap.gt(isa.i(0)).any()
+}
+
+/// The visibility pass over a small triangle's bounding box (see [`visibility`]), row by
+/// row in runs of [`LANES`] pixels: `RUNS` a row, or as many as the box needs when 0.
+/// Returns the ids found under covered lanes, or-ed, and with `COUNT` the centres covered.
+#[inline(always)]
+fn scan_box<S: Isa, const COUNT: bool, const RUNS: usize>(
+    isa: S,
+    t: &Triangle,
+    id: i32,
+    buffer: &mut Buffer,
+) -> (I32s<S>, u32) {
+    let lane = isa.ramp(0);
+    let mut overlap = isa.i(0);
+    let mut count = 0;
+    let [s0, s1, s2] = t.lane_steps().map(|s| isa.i_array(s));
+    let run = t.step_x.map(|s| (s * LANES as i64) as i32);
+    let mut row = t.e0.map(|e| e as i32);
+    for y in t.y0..=t.y1 {
+        let mut e = row;
+        let mut x = t.x0;
+        let mut k = 0;
+        while if RUNS == 0 { x <= t.x1 } else { k < RUNS } {
+            // Lane k is inside when its three edge values and `x1 − x − k` are all ≥ 0:
+            // one sign test of their bitwise or.
+            let values = (isa.i(e[0]) + s0)
+                | (isa.i(e[1]) + s1)
+                | (isa.i(e[2]) + s2)
+                | (isa.i(t.x1 - x) - lane);
+            let inside = values.gt(isa.i(-1));
+            // Runs that miss the triangle are tested too (no lane passes): a branch on
+            // them mispredicts more than the test costs, even for a sliver's box whose
+            // runs mostly miss it.
+            overlap = overlap | depth_test(isa, t, id, buffer, x, y, inside);
+            if COUNT {
+                count += inside.bits().count_ones();
+            }
+            x += LANES as i32;
+            k += 1;
+            for (e, run) in e.iter_mut().zip(run) {
+                *e = e.wrapping_add(run);
+            }
+        }
+        for (row, step) in row.iter_mut().zip(t.step_y) {
+            *row = row.wrapping_add(step as i32);
+        }
+    }
+    (overlap, count)
 }
 
 /// Depth-tests the `inside` lanes of a run of triangle `t` (id `id` in the buffer) at
