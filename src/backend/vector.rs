@@ -37,7 +37,7 @@
 //! interpenetrate, or overlap cyclically).
 
 use std::cell::RefCell;
-use std::collections::{BTreeMap, HashMap, HashSet};
+use std::collections::{HashMap, HashSet};
 use std::hash::{BuildHasherDefault, Hasher};
 use std::sync::OnceLock;
 
@@ -330,23 +330,29 @@ pub fn vectorize(surface: &Surface, max_color_error: f32) -> VectorSurface {
 /// outside the triangles would otherwise show the background.
 fn skirt(triangles: &[VectorTriangle]) -> Vec<VectorTriangle> {
     let snap = |p: Vec2| [(p.x * 256.0).round() as i64, (p.y * 256.0).round() as i64];
-    let mut uses: BTreeMap<([i64; 2], [i64; 2]), i32> = BTreeMap::new();
-    for t in triangles {
+    // Every edge between distinct snapped points, as (its points in order, its place
+    // 3 × triangle + k), sorted: an edge whose points no other edge has is a boundary.
+    // (A sort, not a map: a map of a refined surface's edges misses the cache.)
+    let mut edges: Vec<(([i64; 2], [i64; 2]), u32)> = Vec::with_capacity(triangles.len() * 3);
+    for (i, t) in triangles.iter().enumerate() {
         for k in 0..3 {
             let (a, b) = (snap(t.points[k]), snap(t.points[(k + 1) % 3]));
             if a != b {
-                *uses.entry((a.min(b), a.max(b))).or_default() += 1;
+                edges.push(((a.min(b), a.max(b)), (3 * i + k) as u32));
             }
         }
     }
+    edges.sort_unstable();
+    let mut boundary = vec![false; triangles.len() * 3];
+    for same in edges.chunk_by(|a, b| a.0 == b.0) {
+        if let [(_, place)] = same {
+            boundary[*place as usize] = true;
+        }
+    }
     let mut quads = Vec::new();
-    for t in triangles {
-        for k in 0..3 {
+    for (t, sides) in triangles.iter().zip(boundary.chunks_exact(3)) {
+        for k in (0..3).filter(|&k| sides[k]) {
             let (a, b) = (t.points[k], t.points[(k + 1) % 3]);
-            let (ka, kb) = (snap(a), snap(b));
-            if ka == kb || uses.get(&(ka.min(kb), ka.max(kb))) != Some(&1) {
-                continue;
-            }
             let d = b - a;
             let outward = Vec2::new(d.y, -d.x).normalize_or_zero() * SKIRT;
             let color = (t.colors[k] + t.colors[(k + 1) % 3]) * 0.5;
