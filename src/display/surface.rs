@@ -299,6 +299,65 @@ fn snapped(p: Vec2) -> SnappedPoint {
     ((p.x * 256.0).round() as i64, (p.y * 256.0).round() as i64)
 }
 
+/// The indices of `points`, those of equal points next to each other and each run of them
+/// in increasing order: a stable radix sort of the points packed into 64-bit keys, 11
+/// bits a pass (a comparison sort, when the points span too much to pack).
+fn places_by_point(points: &[SnappedPoint]) -> Vec<u32> {
+    const DIGIT: u32 = 11;
+    let Some(&first) = points.first() else {
+        return Vec::new();
+    };
+    let (lo, hi) = points.iter().fold((first, first), |(lo, hi), &(x, y)| {
+        ((lo.0.min(x), lo.1.min(y)), (hi.0.max(x), hi.1.max(y)))
+    });
+    let span_bits = |lo: i64, hi: i64| {
+        hi.checked_sub(lo)
+            .map(|d| u64::BITS - (d as u64).leading_zeros())
+    };
+    let (Some(x_bits), Some(y_bits)) = (span_bits(lo.0, hi.0), span_bits(lo.1, hi.1)) else {
+        return sorted_places(points);
+    };
+    if x_bits + y_bits > u64::BITS {
+        return sorted_places(points);
+    }
+    let mut items: Vec<(u64, u32)> = (points.iter().enumerate())
+        .map(|(place, &(x, y))| {
+            // A shift by all 64 bits comes only with an x span of 0.
+            let x = ((x - lo.0) as u64).checked_shl(y_bits).unwrap_or(0);
+            (x | (y - lo.1) as u64, place as u32)
+        })
+        .collect();
+    let mut spare = vec![(0, 0); items.len()];
+    let mut counts = vec![0usize; 1 << DIGIT];
+    for pass in 0..(x_bits + y_bits).div_ceil(DIGIT) {
+        let digit = |key: u64| (key >> (pass * DIGIT)) as usize & ((1 << DIGIT) - 1);
+        counts.fill(0);
+        for &(key, _) in &items {
+            counts[digit(key)] += 1;
+        }
+        let mut start = 0;
+        for count in &mut counts {
+            (*count, start) = (start, start + *count);
+        }
+        for &item in &items {
+            let slot = &mut counts[digit(item.0)];
+            spare[*slot] = item;
+            *slot += 1;
+        }
+        std::mem::swap(&mut items, &mut spare);
+    }
+    items.into_iter().map(|(_, place)| place).collect()
+}
+
+/// [`places_by_point`] by a comparison sort.
+fn sorted_places(points: &[SnappedPoint]) -> Vec<u32> {
+    let mut items: Vec<(SnappedPoint, u32)> = (points.iter().enumerate())
+        .map(|(place, &point)| (point, place as u32))
+        .collect();
+    items.sort_unstable();
+    items.into_iter().map(|(_, place)| place).collect()
+}
+
 /// A directed boundary edge waiting to be chained: its start point and its end key.
 #[derive(Clone, Copy)]
 struct BoundaryEdge {
@@ -331,15 +390,15 @@ impl Surface {
                 }
             }
         }
-        let mut points: Vec<(SnappedPoint, u32)> = (used.iter().enumerate())
-            .map(|(place, &v)| (snapped(self.vertices[v as usize].screen), place as u32))
+        let points: Vec<SnappedPoint> = (used.iter())
+            .map(|&v| snapped(self.vertices[v as usize].screen))
             .collect();
-        points.sort_unstable();
         // For each place, the first place of its point.
         let mut first_place = vec![0u32; used.len()];
-        for same in points.chunk_by(|a, b| a.0 == b.0) {
-            for &(_, place) in same {
-                first_place[place as usize] = same[0].1;
+        let order = places_by_point(&points);
+        for same in order.chunk_by(|&a, &b| points[a as usize] == points[b as usize]) {
+            for &place in same {
+                first_place[place as usize] = same[0];
             }
         }
         let mut keys: Vec<SnappedPoint> = Vec::new();
@@ -348,7 +407,7 @@ impl Surface {
             let first = first_place[place] as usize;
             if first == place {
                 place_ids[place] = keys.len() as u32;
-                keys.push(snapped(self.vertices[v as usize].screen));
+                keys.push(points[place]);
             }
             ids[v as usize] = place_ids[first];
         }
@@ -480,6 +539,42 @@ mod tests {
             }
         }
         loops
+    }
+
+    #[test]
+    fn the_radix_sort_of_points_is_the_comparison_sort() {
+        // A small random generator (xorshift), points with many repeats, spans from none
+        // to more than 64 bits together (the comparison sort's fallback).
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        for span in [0, 1, 7, 300, 1 << 20, 1 << 40, i64::MAX] {
+            for n in [0, 1, 2, 17, 5000] {
+                let points: Vec<SnappedPoint> = (0..n)
+                    .map(|_| {
+                        let coordinate = |r: u64| (r % (span as u64 / 2 + 1)) as i64 - span / 4;
+                        (coordinate(next()), coordinate(next()))
+                    })
+                    .collect();
+                assert_eq!(
+                    places_by_point(&points),
+                    sorted_places(&points),
+                    "{span} {n}"
+                );
+            }
+        }
+        let extremes = [
+            (i64::MIN, 0),
+            (i64::MAX, 0),
+            (0, i64::MIN),
+            (0, 0),
+            (i64::MIN, 0),
+        ];
+        assert_eq!(places_by_point(&extremes), sorted_places(&extremes));
     }
 
     #[test]
