@@ -329,16 +329,15 @@ pub fn vectorize(surface: &Surface, max_color_error: f32) -> VectorSurface {
 /// the anti-aliased rim of the silhouette clip, where pixels whose centre lies just
 /// outside the triangles would otherwise show the background.
 fn skirt(triangles: &[VectorTriangle]) -> Vec<VectorTriangle> {
-    let snap = |p: Vec2| [(p.x * 256.0).round() as i64, (p.y * 256.0).round() as i64];
-    // Every edge between distinct snapped points, as (its points in order, its place
-    // 3 × triangle + k), sorted: an edge whose points no other edge has is a boundary.
-    // (A sort, not a map: a map of a refined surface's edges misses the cache.)
-    let mut edges: Vec<(([i64; 2], [i64; 2]), u32)> = Vec::with_capacity(triangles.len() * 3);
+    // Every edge between distinct snapped points, with its place 3 × triangle + k, sorted:
+    // an edge whose points no other edge has is a boundary. (A sort, not a map: a map of
+    // a refined surface's edges misses the cache.)
+    let mut edges: Vec<(EdgeKey, u32)> = Vec::with_capacity(triangles.len() * 3);
     for (i, t) in triangles.iter().enumerate() {
         for k in 0..3 {
-            let (a, b) = (snap(t.points[k]), snap(t.points[(k + 1) % 3]));
-            if a != b {
-                edges.push(((a.min(b), a.max(b)), (3 * i + k) as u32));
+            let (a, b) = (t.points[k], t.points[(k + 1) % 3]);
+            if let Some((key, _)) = EdgeKey::new(a.as_dvec2(), b.as_dvec2()) {
+                edges.push((key, (3 * i + k) as u32));
             }
         }
     }
@@ -1014,7 +1013,7 @@ fn snap(p: DVec2) -> [i64; 2] {
 
 /// An undirected edge, keyed by its end points snapped to 1/256 canvas unit (as
 /// [`Surface::outline`] matches them), smaller end first.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 struct EdgeKey([i64; 2], [i64; 2]);
 
 impl EdgeKey {
