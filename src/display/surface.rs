@@ -380,7 +380,7 @@ impl Surface {
         // snapped once and sorted with its point: a hash map of a dense mesh's points
         // misses the cache on almost every vertex.
         let mut ids = vec![u32::MAX; self.vertices.len()];
-        // The used vertices in first use, then, once sorted, (point, place in first use).
+        // The used vertices, in the order the triangles first use them (their places).
         let mut used: Vec<u32> = Vec::new();
         for t in &self.triangles {
             for &v in &t.vertices {
