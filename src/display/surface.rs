@@ -385,6 +385,7 @@ impl Surface {
         for t in &self.triangles {
             for &v in &t.vertices {
                 if ids[v as usize] == u32::MAX {
+                    // Listed; the id itself is set below.
                     ids[v as usize] = 0;
                     used.push(v);
                 }

@@ -11,7 +11,8 @@
 //! 3. **Shading**: each pixel is shaded exactly once, whatever the overdraw: runs of
 //!    [`LANES`] pixels of a row, whose lanes take the attributes of the triangle they show
 //!    (a run crossing several triangles evaluates each one's planes and selects per lane),
-//!    then one call of the lane kernel ([`LaneShader`]) per object in the run.
+//!    then one call of the lane kernel ([`LaneShader`]) per object in the run. A strip
+//!    whose triangles are all flat skips this: each pixel looks its triangle's colour up.
 //! 4. Where a pixel centre was covered twice in the strip (one part of the surface in
 //!    front of another), occlusion edges are anti-aliased ([`super::edges`]).
 //!
