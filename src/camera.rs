@@ -111,12 +111,19 @@ impl Viewport {
     /// Clip coordinates → screen position (canvas units, y down) and depth in [0, 1].
     /// Only meaningful for `clip.w > 0` (points in front of the near plane).
     pub fn clip_to_screen(&self, clip: Vec4) -> (Vec2, f32) {
-        let ndc = clip.truncate() / clip.w;
+        let (screen, depth, _) = self.clip_to_window(clip);
+        (screen, depth)
+    }
+
+    /// [`Viewport::clip_to_screen`] and `1/w`, the four quotients in one lane division
+    /// (each lane rounds as its scalar division would).
+    pub fn clip_to_window(&self, clip: Vec4) -> (Vec2, f32, f32) {
+        let quotients = clip.truncate().extend(1.0) / Vec4::splat(clip.w);
         let screen = Vec2::new(
-            (ndc.x + 1.0) * 0.5 * self.size.x,
-            (1.0 - ndc.y) * 0.5 * self.size.y,
+            (quotients.x + 1.0) * 0.5 * self.size.x,
+            (1.0 - quotients.y) * 0.5 * self.size.y,
         );
-        (screen, ndc.z * 0.5 + 0.5)
+        (screen, quotients.z * 0.5 + 0.5, quotients.w)
     }
 
     /// Eye-space point → screen position and depth (it must lie in front of the camera).

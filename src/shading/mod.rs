@@ -19,6 +19,8 @@ mod normals;
 mod overlay;
 mod topology;
 
+use std::ops::Range;
+
 use glam::{Mat3, Vec2, Vec3, Vec4};
 
 use crate::camera::Viewport;
@@ -27,7 +29,7 @@ use crate::display::{
     SurfaceTriangle, SurfaceVertex, TextShape, text_width,
 };
 use crate::figure::{Figure, Label, Object};
-use crate::geometry::normal_matrix;
+use crate::geometry::{Mesh, normal_matrix};
 use crate::lighting::{Explanation, Rgb, SurfacePoint, explain};
 use crate::triangulate::triangulate_polygon;
 
@@ -189,8 +191,18 @@ fn scene_overlays(
                 .iter()
                 .map(|&p| model_view.transform_point3(p))
                 .collect();
-            let every = vec![true; object.mesh.face_count() as usize];
-            let faces = face_frames(&object.mesh, &eye, normal_m, &every);
+            let mut faces: Vec<FaceFrame> = Vec::new();
+            for run in face_runs(&object.mesh) {
+                let face = object.mesh.triangle_faces[run.start] as usize;
+                if faces.len() <= face {
+                    // A face number no triangle has (a gap) gets a placeholder.
+                    faces.resize_with(face + 1, || FaceFrame {
+                        centroid: Vec3::ZERO,
+                        normal: Vec3::Z,
+                    });
+                }
+                faces[face] = face_frame(&object.mesh, run, |i| eye[i as usize], normal_m);
+            }
             shapes.extend(normals::normal_shapes(
                 style, object, &mesh, &faces, normal_m, &depth,
             ));
@@ -285,179 +297,156 @@ fn add_object(surface: &mut Surface, object: &Object, viewport: &Viewport) {
     };
     surface.objects.push(settings);
     let mesh = &object.mesh;
-    let eye: Vec<Vec3> = mesh
-        .positions
-        .iter()
-        .map(|&p| model_view.transform_point3(p))
-        .collect();
-    let normals: Vec<Vec3> = mesh
-        .normals
-        .iter()
-        .map(|&n| (normal_m * n).normalize_or(Vec3::Z))
-        .collect();
     let gouraud = object.shading == ShadingMode::Gouraud;
-    let clip: Vec<Vec4> = eye
-        .iter()
-        .map(|&p| viewport.projection * p.extend(1.0))
-        .collect();
     let base = surface.vertices.len() as u32;
     // Colours (Gouraud's per vertex, flat's per face) are lit below, only for what is drawn.
-    surface
-        .vertices
-        .extend(eye.iter().zip(&normals).zip(&clip).map(|((&p, &n), &c)| {
-            let (screen, depth) = if c.w > 0.0 {
-                viewport.clip_to_screen(c)
-            } else {
-                (Vec2::ZERO, 0.0)
-            };
-            SurfaceVertex {
-                screen,
-                depth,
-                inv_w: 1.0 / c.w,
-                eye_position: p,
-                eye_normal: n,
-                color: Rgb::ZERO,
-            }
-        }));
-    let first_triangle = surface.triangles.len();
-    // The face of each triangle drawn from `first_triangle` on, whose frame is set below.
-    let mut drawn_faces: Vec<u32> = Vec::new();
-    // Vertices of clipped triangles whose normal vanished, to get their face's normal.
-    let mut without_normal: Vec<(u32, u32)> = Vec::new();
-    for (t, &face) in mesh.triangles.iter().zip(&mesh.triangle_faces) {
-        let make = |vertices: [u32; 3]| SurfaceTriangle {
-            vertices,
-            object: index,
-            face_normal: Vec3::ZERO,
-            face_centroid: Vec3::ZERO,
-            face_color: Rgb::ZERO,
+    let mut clip: Vec<Vec4> = Vec::with_capacity(mesh.positions.len());
+    surface.vertices.reserve(mesh.positions.len());
+    for (&p, &n) in mesh.positions.iter().zip(&mesh.normals) {
+        let eye_position = model_view.transform_point3(p);
+        let c = viewport.projection * eye_position.extend(1.0);
+        let (screen, depth, inv_w) = viewport.clip_to_window(c);
+        let (screen, depth) = if c.w > 0.0 {
+            (screen, depth)
+        } else {
+            (Vec2::ZERO, 0.0)
         };
-        let corners = t.map(|i| clip[i as usize]);
-        let unclipped = make(t.map(|i| base + i));
-        // In front of the eye, a triangle facing away stays facing away however it is
-        // clipped: culled before the clip tests (half of a closed mesh).
-        if corners.iter().all(|c| c.w > 0.0) && surface.signed_area(&unclipped) >= 0.0 {
-            continue;
-        }
-        if clip::is_outside(&corners) {
-            continue;
-        }
-        if clip::is_inside(&corners) {
-            push_front_facing(surface, unclipped);
-            drawn_faces.resize(surface.triangles.len() - first_triangle, face);
-            continue;
-        }
-        let polygon: Vec<ClipVertex> = t
-            .iter()
-            .map(|&i| {
-                let i = i as usize;
-                ClipVertex {
-                    clip: clip[i],
-                    eye: eye[i],
-                    normal: normals[i],
-                    color: if gouraud {
-                        surface_color(surface, &settings, eye[i], normals[i])
-                    } else {
-                        Rgb::ZERO
-                    },
-                }
-            })
-            .collect();
-        let clipped = clip::clip_polygon(polygon);
-        if clipped.len() < 3 {
-            continue;
-        }
-        let first = surface.vertices.len() as u32;
-        for v in &clipped {
-            let (screen, depth) = viewport.clip_to_screen(v.clip);
-            let eye_normal = match v.normal.try_normalize() {
-                Some(normal) => normal,
-                None => {
-                    without_normal.push((surface.vertices.len() as u32, face));
-                    Vec3::ZERO
-                }
+        clip.push(c);
+        surface.vertices.push(SurfaceVertex {
+            screen,
+            depth,
+            inv_w,
+            eye_position,
+            eye_normal: (normal_m * n).normalize_or(Vec3::Z),
+            color: Rgb::ZERO,
+        });
+    }
+    let own = base as usize..surface.vertices.len();
+    // Vertices of clipped triangles whose normal vanished, to get their face's normal.
+    let mut without_normal: Vec<u32> = Vec::new();
+    let first_triangle = surface.triangles.len();
+    for run in face_runs(mesh) {
+        let first_drawn = surface.triangles.len();
+        let first_without = without_normal.len();
+        for t in &mesh.triangles[run.clone()] {
+            let make = |vertices: [u32; 3]| SurfaceTriangle {
+                vertices,
+                object: index,
+                face_normal: Vec3::ZERO,
+                face_centroid: Vec3::ZERO,
+                face_color: Rgb::ZERO,
             };
-            surface.vertices.push(SurfaceVertex {
-                screen,
-                depth,
-                inv_w: 1.0 / v.clip.w,
-                eye_position: v.eye,
-                eye_normal,
-                color: v.color,
-            });
-        }
-        let screen: Vec<Vec2> = clipped
-            .iter()
-            .map(|v| viewport.clip_to_screen(v.clip).0)
-            .collect();
-        for [a, b, c] in triangulate_polygon(&screen) {
-            push_front_facing(surface, make([a, b, c].map(|k| first + k as u32)));
-        }
-        drawn_faces.resize(surface.triangles.len() - first_triangle, face);
-    }
-    let mut drawn = vec![false; mesh.face_count() as usize];
-    for &face in drawn_faces
-        .iter()
-        .chain(without_normal.iter().map(|(_, f)| f))
-    {
-        drawn[face as usize] = true;
-    }
-    let faces = face_frames(mesh, &eye, normal_m, &drawn);
-    for (triangle, &face) in surface.triangles[first_triangle..]
-        .iter_mut()
-        .zip(&drawn_faces)
-    {
-        let frame = &faces[face as usize];
-        triangle.face_normal = frame.normal;
-        triangle.face_centroid = frame.centroid;
-    }
-    for &(vertex, face) in &without_normal {
-        surface.vertices[vertex as usize].eye_normal = faces[face as usize].normal;
-    }
-    match object.shading {
-        ShadingMode::Flat => {
-            let mut face_colors: Vec<Option<Rgb>> = vec![None; faces.len()];
-            for (i, &face) in drawn_faces.iter().enumerate() {
-                let triangle = &surface.triangles[first_triangle + i];
-                let color = *face_colors[face as usize].get_or_insert_with(|| {
-                    surface_color(
-                        surface,
-                        &settings,
-                        triangle.face_centroid,
-                        triangle.face_normal,
-                    )
+            let corners = t.map(|i| clip[i as usize]);
+            let unclipped = make(t.map(|i| base + i));
+            // In front of the eye, a triangle facing away stays facing away however it is
+            // clipped: culled before the clip tests (half of a closed mesh).
+            let in_front = corners.iter().all(|c| c.w > 0.0);
+            let area = surface.signed_area(&unclipped);
+            if in_front && area >= 0.0 {
+                continue;
+            }
+            if clip::is_outside(&corners) {
+                continue;
+            }
+            if clip::is_inside(&corners) {
+                push_front_facing(surface, unclipped, area);
+                continue;
+            }
+            let own_vertices = &surface.vertices[own.clone()];
+            let polygon: Vec<ClipVertex> = t
+                .iter()
+                .map(|&i| {
+                    let i = i as usize;
+                    let vertex = &own_vertices[i];
+                    ClipVertex {
+                        clip: clip[i],
+                        eye: vertex.eye_position,
+                        normal: vertex.eye_normal,
+                        color: if gouraud {
+                            surface_color(
+                                surface,
+                                &settings,
+                                vertex.eye_position,
+                                vertex.eye_normal,
+                            )
+                        } else {
+                            Rgb::ZERO
+                        },
+                    }
+                })
+                .collect();
+            let clipped = clip::clip_polygon(polygon);
+            if clipped.len() < 3 {
+                continue;
+            }
+            let first = surface.vertices.len() as u32;
+            let mut screen = Vec::with_capacity(clipped.len());
+            for v in &clipped {
+                let (at, depth, inv_w) = viewport.clip_to_window(v.clip);
+                let eye_normal = v.normal.try_normalize().unwrap_or_else(|| {
+                    without_normal.push(surface.vertices.len() as u32);
+                    Vec3::ZERO
                 });
-                surface.triangles[first_triangle + i].face_color = color;
+                screen.push(at);
+                surface.vertices.push(SurfaceVertex {
+                    screen: at,
+                    depth,
+                    inv_w,
+                    eye_position: v.eye,
+                    eye_normal,
+                    color: v.color,
+                });
+            }
+            for [a, b, c] in triangulate_polygon(&screen) {
+                let triangle = make([a, b, c].map(|k| first + k as u32));
+                let area = surface.signed_area(&triangle);
+                push_front_facing(surface, triangle, area);
             }
         }
-        ShadingMode::Gouraud => {
-            // The mesh's own vertices; those a clipped triangle added are lit already.
-            let own = base..base + eye.len() as u32;
-            let mut lit = vec![false; eye.len()];
-            for i in first_triangle..surface.triangles.len() {
-                for v in surface.triangles[i].vertices {
-                    if own.contains(&v) && !lit[(v - base) as usize] {
-                        lit[(v - base) as usize] = true;
-                        let vertex = &surface.vertices[v as usize];
-                        let color = surface_color(
-                            surface,
-                            &settings,
-                            vertex.eye_position,
-                            vertex.eye_normal,
-                        );
-                        surface.vertices[v as usize].color = color;
-                    }
+        if surface.triangles.len() == first_drawn && without_normal.len() == first_without {
+            continue;
+        }
+        let vertices = &surface.vertices[own.clone()];
+        let frame = face_frame(mesh, run, |i| vertices[i as usize].eye_position, normal_m);
+        for &vertex in &without_normal[first_without..] {
+            surface.vertices[vertex as usize].eye_normal = frame.normal;
+        }
+        let color = match object.shading {
+            ShadingMode::Flat if surface.triangles.len() > first_drawn => {
+                surface_color(surface, &settings, frame.centroid, frame.normal)
+            }
+            _ => Rgb::ZERO,
+        };
+        for triangle in &mut surface.triangles[first_drawn..] {
+            triangle.face_normal = frame.normal;
+            triangle.face_centroid = frame.centroid;
+            triangle.face_color = color;
+        }
+    }
+    if gouraud {
+        // The mesh's own vertices; those a clipped triangle added are lit already.
+        let mut lit = vec![false; own.len()];
+        for i in first_triangle..surface.triangles.len() {
+            for v in surface.triangles[i].vertices {
+                let Some(own_index) = (v as usize).checked_sub(own.start) else {
+                    continue;
+                };
+                if own_index < own.len() && !lit[own_index] {
+                    lit[own_index] = true;
+                    let vertex = &surface.vertices[v as usize];
+                    let color =
+                        surface_color(surface, &settings, vertex.eye_position, vertex.eye_normal);
+                    surface.vertices[v as usize].color = color;
                 }
             }
         }
-        ShadingMode::Phong => {}
     }
 }
 
-/// Keeps a triangle if it faces the camera, ordering it so its signed area is positive.
-/// Front faces are counter-clockwise in NDC (y up), so negative in canvas space (y down).
-fn push_front_facing(surface: &mut Surface, mut triangle: SurfaceTriangle) {
-    let area = surface.signed_area(&triangle);
+/// Keeps a triangle of signed area `area` if it faces the camera, ordering it so its
+/// signed area is positive. Front faces are counter-clockwise in NDC (y up), so negative in
+/// canvas space (y down).
+fn push_front_facing(surface: &mut Surface, mut triangle: SurfaceTriangle, area: f32) {
     if area < 0.0 {
         triangle.vertices.swap(1, 2);
         surface.triangles.push(triangle);
@@ -484,66 +473,56 @@ struct FaceFrame {
     normal: Vec3,
 }
 
-/// Eye-space centroid (area-weighted over the face's triangles) and unit normal of each
-/// face `f` with `wanted[f]` (the others get placeholders). A face with zero area falls
-/// back to its mean vertex normal.
-fn face_frames(
-    mesh: &crate::geometry::Mesh,
-    eye: &[Vec3],
+/// The ranges of consecutive triangles of `mesh` that belong to one face. The generators
+/// and the OBJ reader push a face's triangles together; were a face's triangles apart, each
+/// range would be lit as a face of its own.
+fn face_runs(mesh: &Mesh) -> impl Iterator<Item = Range<usize>> + '_ {
+    let mut start = 0;
+    mesh.triangle_faces.chunk_by(|a, b| a == b).map(move |run| {
+        start += run.len();
+        start - run.len()..start
+    })
+}
+
+/// The eye-space centroid (area-weighted over its triangles) and unit normal of the face
+/// made of `mesh`'s triangles `run`, whose vertices have eye-space positions `eye`. A face with zero area
+/// falls back to its mean vertex normal.
+fn face_frame(
+    mesh: &Mesh,
+    run: Range<usize>,
+    eye: impl Fn(u32) -> Vec3,
     normal_m: Mat3,
-    wanted: &[bool],
-) -> Vec<FaceFrame> {
-    let count = mesh.face_count() as usize;
-    let mut area_normal = vec![Vec3::ZERO; count];
-    let mut weighted_centroid = vec![Vec3::ZERO; count];
-    let mut area = vec![0.0f32; count];
-    for (t, &face) in mesh.triangles.iter().zip(&mesh.triangle_faces) {
-        if !wanted[face as usize] {
-            continue;
-        }
-        let [a, b, c] = t.map(|i| eye[i as usize]);
+) -> FaceFrame {
+    let triangles = &mesh.triangles[run];
+    let mut area_normal = Vec3::ZERO;
+    let mut weighted_centroid = Vec3::ZERO;
+    let mut area = 0.0f32;
+    for t in triangles {
+        let [a, b, c] = t.map(&eye);
         let cross = (b - a).cross(c - a);
         let length = cross.length();
-        let f = face as usize;
-        area_normal[f] += cross;
-        area[f] += length;
-        weighted_centroid[f] += (a + b + c) / 3.0 * length;
+        area_normal += cross;
+        area += length;
+        weighted_centroid += (a + b + c) / 3.0 * length;
     }
-    let mut normals: Vec<Option<Vec3>> = area_normal
-        .iter()
-        .zip(wanted)
-        .map(|(n, &wanted)| {
-            if wanted {
-                n.try_normalize()
-            } else {
-                Some(Vec3::Z)
-            }
-        })
-        .collect();
-    if normals.iter().any(Option::is_none) {
-        let mut vertex_normal_sum = vec![Vec3::ZERO; count];
-        for (t, &face) in mesh.triangles.iter().zip(&mesh.triangle_faces) {
-            if normals[face as usize].is_none() {
-                vertex_normal_sum[face as usize] += t
-                    .iter()
-                    .map(|&i| normal_m * mesh.normals[i as usize])
-                    .sum::<Vec3>();
-            }
+    let normal = area_normal.try_normalize().or_else(|| {
+        let mut vertex_normal_sum = Vec3::ZERO;
+        for t in triangles {
+            vertex_normal_sum += t
+                .iter()
+                .map(|&i| normal_m * mesh.normals[i as usize])
+                .sum::<Vec3>();
         }
-        for (normal, sum) in normals.iter_mut().zip(&vertex_normal_sum) {
-            *normal = normal.or_else(|| sum.try_normalize());
-        }
+        vertex_normal_sum.try_normalize()
+    });
+    FaceFrame {
+        centroid: if area > 0.0 {
+            weighted_centroid / area
+        } else {
+            Vec3::ZERO
+        },
+        normal: normal.unwrap_or(Vec3::Z),
     }
-    (0..count)
-        .map(|f| FaceFrame {
-            centroid: if area[f] > 0.0 {
-                weighted_centroid[f] / area[f]
-            } else {
-                Vec3::ZERO
-            },
-            normal: normals[f].unwrap_or(Vec3::Z),
-        })
-        .collect()
 }
 
 /// The nearest surface point under a screen position: the triangle that covers it with
