@@ -24,8 +24,12 @@ impl FastHasher {
 }
 
 impl std::hash::Hasher for FastHasher {
+    /// The state rotated so that its best-mixed bits, the high ones, pick the bucket: a
+    /// multiply carries changes only upwards, and keys such as the bits of coordinates
+    /// with short fractions end in zeros, which would otherwise share the low bits and so
+    /// the bucket (rustc-hash finishes the same way).
     fn finish(&self) -> u64 {
-        self.0
+        self.0.rotate_left(26)
     }
 
     /// Eight bytes a word (slices of integers, such as arrays of coordinates, come here).

@@ -38,7 +38,6 @@
 
 use std::cell::RefCell;
 use std::collections::{HashMap, HashSet};
-use std::hash::{BuildHasherDefault, Hasher};
 use std::sync::OnceLock;
 
 use glam::{DMat2, DVec2, Vec2, Vec3};
@@ -514,7 +513,7 @@ struct Parent<'a> {
     /// Colours already computed at points of the refinement ([`Parent::sample`]), by the
     /// points' bits: neighbouring candidate triangles share edge samples and corners, and
     /// the accepted triangles' corner colours were computed while checking them.
-    samples: RefCell<HashMap<(u64, u64), Rgb, BuildHasherDefault<PointHasher>>>,
+    samples: RefCell<HashMap<(u64, u64), Rgb, FastHash>>,
 }
 
 impl<'a> Parent<'a> {
@@ -840,28 +839,6 @@ impl<'a> Parent<'a> {
             Some((s, _, _)) => Verdict::Insert(start + (sample - start) * s),
             None => Verdict::Insert(sample),
         }
-    }
-}
-
-/// Hashes the points' bits of [`Parent::samples`]: a multiply and a rotate per word (the
-/// standard hasher's DoS resistance is not needed for these keys, and costs more than
-/// a colour).
-#[derive(Default)]
-struct PointHasher(u64);
-
-impl Hasher for PointHasher {
-    fn write(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.write_u64(b as u64);
-        }
-    }
-
-    fn write_u64(&mut self, word: u64) {
-        self.0 = (self.0.rotate_left(5) ^ word).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
-    }
-
-    fn finish(&self) -> u64 {
-        self.0
     }
 }
 
