@@ -253,6 +253,72 @@ fn a_sweep_makes_a_grid_with_headers() {
     assert_eq!(surfaces, 6);
 }
 
+/// An OBJ file in memory that counts how often it is read.
+struct CountedObj {
+    reads: std::cell::Cell<usize>,
+}
+
+impl diagram::FileSource for CountedObj {
+    fn read(&self, _path: &Path) -> Result<String, String> {
+        self.reads.set(self.reads.get() + 1);
+        // A square pyramid without normals: its vertex normals depend on the weighting.
+        Ok("v 0 0 0\nv 1 0 0\nv 1 0 1\nv 0 0 1\nv 0.5 1 0.5\n\
+            f 1 2 3 4\nf 1 5 2\nf 2 5 3\nf 3 5 4\nf 4 5 1\n"
+            .into())
+    }
+}
+
+#[test]
+fn panels_that_share_a_mesh_read_and_build_it_once() {
+    let sweep = |axis: &str| {
+        let text = PANELS
+            .split("[layout]")
+            .next()
+            .unwrap()
+            .replace("mesh = \"cube\"", "mesh = { obj = \"pyramid.obj\" }")
+            + "[sweep]\n"
+            + axis;
+        let path = Path::new("panels.toml");
+        let files = CountedObj {
+            reads: std::cell::Cell::new(0),
+        };
+        let d = diagram::parse(&text, path).unwrap_or_else(|e| panic!("{e}"));
+        let s = diagram::resolve_sheet(&d, &text, path, &files).unwrap_or_else(|e| panic!("{e}"));
+        (s, files.reads.get())
+    };
+    let (materials, reads) = sweep(
+        "columns = { set = \"objects.0.material.shininess\", values = [1.0, 10.0, 100.0] }\n",
+    );
+    assert_eq!(reads, 1, "three panels of one OBJ mesh read it once");
+    let meshes: Vec<_> = materials
+        .panels
+        .iter()
+        .map(|p| &p.figure.objects[0].mesh)
+        .collect();
+    assert_eq!(meshes.len(), 3);
+    assert!(meshes.iter().all(|m| *m == meshes[0]));
+    assert_eq!(meshes[0].triangles.len(), 6);
+    // The same file under two normal weightings is two meshes.
+    let (weightings, reads) = sweep(
+        "columns = { set = \"objects.0.normals\", values = [\"area\", \"angle\", \"area\"] }\n",
+    );
+    assert_eq!(reads, 2);
+    let normals: Vec<_> = (weightings.panels.iter())
+        .map(|p| &p.figure.objects[0].mesh.normals)
+        .collect();
+    assert_ne!(normals[0], normals[1]);
+    assert_eq!(normals[0], normals[2]);
+    // Each panel's own mesh is its own.
+    let (resolutions, _) = sweep(
+        "columns = { set = \"objects.0.mesh\", values = [{ sphere = { stacks = 4, slices = 8 } }, \
+         { sphere = { stacks = 6, slices = 8 } }] }\n",
+    );
+    let triangles: Vec<usize> = (resolutions.panels.iter())
+        .map(|p| p.figure.objects[0].mesh.triangles.len())
+        .collect();
+    assert_eq!(triangles, [2 * 3 * 8, 2 * 5 * 8]);
+}
+
 #[test]
 fn a_single_panel_sheet_draws_exactly_its_figure() {
     let f = load(ISSUE_EXAMPLE).unwrap();

@@ -15,7 +15,7 @@ use serde::Deserialize;
 use super::error::{Diagnostic, Location};
 use super::format::{Diagram, Layout, SweepAxis};
 use super::messages::{count, parse_message};
-use super::resolve::{FileSource, Key, resolve};
+use super::resolve::{FileSource, Key, SharedMeshes, resolve_sharing};
 use super::schema::{schema, schema_path};
 use super::{dotted, span_of};
 use crate::display::{Anchor, Color, FontStyle, text_width};
@@ -197,10 +197,16 @@ pub fn resolve_sheet(
         check_overlaps(&panel.overrides, &places)?;
     }
     let base_dir = path.parent().unwrap_or(Path::new(""));
+    // Every panel's document first, to know which meshes panels share; errors are still
+    // reported panel by panel, each panel's before the next one's.
+    let docs: Vec<Result<Diagram, Diagnostic>> = (plan.panels.iter())
+        .map(|panel| panel_document(&base_table, &panel.overrides, &places))
+        .collect();
+    let mut meshes =
+        SharedMeshes::new((docs.iter().flatten()).flat_map(|d| d.objects.iter().map(|o| &o.mesh)));
     let mut figures = Vec::with_capacity(plan.panels.len());
-    for panel in &plan.panels {
-        let doc = panel_document(&base_table, &panel.overrides, &places)?;
-        let mut figure = resolve(&doc, base_dir, files)
+    for (panel, doc) in plan.panels.iter().zip(docs) {
+        let mut figure = resolve_sharing(&doc?, base_dir, files, &mut meshes)
             .map_err(|e| panel_error(e, &panel.overrides, &places))?;
         if panel.title.is_some() {
             figure.title = panel.title.clone();

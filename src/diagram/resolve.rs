@@ -113,6 +113,7 @@ struct Resolver<'a> {
     base_dir: &'a Path,
     files: &'a dyn FileSource,
     path: Vec<Key>,
+    meshes: Option<&'a mut SharedMeshes>,
 }
 
 /// Resolves `diagram`; OBJ paths are relative to `base_dir` and read through `files`.
@@ -121,8 +122,59 @@ pub fn resolve(diagram: &Diagram, base_dir: &Path, files: &dyn FileSource) -> Re
         base_dir,
         files,
         path: Vec::new(),
+        meshes: None,
     }
     .diagram(diagram)
+}
+
+/// [`resolve`] for one of several figures (the panels of a sheet) that share meshes: a
+/// mesh `meshes` was told to keep is generated or read once, by the first figure that has
+/// it, and copied for the others.
+pub(super) fn resolve_sharing(
+    diagram: &Diagram,
+    base_dir: &Path,
+    files: &dyn FileSource,
+    meshes: &mut SharedMeshes,
+) -> Result<Figure> {
+    Resolver {
+        base_dir,
+        files,
+        path: Vec::new(),
+        meshes: Some(meshes),
+    }
+    .diagram(diagram)
+}
+
+/// The meshes several figures share, resolved once: a sweep over materials parses its OBJ
+/// file, or generates its sphere, for the first panel only. Only meshes described more
+/// than once are kept (copying one costs about a third of generating it).
+#[derive(Debug, Default)]
+pub(super) struct SharedMeshes {
+    /// The descriptions of the meshes to keep.
+    shared: Vec<MeshSpec>,
+    /// The meshes resolved so far, with what they were resolved from.
+    resolved: Vec<(MeshSpec, NormalWeighting, Mesh)>,
+}
+
+impl SharedMeshes {
+    /// Keeps the meshes that `specs` describe more than once.
+    pub(super) fn new<'a>(specs: impl IntoIterator<Item = &'a MeshSpec>) -> Self {
+        let mut seen: Vec<&MeshSpec> = Vec::new();
+        let mut shared: Vec<MeshSpec> = Vec::new();
+        for spec in specs {
+            if seen.contains(&spec) {
+                if !shared.contains(spec) {
+                    shared.push(spec.clone());
+                }
+            } else {
+                seen.push(spec);
+            }
+        }
+        Self {
+            shared,
+            resolved: Vec::new(),
+        }
+    }
 }
 
 impl Resolver<'_> {
@@ -605,6 +657,23 @@ impl Resolver<'_> {
     }
 
     fn mesh(&mut self, m: &MeshSpec, weighting: NormalWeighting) -> Result<Mesh> {
+        let Some(meshes) = self.meshes.as_deref_mut().filter(|s| s.shared.contains(m)) else {
+            return self.new_mesh(m, weighting);
+        };
+        if let Some((_, _, mesh)) =
+            (meshes.resolved.iter()).find(|(spec, w, _)| spec == m && *w == weighting)
+        {
+            return Ok(mesh.clone());
+        }
+        let mesh = self.new_mesh(m, weighting)?;
+        if let Some(meshes) = self.meshes.as_deref_mut() {
+            meshes.resolved.push((m.clone(), weighting, mesh.clone()));
+        }
+        Ok(mesh)
+    }
+
+    /// The mesh `m` describes, generated or read, and checked.
+    fn new_mesh(&mut self, m: &MeshSpec, weighting: NormalWeighting) -> Result<Mesh> {
         let count =
             |r: &mut Self, name: &'static str, value: u32, min: u32, max: u32| -> Result<u32> {
                 r.at(Key::Name(name), |r| {
