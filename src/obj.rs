@@ -226,11 +226,13 @@ impl Scan {
         let mut normals_seen: Option<bool> = None;
         let mut colours_seen: Option<bool> = None;
         let mut triangles = 0usize;
+        // One list of words for all lines, so that a line allocates nothing.
+        let mut words = Vec::new();
         for (index, raw) in source.lines().enumerate() {
             let line = index + 1;
             scan.lines = line;
             let content = raw.split('#').next().unwrap_or("");
-            let words = words(content);
+            split_words(content, &mut words);
             let err = |column: usize, message: String| ObjError {
                 line,
                 column,
@@ -241,11 +243,12 @@ impl Scan {
                 continue;
             };
             let args = &words[1..];
-            let end = content.chars().count() + 1;
+            // The column after the line's last character, counted only for an error there.
+            let end = || content.chars().count() + 1;
             match keyword.text {
                 "v" => {
                     if !matches!(args.len(), 3 | 4 | 6) {
-                        let column = args.get(3).map_or(end, |w| w.column);
+                        let column = args.get(3).map_or_else(end, |w| w.column);
                         return Err(err(
                             column,
                             format!(
@@ -279,7 +282,7 @@ impl Scan {
                 }
                 "vn" => {
                     if args.len() != 3 {
-                        let column = args.get(3).map_or(end, |w| w.column);
+                        let column = args.get(3).map_or_else(end, |w| w.column);
                         return Err(err(
                             column,
                             format!("a normal has 3 coordinates; found {}", args.len()),
@@ -296,7 +299,7 @@ impl Scan {
                 }
                 "vt" => {
                     if !matches!(args.len(), 2 | 3) {
-                        let column = args.get(3).map_or(end, |w| w.column);
+                        let column = args.get(3).map_or_else(end, |w| w.column);
                         return Err(err(
                             column,
                             format!(
@@ -337,7 +340,7 @@ impl Scan {
                     scan.faces.push((line, keyword.column));
                 }
                 "usemtl" if args.is_empty() => {
-                    return Err(err(end, "`usemtl` needs a material name".into()));
+                    return Err(err(end(), "`usemtl` needs a material name".into()));
                 }
                 "l" | "p" => {
                     scan.cleaned.push('\n');
@@ -360,9 +363,9 @@ impl Scan {
     }
 }
 
-/// The words of `line` with their columns.
-fn words(line: &str) -> Vec<Word<'_>> {
-    let mut words = Vec::new();
+/// The words of `line` with their columns, into `words` (emptied first).
+fn split_words<'a>(line: &'a str, words: &mut Vec<Word<'a>>) {
+    words.clear();
     let mut start: Option<(usize, usize)> = None;
     for (column, (byte, c)) in line.char_indices().enumerate() {
         match (c.is_whitespace(), start) {
@@ -383,27 +386,32 @@ fn words(line: &str) -> Vec<Word<'_>> {
             column,
         });
     }
-    words
 }
 
-/// Parses every word as a finite number (as tobj will, in f32).
-fn numbers(words: &[Word], line: usize) -> Result<Vec<f32>, ObjError> {
-    words
-        .iter()
-        .map(|w| match w.text.parse::<f32>() {
-            Ok(x) if x.is_finite() => Ok(x),
-            Ok(_) => Err(ObjError {
-                line,
-                column: w.column,
-                message: format!("`{}` is not a finite number", w.text),
-            }),
-            Err(_) => Err(ObjError {
-                line,
-                column: w.column,
-                message: format!("`{}` is not a number", w.text),
-            }),
-        })
-        .collect()
+/// Parses every word as a finite number (as tobj will, in f32): the values of the first
+/// six words (elements have at most six numbers; the callers check how many).
+fn numbers(words: &[Word], line: usize) -> Result<[f32; 6], ObjError> {
+    let mut values = [0.0; 6];
+    for (value, w) in values.iter_mut().zip(words) {
+        *value = match w.text.parse::<f32>() {
+            Ok(x) if x.is_finite() => x,
+            Ok(_) => {
+                return Err(ObjError {
+                    line,
+                    column: w.column,
+                    message: format!("`{}` is not a finite number", w.text),
+                });
+            }
+            Err(_) => {
+                return Err(ObjError {
+                    line,
+                    column: w.column,
+                    message: format!("`{}` is not a number", w.text),
+                });
+            }
+        };
+    }
+    Ok(values)
 }
 
 /// What a face corner's indices refer to.
@@ -464,13 +472,12 @@ impl Counts {
 /// defined so far; returns whether it has a normal.
 fn check_corner(corner: Word, counts: &Counts, line: usize) -> Result<bool, ObjError> {
     let kinds = [Kind::Position, Kind::Texture, Kind::Normal];
-    let parts: Vec<&str> = corner.text.split('/').collect();
     let err = |column: usize, message: String| ObjError {
         line,
         column,
         message,
     };
-    if parts.len() > 3 {
+    if corner.text.bytes().filter(|&b| b == b'/').count() > 2 {
         return Err(err(
             corner.column,
             format!(
@@ -480,7 +487,8 @@ fn check_corner(corner: Word, counts: &Counts, line: usize) -> Result<bool, ObjE
         ));
     }
     let mut column = corner.column;
-    for (k, part) in parts.iter().enumerate() {
+    let mut has_normal = false;
+    for (k, part) in corner.text.split('/').enumerate() {
         let kind = kinds[k];
         if part.is_empty() {
             if k == 0 {
@@ -506,9 +514,10 @@ fn check_corner(corner: Word, counts: &Counts, line: usize) -> Result<bool, ObjE
                 ));
             }
         }
+        has_normal = k == 2 && !part.is_empty();
         column += part.chars().count() + 1;
     }
-    Ok(parts.get(2).is_some_and(|p| !p.is_empty()))
+    Ok(has_normal)
 }
 
 /// Writes a mesh as OBJ text with positions, normals and one `f` line per triangle
