@@ -1,6 +1,7 @@
 //! Diagram files: the documented form parses, and bad input gets a precise diagnostic.
 
 use std::path::Path;
+use std::sync::Arc;
 
 use shadelab::diagram::{self, Diagnostic, Disk};
 
@@ -269,7 +270,7 @@ impl diagram::FileSource for CountedObj {
 }
 
 #[test]
-fn panels_that_share_a_mesh_read_and_build_it_once() {
+fn panels_that_describe_the_same_mesh_share_one() {
     let sweep = |axis: &str| {
         let text = PANELS
             .split("[layout]")
@@ -289,25 +290,24 @@ fn panels_that_share_a_mesh_read_and_build_it_once() {
     let (materials, reads) = sweep(
         "columns = { set = \"objects.0.material.shininess\", values = [1.0, 10.0, 100.0] }\n",
     );
-    assert_eq!(reads, 1, "three panels of one OBJ mesh read it once");
-    let meshes: Vec<_> = materials
-        .panels
-        .iter()
+    // Each panel reads the file (a file that changed between panels is noticed), and
+    // the first one's mesh serves all three.
+    assert_eq!(reads, 3);
+    let meshes: Vec<_> = (materials.panels.iter())
         .map(|p| &p.figure.objects[0].mesh)
         .collect();
-    assert_eq!(meshes.len(), 3);
-    assert!(meshes.iter().all(|m| *m == meshes[0]));
+    assert!(meshes.iter().all(|m| Arc::ptr_eq(m, meshes[0])));
     assert_eq!(meshes[0].triangles.len(), 6);
     // The same file under two normal weightings is two meshes.
     let (weightings, reads) = sweep(
         "columns = { set = \"objects.0.normals\", values = [\"area\", \"angle\", \"area\"] }\n",
     );
-    assert_eq!(reads, 2);
-    let normals: Vec<_> = (weightings.panels.iter())
-        .map(|p| &p.figure.objects[0].mesh.normals)
+    assert_eq!(reads, 3);
+    let meshes: Vec<_> = (weightings.panels.iter())
+        .map(|p| &p.figure.objects[0].mesh)
         .collect();
-    assert_ne!(normals[0], normals[1]);
-    assert_eq!(normals[0], normals[2]);
+    assert_ne!(meshes[0].normals, meshes[1].normals);
+    assert!(Arc::ptr_eq(meshes[0], meshes[2]));
     // Each panel's own mesh is its own.
     let (resolutions, _) = sweep(
         "columns = { set = \"objects.0.mesh\", values = [{ sphere = { stacks = 4, slices = 8 } }, \

@@ -22,8 +22,13 @@ use toml::de::{DeTable, DeValue};
 pub use error::{Context, Diagnostic, Location, Note, Severity};
 pub use format::*;
 pub use lint::lint;
-pub use panels::{PanelDocument, PanelOverride, panel_documents, resolve_sheet};
-pub use resolve::{Disk, FileSource, Key, MAX_CANVAS, MAX_TRIANGLES, ResolveError, resolve};
+pub use panels::{
+    PanelDocument, PanelOverride, panel_documents, resolve_sheet, resolve_sheet_cached,
+};
+pub use resolve::{
+    Disk, FileSource, Key, MAX_CANVAS, MAX_TRIANGLES, MeshCache, ResolveError, resolve,
+    resolve_cached,
+};
 
 use crate::Figure;
 
@@ -114,8 +119,19 @@ pub fn resolve_source(
     path: &Path,
     files: &dyn FileSource,
 ) -> Result<Figure, Diagnostic> {
+    resolve_source_cached(diagram, source, path, files, &mut MeshCache::default())
+}
+
+/// [`resolve_source`] with meshes from and into `meshes` (see [`resolve_cached`]).
+pub fn resolve_source_cached(
+    diagram: &Diagram,
+    source: &str,
+    path: &Path,
+    files: &dyn FileSource,
+    meshes: &mut MeshCache,
+) -> Result<Figure, Diagnostic> {
     let base = path.parent().unwrap_or(Path::new(""));
-    resolve(diagram, base, files).map_err(|e| diagnostic(e, source, path))
+    resolve_cached(diagram, base, files, meshes).map_err(|e| diagnostic(e, source, path))
 }
 
 /// A resolve error as a diagnostic in `source`: at the value it names, or for an error

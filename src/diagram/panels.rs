@@ -15,7 +15,7 @@ use serde::Deserialize;
 use super::error::{Diagnostic, Location};
 use super::format::{Diagram, Layout, SweepAxis};
 use super::messages::{count, parse_message};
-use super::resolve::{FileSource, Key, SharedMeshes, resolve_sharing};
+use super::resolve::{FileSource, Key, MeshCache, resolve_cached};
 use super::schema::{schema, schema_path};
 use super::{dotted, span_of};
 use crate::display::{Anchor, Color, FontStyle, text_width};
@@ -155,6 +155,19 @@ pub fn resolve_sheet(
     path: &Path,
     files: &dyn FileSource,
 ) -> Result<Sheet, Diagnostic> {
+    resolve_sheet_cached(diagram, source, path, files, &mut MeshCache::default())
+}
+
+/// [`resolve_sheet`] with meshes from and into `meshes`: panels that describe the same
+/// mesh share it, and so do the frames of an app that keeps the cache (see
+/// [`MeshCache`]).
+pub fn resolve_sheet_cached(
+    diagram: &Diagram,
+    source: &str,
+    path: &Path,
+    files: &dyn FileSource,
+    meshes: &mut MeshCache,
+) -> Result<Sheet, Diagnostic> {
     let places = Places { source, path };
     if diagram.panels.is_empty() && diagram.sweep.is_none() {
         if diagram.layout.is_some() {
@@ -163,7 +176,8 @@ pub fn resolve_sheet(
                 "`[layout]` arranges panels; add `[[panels]]` or a `[sweep]`",
             ));
         }
-        return super::resolve_source(diagram, source, path, files).map(Sheet::single);
+        return super::resolve_source_cached(diagram, source, path, files, meshes)
+            .map(Sheet::single);
     }
     if !diagram.panels.is_empty() && diagram.sweep.is_some() {
         return Err(places.error(
@@ -197,16 +211,10 @@ pub fn resolve_sheet(
         check_overlaps(&panel.overrides, &places)?;
     }
     let base_dir = path.parent().unwrap_or(Path::new(""));
-    // Every panel's document first, to know which meshes panels share; errors are still
-    // reported panel by panel, each panel's before the next one's.
-    let docs: Vec<Result<Diagram, Diagnostic>> = (plan.panels.iter())
-        .map(|panel| panel_document(&base_table, &panel.overrides, &places))
-        .collect();
-    let mut meshes =
-        SharedMeshes::new((docs.iter().flatten()).flat_map(|d| d.objects.iter().map(|o| &o.mesh)));
     let mut figures = Vec::with_capacity(plan.panels.len());
-    for (panel, doc) in plan.panels.iter().zip(docs) {
-        let mut figure = resolve_sharing(&doc?, base_dir, files, &mut meshes)
+    for panel in &plan.panels {
+        let doc = panel_document(&base_table, &panel.overrides, &places)?;
+        let mut figure = resolve_cached(&doc, base_dir, files, meshes)
             .map_err(|e| panel_error(e, &panel.overrides, &places))?;
         if panel.title.is_some() {
             figure.title = panel.title.clone();

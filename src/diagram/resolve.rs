@@ -4,7 +4,7 @@
 //! that lowering and rendering cannot fail. Errors carry the key path of the offending
 //! value; [`super`] turns the path into a line and column.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use glam::{Vec2, Vec3};
@@ -113,67 +113,82 @@ struct Resolver<'a> {
     base_dir: &'a Path,
     files: &'a dyn FileSource,
     path: Vec<Key>,
-    meshes: Option<&'a mut SharedMeshes>,
+    meshes: &'a mut MeshCache,
 }
 
 /// Resolves `diagram`; OBJ paths are relative to `base_dir` and read through `files`.
 pub fn resolve(diagram: &Diagram, base_dir: &Path, files: &dyn FileSource) -> Result<Figure> {
-    Resolver {
-        base_dir,
-        files,
-        path: Vec::new(),
-        meshes: None,
-    }
-    .diagram(diagram)
+    resolve_cached(diagram, base_dir, files, &mut MeshCache::default())
 }
 
-/// [`resolve`] for one of several figures (the panels of a sheet) that share meshes: a
-/// mesh `meshes` was told to keep is generated or read once, by the first figure that has
-/// it, and copied for the others.
-pub(super) fn resolve_sharing(
+/// [`resolve`], taking meshes from `meshes` where it holds the same one and adding those
+/// it does not: the panels of a sheet that share a mesh (a sweep over materials) generate
+/// or parse it once, and so does a sequence of frames that keeps the cache.
+pub fn resolve_cached(
     diagram: &Diagram,
     base_dir: &Path,
     files: &dyn FileSource,
-    meshes: &mut SharedMeshes,
+    meshes: &mut MeshCache,
 ) -> Result<Figure> {
     Resolver {
         base_dir,
         files,
         path: Vec::new(),
-        meshes: Some(meshes),
+        meshes,
     }
     .diagram(diagram)
 }
 
-/// The meshes several figures share, resolved once: a sweep over materials parses its OBJ
-/// file, or generates its sphere, for the first panel only. Only meshes described more
-/// than once are kept (copying one costs about a third of generating it).
-#[derive(Debug, Default)]
-pub(super) struct SharedMeshes {
-    /// The descriptions of the meshes to keep.
-    shared: Vec<MeshSpec>,
-    /// The meshes resolved so far, with what they were resolved from.
-    resolved: Vec<(MeshSpec, NormalWeighting, Mesh)>,
+/// Resolved meshes, by what they were resolved from: the mesh description and normal
+/// weighting, and for an OBJ file its text (a file that changed is parsed again). Meshes
+/// are shared, not copied. Keep one across the frames of an app, and call
+/// [`MeshCache::forget_unused`] after each, so that it holds what the last frame used.
+#[derive(Clone, Debug, Default)]
+pub struct MeshCache {
+    entries: Vec<CachedMesh>,
 }
 
-impl SharedMeshes {
-    /// Keeps the meshes that `specs` describe more than once.
-    pub(super) fn new<'a>(specs: impl IntoIterator<Item = &'a MeshSpec>) -> Self {
-        let mut seen: Vec<&MeshSpec> = Vec::new();
-        let mut shared: Vec<MeshSpec> = Vec::new();
-        for spec in specs {
-            if seen.contains(&spec) {
-                if !shared.contains(spec) {
-                    shared.push(spec.clone());
-                }
-            } else {
-                seen.push(spec);
-            }
+#[derive(Clone, Debug)]
+struct CachedMesh {
+    spec: MeshSpec,
+    weighting: NormalWeighting,
+    /// The text of the OBJ file the mesh was read from.
+    source: Option<String>,
+    mesh: Arc<Mesh>,
+    /// Whether a resolution took it since the last [`MeshCache::forget_unused`].
+    used: bool,
+}
+
+impl MeshCache {
+    /// Forgets the meshes no resolution has taken since the last call.
+    pub fn forget_unused(&mut self) {
+        self.entries.retain(|e| e.used);
+        for entry in &mut self.entries {
+            entry.used = false;
         }
-        Self {
-            shared,
-            resolved: Vec::new(),
-        }
+    }
+
+    /// How many meshes it holds.
+    pub fn len(&self) -> usize {
+        self.entries.len()
+    }
+
+    /// Whether it holds no mesh.
+    pub fn is_empty(&self) -> bool {
+        self.entries.is_empty()
+    }
+
+    fn take(
+        &mut self,
+        spec: &MeshSpec,
+        weighting: NormalWeighting,
+        source: Option<&str>,
+    ) -> Option<Arc<Mesh>> {
+        let entry = self.entries.iter_mut().find(|e| {
+            e.spec == *spec && e.weighting == weighting && e.source.as_deref() == source
+        })?;
+        entry.used = true;
+        Some(Arc::clone(&entry.mesh))
     }
 }
 
@@ -559,7 +574,7 @@ impl Resolver<'_> {
             None => None,
         };
         Ok(Object {
-            mesh: Arc::new(mesh),
+            mesh,
             transform,
             material,
             shading,
@@ -656,24 +671,17 @@ impl Resolver<'_> {
         })
     }
 
-    fn mesh(&mut self, m: &MeshSpec, weighting: NormalWeighting) -> Result<Mesh> {
-        let Some(meshes) = self.meshes.as_deref_mut().filter(|s| s.shared.contains(m)) else {
-            return self.new_mesh(m, weighting);
-        };
-        if let Some((_, _, mesh)) =
-            (meshes.resolved.iter()).find(|(spec, w, _)| spec == m && *w == weighting)
+    /// The mesh `m` describes, from the cache or generated or parsed (then checked and
+    /// cached).
+    fn mesh(&mut self, m: &MeshSpec, weighting: NormalWeighting) -> Result<Arc<Mesh>> {
+        if !matches!(m, MeshSpec::Obj(_))
+            && let Some(mesh) = self.meshes.take(m, weighting, None)
         {
-            return Ok(mesh.clone());
+            return Ok(mesh);
         }
-        let mesh = self.new_mesh(m, weighting)?;
-        if let Some(meshes) = self.meshes.as_deref_mut() {
-            meshes.resolved.push((m.clone(), weighting, mesh.clone()));
-        }
-        Ok(mesh)
-    }
-
-    /// The mesh `m` describes, generated or read, and checked.
-    fn new_mesh(&mut self, m: &MeshSpec, weighting: NormalWeighting) -> Result<Mesh> {
+        // The text of an OBJ file, read before the cache is asked: it holds the file's mesh
+        // only for the same text.
+        let mut source = None;
         let count =
             |r: &mut Self, name: &'static str, value: u32, min: u32, max: u32| -> Result<u32> {
                 r.at(Key::Name(name), |r| {
@@ -733,7 +741,15 @@ impl Resolver<'_> {
                     64,
                 )?))
             })?,
-            MeshSpec::Obj(file) => self.field("obj", |r| r.obj(file, weighting))?,
+            MeshSpec::Obj(file) => {
+                let (path, text) = self.field("obj", |r| r.obj_source(file))?;
+                if let Some(mesh) = self.meshes.take(m, weighting, Some(&text)) {
+                    return Ok(mesh);
+                }
+                let mesh = self.field("obj", |r| r.parse_obj(&path, &text, weighting))?;
+                source = Some(text);
+                mesh
+            }
         };
         if mesh.triangles.len() > MAX_TRIANGLES {
             return self.error(format!(
@@ -744,10 +760,19 @@ impl Resolver<'_> {
         if let Err(e) = mesh.validate() {
             return self.error(format!("invalid mesh: {e}"));
         }
+        let mesh = Arc::new(mesh);
+        self.meshes.entries.push(CachedMesh {
+            spec: m.clone(),
+            weighting,
+            source,
+            mesh: Arc::clone(&mesh),
+            used: true,
+        });
         Ok(mesh)
     }
 
-    fn obj(&mut self, file: &str, weighting: NormalWeighting) -> Result<Mesh> {
+    /// The path and text of OBJ file `file`.
+    fn obj_source(&mut self, file: &str) -> Result<(PathBuf, String)> {
         let path = self.base_dir.join(file);
         let source = match self.files.read(&path) {
             Ok(s) => s,
@@ -775,13 +800,18 @@ impl Resolver<'_> {
                 );
             }
         };
-        crate::obj::parse_obj(&source, weighting).map_err(|e| ResolveError {
+        Ok((path, source))
+    }
+
+    /// The mesh of the OBJ file at `path` with text `source`.
+    fn parse_obj(&self, path: &Path, source: &str, weighting: NormalWeighting) -> Result<Mesh> {
+        crate::obj::parse_obj(source, weighting).map_err(|e| ResolveError {
             path: self.path.clone(),
             message: e.message,
             help: None,
             external: Some(Box::new(External {
-                path: path.clone(),
-                source: source.clone(),
+                path: path.to_owned(),
+                source: source.to_owned(),
                 line: e.line,
                 column: e.column,
             })),
