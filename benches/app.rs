@@ -9,8 +9,8 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use shadelab::app::edit::{default_diagram, set_shading};
 use shadelab::app::files::Files;
+use shadelab::app::render::FrameCache;
 use shadelab::app::render::{Request, render};
-use shadelab::backend::png::Renderer;
 use shadelab::diagram::{Diagram, ShadingSpec};
 
 fn request(doc: Diagram, scale: f32, preview: bool) -> Request {
@@ -26,8 +26,8 @@ fn request(doc: Diagram, scale: f32, preview: bool) -> Request {
 }
 
 fn benches(c: &mut Criterion) {
-    // One renderer throughout, as the app's render thread keeps one.
-    let mut renderer = Renderer::new();
+    // One cache throughout, as the app's render thread keeps one.
+    let mut cache = FrameCache::new();
     for (name, shading) in [
         ("flat", ShadingSpec::Flat),
         ("gouraud", ShadingSpec::Gouraud),
@@ -37,13 +37,13 @@ fn benches(c: &mut Criterion) {
         set_shading(&mut doc.objects[0], shading);
         for (window, scale) in [("1400x860", 1.13), ("2400x1350", 2.8)] {
             let full = request(doc.clone(), scale, false);
-            assert!(render(&full, &mut renderer).images.is_ok());
+            assert!(render(&full, &mut cache).images.is_ok());
             c.bench_function(&format!("app_frame/{name}/{window}"), |b| {
-                b.iter(|| render(&full, &mut renderer))
+                b.iter(|| render(&full, &mut cache))
             });
             let preview = request(doc.clone(), scale * 0.5, true);
             c.bench_function(&format!("app_preview/{name}/{window}"), |b| {
-                b.iter(|| render(&preview, &mut renderer))
+                b.iter(|| render(&preview, &mut cache))
             });
         }
     }
@@ -52,9 +52,9 @@ fn benches(c: &mut Criterion) {
     let text = std::fs::read_to_string(&path).unwrap();
     let sheet = shadelab::diagram::parse(&text, &path).unwrap();
     let full = request(sheet, 0.7, false);
-    assert!(render(&full, &mut renderer).images.is_ok());
+    assert!(render(&full, &mut cache).images.is_ok());
     c.bench_function("app_frame/materials-table/1400x860", |b| {
-        b.iter(|| render(&full, &mut renderer))
+        b.iter(|| render(&full, &mut cache))
     });
 }
 

@@ -1125,3 +1125,65 @@ fn overlay_toggles_write_the_document_and_draw_in_the_view() {
     assert!(h.state().document().lights[1].glyph);
     assert_eq!(figure(h.state()).light_glyphs, vec![1]);
 }
+
+/// The render worker's cache keeps the meshes of the last frame, and only those: a light
+/// moved (or a material changed) on an OBJ model does not parse its file again, a changed
+/// file is parsed again, and the pixels are those drawn without the cache.
+#[test]
+fn frames_keep_the_meshes_they_drew_and_draw_the_same_pixels() {
+    use shadelab::app::files::Files;
+    use shadelab::app::render::{FrameCache, Request, render};
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("diagrams/lit-obj-teapot.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let teapot = diagram::parse(&text, &path).unwrap_or_else(|e| panic!("{e}"));
+    let request = |doc: &Diagram, files: &Files| Request {
+        generation: 1,
+        documents: vec![doc.clone()],
+        path: path.clone(),
+        files: files.clone(),
+        scale: 0.5,
+        preview: false,
+        anchors: Vec::new(),
+    };
+    let pixels = |frame: &shadelab::app::render::Frame| {
+        let images = frame.images.as_ref().unwrap_or_else(|e| panic!("{e}"));
+        images[0].image.pixels.clone()
+    };
+    let files = Files::platform();
+    let mut cache = FrameCache::new();
+    let first = render(&request(&teapot, &files), &mut cache);
+    // The three panels of the sweep share one mesh.
+    assert_eq!(cache.kept_meshes(), 1);
+    let mut moved = teapot.clone();
+    moved.lights[1].position = Some([4.0, 6.0, 5.0]);
+    let again = render(&request(&moved, &files), &mut cache);
+    assert_eq!(cache.kept_meshes(), 1);
+    assert_eq!(
+        pixels(&again),
+        pixels(&render(&request(&moved, &files), &mut FrameCache::new()))
+    );
+    assert_ne!(pixels(&again), pixels(&first));
+    // The same path with other text is another mesh; the old one is forgotten.
+    let mut edited = files.clone();
+    let obj = path.parent().unwrap().join("models/teapot.obj");
+    let scaled: String = (std::fs::read_to_string(&obj).unwrap().lines())
+        .map(|l| match l.strip_prefix("v ") {
+            Some(xyz) => {
+                let v: Vec<f32> = xyz.split_whitespace().map(|c| c.parse().unwrap()).collect();
+                format!("v {} {} {}\n", v[0] * 0.5, v[1] * 0.5, v[2] * 0.5)
+            }
+            None => format!("{l}\n"),
+        })
+        .collect();
+    edited.insert(obj, scaled);
+    let smaller = render(&request(&moved, &edited), &mut cache);
+    assert_eq!(cache.kept_meshes(), 1);
+    assert_eq!(
+        pixels(&smaller),
+        pixels(&render(&request(&moved, &edited), &mut FrameCache::new()))
+    );
+    assert_ne!(pixels(&smaller), pixels(&again));
+    // A frame without the teapot keeps only its own sphere.
+    render(&request(&edit::default_diagram(), &files), &mut cache);
+    assert_eq!(cache.kept_meshes(), 1);
+}

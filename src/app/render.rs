@@ -22,7 +22,7 @@ use super::files::Files;
 use crate::Sheet;
 use crate::backend::png;
 use crate::camera::Camera;
-use crate::diagram::{self, Diagnostic, Diagram};
+use crate::diagram::{self, Diagnostic, Diagram, MeshCache};
 use crate::display::{Shape, Surface};
 use crate::lighting::{Light, LightKind};
 use crate::shading::ProbeReadout;
@@ -96,9 +96,29 @@ pub struct Frame {
     pub millis: f32,
 }
 
-/// Renders a request with the CLI's pipeline (see the module docs), with `renderer`'s
-/// buffers (kept by the caller from frame to frame).
-pub fn render(request: &Request, renderer: &mut png::Renderer) -> Frame {
+/// What rendering keeps from one frame to the next: the rasterizer's buffers and the
+/// meshes the last frame drew (a drag that moves a light parses no OBJ file again).
+#[derive(Debug, Default)]
+pub struct FrameCache {
+    pixels: png::Renderer,
+    meshes: MeshCache,
+}
+
+impl FrameCache {
+    /// A cache with nothing kept yet.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// How many meshes it keeps for the next frame.
+    pub fn kept_meshes(&self) -> usize {
+        self.meshes.len()
+    }
+}
+
+/// Renders a request with the CLI's pipeline (see the module docs), with what `cache`
+/// kept from the frames before.
+pub fn render(request: &Request, cache: &mut FrameCache) -> Frame {
     let elapsed = stopwatch();
     let images = request
         .documents
@@ -110,10 +130,11 @@ pub fn render(request: &Request, renderer: &mut png::Renderer) -> Frame {
                 &request.files,
                 request.scale,
                 &request.anchors,
-                renderer,
+                cache,
             )
         })
         .collect();
+    cache.meshes.forget_unused();
     Frame {
         generation: request.generation,
         scale: request.scale,
@@ -135,8 +156,18 @@ fn stopwatch() -> impl Fn() -> f32 {
 /// Resolves `doc`, opened at `path`, as a sheet, as `shadelab render` does, reading OBJ
 /// files from `files` (the source text only serves the error message).
 pub fn resolve(doc: &Diagram, path: &Path, files: &Files) -> Result<Sheet, String> {
+    resolve_cached(doc, path, files, &mut MeshCache::default())
+}
+
+/// [`resolve`] with meshes from and into `meshes`.
+fn resolve_cached(
+    doc: &Diagram,
+    path: &Path,
+    files: &Files,
+    meshes: &mut MeshCache,
+) -> Result<Sheet, String> {
     let source = diagram::to_toml(doc);
-    diagram::resolve_sheet(doc, &source, path, files).map_err(|e| describe(&e))
+    diagram::resolve_sheet_cached(doc, &source, path, files, meshes).map_err(|e| describe(&e))
 }
 
 fn render_image(
@@ -145,9 +176,9 @@ fn render_image(
     files: &Files,
     scale: f32,
     anchors: &[Option<Vec3>],
-    renderer: &mut png::Renderer,
+    cache: &mut FrameCache,
 ) -> Result<Image, String> {
-    let mut sheet = resolve(doc, path, files)?;
+    let mut sheet = resolve_cached(doc, path, files, &mut cache.meshes)?;
     let (mut list, mut probes) = sheet.lower();
     let mut hidden_probes: Vec<Vec<bool>> = Vec::with_capacity(sheet.panels.len());
     let mut any_hidden = false;
@@ -219,7 +250,8 @@ fn render_image(
             }
         })
         .collect();
-    let pixmap = renderer
+    let pixmap = cache
+        .pixels
         .draw(&list, scale, png::default_threads())
         .ok_or_else(|| format!("the view at scale {scale:.2} is too large to draw"))?;
     let size = [pixmap.width() as usize, pixmap.height() as usize];
@@ -403,7 +435,7 @@ mod threaded {
 
     use std::sync::mpsc::{Receiver, Sender, channel};
 
-    use super::{Frame, Request, egui, png, render};
+    use super::{Frame, FrameCache, Request, egui, render};
 
     pub struct Backend {
         requests: Sender<Request>,
@@ -418,12 +450,12 @@ mod threaded {
             std::thread::Builder::new()
                 .name("shadelab-render".into())
                 .spawn(move || {
-                    let mut renderer = png::Renderer::new();
+                    let mut cache = FrameCache::new();
                     while let Ok(mut request) = inbox.recv() {
                         while let Ok(newer) = inbox.try_recv() {
                             request = newer;
                         }
-                        if outbox.send(render(&request, &mut renderer)).is_err() {
+                        if outbox.send(render(&request, &mut cache)).is_err() {
                             break;
                         }
                         ctx.request_repaint();
@@ -454,21 +486,21 @@ mod threaded {
 mod synchronous {
     //! No threads: render at once.
 
-    use super::{Frame, Request, egui, png, render};
+    use super::{Frame, FrameCache, Request, egui, render};
 
     pub struct Backend {
-        renderer: png::Renderer,
+        cache: FrameCache,
     }
 
     impl Backend {
         pub fn new(_ctx: &egui::Context) -> Self {
             Self {
-                renderer: png::Renderer::new(),
+                cache: FrameCache::new(),
             }
         }
 
         pub fn submit(&mut self, request: Request) -> Option<Frame> {
-            Some(render(&request, &mut self.renderer))
+            Some(render(&request, &mut self.cache))
         }
 
         pub fn try_receive(&mut self) -> Option<Frame> {
