@@ -4,7 +4,8 @@
 //! scene (600×440 canvas) fills 678×497 px of a 1400×860 window (scale 1.13) and about
 //! 1680×1232 px of a 2400×1350 one (scale 2.8); while a drag goes on it draws half
 //! resolution previews. A 24-panel sheet (the material table) is shown at scale 0.7 in
-//! a 1400×860 window. 33 ms is the budget for 30 frames per second.
+//! a 1400×860 window, the OBJ teapot's sweep over three materials at 1.13. 33 ms is the
+//! budget for 30 frames per second.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use shadelab::app::edit::{default_diagram, set_shading};
@@ -47,15 +48,22 @@ fn benches(c: &mut Criterion) {
             });
         }
     }
-    let path =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("diagrams/materials-table.toml");
-    let text = std::fs::read_to_string(&path).unwrap();
-    let sheet = shadelab::diagram::parse(&text, &path).unwrap();
-    let full = request(sheet, 0.7, false);
-    assert!(render(&full, &mut cache).images.is_ok());
-    c.bench_function("app_frame/materials-table/1400x860", |b| {
-        b.iter(|| render(&full, &mut cache))
-    });
+    // A 24-panel sheet, and a sweep over an OBJ model (parsed once, in the first frame).
+    for (name, scale) in [("materials-table", 0.7), ("lit-obj-teapot", 1.13)] {
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("diagrams/{name}.toml"));
+        let text = std::fs::read_to_string(&path).unwrap();
+        let mut full = request(
+            shadelab::diagram::parse(&text, &path).unwrap(),
+            scale,
+            false,
+        );
+        full.path = path;
+        assert!(render(&full, &mut cache).images.is_ok());
+        c.bench_function(&format!("app_frame/{name}/1400x860"), |b| {
+            b.iter(|| render(&full, &mut cache))
+        });
+    }
 }
 
 criterion_group! {
