@@ -16,7 +16,9 @@ pub struct Mesh {
     pub normals: Vec<Vec3>,
     /// Vertex indices of each triangle.
     pub triangles: Vec<[u32; 3]>,
-    /// For each triangle, the index of the face it belongs to.
+    /// For each triangle, the index of the face it belongs to. A face's triangles are
+    /// consecutive (as the generators and the OBJ reader push them): lowering treats each
+    /// run of triangles with one face index as that face.
     pub triangle_faces: Vec<u32>,
 }
 
