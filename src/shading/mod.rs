@@ -325,17 +325,18 @@ fn add_object(surface: &mut Surface, object: &Object, viewport: &Viewport) {
     // Vertices of clipped triangles whose normal vanished, to get their face's normal.
     let mut without_normal: Vec<u32> = Vec::new();
     let first_triangle = surface.triangles.len();
+    // A triangle of this object; its face's frame and colour are set once the face is done.
+    let make = |vertices: [u32; 3]| SurfaceTriangle {
+        vertices,
+        object: index,
+        face_normal: Vec3::ZERO,
+        face_centroid: Vec3::ZERO,
+        face_color: Rgb::ZERO,
+    };
     for run in face_runs(mesh) {
         let first_drawn = surface.triangles.len();
         let first_without = without_normal.len();
         for t in &mesh.triangles[run.clone()] {
-            let make = |vertices: [u32; 3]| SurfaceTriangle {
-                vertices,
-                object: index,
-                face_normal: Vec3::ZERO,
-                face_centroid: Vec3::ZERO,
-                face_color: Rgb::ZERO,
-            };
             let corners = t.map(|i| clip[i as usize]);
             let unclipped = make(t.map(|i| base + i));
             // In front of the eye, a triangle facing away stays facing away however it is
