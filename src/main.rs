@@ -336,6 +336,10 @@ fn render(args: RenderArgs) -> ExitCode {
 /// Renders `files` on up to `jobs` threads at once and hands each one's report to `done`
 /// in the order of `files`, as soon as it and all before it are finished. What is
 /// written and printed does not depend on `jobs`.
+///
+/// The threads are a `rayon-core` pool: a diagram's surfaces are vectorized and turned
+/// into images as jobs of the same pool, so a thread with no diagram left takes surfaces
+/// of the ones still being rendered.
 fn render_all(
     files: &[PathBuf],
     args: &RenderArgs,
@@ -345,18 +349,29 @@ fn render_all(
     let jobs = jobs.clamp(1, files.len().max(1));
     // The cores are shared between the diagrams rendered at once.
     let threads = (shadelab::backend::png::default_threads() / jobs).max(1);
-    if jobs == 1 {
+    let pool = (jobs > 1)
+        .then(|| {
+            rayon_core::ThreadPoolBuilder::new()
+                .num_threads(jobs)
+                .build()
+                .ok()
+        })
+        .flatten();
+    let Some(pool) = pool else {
         for file in files {
             done(file, render_report(file, args, threads));
         }
         return;
-    }
+    };
     let next = std::sync::atomic::AtomicUsize::new(0);
     let (sender, reports) = std::sync::mpsc::channel();
-    std::thread::scope(|scope| {
+    pool.in_place_scope(|scope| {
+        // One task per thread, each taking the next diagram, rather than one per diagram:
+        // a thread waiting for a diagram's surfaces then takes only surfaces, never a
+        // whole diagram that would hold the one it waits for.
         for _ in 0..jobs {
             let (next, sender) = (&next, sender.clone());
-            scope.spawn(move || {
+            scope.spawn(move |_| {
                 loop {
                     let index = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
                     let Some(file) = files.get(index) else { break };
@@ -549,8 +564,12 @@ fn render_file(
     let mut formats = args.format.clone();
     formats.dedup();
     let vector_options = args.vector_options();
-    // The SVG and the PDF vectorize each surface once between them.
+    // The SVG and the PDF vectorize each surface once between them. A PDF draws every
+    // surface as vectors, so they are all vectorized first, several at once.
     let figure = shadelab::backend::vector::VectorFigure::new(&list, &vector_options);
+    if formats.contains(&Format::Pdf) {
+        figure.vectorize_all();
+    }
     let mut written = Vec::new();
     for format in formats {
         let mut note = None;

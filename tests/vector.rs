@@ -1245,3 +1245,85 @@ fn a_spot_floor_stays_smooth_up_to_its_cutoff() {
     assert!(floor.count > 10_000, "{floor:?}");
     assert!(floor.max <= 3, "{floor:?}");
 }
+
+/// A sheet of three panels side by side: Phong gold, Blinn-Phong silver and toon bands.
+fn three_panel_list() -> DisplayList {
+    let panel = |x: f32, figure: Figure| shadelab::PlacedPanel {
+        origin: Vec2::new(x, 0.0),
+        figure,
+    };
+    let silver = sphere_figure(10, ShadingMode::Phong, Illumination::default());
+    let silver = Figure {
+        objects: silver
+            .objects
+            .into_iter()
+            .map(|o| o.material(Material::preset("silver").expect("silver")))
+            .collect(),
+        ..silver
+    };
+    shadelab::Sheet {
+        size: Vec2::new(1800.0, 400.0),
+        background: Some(Color::WHITE),
+        panels: vec![
+            panel(
+                0.0,
+                sphere_figure(12, ShadingMode::Phong, Illumination::default()),
+            ),
+            panel(600.0, silver),
+            panel(
+                1200.0,
+                sphere_figure(
+                    12,
+                    ShadingMode::Phong,
+                    Illumination::ToonBands { levels: 4 },
+                ),
+            ),
+        ],
+        labels: Vec::new(),
+    }
+    .display_list()
+}
+
+/// `work` run in a `rayon-core` pool of `threads` threads, where the backends take their
+/// threads from.
+fn on_threads<T: Send>(threads: usize, work: impl FnOnce() -> T + Send) -> T {
+    rayon_core::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("a pool")
+        .install(work)
+}
+
+#[test]
+fn surfaces_vectorized_together_are_the_ones_vectorized_one_by_one() {
+    let list = three_panel_list();
+    let one_by_one = VectorFigure::new(&list, &all_vector());
+    let together = VectorFigure::new(&list, &all_vector());
+    on_threads(3, || together.vectorize_all());
+    let surfaces: Vec<usize> = (0..list.shapes.len())
+        .filter(|&i| matches!(list.shapes[i], Shape::Surface(_)))
+        .collect();
+    assert_eq!(surfaces.len(), 3);
+    for i in surfaces {
+        let alone = one_by_one.surface(i).expect("a surface");
+        assert!(alone.triangles.len() > 100, "Phong panels are refined");
+        assert_eq!(together.surface(i), Some(alone), "shape {i}");
+    }
+}
+
+#[test]
+fn documents_do_not_depend_on_how_many_threads_draw_their_surfaces() {
+    let list = three_panel_list();
+    let images = VectorOptions {
+        surface: SurfaceMode::Image { dpi: 144.0 },
+        ..all_vector()
+    };
+    for options in [all_vector(), images, VectorOptions::default()] {
+        let svg = on_threads(1, || svg::encode(&list, &options));
+        assert_eq!(on_threads(3, || svg::encode(&list, &options)), svg);
+        let pdf = on_threads(1, || pdf::encode(&list, &options));
+        assert_eq!(on_threads(3, || pdf::encode(&list, &options)), pdf);
+    }
+    let text = svg::encode(&list, &images);
+    assert_eq!(text.matches("<image ").count(), 3, "one image a panel");
+}

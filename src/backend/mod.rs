@@ -9,6 +9,43 @@ pub mod png;
 pub mod svg;
 pub mod vector;
 
+/// `work(i)` for every `i` in `0..count`, in no particular order: items spawned into the
+/// current `rayon-core` pool (the global one, of one thread per core, when the caller is
+/// not in a pool), so that a thread with nothing left to do takes them from a busy one;
+/// one after the other on the web, which has no threads. For work whose result does not
+/// depend on the order, such as the surfaces of one figure.
+pub(crate) fn for_each_parallel(count: usize, work: impl Fn(usize) + Sync) {
+    #[cfg(not(target_arch = "wasm32"))]
+    if count > 1 {
+        let work = &work;
+        rayon_core::in_place_scope(|scope| {
+            for i in 1..count {
+                scope.spawn(move |_| work(i));
+            }
+            work(0);
+        });
+        return;
+    }
+    (0..count).for_each(work);
+}
+
+/// `work(i)` for every `i` in `0..count` as [`for_each_parallel`] does it, in the order of
+/// `i`.
+pub(crate) fn map_parallel<T: Send>(count: usize, work: impl Fn(usize) -> T + Sync) -> Vec<T> {
+    use std::sync::{Mutex, PoisonError};
+    let slots: Vec<Mutex<Option<T>>> = (0..count).map(|_| Mutex::new(None)).collect();
+    for_each_parallel(count, |i| {
+        *slots[i].lock().unwrap_or_else(PoisonError::into_inner) = Some(work(i));
+    });
+    slots
+        .into_iter()
+        .map(|slot| {
+            (slot.into_inner().unwrap_or_else(PoisonError::into_inner))
+                .expect("every index was run")
+        })
+        .collect()
+}
+
 /// How the vector backends draw lit surfaces.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum SurfaceMode {

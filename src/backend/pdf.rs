@@ -33,6 +33,12 @@ pub fn encode(list: &DisplayList, options: &VectorOptions) -> Vec<u8> {
 /// [`encode`] for a figure whose surfaces the SVG backend may share.
 pub fn encode_figure(figure: &VectorFigure) -> Vec<u8> {
     let (list, options) = (figure.list, &figure.options);
+    if matches!(
+        options.surface,
+        SurfaceMode::Vector | SurfaceMode::Auto { .. }
+    ) {
+        figure.vectorize_all();
+    }
     let (w, h) = (finite(list.size.x), finite(list.size.y));
     let mut doc = Document {
         pdf: Pdf::new(),
@@ -51,15 +57,36 @@ pub fn encode_figure(figure: &VectorFigure) -> Vec<u8> {
             c.fill_nonzero();
         });
     }
+    // Images are rasterized and compressed beforehand, several at once where there are
+    // threads; then written in order.
+    let mut pictures = match options.surface {
+        SurfaceMode::Image { dpi } => {
+            let surfaces: Vec<&Surface> = (list.shapes.iter())
+                .filter_map(|shape| match shape {
+                    Shape::Surface(surface) => Some(&**surface),
+                    _ => None,
+                })
+                .collect();
+            super::map_parallel(surfaces.len(), |k| {
+                surface_picture(surfaces[k], list.size, dpi)
+            })
+        }
+        SurfaceMode::Vector | SurfaceMode::Auto { .. } => Vec::new(),
+    }
+    .into_iter();
     for (index, shape) in list.shapes.iter().enumerate() {
         match shape {
-            Shape::Surface(surface) => match options.surface {
+            Shape::Surface(_) => match options.surface {
                 SurfaceMode::Vector | SurfaceMode::Auto { .. } => {
                     if let Some(vector) = figure.surface(index) {
                         doc.vector_surface(vector);
                     }
                 }
-                SurfaceMode::Image { dpi } => doc.image_surface(surface, list.size, dpi),
+                SurfaceMode::Image { .. } => {
+                    if let Some(picture) = pictures.next().flatten() {
+                        doc.picture(picture);
+                    }
+                }
             },
             Shape::Path(p) => {
                 if p.path.is_empty() || (p.fill.is_none() && p.stroke.is_none()) {
@@ -198,30 +225,19 @@ impl Document {
         self.content.restore_state();
     }
 
-    fn image_surface(&mut self, surface: &Surface, canvas: Vec2, dpi: f32) {
-        let outline = surface.outline();
-        if outline.is_empty() {
-            return;
-        }
-        let Some(image) = surface_image(surface, canvas, dpi, MAX_IMAGE_SIDE) else {
-            return;
-        };
+    /// A surface as its image, clipped to its silhouette.
+    fn picture(&mut self, picture: SurfacePicture) {
         let r = self.alloc();
         let name = format!("I{}", self.images.len());
+        let (origin, size) = (picture.origin, picture.size);
         self.images
-            .push((r, image.width, image.height, compress(&image.rgb)));
+            .push((r, picture.width, picture.height, picture.compressed));
         self.content.save_state();
-        path_ops(&mut self.content, &outline);
+        path_ops(&mut self.content, &picture.outline);
         self.content.clip_nonzero();
         self.content.end_path();
-        self.content.transform([
-            image.size.x,
-            0.0,
-            0.0,
-            -image.size.y,
-            image.origin.x,
-            image.origin.y + image.size.y,
-        ]);
+        self.content
+            .transform([size.x, 0.0, 0.0, -size.y, origin.x, origin.y + size.y]);
         self.content.x_object(Name(name.as_bytes()));
         self.content.restore_state();
     }
@@ -331,6 +347,35 @@ fn path_ops(content: &mut Content, path: &Path) {
             }
         }
     }
+}
+
+/// A surface drawn as an image ([`surface_image`]): its silhouette, where the image goes
+/// (canvas units), its size in pixels and its RGB pixels compressed.
+struct SurfacePicture {
+    outline: Path,
+    origin: Vec2,
+    size: Vec2,
+    width: u32,
+    height: u32,
+    compressed: Vec<u8>,
+}
+
+/// `surface` as an image at `dpi` on a canvas of `canvas` units; `None` when it covers
+/// nothing (or the image would be too large).
+fn surface_picture(surface: &Surface, canvas: Vec2, dpi: f32) -> Option<SurfacePicture> {
+    let outline = surface.outline();
+    if outline.is_empty() {
+        return None;
+    }
+    let image = surface_image(surface, canvas, dpi, MAX_IMAGE_SIDE)?;
+    Some(SurfacePicture {
+        outline,
+        origin: image.origin,
+        size: image.size,
+        width: image.width,
+        height: image.height,
+        compressed: compress(&image.rgb),
+    })
 }
 
 /// zlib (Flate) compression at level 6 through zlib-rs: the figure set's PDFs are 0.3 %

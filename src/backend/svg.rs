@@ -84,6 +84,9 @@ pub fn encode_with_report(list: &DisplayList, options: &VectorOptions) -> Encode
 /// with images.
 pub fn encode_figure(figure: &VectorFigure) -> Encoded {
     let SurfaceMode::Auto { dpi, max_svg_bytes } = figure.options.surface else {
+        if figure.options.surface == SurfaceMode::Vector {
+            figure.vectorize_all();
+        }
         return encode_document(figure, Surfaces::AsOptions, usize::MAX)
             .expect("a document without a limit is complete");
     };
@@ -143,18 +146,39 @@ fn encode_document(figure: &VectorFigure, surfaces: Surfaces, limit: usize) -> O
         paint(&mut svg.out, "fill", background);
         svg.out.push_str("/>\n");
     }
+    // Images are rasterized and encoded beforehand, several at once where there are
+    // threads; then written in order.
+    let mut pictures = match image_dpi {
+        Some(dpi) => {
+            let surfaces: Vec<&Surface> = (list.shapes.iter())
+                .filter_map(|shape| match shape {
+                    Shape::Surface(surface) => Some(&**surface),
+                    _ => None,
+                })
+                .collect();
+            super::map_parallel(surfaces.len(), |k| {
+                surface_picture(surfaces[k], list.size, dpi)
+            })
+        }
+        None => Vec::new(),
+    }
+    .into_iter();
     for (index, shape) in list.shapes.iter().enumerate() {
         if svg.over_limit() {
             return None;
         }
         match shape {
-            Shape::Surface(surface) => match image_dpi {
+            Shape::Surface(_) => match image_dpi {
                 None => {
                     if let Some(vector) = figure.surface(index) {
                         svg.vector_surface(vector);
                     }
                 }
-                Some(dpi) => svg.image_surface(surface, list.size, dpi),
+                Some(_) => {
+                    if let Some(picture) = pictures.next().flatten() {
+                        svg.picture(&picture);
+                    }
+                }
             },
             Shape::Path(p) => {
                 if !p.path.is_empty() && (p.fill.is_some() || p.stroke.is_some()) {
@@ -395,31 +419,48 @@ impl Svg {
         self.out.push_str("\"/>\n");
     }
 
-    fn image_surface(&mut self, surface: &Surface, canvas: Vec2, dpi: f32) {
-        let outline = surface.outline();
-        if outline.is_empty() {
-            return;
-        }
-        let Some(image) = surface_image(surface, canvas, dpi, MAX_IMAGE_SIDE) else {
-            return;
-        };
-        let Some(png) = super::png::encode_rgb(&image.rgb, image.width, image.height) else {
-            return;
-        };
-        self.open_clip(&outline);
+    /// A surface as its image, clipped to its silhouette.
+    fn picture(&mut self, picture: &SurfacePicture) {
+        self.open_clip(&picture.outline);
         self.out.push_str("<image x=\"");
-        num(&mut self.out, image.origin.x);
+        num(&mut self.out, picture.origin.x);
         self.out.push_str("\" y=\"");
-        num(&mut self.out, image.origin.y);
+        num(&mut self.out, picture.origin.y);
         self.out.push_str("\" width=\"");
-        num(&mut self.out, image.size.x);
+        num(&mut self.out, picture.size.x);
         self.out.push_str("\" height=\"");
-        num(&mut self.out, image.size.y);
+        num(&mut self.out, picture.size.y);
         self.out
             .push_str("\" preserveAspectRatio=\"none\" xlink:href=\"data:image/png;base64,");
-        base64(&mut self.out, &png);
+        base64(&mut self.out, &picture.png);
         self.out.push_str("\"/>\n</g>\n");
     }
+}
+
+/// A surface drawn as an image ([`surface_image`]): its silhouette, where the image goes
+/// (canvas units) and the image as PNG bytes.
+struct SurfacePicture {
+    outline: Path,
+    origin: Vec2,
+    size: Vec2,
+    png: Vec<u8>,
+}
+
+/// `surface` as an image at `dpi` on a canvas of `canvas` units; `None` when it covers
+/// nothing (or the image would be too large to encode).
+fn surface_picture(surface: &Surface, canvas: Vec2, dpi: f32) -> Option<SurfacePicture> {
+    let outline = surface.outline();
+    if outline.is_empty() {
+        return None;
+    }
+    let image = surface_image(surface, canvas, dpi, MAX_IMAGE_SIDE)?;
+    let png = super::png::encode_rgb(&image.rgb, image.width, image.height)?;
+    Some(SurfacePicture {
+        outline,
+        origin: image.origin,
+        size: image.size,
+        png,
+    })
 }
 
 /// The paint of a triangle in a layer.

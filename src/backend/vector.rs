@@ -144,6 +144,21 @@ impl<'a> VectorFigure<'a> {
         };
         Some(self.surfaces[index].get_or_init(|| vectorize(surface, self.options.max_color_error)))
     }
+
+    /// Vectorizes every surface not done yet, several at once where there are threads
+    /// ([`super::for_each_parallel`]): what a document that draws all of them (a PDF)
+    /// asks for anyway. The triangles are the same as one at a time.
+    pub fn vectorize_all(&self) {
+        let missing: Vec<usize> = (self.list.shapes.iter().enumerate())
+            .filter(|&(index, shape)| {
+                matches!(shape, Shape::Surface(_)) && self.surfaces[index].get().is_none()
+            })
+            .map(|(index, _)| index)
+            .collect();
+        super::for_each_parallel(missing.len(), |k| {
+            self.surface(missing[k]);
+        });
+    }
 }
 
 /// Converts `surface` to vector triangles whose affine colours are within
