@@ -378,14 +378,14 @@ fn surface_picture(surface: &Surface, canvas: Vec2, dpi: f32) -> Option<SurfaceP
     })
 }
 
-/// zlib (Flate) compression at level 6 through zlib-rs: the figure set's PDFs are 0.3 %
-/// larger than at level 9 and take less time than miniz_oxide's level 9 did
-/// (BENCHMARKS.md).
+/// zlib (Flate) compression at level 5 through zlib-rs: the figure set's PDFs are as
+/// large as at level 6 (6 parts in 100 000 larger) and 0.3 % larger than at level 9, and
+/// level 5 takes a tenth less of the PDFs' time than 6 (BENCHMARKS.md).
 fn compress(data: &[u8]) -> Vec<u8> {
     use std::io::Write as _;
     let mut encoder = flate2::write::ZlibEncoder::new(
         Vec::with_capacity(data.len() / 2),
-        flate2::Compression::new(6),
+        flate2::Compression::new(5),
     );
     encoder
         .write_all(data)
