@@ -567,6 +567,10 @@ impl<'a> Parent<'a> {
 
     /// [`Parent::colors`] for a slice of points, into `out` (as long).
     fn colors_into(&self, points: &[DVec2], out: &mut [Rgb]) {
+        // (Often all of a call's points were sampled before.)
+        if points.is_empty() {
+            return;
+        }
         let TriangleShading::Phong(triangle) = &self.shading else {
             for (p, color) in points.iter().zip(out) {
                 *color = self
