@@ -559,7 +559,7 @@ fn render_file(
             ),
         ));
     }
-    let list = checked.sheet.display_list();
+    let list = checked.display_list();
     let stem = file.file_stem().unwrap_or_default();
     let mut formats = args.format.clone();
     formats.dedup();

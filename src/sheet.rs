@@ -7,7 +7,7 @@ use glam::Vec2;
 
 use crate::display::{Color, DisplayList};
 use crate::figure::{Figure, Label};
-use crate::shading::ProbeReadout;
+use crate::shading::{Lowered, ProbeReadout};
 
 /// A panel and where its top-left corner sits on the sheet.
 #[derive(Clone, Debug, PartialEq)]
@@ -52,17 +52,23 @@ impl Sheet {
 
     /// Lowers the sheet and returns each panel's probe readouts too.
     pub fn lower(&self) -> (DisplayList, Vec<Vec<Option<ProbeReadout>>>) {
+        self.assemble(self.panels.iter().map(|p| p.figure.lower()).collect())
+    }
+
+    /// What [`Sheet::lower`] returns, from the panels lowered already (`lowered`, one per
+    /// panel, in order).
+    pub fn assemble(&self, lowered: Vec<Lowered>) -> (DisplayList, Vec<Vec<Option<ProbeReadout>>>) {
+        let mut lowered = lowered.into_iter();
         if let ([panel], []) = (self.panels.as_slice(), self.labels.as_slice())
             && panel.origin == Vec2::ZERO
             && panel.figure.size == self.size
+            && let Some(only) = lowered.next()
         {
-            let lowered = panel.figure.lower();
-            return (lowered.display_list, vec![lowered.probes]);
+            return (only.display_list, vec![only.probes]);
         }
         let mut list = DisplayList::new(self.size, self.background);
         let mut probes = Vec::with_capacity(self.panels.len());
-        for panel in &self.panels {
-            let lowered = panel.figure.lower();
+        for (panel, lowered) in self.panels.iter().zip(lowered) {
             if panel.figure.background != self.background
                 && let Some(fill) = panel.figure.background
             {

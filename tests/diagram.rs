@@ -671,18 +671,32 @@ fn an_error_in_an_obj_file_names_the_diagram_that_loads_it() {
     assert!(e.message.contains("3 vertices"), "{e}");
 }
 
-/// The sheet and its warnings.
+/// The sheet's warnings, which `load_checked` (reading the text from a file) finds too.
 fn warnings(text: &str) -> Vec<Diagnostic> {
-    let path = Path::new("warn.toml");
-    let d = diagram::parse(text, path).unwrap_or_else(|e| panic!("{e}"));
-    let s = diagram::resolve_sheet(&d, text, path, &Disk).unwrap_or_else(|e| panic!("{e}"));
-    let found = diagram::lint(&d, &s, text, path);
+    let dir = std::env::temp_dir().join(format!("shadelab-warn-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(format!("warn-{:016x}.toml", fnv(text)));
+    std::fs::write(&path, text).unwrap();
+    let d = diagram::parse(text, &path).unwrap_or_else(|e| panic!("{e}"));
+    let s = diagram::resolve_sheet(&d, text, &path, &Disk).unwrap_or_else(|e| panic!("{e}"));
+    let found = diagram::lint(&d, &s, text, &path);
     assert!(
         found
             .iter()
             .all(|w| w.severity == diagram::Severity::Warning)
     );
+    let checked = diagram::load_checked(&path, &Disk).unwrap_or_else(|e| panic!("{e}"));
+    let shown = |w: &[Diagnostic]| w.iter().map(|w| format!("{w}\n")).collect::<String>();
+    assert_eq!(shown(&checked.warnings), shown(&found));
+    std::fs::remove_file(&path).unwrap();
     found
+}
+
+/// A 64-bit FNV-1a hash of `text`: a file name of its own for each test's diagram.
+fn fnv(text: &str) -> u64 {
+    text.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ u64::from(b)).wrapping_mul(0x100_0000_01b3)
+    })
 }
 
 #[test]
@@ -830,6 +844,15 @@ fn the_bundled_diagrams_have_no_warnings() {
             found.is_empty(),
             "{}",
             found.iter().map(|w| format!("{w}\n")).collect::<String>()
+        );
+        // What `render` draws: the panels lowered once, for the warnings and the figure.
+        let checked = diagram::load_checked(&file, &Disk).unwrap();
+        assert!(checked.warnings.is_empty());
+        assert_eq!(checked.lowered.len(), s.panels.len());
+        assert!(
+            checked.display_list() == s.display_list(),
+            "{} draws what its sheet draws",
+            file.display()
         );
     }
 }

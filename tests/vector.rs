@@ -1327,3 +1327,21 @@ fn documents_do_not_depend_on_how_many_threads_draw_their_surfaces() {
     let text = svg::encode(&list, &images);
     assert_eq!(text.matches("<image ").count(), 3, "one image a panel");
 }
+
+#[test]
+fn a_lowered_figure_names_its_scene_surface_and_no_other() {
+    let lit = sphere_figure(8, ShadingMode::Phong, Illumination::default()).lower();
+    let surface = lit.surface().expect("the sphere is drawn");
+    assert!(matches!(&lit.display_list.shapes[0], Shape::Surface(s) if **s == *surface));
+    // A light-type diagram draws a floor as a surface of its own, which is not the scene's.
+    let mut diagram = Figure::new(840.0, 640.0);
+    diagram.explain = Some(shadelab::explain::Primitive::LightType(
+        LightTypeParams::default(),
+    ));
+    let lowered = diagram.lower();
+    assert!(
+        (lowered.display_list.shapes.iter()).any(|s| matches!(s, Shape::Surface(_))),
+        "the floor is a surface"
+    );
+    assert_eq!(lowered.surface(), None, "no object, no scene surface");
+}

@@ -20,14 +20,27 @@ use super::format::Diagram;
 use super::messages::{and_list, count, number32};
 use super::resolve::Key;
 use super::span_of;
-use crate::camera::Viewport;
 use crate::display::{PathCommand, ShadingMode, Shape, Surface, SurfaceTriangle};
 use crate::figure::Figure;
 use crate::lighting::{Illumination, LightKind, SurfacePoint, light_terms};
+use crate::shading::Lowered;
 use crate::sheet::Sheet;
 
 /// The warnings for a resolved `sheet` of `diagram` (whose text is `source`).
 pub fn lint(diagram: &Diagram, sheet: &Sheet, source: &str, path: &Path) -> Vec<Diagnostic> {
+    let lowered: Vec<Lowered> = sheet.panels.iter().map(|p| p.figure.lower()).collect();
+    lint_lowered(diagram, sheet, &lowered, source, path)
+}
+
+/// [`lint`] for a sheet whose panels are lowered already (`lowered`, one per panel, in
+/// order).
+pub(crate) fn lint_lowered(
+    diagram: &Diagram,
+    sheet: &Sheet,
+    lowered: &[Lowered],
+    source: &str,
+    path: &Path,
+) -> Vec<Diagnostic> {
     let at = |keys: &[Key], message: String| {
         Diagnostic::located(
             Location::at(path, source, span_of(source, keys).unwrap_or(0..0)),
@@ -79,7 +92,6 @@ pub fn lint(diagram: &Diagram, sheet: &Sheet, source: &str, path: &Path) -> Vec<
         }
     };
     let probes = figures.iter().map(|f| f.probes.len()).max().unwrap_or(0);
-    let lowered: Vec<crate::shading::Lowered> = figures.iter().map(|f| f.lower()).collect();
     let readouts: Vec<Vec<bool>> = lowered
         .iter()
         .map(|l| l.probes.iter().map(Option::is_some).collect())
@@ -137,7 +149,9 @@ pub fn lint(diagram: &Diagram, sheet: &Sheet, source: &str, path: &Path) -> Vec<
         }
     }
     let lights = figures.iter().map(|f| f.lights.len()).max().unwrap_or(0);
-    let lit: Vec<Vec<bool>> = figures.iter().map(|f| lights_reaching_view(f)).collect();
+    let lit: Vec<Vec<bool>> = (figures.iter().zip(lowered))
+        .map(|(f, l)| lights_reaching_view(f, l))
+        .collect();
     for light in 0..lights {
         let dark: Vec<usize> = (0..panels)
             .filter(|&p| lit[p].get(light) == Some(&false))
@@ -160,7 +174,7 @@ pub fn lint(diagram: &Diagram, sheet: &Sheet, source: &str, path: &Path) -> Vec<
             );
         }
     }
-    warnings.extend(glyphs_left_out(diagram, &figures, &lowered, &at, &which));
+    warnings.extend(glyphs_left_out(diagram, &figures, lowered, &at, &which));
     warnings
 }
 
@@ -168,7 +182,7 @@ pub fn lint(diagram: &Diagram, sheet: &Sheet, source: &str, path: &Path) -> Vec<
 fn glyphs_left_out(
     diagram: &Diagram,
     figures: &[&Figure],
-    lowered: &[crate::shading::Lowered],
+    lowered: &[Lowered],
     at: &dyn Fn(&[Key], String) -> Diagnostic,
     which: &dyn Fn(&[usize]) -> String,
 ) -> Vec<Diagnostic> {
@@ -250,14 +264,13 @@ fn label_bounds(label: &crate::Label) -> Option<[Vec2; 2]> {
 /// Ambient lights always count as lighting. Each triangle is sampled on a barycentric
 /// grid about 6 canvas units apart (at least its corners and centre), so a narrow spot
 /// inside one large triangle is found.
-fn lights_reaching_view(figure: &Figure) -> Vec<bool> {
-    let viewport = Viewport::new(&figure.camera, figure.size);
-    let surface = crate::shading::build_surface(figure, &viewport);
-    let mut lit: Vec<bool> = surface
-        .lights
-        .iter()
+fn lights_reaching_view(figure: &Figure, lowered: &Lowered) -> Vec<bool> {
+    let mut lit: Vec<bool> = (figure.lights.iter())
         .map(|l| matches!(l.kind, LightKind::Ambient))
         .collect();
+    let Some(surface) = lowered.surface() else {
+        return lit;
+    };
     for triangle in &surface.triangles {
         if lit.iter().all(|&l| l) {
             break;

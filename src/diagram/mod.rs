@@ -57,6 +57,17 @@ pub struct Checked {
     pub sheet: crate::Sheet,
     /// Warnings (the sheet draws, but probably not as meant).
     pub warnings: Vec<Diagnostic>,
+    /// The panels lowered (one per panel, in order): [`lint`] looks at what they draw,
+    /// and [`Checked::display_list`] places them.
+    pub lowered: Vec<crate::shading::Lowered>,
+}
+
+impl Checked {
+    /// The sheet's display list, as [`crate::Sheet::display_list`] gives it, from the
+    /// panels lowered already.
+    pub fn display_list(self) -> crate::display::DisplayList {
+        self.sheet.assemble(self.lowered).0
+    }
 }
 
 /// Reads, parses, resolves and lints the diagram file at `path`; OBJ files are read
@@ -65,8 +76,14 @@ pub fn load_checked(path: &Path, files: &dyn FileSource) -> Result<Checked, Diag
     let source = read(path)?;
     let diagram = parse(&source, path)?;
     let sheet = resolve_sheet(&diagram, &source, path, files)?;
-    let warnings = lint(&diagram, &sheet, &source, path);
-    Ok(Checked { sheet, warnings })
+    let lowered: Vec<crate::shading::Lowered> =
+        sheet.panels.iter().map(|p| p.figure.lower()).collect();
+    let warnings = lint::lint_lowered(&diagram, &sheet, &lowered, &source, path);
+    Ok(Checked {
+        sheet,
+        warnings,
+        lowered,
+    })
 }
 
 /// Reads a diagram file's text, refusing files larger than [`MAX_FILE_SIZE`].

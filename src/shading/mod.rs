@@ -54,6 +54,20 @@ pub struct Lowered {
     /// lights, nor lights behind the camera, nor point lights off the canvas), hidden ones
     /// included.
     pub glyphs: Vec<LightGlyph>,
+    /// Whether the first shape of `display_list` is the scene's surface (there is none
+    /// when no triangle is drawn).
+    scene_surface: bool,
+}
+
+impl Lowered {
+    /// The depth-tested surface of the figure's objects, if any triangle is drawn (the
+    /// display list's first shape).
+    pub fn surface(&self) -> Option<&Surface> {
+        match self.display_list.shapes.first() {
+            Some(Shape::Surface(surface)) if self.scene_surface => Some(surface),
+            _ => None,
+        }
+    }
 }
 
 /// What a probe found on the surface.
@@ -84,7 +98,8 @@ pub fn lower(figure: &Figure) -> Lowered {
     let (overlays, glyphs) = scene_overlays(figure, &viewport, &surface);
     let scene = screen_bounds(&surface);
     let lights = figure.lights.clone();
-    if !surface.triangles.is_empty() {
+    let scene_surface = !surface.triangles.is_empty();
+    if scene_surface {
         list.push(Shape::Surface(Box::new(surface)));
     }
     list.shapes.extend(overlays);
@@ -120,6 +135,7 @@ pub fn lower(figure: &Figure) -> Lowered {
         display_list: list,
         probes,
         glyphs,
+        scene_surface,
     }
 }
 
