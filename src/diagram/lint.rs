@@ -284,7 +284,7 @@ fn lights_reaching_view(figure: &Figure, lowered: &Lowered) -> Vec<bool> {
                     j as f32 / steps as f32,
                     (steps - i - j) as f32 / steps as f32,
                 );
-                let point = sample(&surface, triangle, screen);
+                let point = sample(surface, triangle, screen);
                 let object = &surface.objects[triangle.object as usize];
                 for (index, light) in surface.lights.iter().enumerate() {
                     if lit[index] {
