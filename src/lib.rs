@@ -53,6 +53,7 @@ pub mod raster;
 pub mod shading;
 pub mod sheet;
 pub mod triangulate;
+pub mod workers;
 
 pub use figure::{Figure, Label, Object, Probe, Vector};
 pub use sheet::{PlacedPanel, Sheet};

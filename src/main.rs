@@ -922,7 +922,7 @@ mod bench {
         let document = diagram::parse(source, file)?;
         let sheet = diagram::resolve_sheet(&document, source, file, files)?;
         lap(0, &mut clock);
-        let list = sheet.display_list();
+        let (list, _) = sheet.lower_with(&shadelab::backend::png::Threads(threads));
         lap(1, &mut clock);
         let too_large = || {
             Diagnostic::whole_file(

@@ -8,6 +8,7 @@ use glam::Vec2;
 use crate::display::{Color, DisplayList};
 use crate::figure::{Figure, Label};
 use crate::shading::{Lowered, ProbeReadout};
+use crate::workers::{OneThread, Workers};
 
 /// A panel and where its top-left corner sits on the sheet.
 #[derive(Clone, Debug, PartialEq)]
@@ -52,7 +53,19 @@ impl Sheet {
 
     /// Lowers the sheet and returns each panel's probe readouts too.
     pub fn lower(&self) -> (DisplayList, Vec<Vec<Option<ProbeReadout>>>) {
-        self.assemble(self.panels.iter().map(|p| p.figure.lower()).collect())
+        self.lower_with(&OneThread)
+    }
+
+    /// [`Sheet::lower`], each panel's large meshes lowered in jobs run by `workers`
+    /// ([`crate::shading::lower_with`]).
+    pub fn lower_with(
+        &self,
+        workers: &dyn Workers,
+    ) -> (DisplayList, Vec<Vec<Option<ProbeReadout>>>) {
+        let lowered = (self.panels.iter())
+            .map(|p| crate::shading::lower_with(&p.figure, workers))
+            .collect();
+        self.assemble(lowered)
     }
 
     /// What [`Sheet::lower`] returns, from the panels lowered already (`lowered`, one per

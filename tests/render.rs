@@ -623,3 +623,79 @@ fn occlusion_edges_inside_the_silhouette_are_anti_aliased() {
     // The rim is about 2π · 22.5 ≈ 141 pixels long; without anti-aliasing none blends.
     assert!(blends > 50, "{blends} blended pixels along the rim");
 }
+
+/// Runs jobs one after the other, last first, as if on `threads` threads; remembers the
+/// most jobs one call asked for.
+struct Backwards {
+    threads: usize,
+    most: std::sync::atomic::AtomicUsize,
+}
+
+impl shadelab::workers::Workers for Backwards {
+    fn threads(&self) -> usize {
+        self.threads
+    }
+
+    fn run(&self, count: usize, job: &(dyn Fn(usize) + Sync)) {
+        self.most
+            .fetch_max(count, std::sync::atomic::Ordering::Relaxed);
+        (0..count).rev().for_each(job);
+    }
+}
+
+#[test]
+fn lowering_in_jobs_builds_the_same_surface_however_the_jobs_run() {
+    // A large Gouraud floor reaching behind the camera (clipped triangles, whose added
+    // vertices every job numbers on its own), a dense flat sphere and a Phong one.
+    let floor = Object::new(geometry::plane(80))
+        .transform(Transform {
+            scale: vec3(60.0, 1.0, 60.0),
+            ..Transform::default()
+        })
+        .shading(ShadingMode::Gouraud);
+    let sphere = |x: f32, shading| {
+        Object::new(geometry::sphere(100, 200))
+            .transform(Transform {
+                translate: vec3(x, 1.0, -4.0),
+                ..Transform::default()
+            })
+            .shading(shading)
+            .material(Material::preset("gold").expect("gold"))
+    };
+    let camera = Camera {
+        eye: vec3(0.0, 1.5, 0.0),
+        target: vec3(0.0, 0.5, -4.0),
+        near: 0.5,
+        ..Camera::default()
+    };
+    let figure = Figure::new(400.0, 300.0)
+        .camera(camera)
+        .light(Light::ambient(vec3(0.1, 0.1, 0.1)))
+        .light(Light::point(vec3(2.0, 4.0, 1.0)))
+        .object(floor)
+        .object(sphere(-1.2, ShadingMode::Flat))
+        .object(sphere(1.2, ShadingMode::Phong));
+    let viewport = shadelab::camera::Viewport::new(&figure.camera, figure.size);
+    let alone = shadelab::shading::build_surface(&figure, &viewport);
+    let objects: Vec<u32> = alone.triangles.iter().map(|t| t.object).collect();
+    for k in 0..3 {
+        assert!(objects.contains(&k), "object {k} is drawn");
+    }
+    let mesh_vertices = 81 * 81 + 2 * 101 * 201;
+    assert!(
+        alone.vertices.len() > mesh_vertices,
+        "the floor's clipped triangles add vertices"
+    );
+    for threads in [2, 3, 8] {
+        let workers = Backwards {
+            threads,
+            most: 0.into(),
+        };
+        let split = shadelab::shading::build_surface_with(&figure, &viewport, &workers);
+        assert!(workers.most.into_inner() > 1, "the work was split");
+        assert!(split == alone, "{threads} threads");
+    }
+    let threads = shadelab::backend::png::Threads(2);
+    assert!(shadelab::shading::build_surface_with(&figure, &viewport, &threads) == alone);
+    assert!(shadelab::shading::lower_with(&figure, &threads) == figure.lower());
+}

@@ -179,7 +179,7 @@ fn render_image(
     cache: &mut FrameCache,
 ) -> Result<Image, String> {
     let mut sheet = resolve_cached(doc, path, files, &mut cache.meshes)?;
-    let (mut list, mut probes) = sheet.lower();
+    let (mut list, mut probes) = sheet.lower_with(&png::Threads(png::default_threads()));
     let mut hidden_probes: Vec<Vec<bool>> = Vec::with_capacity(sheet.panels.len());
     let mut any_hidden = false;
     for (panel, found) in sheet.panels.iter().zip(&probes) {
@@ -203,7 +203,7 @@ fn render_image(
                 !hidden[j - 1]
             });
         }
-        (list, probes) = sheet.lower();
+        (list, probes) = sheet.lower_with(&png::Threads(png::default_threads()));
         for (found, hidden) in probes.iter_mut().zip(&hidden_probes) {
             let mut kept = std::mem::take(found).into_iter();
             *found = hidden

@@ -13,6 +13,7 @@ use tiny_skia::{
 
 use crate::display::{Color, DisplayList, LineCap, Path, PathCommand, Shape, Stroke, Surface};
 use crate::raster::{PixelRect, RasterJob, Rasterizer, covered_neighbour, covered_region};
+use crate::workers::Workers;
 
 /// The largest image side this backend draws, in pixels.
 pub const MAX_SIDE: u32 = 16_384;
@@ -418,6 +419,36 @@ fn workers(count: usize) -> Option<&'static rayon_core::ThreadPool> {
     let pool: &'static rayon_core::ThreadPool = Box::leak(Box::new(pool));
     pools.push((count, pool));
     Some(pool)
+}
+
+/// `count` threads (at least one) as [`Workers`] for lowering: the calling thread and
+/// the workers the raster waits with. On the web, the one thread there is.
+#[derive(Clone, Copy, Debug)]
+pub struct Threads(pub usize);
+
+impl Workers for Threads {
+    fn threads(&self) -> usize {
+        #[cfg(target_arch = "wasm32")]
+        return 1;
+        #[cfg(not(target_arch = "wasm32"))]
+        self.0.max(1)
+    }
+
+    fn run(&self, count: usize, job: &(dyn Fn(usize) + Sync)) {
+        #[cfg(not(target_arch = "wasm32"))]
+        if count > 1
+            && let Some(pool) = workers(self.threads() - 1)
+        {
+            pool.in_place_scope(|scope| {
+                for k in 1..count {
+                    scope.spawn(move |_| job(k));
+                }
+                job(0);
+            });
+            return;
+        }
+        (0..count).for_each(job);
+    }
 }
 
 /// On the web there are no threads: one after the other.

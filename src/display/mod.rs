@@ -14,6 +14,7 @@ mod text;
 pub use arrow::arrow;
 pub use color::Color;
 pub use path::{LineCap, Path, PathCommand, PathShape, Stroke};
+pub(crate) use surface::to_viewer;
 pub use surface::{
     GouraudTriangle, PhongTriangle, ShadingMode, Surface, SurfaceObject, SurfaceTriangle,
     SurfaceVertex, TriangleAttributes, TriangleShading, perspective_correct,

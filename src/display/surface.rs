@@ -190,7 +190,7 @@ pub fn perspective_correct(screen_bary: Vec3, inv_w: Vec3) -> Vec3 {
 
 /// V at an eye-space point: the constant (0, 0, 1) for an orthographic camera, else
 /// `normalize(−p)`.
-fn to_viewer(orthographic: bool, position: Vec3) -> Vec3 {
+pub(crate) fn to_viewer(orthographic: bool, position: Vec3) -> Vec3 {
     if orthographic {
         Vec3::Z
     } else {

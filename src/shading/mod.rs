@@ -17,23 +17,19 @@ mod intersections;
 mod labels;
 mod normals;
 mod overlay;
+mod surface;
 mod topology;
 
-use std::ops::Range;
-
-use glam::{Mat3, Vec2, Vec3, Vec4};
+use glam::{Vec2, Vec3};
 
 use crate::camera::Viewport;
 use crate::display::{
-    Anchor, Color, DisplayList, FontStyle, ShadingMode, Shape, Surface, SurfaceObject,
-    SurfaceTriangle, SurfaceVertex, TextShape, text_width,
+    Anchor, Color, DisplayList, FontStyle, ShadingMode, Shape, Surface, TextShape, text_width,
 };
 use crate::figure::{Figure, Label, Object};
-use crate::geometry::{Mesh, normal_matrix};
+use crate::geometry::normal_matrix;
 use crate::lighting::{Explanation, Rgb, SurfacePoint, explain};
-use crate::triangulate::triangulate_polygon;
-
-use clip::ClipVertex;
+use crate::workers::{OneThread, Workers};
 
 pub use glyphs::{GLYPH_RADIUS, LightGlyph, light_icon};
 use overlay::probe_shapes;
@@ -41,6 +37,8 @@ pub use overlay::vector_direction;
 
 use depth::SceneDepth;
 use labels::Rect;
+use surface::{FaceFrame, face_frame, face_runs};
+pub use surface::{build_surface, build_surface_with};
 use topology::{EyeTopology, Topology};
 
 /// The result of lowering: the display list and what each probe found.
@@ -90,8 +88,14 @@ pub struct ProbeReadout {
 
 /// Lowers a figure (see the module docs).
 pub fn lower(figure: &Figure) -> Lowered {
+    lower_with(figure, &OneThread)
+}
+
+/// [`lower`], a large mesh's work split into jobs run by `workers`; the result is the same
+/// for every way of running them.
+pub fn lower_with(figure: &Figure, workers: &dyn Workers) -> Lowered {
     let viewport = Viewport::new(&figure.camera, figure.size);
-    let surface = build_surface(figure, &viewport);
+    let surface = build_surface_with(figure, &viewport, workers);
     let mut list = DisplayList::new(figure.size, figure.background);
     let probes: Vec<Option<ProbeReadout>> =
         figure.probes.iter().map(|p| pick(&surface, p.at)).collect();
@@ -208,7 +212,7 @@ fn scene_overlays(
                 .map(|&p| model_view.transform_point3(p))
                 .collect();
             let mut faces: Vec<FaceFrame> = Vec::new();
-            for run in face_runs(&object.mesh) {
+            for run in face_runs(&object.mesh, 0..object.mesh.triangles.len()) {
                 let face = object.mesh.triangle_faces[run.start] as usize;
                 if faces.len() <= face {
                     // A face number no triangle has (a gap) gets a placeholder.
@@ -281,265 +285,6 @@ pub fn world_to_screen(figure: &Figure, world: Vec3) -> Option<Vec2> {
     let viewport = Viewport::new(&figure.camera, figure.size);
     let clip = viewport.projection * viewport.view * world.extend(1.0);
     (clip.w > 0.0).then(|| viewport.clip_to_screen(clip).0)
-}
-
-/// Builds the depth-tested surface of all objects.
-pub fn build_surface(figure: &Figure, viewport: &Viewport) -> Surface {
-    let mut surface = Surface {
-        lights: figure
-            .lights
-            .iter()
-            .map(|l| l.to_eye(viewport.view))
-            .collect(),
-        orthographic: figure.camera.is_orthographic(),
-        ..Surface::default()
-    };
-    for object in &figure.objects {
-        add_object(&mut surface, object, viewport);
-    }
-    surface
-}
-
-fn add_object(surface: &mut Surface, object: &Object, viewport: &Viewport) {
-    let model_view = viewport.view * object.transform.matrix();
-    let Some(normal_m) = normal_matrix(model_view) else {
-        return;
-    };
-    let index = surface.objects.len() as u32;
-    let settings = SurfaceObject {
-        material: object.material,
-        illumination: object.illumination,
-        shading: object.shading,
-    };
-    surface.objects.push(settings);
-    let mesh = &object.mesh;
-    let gouraud = object.shading == ShadingMode::Gouraud;
-    let base = surface.vertices.len() as u32;
-    // Colours (Gouraud's per vertex, flat's per face) are lit below, only for what is drawn.
-    let mut clip: Vec<Vec4> = Vec::with_capacity(mesh.positions.len());
-    surface.vertices.reserve(mesh.positions.len());
-    for (&p, &n) in mesh.positions.iter().zip(&mesh.normals) {
-        let eye_position = model_view.transform_point3(p);
-        let c = viewport.projection * eye_position.extend(1.0);
-        let (screen, depth, inv_w) = viewport.clip_to_window(c);
-        let (screen, depth) = if c.w > 0.0 {
-            (screen, depth)
-        } else {
-            (Vec2::ZERO, 0.0)
-        };
-        clip.push(c);
-        surface.vertices.push(SurfaceVertex {
-            screen,
-            depth,
-            inv_w,
-            eye_position,
-            eye_normal: (normal_m * n).normalize_or(Vec3::Z),
-            color: Rgb::ZERO,
-        });
-    }
-    let own = base as usize..surface.vertices.len();
-    // Vertices of clipped triangles whose normal vanished, to get their face's normal.
-    let mut without_normal: Vec<u32> = Vec::new();
-    let first_triangle = surface.triangles.len();
-    // A triangle of this object; its face's frame and colour are set once the face is done.
-    let make = |vertices: [u32; 3]| SurfaceTriangle {
-        vertices,
-        object: index,
-        face_normal: Vec3::ZERO,
-        face_centroid: Vec3::ZERO,
-        face_color: Rgb::ZERO,
-    };
-    for run in face_runs(mesh) {
-        let first_drawn = surface.triangles.len();
-        let first_without = without_normal.len();
-        for t in &mesh.triangles[run.clone()] {
-            let corners = t.map(|i| clip[i as usize]);
-            let unclipped = make(t.map(|i| base + i));
-            // In front of the eye, a triangle facing away stays facing away however it is
-            // clipped: culled before the clip tests (half of a closed mesh).
-            let in_front = corners.iter().all(|c| c.w > 0.0);
-            let area = surface.signed_area(&unclipped);
-            if in_front && area >= 0.0 {
-                continue;
-            }
-            if clip::is_outside(&corners) {
-                continue;
-            }
-            if clip::is_inside(&corners) {
-                push_front_facing(surface, unclipped, area);
-                continue;
-            }
-            let own_vertices = &surface.vertices[own.clone()];
-            let polygon: Vec<ClipVertex> = t
-                .iter()
-                .map(|&i| {
-                    let i = i as usize;
-                    let vertex = &own_vertices[i];
-                    ClipVertex {
-                        clip: clip[i],
-                        eye: vertex.eye_position,
-                        normal: vertex.eye_normal,
-                        color: if gouraud {
-                            surface_color(
-                                surface,
-                                &settings,
-                                vertex.eye_position,
-                                vertex.eye_normal,
-                            )
-                        } else {
-                            Rgb::ZERO
-                        },
-                    }
-                })
-                .collect();
-            let clipped = clip::clip_polygon(polygon);
-            if clipped.len() < 3 {
-                continue;
-            }
-            let first = surface.vertices.len() as u32;
-            let mut screen = Vec::with_capacity(clipped.len());
-            for v in &clipped {
-                let (at, depth, inv_w) = viewport.clip_to_window(v.clip);
-                let eye_normal = v.normal.try_normalize().unwrap_or_else(|| {
-                    without_normal.push(surface.vertices.len() as u32);
-                    Vec3::ZERO
-                });
-                screen.push(at);
-                surface.vertices.push(SurfaceVertex {
-                    screen: at,
-                    depth,
-                    inv_w,
-                    eye_position: v.eye,
-                    eye_normal,
-                    color: v.color,
-                });
-            }
-            for [a, b, c] in triangulate_polygon(&screen) {
-                let triangle = make([a, b, c].map(|k| first + k as u32));
-                let area = surface.signed_area(&triangle);
-                push_front_facing(surface, triangle, area);
-            }
-        }
-        if surface.triangles.len() == first_drawn && without_normal.len() == first_without {
-            continue;
-        }
-        let vertices = &surface.vertices[own.clone()];
-        let frame = face_frame(mesh, run, |i| vertices[i as usize].eye_position, normal_m);
-        for &vertex in &without_normal[first_without..] {
-            surface.vertices[vertex as usize].eye_normal = frame.normal;
-        }
-        let color = match object.shading {
-            ShadingMode::Flat if surface.triangles.len() > first_drawn => {
-                surface_color(surface, &settings, frame.centroid, frame.normal)
-            }
-            _ => Rgb::ZERO,
-        };
-        for triangle in &mut surface.triangles[first_drawn..] {
-            triangle.face_normal = frame.normal;
-            triangle.face_centroid = frame.centroid;
-            triangle.face_color = color;
-        }
-    }
-    if gouraud {
-        // The mesh's own vertices; those a clipped triangle added are lit already.
-        let mut lit = vec![false; own.len()];
-        for i in first_triangle..surface.triangles.len() {
-            for v in surface.triangles[i].vertices {
-                let Some(own_index) = (v as usize).checked_sub(own.start) else {
-                    continue;
-                };
-                if own_index < own.len() && !lit[own_index] {
-                    lit[own_index] = true;
-                    let vertex = &surface.vertices[v as usize];
-                    let color =
-                        surface_color(surface, &settings, vertex.eye_position, vertex.eye_normal);
-                    surface.vertices[v as usize].color = color;
-                }
-            }
-        }
-    }
-}
-
-/// Keeps a triangle of signed area `area` if it faces the camera, ordering it so its
-/// signed area is positive. Front faces are counter-clockwise in NDC (y up), so negative in
-/// canvas space (y down).
-fn push_front_facing(surface: &mut Surface, mut triangle: SurfaceTriangle, area: f32) {
-    if area < 0.0 {
-        triangle.vertices.swap(1, 2);
-        surface.triangles.push(triangle);
-    }
-}
-
-fn surface_color(surface: &Surface, object: &SurfaceObject, p: Vec3, n: Vec3) -> Rgb {
-    let point = SurfacePoint {
-        position: p,
-        normal: n,
-        to_viewer: surface.to_viewer(p),
-    };
-    crate::lighting::shade(
-        &object.material,
-        &surface.lights,
-        object.illumination,
-        &point,
-    )
-}
-
-/// A face's eye-space centroid and unit normal.
-struct FaceFrame {
-    centroid: Vec3,
-    normal: Vec3,
-}
-
-/// The ranges of consecutive triangles of `mesh` that belong to one face. The generators
-/// and the OBJ reader push a face's triangles together; were a face's triangles apart, each
-/// range would be lit as a face of its own.
-fn face_runs(mesh: &Mesh) -> impl Iterator<Item = Range<usize>> + '_ {
-    let mut start = 0;
-    mesh.triangle_faces.chunk_by(|a, b| a == b).map(move |run| {
-        start += run.len();
-        start - run.len()..start
-    })
-}
-
-/// The eye-space centroid (area-weighted over its triangles) and unit normal of the face
-/// made of `mesh`'s triangles `run`, whose vertices have eye-space positions `eye`. A face with zero area
-/// falls back to its mean vertex normal.
-fn face_frame(
-    mesh: &Mesh,
-    run: Range<usize>,
-    eye: impl Fn(u32) -> Vec3,
-    normal_m: Mat3,
-) -> FaceFrame {
-    let triangles = &mesh.triangles[run];
-    let mut area_normal = Vec3::ZERO;
-    let mut weighted_centroid = Vec3::ZERO;
-    let mut area = 0.0f32;
-    for t in triangles {
-        let [a, b, c] = t.map(&eye);
-        let cross = (b - a).cross(c - a);
-        let length = cross.length();
-        area_normal += cross;
-        area += length;
-        weighted_centroid += (a + b + c) / 3.0 * length;
-    }
-    let normal = area_normal.try_normalize().or_else(|| {
-        let mut vertex_normal_sum = Vec3::ZERO;
-        for t in triangles {
-            vertex_normal_sum += t
-                .iter()
-                .map(|&i| normal_m * mesh.normals[i as usize])
-                .sum::<Vec3>();
-        }
-        vertex_normal_sum.try_normalize()
-    });
-    FaceFrame {
-        centroid: if area > 0.0 {
-            weighted_centroid / area
-        } else {
-            Vec3::ZERO
-        },
-        normal: normal.unwrap_or(Vec3::Z),
-    }
 }
 
 /// The nearest surface point under a screen position: the triangle that covers it with

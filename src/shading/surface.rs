@@ -1,0 +1,498 @@
+//! The surface of a figure's objects: each mesh's vertices projected and its triangles
+//! culled, clipped, framed and lit where the shading mode needs it, in jobs a caller's
+//! [`Workers`] runs (one per thread for a large mesh); the result does not depend on how.
+
+use std::ops::Range;
+use std::sync::{Mutex, PoisonError};
+
+use glam::{Mat3, Vec2, Vec3, Vec4};
+
+use super::clip::{self, ClipVertex};
+use crate::camera::Viewport;
+use crate::display::{ShadingMode, Surface, SurfaceObject, SurfaceTriangle, SurfaceVertex};
+use crate::figure::{Figure, Object};
+use crate::geometry::{Mesh, normal_matrix};
+use crate::lighting::{Light, Rgb, SurfacePoint};
+use crate::triangulate::triangulate_polygon;
+use crate::workers::{OneThread, Workers, job_count};
+
+/// Builds the depth-tested surface of all objects.
+pub fn build_surface(figure: &Figure, viewport: &Viewport) -> Surface {
+    build_surface_with(figure, viewport, &OneThread)
+}
+
+/// [`build_surface`], a large mesh's work split into jobs run by `workers`. The surface is
+/// the same for every way of running them.
+pub fn build_surface_with(figure: &Figure, viewport: &Viewport, workers: &dyn Workers) -> Surface {
+    let mut surface = Surface {
+        lights: figure
+            .lights
+            .iter()
+            .map(|l| l.to_eye(viewport.view))
+            .collect(),
+        orthographic: figure.camera.is_orthographic(),
+        ..Surface::default()
+    };
+    for object in &figure.objects {
+        add_object(&mut surface, object, viewport, workers);
+    }
+    surface
+}
+
+/// Mesh vertices below which projecting them is one job (a job costs a few microseconds
+/// to hand over, about what 500 vertices take).
+const VERTICES_PER_JOB: usize = 4096;
+/// Mesh triangles below which culling, clipping and lighting them is one job.
+const TRIANGLES_PER_JOB: usize = 4096;
+
+fn add_object(surface: &mut Surface, object: &Object, viewport: &Viewport, workers: &dyn Workers) {
+    let model_view = viewport.view * object.transform.matrix();
+    let Some(normal_m) = normal_matrix(model_view) else {
+        return;
+    };
+    let index = surface.objects.len() as u32;
+    let settings = SurfaceObject {
+        material: object.material,
+        illumination: object.illumination,
+        shading: object.shading,
+    };
+    surface.objects.push(settings);
+    let mesh = &object.mesh;
+    let base = surface.vertices.len();
+    let count = mesh.positions.len();
+    // Every mesh vertex projected, in jobs of consecutive vertices; colours (Gouraud's per
+    // vertex, flat's per face) are lit below, only for what is drawn.
+    let vertex_jobs = job_count(workers, count, VERTICES_PER_JOB);
+    let project = |p: Vec3, n: Vec3| project_vertex(p, n, model_view, normal_m, viewport);
+    let mut clip: Vec<Vec4> = Vec::with_capacity(count);
+    if vertex_jobs == 1 {
+        surface.vertices.reserve(count);
+        for (&p, &n) in mesh.positions.iter().zip(&mesh.normals) {
+            let (c, vertex) = project(p, n);
+            clip.push(c);
+            surface.vertices.push(vertex);
+        }
+    } else {
+        clip.resize(count, Vec4::ZERO);
+        surface.vertices.resize(base + count, UNSET_VERTEX);
+        let chunk = count.div_ceil(vertex_jobs);
+        let chunks: Vec<Mutex<(&mut [Vec4], &mut [SurfaceVertex])>> = (clip.chunks_mut(chunk))
+            .zip(surface.vertices[base..].chunks_mut(chunk))
+            .map(Mutex::new)
+            .collect();
+        workers.run(chunks.len(), &|k| {
+            let mut guard = chunks[k].lock().unwrap_or_else(PoisonError::into_inner);
+            let (clip, vertices) = &mut *guard;
+            let (positions, normals) = (&mesh.positions[k * chunk..], &mesh.normals[k * chunk..]);
+            let outputs = clip.iter_mut().zip(vertices.iter_mut());
+            for ((c, vertex), (&p, &n)) in outputs.zip(positions.iter().zip(normals)) {
+                (*c, *vertex) = project(p, n);
+            }
+        });
+    }
+    // The triangles in jobs of whole faces; each job's new (clipped) vertices follow the
+    // mesh's and the earlier jobs' ones, as one pass over the faces would place them.
+    let faces = &mesh.triangle_faces;
+    let jobs = job_count(workers, mesh.triangles.len(), TRIANGLES_PER_JOB);
+    let mut starts: Vec<usize> = (0..jobs)
+        .map(|k| {
+            let mut start = k * mesh.triangles.len() / jobs;
+            while start > 0 && start < faces.len() && faces[start] == faces[start - 1] {
+                start += 1;
+            }
+            start
+        })
+        .collect();
+    starts.push(mesh.triangles.len());
+    starts.dedup();
+    let first_triangle = surface.triangles.len();
+    // The first job appends to the surface's own list of triangles (taken out meanwhile),
+    // so that one job copies nothing.
+    let parts: Vec<Mutex<LoweredPart>> = (starts.windows(2))
+        .map(|_| Mutex::new(LoweredPart::default()))
+        .collect();
+    if let Some(first) = parts.first() {
+        first
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner)
+            .triangles = std::mem::take(&mut surface.triangles);
+    }
+    let lowering = ObjectLowering {
+        surface,
+        mesh,
+        clip: &clip,
+        own: base..base + count,
+        object: index,
+        settings,
+        normal_m,
+        viewport,
+    };
+    workers.run(parts.len(), &|k| {
+        let mut part = parts[k].lock().unwrap_or_else(PoisonError::into_inner);
+        lowering.triangles(starts[k]..starts[k + 1], &mut part);
+    });
+    let first_new = (base + count) as u32;
+    for (k, part) in parts.into_iter().enumerate() {
+        let part = part.into_inner().unwrap_or_else(PoisonError::into_inner);
+        let shift = surface.vertices.len() as u32 - first_new;
+        if k == 0 {
+            surface.triangles = part.triangles;
+        } else {
+            surface
+                .triangles
+                .extend(part.triangles.into_iter().map(|mut t| {
+                    for v in &mut t.vertices {
+                        if *v >= first_new {
+                            *v += shift;
+                        }
+                    }
+                    t
+                }));
+        }
+        surface.vertices.extend(part.vertices);
+    }
+    if object.shading == ShadingMode::Gouraud {
+        light_drawn_vertices(
+            surface,
+            first_triangle,
+            base..base + count,
+            &settings,
+            workers,
+        );
+    }
+}
+
+/// A vertex slot before its projection is written.
+const UNSET_VERTEX: SurfaceVertex = SurfaceVertex {
+    screen: Vec2::ZERO,
+    depth: 0.0,
+    inv_w: 0.0,
+    eye_position: Vec3::ZERO,
+    eye_normal: Vec3::Z,
+    color: Rgb::ZERO,
+};
+
+/// A mesh vertex at `p` with normal `n`: its clip position and its surface vertex (not
+/// yet lit).
+fn project_vertex(
+    p: Vec3,
+    n: Vec3,
+    model_view: glam::Mat4,
+    normal_m: Mat3,
+    viewport: &Viewport,
+) -> (Vec4, SurfaceVertex) {
+    let eye_position = model_view.transform_point3(p);
+    let c = viewport.projection * eye_position.extend(1.0);
+    let (screen, depth, inv_w) = viewport.clip_to_window(c);
+    let (screen, depth) = if c.w > 0.0 {
+        (screen, depth)
+    } else {
+        (Vec2::ZERO, 0.0)
+    };
+    let vertex = SurfaceVertex {
+        screen,
+        depth,
+        inv_w,
+        eye_position,
+        eye_normal: (normal_m * n).normalize_or(Vec3::Z),
+        color: Rgb::ZERO,
+    };
+    (c, vertex)
+}
+
+/// Lights the mesh vertices (surface vertices `own`) that the triangles from
+/// `first_triangle` on use, in jobs of consecutive vertices; those a clipped triangle
+/// added are lit already.
+fn light_drawn_vertices(
+    surface: &mut Surface,
+    first_triangle: usize,
+    own: Range<usize>,
+    settings: &SurfaceObject,
+    workers: &dyn Workers,
+) {
+    let mut drawn = vec![false; own.len()];
+    for t in &surface.triangles[first_triangle..] {
+        for v in t.vertices {
+            if let Some(i) = (v as usize).checked_sub(own.start)
+                && i < own.len()
+            {
+                drawn[i] = true;
+            }
+        }
+    }
+    if own.is_empty() {
+        return;
+    }
+    let Surface {
+        vertices,
+        lights,
+        orthographic,
+        ..
+    } = surface;
+    let chunk = own
+        .len()
+        .div_ceil(job_count(workers, own.len(), VERTICES_PER_JOB));
+    let chunks: Vec<Mutex<&mut [SurfaceVertex]>> =
+        (vertices[own].chunks_mut(chunk)).map(Mutex::new).collect();
+    workers.run(chunks.len(), &|k| {
+        let mut guard = chunks[k].lock().unwrap_or_else(PoisonError::into_inner);
+        let drawn = &drawn[k * chunk..];
+        for (vertex, _) in guard.iter_mut().zip(drawn).filter(|(_, d)| **d) {
+            vertex.color = lit_color(
+                lights,
+                *orthographic,
+                settings,
+                vertex.eye_position,
+                vertex.eye_normal,
+            );
+        }
+    });
+}
+
+/// What the triangle jobs of one object read.
+struct ObjectLowering<'a> {
+    surface: &'a Surface,
+    mesh: &'a Mesh,
+    /// Each mesh vertex's clip position.
+    clip: &'a [Vec4],
+    /// The mesh's vertices in the surface.
+    own: Range<usize>,
+    /// The object's index in the surface.
+    object: u32,
+    settings: SurfaceObject,
+    normal_m: Mat3,
+    viewport: &'a Viewport,
+}
+
+/// The triangles one job drew (after the surface's earlier ones, for the first job), with
+/// the vertices its clipped triangles added. Those vertices are numbered as if they came
+/// right after the mesh's in the surface.
+#[derive(Default)]
+struct LoweredPart {
+    triangles: Vec<SurfaceTriangle>,
+    vertices: Vec<SurfaceVertex>,
+}
+
+impl ObjectLowering<'_> {
+    /// Culls, clips and frames the mesh triangles `range` (whole faces) into `part`, and
+    /// lights their faces when flat-shaded.
+    fn triangles(&self, range: Range<usize>, part: &mut LoweredPart) {
+        let Self {
+            surface,
+            mesh,
+            clip,
+            settings,
+            normal_m,
+            viewport,
+            ..
+        } = *self;
+        let gouraud = settings.shading == ShadingMode::Gouraud;
+        let base = self.own.start as u32;
+        let own_vertices = &surface.vertices[self.own.clone()];
+        let first_new = self.own.end as u32;
+        // Added vertices whose normal vanished, to get their face's normal.
+        let mut without_normal: Vec<usize> = Vec::new();
+        // A triangle of this object; its face's frame and colour are set once the face is
+        // done.
+        let make = |vertices: [u32; 3]| SurfaceTriangle {
+            vertices,
+            object: self.object,
+            face_normal: Vec3::ZERO,
+            face_centroid: Vec3::ZERO,
+            face_color: Rgb::ZERO,
+        };
+        for run in face_runs(mesh, range) {
+            let first_drawn = part.triangles.len();
+            let first_without = without_normal.len();
+            for t in &mesh.triangles[run.clone()] {
+                let corners = t.map(|i| clip[i as usize]);
+                let unclipped = make(t.map(|i| base + i));
+                // In front of the eye, a triangle facing away stays facing away however
+                // it is clipped: culled before the clip tests (half of a closed mesh).
+                let in_front = corners.iter().all(|c| c.w > 0.0);
+                let area = surface.signed_area(&unclipped);
+                if in_front && area >= 0.0 {
+                    continue;
+                }
+                if clip::is_outside(&corners) {
+                    continue;
+                }
+                if clip::is_inside(&corners) {
+                    push_front_facing(&mut part.triangles, unclipped, area);
+                    continue;
+                }
+                let polygon: Vec<ClipVertex> = t
+                    .iter()
+                    .map(|&i| {
+                        let i = i as usize;
+                        let vertex = &own_vertices[i];
+                        ClipVertex {
+                            clip: clip[i],
+                            eye: vertex.eye_position,
+                            normal: vertex.eye_normal,
+                            color: if gouraud {
+                                surface_color(
+                                    surface,
+                                    &settings,
+                                    vertex.eye_position,
+                                    vertex.eye_normal,
+                                )
+                            } else {
+                                Rgb::ZERO
+                            },
+                        }
+                    })
+                    .collect();
+                let clipped = clip::clip_polygon(polygon);
+                if clipped.len() < 3 {
+                    continue;
+                }
+                let first = part.vertices.len();
+                let mut screen = Vec::with_capacity(clipped.len());
+                for v in &clipped {
+                    let (at, depth, inv_w) = viewport.clip_to_window(v.clip);
+                    let eye_normal = v.normal.try_normalize().unwrap_or_else(|| {
+                        without_normal.push(part.vertices.len());
+                        Vec3::ZERO
+                    });
+                    screen.push(at);
+                    part.vertices.push(SurfaceVertex {
+                        screen: at,
+                        depth,
+                        inv_w,
+                        eye_position: v.eye,
+                        eye_normal,
+                        color: v.color,
+                    });
+                }
+                for [a, b, c] in triangulate_polygon(&screen) {
+                    // The signed area as `Surface::signed_area` computes it.
+                    let area = (screen[b] - screen[a]).perp_dot(screen[c] - screen[a]);
+                    let triangle = make([a, b, c].map(|k| first_new + (first + k) as u32));
+                    push_front_facing(&mut part.triangles, triangle, area);
+                }
+            }
+            if part.triangles.len() == first_drawn && without_normal.len() == first_without {
+                continue;
+            }
+            let frame = face_frame(
+                mesh,
+                run,
+                |i| own_vertices[i as usize].eye_position,
+                normal_m,
+            );
+            for &vertex in &without_normal[first_without..] {
+                part.vertices[vertex].eye_normal = frame.normal;
+            }
+            let color = match settings.shading {
+                ShadingMode::Flat if part.triangles.len() > first_drawn => {
+                    surface_color(surface, &settings, frame.centroid, frame.normal)
+                }
+                _ => Rgb::ZERO,
+            };
+            for triangle in &mut part.triangles[first_drawn..] {
+                triangle.face_normal = frame.normal;
+                triangle.face_centroid = frame.centroid;
+                triangle.face_color = color;
+            }
+        }
+    }
+}
+
+/// Keeps a triangle of signed area `area` if it faces the camera, ordering it so its
+/// signed area is positive. Front faces are counter-clockwise in NDC (y up), so negative in
+/// canvas space (y down).
+fn push_front_facing(
+    triangles: &mut Vec<SurfaceTriangle>,
+    mut triangle: SurfaceTriangle,
+    area: f32,
+) {
+    if area < 0.0 {
+        triangle.vertices.swap(1, 2);
+        triangles.push(triangle);
+    }
+}
+
+fn surface_color(surface: &Surface, object: &SurfaceObject, p: Vec3, n: Vec3) -> Rgb {
+    lit_color(&surface.lights, surface.orthographic, object, p, n)
+}
+
+/// The lighting core at `p` with normal `n` under `lights` (in eye space), seen by a
+/// perspective or an `orthographic` camera.
+fn lit_color(
+    lights: &[Light],
+    orthographic: bool,
+    object: &SurfaceObject,
+    p: Vec3,
+    n: Vec3,
+) -> Rgb {
+    let point = SurfacePoint {
+        position: p,
+        normal: n,
+        to_viewer: crate::display::to_viewer(orthographic, p),
+    };
+    crate::lighting::shade(&object.material, lights, object.illumination, &point)
+}
+
+/// A face's eye-space centroid and unit normal.
+pub(super) struct FaceFrame {
+    pub centroid: Vec3,
+    pub normal: Vec3,
+}
+
+/// The ranges of consecutive triangles of `mesh` within `triangles` that belong to one
+/// face. The generators and the OBJ reader push a face's triangles together; were a
+/// face's triangles apart, each range would be lit as a face of its own.
+pub(super) fn face_runs(
+    mesh: &Mesh,
+    triangles: Range<usize>,
+) -> impl Iterator<Item = Range<usize>> + '_ {
+    let mut start = triangles.start;
+    mesh.triangle_faces[triangles]
+        .chunk_by(|a, b| a == b)
+        .map(move |run| {
+            start += run.len();
+            start - run.len()..start
+        })
+}
+
+/// The eye-space centroid (area-weighted over its triangles) and unit normal of the face
+/// made of `mesh`'s triangles `run`, whose vertices have eye-space positions `eye`. A face with zero area
+/// falls back to its mean vertex normal.
+pub(super) fn face_frame(
+    mesh: &Mesh,
+    run: Range<usize>,
+    eye: impl Fn(u32) -> Vec3,
+    normal_m: Mat3,
+) -> FaceFrame {
+    let triangles = &mesh.triangles[run];
+    let mut area_normal = Vec3::ZERO;
+    let mut weighted_centroid = Vec3::ZERO;
+    let mut area = 0.0f32;
+    for t in triangles {
+        let [a, b, c] = t.map(&eye);
+        let cross = (b - a).cross(c - a);
+        let length = cross.length();
+        area_normal += cross;
+        area += length;
+        weighted_centroid += (a + b + c) / 3.0 * length;
+    }
+    let normal = area_normal.try_normalize().or_else(|| {
+        let mut vertex_normal_sum = Vec3::ZERO;
+        for t in triangles {
+            vertex_normal_sum += t
+                .iter()
+                .map(|&i| normal_m * mesh.normals[i as usize])
+                .sum::<Vec3>();
+        }
+        vertex_normal_sum.try_normalize()
+    });
+    FaceFrame {
+        centroid: if area > 0.0 {
+            weighted_centroid / area
+        } else {
+            Vec3::ZERO
+        },
+        normal: normal.unwrap_or(Vec3::Z),
+    }
+}

@@ -1,0 +1,36 @@
+//! Independent jobs, run where the caller decides: how lowering splits the work of a
+//! large mesh.
+//!
+//! The core never starts a thread. It hands its jobs to a [`Workers`] the caller chooses:
+//! [`OneThread`] in the browser and wherever one thread is wanted, a thread pool in the
+//! PNG backend ([`crate::backend::png::Threads`]). Jobs write only their own part of the
+//! result, so what is computed does not depend on how they are run.
+
+/// Runs jobs `0..count`, in any order and maybe several at once.
+pub trait Workers: Sync {
+    /// How many jobs can run at once: splitting work into more gains nothing.
+    fn threads(&self) -> usize;
+
+    /// Runs `job(k)` for every `k` in `0..count` and returns when all are done.
+    fn run(&self, count: usize, job: &(dyn Fn(usize) + Sync));
+}
+
+/// Every job on the calling thread, one after the other.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct OneThread;
+
+impl Workers for OneThread {
+    fn threads(&self) -> usize {
+        1
+    }
+
+    fn run(&self, count: usize, job: &(dyn Fn(usize) + Sync)) {
+        (0..count).for_each(job);
+    }
+}
+
+/// How many jobs `items` pieces of work are worth on `workers`: one per `per_job` pieces,
+/// at least one and at most one per thread.
+pub(crate) fn job_count(workers: &dyn Workers, items: usize, per_job: usize) -> usize {
+    (items / per_job.max(1)).clamp(1, workers.threads().max(1))
+}
