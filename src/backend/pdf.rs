@@ -18,9 +18,9 @@ use pdf_writer::types::{LineCapStyle, LineJoinStyle};
 use pdf_writer::writers::StreamShadingType;
 use pdf_writer::{Content, Filter, Finish, Name, Pdf, Rect, Ref};
 
-use super::vector::{VectorFigure, VectorSurface, surface_image};
+use super::vector::{SurfacePicture, VectorFigure, VectorSurface, surface_pictures};
 use super::{SurfaceMode, VectorOptions};
-use crate::display::{Color, DisplayList, LineCap, Path, PathCommand, Shape, Surface};
+use crate::display::{Color, DisplayList, LineCap, Path, PathCommand, Shape};
 
 /// The largest embedded image side, in pixels.
 const MAX_IMAGE_SIDE: u32 = 16_384;
@@ -60,17 +60,9 @@ pub fn encode_figure(figure: &VectorFigure) -> Vec<u8> {
     // Images are rasterized and compressed beforehand, several at once where there are
     // threads; then written in order.
     let mut pictures = match options.surface {
-        SurfaceMode::Image { dpi } => {
-            let surfaces: Vec<&Surface> = (list.shapes.iter())
-                .filter_map(|shape| match shape {
-                    Shape::Surface(surface) => Some(&**surface),
-                    _ => None,
-                })
-                .collect();
-            super::map_parallel(surfaces.len(), |k| {
-                surface_picture(surfaces[k], list.size, dpi)
-            })
-        }
+        SurfaceMode::Image { dpi } => surface_pictures(list, dpi, MAX_IMAGE_SIDE, |image| {
+            Some(compress(&image.rgb))
+        }),
         SurfaceMode::Vector | SurfaceMode::Auto { .. } => Vec::new(),
     }
     .into_iter();
@@ -226,12 +218,12 @@ impl Document {
     }
 
     /// A surface as its image, clipped to its silhouette.
-    fn picture(&mut self, picture: SurfacePicture) {
+    fn picture(&mut self, picture: SurfacePicture<Vec<u8>>) {
         let r = self.alloc();
         let name = format!("I{}", self.images.len());
         let (origin, size) = (picture.origin, picture.size);
         self.images
-            .push((r, picture.width, picture.height, picture.compressed));
+            .push((r, picture.width, picture.height, picture.encoded));
         self.content.save_state();
         path_ops(&mut self.content, &picture.outline);
         self.content.clip_nonzero();
@@ -347,35 +339,6 @@ fn path_ops(content: &mut Content, path: &Path) {
             }
         }
     }
-}
-
-/// A surface drawn as an image ([`surface_image`]): its silhouette, where the image goes
-/// (canvas units), its size in pixels and its RGB pixels compressed.
-struct SurfacePicture {
-    outline: Path,
-    origin: Vec2,
-    size: Vec2,
-    width: u32,
-    height: u32,
-    compressed: Vec<u8>,
-}
-
-/// `surface` as an image at `dpi` on a canvas of `canvas` units; `None` when it covers
-/// nothing (or the image would be too large).
-fn surface_picture(surface: &Surface, canvas: Vec2, dpi: f32) -> Option<SurfacePicture> {
-    let outline = surface.outline();
-    if outline.is_empty() {
-        return None;
-    }
-    let image = surface_image(surface, canvas, dpi, MAX_IMAGE_SIDE)?;
-    Some(SurfacePicture {
-        outline,
-        origin: image.origin,
-        size: image.size,
-        width: image.width,
-        height: image.height,
-        compressed: compress(&image.rgb),
-    })
 }
 
 /// zlib (Flate) compression at level 5 through zlib-rs: the figure set's PDFs are as

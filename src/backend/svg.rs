@@ -36,9 +36,11 @@ use std::ops::RangeInclusive;
 
 use glam::{DMat2, DVec2, Vec2};
 
-use super::vector::{VectorFigure, VectorSurface, VectorTriangle, surface_image};
+use super::vector::{
+    SurfacePicture, VectorFigure, VectorSurface, VectorTriangle, surface_pictures,
+};
 use super::{SurfaceMode, VectorOptions};
-use crate::display::{Color, DisplayList, LineCap, Path, PathCommand, Shape, Stroke, Surface};
+use crate::display::{Color, DisplayList, LineCap, Path, PathCommand, Shape, Stroke};
 
 /// The largest embedded image side, in pixels.
 const MAX_IMAGE_SIDE: u32 = 16_384;
@@ -149,17 +151,9 @@ fn encode_document(figure: &VectorFigure, surfaces: Surfaces, limit: usize) -> O
     // Images are rasterized and encoded beforehand, several at once where there are
     // threads; then written in order.
     let mut pictures = match image_dpi {
-        Some(dpi) => {
-            let surfaces: Vec<&Surface> = (list.shapes.iter())
-                .filter_map(|shape| match shape {
-                    Shape::Surface(surface) => Some(&**surface),
-                    _ => None,
-                })
-                .collect();
-            super::map_parallel(surfaces.len(), |k| {
-                surface_picture(surfaces[k], list.size, dpi)
-            })
-        }
+        Some(dpi) => surface_pictures(list, dpi, MAX_IMAGE_SIDE, |image| {
+            super::png::encode_rgb(&image.rgb, image.width, image.height)
+        }),
         None => Vec::new(),
     }
     .into_iter();
@@ -420,7 +414,7 @@ impl Svg {
     }
 
     /// A surface as its image, clipped to its silhouette.
-    fn picture(&mut self, picture: &SurfacePicture) {
+    fn picture(&mut self, picture: &SurfacePicture<Vec<u8>>) {
         self.open_clip(&picture.outline);
         self.out.push_str("<image x=\"");
         num(&mut self.out, picture.origin.x);
@@ -432,35 +426,9 @@ impl Svg {
         num(&mut self.out, picture.size.y);
         self.out
             .push_str("\" preserveAspectRatio=\"none\" xlink:href=\"data:image/png;base64,");
-        base64(&mut self.out, &picture.png);
+        base64(&mut self.out, &picture.encoded);
         self.out.push_str("\"/>\n</g>\n");
     }
-}
-
-/// A surface drawn as an image ([`surface_image`]): its silhouette, where the image goes
-/// (canvas units) and the image as PNG bytes.
-struct SurfacePicture {
-    outline: Path,
-    origin: Vec2,
-    size: Vec2,
-    png: Vec<u8>,
-}
-
-/// `surface` as an image at `dpi` on a canvas of `canvas` units; `None` when it covers
-/// nothing (or the image would be too large to encode).
-fn surface_picture(surface: &Surface, canvas: Vec2, dpi: f32) -> Option<SurfacePicture> {
-    let outline = surface.outline();
-    if outline.is_empty() {
-        return None;
-    }
-    let image = surface_image(surface, canvas, dpi, MAX_IMAGE_SIDE)?;
-    let png = super::png::encode_rgb(&image.rgb, image.width, image.height)?;
-    Some(SurfacePicture {
-        outline,
-        origin: image.origin,
-        size: image.size,
-        png,
-    })
 }
 
 /// The paint of a triangle in a layer.

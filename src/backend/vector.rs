@@ -445,6 +445,50 @@ pub fn surface_image(
     })
 }
 
+/// A surface drawn as an image: its silhouette, where the image goes (canvas units), its
+/// size in pixels and its pixels as the backend encodes them.
+pub(super) struct SurfacePicture<T> {
+    pub outline: Path,
+    pub origin: Vec2,
+    pub size: Vec2,
+    pub width: u32,
+    pub height: u32,
+    pub encoded: T,
+}
+
+/// Every surface of `list`, in order, as an image at `dpi` ([`surface_image`], at most
+/// `max_side` pixels a side) with its pixels encoded by `encode`: several surfaces at once
+/// where there are threads ([`super::map_parallel`]). `None` for a surface that covers
+/// nothing or whose image is too large (or fails to encode).
+pub(super) fn surface_pictures<T: Send>(
+    list: &DisplayList,
+    dpi: f32,
+    max_side: u32,
+    encode: impl Fn(&SurfaceImage) -> Option<T> + Sync,
+) -> Vec<Option<SurfacePicture<T>>> {
+    let surfaces: Vec<&Surface> = (list.shapes.iter())
+        .filter_map(|shape| match shape {
+            Shape::Surface(surface) => Some(&**surface),
+            _ => None,
+        })
+        .collect();
+    super::map_parallel(surfaces.len(), |k| {
+        let outline = surfaces[k].outline();
+        if outline.is_empty() {
+            return None;
+        }
+        let image = surface_image(surfaces[k], list.size, dpi, max_side)?;
+        Some(SurfacePicture {
+            outline,
+            origin: image.origin,
+            size: image.size,
+            width: image.width,
+            height: image.height,
+            encoded: encode(&image)?,
+        })
+    })
+}
+
 /// The Phong colours of points inside one triangle, from their perspective-corrected
 /// barycentric weights, [`LANES`] at a time (the work of [`Parent::colors_into`]), with
 /// AVX2 where the CPU has it: the lanes give the same bits either way.
