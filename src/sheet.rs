@@ -62,10 +62,15 @@ impl Sheet {
         &self,
         workers: &dyn Workers,
     ) -> (DisplayList, Vec<Vec<Option<ProbeReadout>>>) {
-        let lowered = (self.panels.iter())
+        self.assemble(self.lower_panels(workers))
+    }
+
+    /// Each panel's figure lowered on its own (in jobs run by `workers`), in order: what
+    /// [`Sheet::assemble`] places.
+    pub fn lower_panels(&self, workers: &dyn Workers) -> Vec<Lowered> {
+        (self.panels.iter())
             .map(|p| crate::shading::lower_with(&p.figure, workers))
-            .collect();
-        self.assemble(lowered)
+            .collect()
     }
 
     /// What [`Sheet::lower`] returns, from the panels lowered already (`lowered`, one per

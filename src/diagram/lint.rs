@@ -28,7 +28,7 @@ use crate::sheet::Sheet;
 
 /// The warnings for a resolved `sheet` of `diagram` (whose text is `source`).
 pub fn lint(diagram: &Diagram, sheet: &Sheet, source: &str, path: &Path) -> Vec<Diagnostic> {
-    let lowered: Vec<Lowered> = sheet.panels.iter().map(|p| p.figure.lower()).collect();
+    let lowered = sheet.lower_panels(&crate::workers::OneThread);
     lint_lowered(diagram, sheet, &lowered, source, path)
 }
 

@@ -76,8 +76,7 @@ pub fn load_checked(path: &Path, files: &dyn FileSource) -> Result<Checked, Diag
     let source = read(path)?;
     let diagram = parse(&source, path)?;
     let sheet = resolve_sheet(&diagram, &source, path, files)?;
-    let lowered: Vec<crate::shading::Lowered> =
-        sheet.panels.iter().map(|p| p.figure.lower()).collect();
+    let lowered = sheet.lower_panels(&crate::workers::OneThread);
     let warnings = lint::lint_lowered(&diagram, &sheet, &lowered, &source, path);
     Ok(Checked {
         sheet,
