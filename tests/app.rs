@@ -1,7 +1,8 @@
 //! The explainer app under egui_kittest, headless, driven as a student would drive it:
 //! controls edit the document and the view re-renders; every bundled diagram opens from
 //! the File menu (sheets as sheets); a file that fails to load keeps the previous scene;
-//! the view fills the window at any size and the side panels collapse on a narrow one;
+//! the view fills the window at any size, one side panel at a time beside it on a
+//! narrower one, the panels folded into toggles on a narrow one;
 //! compare mode labels its three panels; the probe stays on its surface point while the
 //! camera orbits; undo and redo; lights are always in reach; the readout prints the
 //! lighting core's numbers for point and spot lights, toon and two-tone shading; save →
@@ -326,6 +327,64 @@ fn the_view_fills_the_window_at_every_size_and_panels_collapse_when_narrow() {
     settle(&mut h);
     let back = h.state().view_layout()[0].rect;
     assert_eq!(back, rect, "folding the panel brings the view back");
+}
+
+#[test]
+fn at_every_width_the_scene_leads_and_the_controls_rows_fit_their_panel() {
+    // Widths of the window; the app's own area is 16 points narrower under the harness.
+    for (width, both) in [
+        (920.0, false),
+        (1000.0, false),
+        (1150.0, false),
+        (1250.0, true),
+        (1400.0, true),
+    ] {
+        let mut h = harness_sized(
+            ShadelabApp::new(edit::default_diagram(), None),
+            [width, 760.0],
+        );
+        let view = h.state().view_layout()[0].rect;
+        assert!(
+            view.width() > 0.5 * width,
+            "{width}: the scene leads ({view:?})"
+        );
+        h.get_by_label("Scene");
+        assert_eq!(
+            h.query_by_label("Probe readout").is_some(),
+            both,
+            "{width}: the explanation beside the controls only where both fit"
+        );
+        // The rows' last buttons end inside the panel, not cut off at its edge.
+        let ends: Vec<f32> = (h.query_all_by_role_and_label(Role::Button, "Remove"))
+            .map(|n| n.rect().right())
+            .collect();
+        assert!(!ends.is_empty());
+        for right in ends {
+            assert!(
+                right < view.left() - 8.0,
+                "{width}: `Remove` ends at {right}, the view starts at {}",
+                view.left()
+            );
+        }
+        if !both {
+            // Showing the explanation folds the controls, and back.
+            h.get_by_role_and_label(Role::Button, "Explanation").click();
+            settle(&mut h);
+            h.get_by_label("Probe readout");
+            assert!(
+                h.query_by_label("Scene").is_none(),
+                "{width}: one panel at a time"
+            );
+            assert!(
+                h.state().view_layout()[0].rect.width() > 0.5 * width,
+                "{width}: beside the scene"
+            );
+            h.get_by_role_and_label(Role::Button, "Controls").click();
+            settle(&mut h);
+            h.get_by_label("Scene");
+            assert!(h.query_by_label("Probe readout").is_none());
+        }
+    }
 }
 
 #[test]

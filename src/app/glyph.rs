@@ -186,8 +186,10 @@ fn light_colour() -> Color32 {
     super::explain::color32(crate::figure::Vector::L.color())
 }
 
-/// Paints a handle (see the module docs); `active` while it is being dragged.
-pub fn draw(painter: &Painter, handle: &Handle, active: bool) {
+/// Paints a handle (see the module docs); `active` while it is being dragged. Its name
+/// avoids the rectangles in `taken` where it can (the names drawn before it) and is added
+/// to them.
+pub fn draw(painter: &Painter, handle: &Handle, active: bool, taken: &mut Vec<Rect>) {
     let colour = light_colour();
     let ink = Color32::from_gray(40);
     let faded = |c: Color32| c.gamma_multiply(0.45);
@@ -272,18 +274,81 @@ pub fn draw(painter: &Painter, handle: &Handle, active: bool) {
         handle.light + 1,
         if handle.hidden { " (behind)" } else { "" }
     );
-    // The name goes on the side facing into the panel.
+    // The name goes on the side facing into the panel, inside the painter's clip, and
+    // off the names drawn before it.
     let inward = handle.outside.map_or(vec2(0.0, 1.0), |d| -d);
-    let anchor = if inward.y >= 0.0 {
-        egui::Align2::CENTER_TOP
-    } else {
-        egui::Align2::CENTER_BOTTOM
-    };
-    painter.text(
-        handle.at + vec2(0.0, (HANDLE_RADIUS + 2.0) * inward.y.signum().max(-1.0)),
-        anchor,
-        label,
-        egui::FontId::proportional(12.0),
-        outline,
+    let galley = painter.layout_no_wrap(label, egui::FontId::proportional(12.0), outline);
+    let spot = name_rect(
+        handle.at,
+        galley.size(),
+        inward.y >= 0.0,
+        painter.clip_rect(),
+        taken,
     );
+    taken.push(spot);
+    painter.galley(spot.min, galley, outline);
+}
+
+/// Where a handle at `at` puts a name of `size`: centred `below` it (or above), inside
+/// `bounds`; on the other side when that overlaps one of `taken` and the other side does
+/// not.
+fn name_rect(at: Pos2, size: Vec2, below: bool, bounds: Rect, taken: &[Rect]) -> Rect {
+    let place = |below: bool| {
+        let gap = HANDLE_RADIUS + 2.0;
+        let top = if below {
+            at.y + gap
+        } else {
+            at.y - gap - size.y
+        };
+        keep_inside(
+            Rect::from_min_size(Pos2::new(at.x - size.x * 0.5, top), size),
+            bounds,
+        )
+    };
+    let free = |r: &Rect| !taken.iter().any(|t| t.intersects(*r));
+    let first = place(below);
+    if free(&first) {
+        return first;
+    }
+    let other = place(!below);
+    if free(&other) { other } else { first }
+}
+
+/// `rect` moved the least to lie inside `bounds` (its top-left corner kept inside when it
+/// is larger).
+fn keep_inside(rect: Rect, bounds: Rect) -> Rect {
+    let dx = (bounds.right() - rect.right())
+        .min(0.0)
+        .max(bounds.left() - rect.left());
+    let dy = (bounds.bottom() - rect.bottom())
+        .min(0.0)
+        .max(bounds.top() - rect.top());
+    rect.translate(vec2(dx, dy))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_name_stays_inside_the_panel_and_off_the_names_before_it() {
+        let bounds = Rect::from_min_max(Pos2::new(100.0, 50.0), Pos2::new(500.0, 400.0));
+        let size = vec2(40.0, 14.0);
+        // At the left edge: pushed right, still below.
+        let edge = name_rect(Pos2::new(105.0, 200.0), size, true, bounds, &[]);
+        assert_eq!(edge.left(), bounds.left());
+        assert_eq!(edge.top(), 200.0 + HANDLE_RADIUS + 2.0);
+        // At the bottom edge: pushed up into the panel.
+        let low = name_rect(Pos2::new(300.0, 398.0), size, true, bounds, &[]);
+        assert_eq!(low.bottom(), bounds.bottom());
+        // A second handle next to the first: its name goes above.
+        let first = name_rect(Pos2::new(300.0, 200.0), size, true, bounds, &[]);
+        let second = name_rect(Pos2::new(310.0, 204.0), size, true, bounds, &[first]);
+        assert!(!second.intersects(first), "{first:?} {second:?}");
+        assert!(second.bottom() < 204.0);
+        // Nowhere free: the preferred side.
+        let above = Rect::from_center_size(Pos2::new(310.0, 180.0), vec2(200.0, 30.0));
+        let crowded = name_rect(Pos2::new(310.0, 204.0), size, true, bounds, &[first, above]);
+        assert_eq!(crowded.top(), 204.0 + HANDLE_RADIUS + 2.0);
+    }
 }

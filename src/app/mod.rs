@@ -45,8 +45,36 @@ const STORAGE_FILE: &str = "shadelab.file";
 const STORAGE_RECENT: &str = "shadelab.recent";
 /// How many recent files the File menu lists.
 const RECENT_FILES: usize = 8;
-/// Below this window width (points) the side panels collapse to toggles.
+/// Below this window width (points) a side panel, when shown, takes the view's place.
 pub const NARROW: f32 = 900.0;
+/// Below this window width (points) one side panel at a time sits beside the view.
+pub const ONE_PANEL: f32 = 1200.0;
+/// The controls panel's least width (points): its rows of a slider, a value and a label
+/// fit without clipping.
+const CONTROLS_WIDTH: f32 = 290.0;
+
+/// How many side panels fit beside the view at a window's width.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum PanelRoom {
+    /// Both, the scene keeping more than half of the width.
+    Both,
+    /// One at a time beside the view: showing one hides the other.
+    One,
+    /// None: a panel, when shown, takes the view's place.
+    None,
+}
+
+impl PanelRoom {
+    fn at(width: f32) -> Self {
+        if width < NARROW {
+            Self::None
+        } else if width < ONE_PANEL {
+            Self::One
+        } else {
+            Self::Both
+        }
+    }
+}
 /// The file name of a document that was never saved.
 const UNTITLED: &str = "shadelab.toml";
 
@@ -134,7 +162,7 @@ pub struct ShadelabApp {
     recent: Vec<PathBuf>,
     show_controls: bool,
     show_explanation: bool,
-    narrow: bool,
+    room: PanelRoom,
     /// A click on a panel that was not the active one: probed once it is.
     pending_probe: Option<(usize, glam::Vec2)>,
     next_active: Option<usize>,
@@ -181,7 +209,7 @@ impl ShadelabApp {
             recent: Vec::new(),
             show_controls: true,
             show_explanation: true,
-            narrow: false,
+            room: PanelRoom::Both,
             pending_probe: None,
             next_active: None,
             #[cfg(target_arch = "wasm32")]
@@ -605,16 +633,25 @@ impl ShadelabApp {
         }
         self.undo_shortcuts(&ctx);
         let width = ui.available_width();
-        let narrow = width < NARROW;
-        if narrow && !self.narrow {
-            // Collapsing: the view first, panels on demand.
-            self.show_controls = false;
-            self.show_explanation = false;
-        } else if !narrow && self.narrow {
-            self.show_controls = true;
-            self.show_explanation = true;
+        let room = PanelRoom::at(width);
+        if room != self.room {
+            match room {
+                // Collapsing: the view first, panels on demand.
+                PanelRoom::None => {
+                    self.show_controls = false;
+                    self.show_explanation = false;
+                }
+                PanelRoom::One => {
+                    self.show_controls = self.show_controls || self.room == PanelRoom::None;
+                    self.show_explanation = self.show_explanation && !self.show_controls;
+                }
+                PanelRoom::Both => {
+                    self.show_controls = true;
+                    self.show_explanation = true;
+                }
+            }
+            self.room = room;
         }
-        self.narrow = narrow;
 
         let panels = self.panel_documents().map(<[PanelDocument]>::to_vec);
         let count = panels.as_ref().map_or(1, Vec::len);
@@ -623,7 +660,16 @@ impl ShadelabApp {
         let original = panels.as_ref().ok().and_then(|p| p.get(active).cloned());
         let mut edited = original.as_ref().map(|p| p.document.clone());
 
+        let shown_before = (self.show_controls, self.show_explanation);
         egui::Panel::top("toolbar").show(ui, |ui| self.toolbar(ui, count));
+        if self.room != PanelRoom::Both && self.show_controls && self.show_explanation {
+            // Only one fits: the one just shown stays.
+            if shown_before.0 {
+                self.show_controls = false;
+            } else {
+                self.show_explanation = false;
+            }
+        }
         if let Some(message) = self.error.clone() {
             egui::Panel::top("error").show(ui, |ui| self.error_bar(ui, &message));
         }
@@ -636,8 +682,8 @@ impl ShadelabApp {
             self.shortcuts(&ctx, doc);
             self.side_panels(ui, doc, width);
         }
-        // On a narrow window a side panel, when shown, takes the view's place.
-        let view_shown = !(self.narrow && (self.show_controls || self.show_explanation));
+        let view_shown =
+            !(self.room == PanelRoom::None && (self.show_controls || self.show_explanation));
         if view_shown {
             egui::CentralPanel::default().show(ui, |ui| {
                 if let Some(doc) = &mut edited {
@@ -672,7 +718,7 @@ impl ShadelabApp {
     }
 
     fn side_panels(&mut self, ui: &mut egui::Ui, doc: &mut Diagram, width: f32) {
-        if self.narrow {
+        if self.room == PanelRoom::None {
             // One panel at a time, over the whole window; its toggle brings the view back.
             if self.show_controls {
                 egui::CentralPanel::default().show(ui, |ui| {
@@ -689,13 +735,15 @@ impl ShadelabApp {
             }
             return;
         }
-        // The scene stays the largest thing: each panel takes at most a quarter of the
-        // width (they keep their widths when the window shrinks, up to that).
-        let most = (width * 0.26).max(230.0);
+        // The scene stays the largest thing: each panel takes at most about a quarter of
+        // the width, a third when it is alone (they keep their widths when the window
+        // shrinks, up to that).
+        let alone = self.room == PanelRoom::One;
+        let most = width * if alone { 0.33 } else { 0.26 };
         if self.show_controls {
             egui::Panel::left("controls")
-                .default_size((width * 0.21).clamp(220.0, 300.0))
-                .size_range(210.0..=most)
+                .default_size((width * 0.21).clamp(CONTROLS_WIDTH, 330.0))
+                .size_range(CONTROLS_WIDTH..=most.max(CONTROLS_WIDTH))
                 .resizable(true)
                 .show(ui, |ui| {
                     egui::ScrollArea::both()
@@ -705,8 +753,8 @@ impl ShadelabApp {
         }
         if self.show_explanation {
             egui::Panel::right("explanation")
-                .default_size((width * 0.25).clamp(250.0, 380.0))
-                .size_range(240.0..=most)
+                .default_size((width * if alone { 0.32 } else { 0.22 }).clamp(250.0, 380.0))
+                .size_range(240.0..=most.max(240.0))
                 .resizable(true)
                 .show(ui, |ui| {
                     egui::ScrollArea::both()
@@ -772,22 +820,15 @@ impl ShadelabApp {
             });
             self.target("view-menu", &view.response);
             ui.separator();
-            let narrow = self.narrow;
             let controls = ui
                 .toggle_value(&mut self.show_controls, "Controls")
                 .on_hover_text("Show or hide the controls panel.");
             self.target("controls", &controls);
-            if controls.changed() && narrow && self.show_controls {
-                self.show_explanation = false;
-            }
             let explanation = ui
                 .toggle_value(&mut self.show_explanation, "Explanation")
                 .on_hover_text("Show or hide the probe readout, lobe and shader panel.");
             self.target("explanation", &explanation);
-            if explanation.changed() && narrow && self.show_explanation {
-                self.show_controls = false;
-            }
-            if !narrow {
+            if self.room != PanelRoom::None {
                 let compare = ui.toggle_value(&mut self.compare, "Compare").on_hover_text(
                     "Show flat, Gouraud and Phong shading side by side with the same settings (key C).",
                 );

@@ -191,6 +191,7 @@ impl ShadelabApp {
                 continue;
             };
             let clipped = painter.with_clip_rect(rect.intersect(area));
+            let mut names = Vec::new();
             for (l, light) in doc.lights.iter().enumerate() {
                 let hidden = result.hidden_lights.get(l).copied().unwrap_or(false);
                 if let Some(mut h) =
@@ -201,7 +202,7 @@ impl ShadelabApp {
                     if light.glyph {
                         h.extent = glyph::Extent::Point;
                     }
-                    glyph::draw(&clipped, &h, self.drag == Some(Drag::Light(l)));
+                    glyph::draw(&clipped, &h, self.drag == Some(Drag::Light(l)), &mut names);
                     handles.push((i, h));
                 }
             }

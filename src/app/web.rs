@@ -273,7 +273,7 @@ impl ShadelabApp {
             ("compare", self.compare.to_string()),
             ("panels", panels.to_string()),
             ("active-panel", (active + 1).to_string()),
-            ("narrow", self.narrow.to_string()),
+            ("narrow", (self.room == super::PanelRoom::None).to_string()),
             ("shown", shown.join(",")),
             ("error", error),
             ("targets", targets),
