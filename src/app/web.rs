@@ -68,6 +68,46 @@ impl WebState {
     }
 }
 
+/// `shadelab bench` in the browser: draws the diagram `text` (its files are the bundled
+/// ones, under `diagrams/`) `runs` times after a warm-up, on this one thread and with one
+/// kept renderer as the app draws, and returns each frame's milliseconds. A frame is what
+/// the native benchmark times: from the text to finished pixels in memory (parse, resolve,
+/// lower, rasterize). `tests/web/e2e.mjs` times the gold sphere of `benches/scenes/` with
+/// it.
+#[wasm_bindgen]
+pub fn bench_frames(text: &str, runs: u32) -> Result<Vec<f64>, String> {
+    let mut renderer = crate::backend::png::Renderer::new();
+    bench_frame(text, &mut renderer)?;
+    (0..runs)
+        .map(|_| {
+            let start = web_time::Instant::now();
+            bench_frame(text, &mut renderer)?;
+            Ok(start.elapsed().as_secs_f64() * 1e3)
+        })
+        .collect()
+}
+
+/// The pixels of one [`bench_frames`] frame: RGBA, premultiplied, row by row.
+#[wasm_bindgen]
+pub fn bench_pixels(text: &str) -> Result<Vec<u8>, String> {
+    let mut renderer = crate::backend::png::Renderer::new();
+    Ok(bench_frame(text, &mut renderer)?.data().to_vec())
+}
+
+fn bench_frame<'a>(
+    text: &str,
+    renderer: &'a mut crate::backend::png::Renderer,
+) -> Result<&'a tiny_skia::Pixmap, String> {
+    let path = Path::new(diagram::bundled::FOLDER).join("bench.toml");
+    let document = diagram::parse(text, &path).map_err(|e| e.to_string())?;
+    let sheet = diagram::resolve_sheet(&document, text, &path, &diagram::bundled::Bundled)
+        .map_err(|e| e.to_string())?;
+    let (list, _) = sheet.lower_with(&crate::workers::OneThread);
+    renderer
+        .draw(&list, 1.0, 1)
+        .ok_or_else(|| "the image is empty or too large".to_owned())
+}
+
 /// Starts the app on the page's canvas (the entry point of `shadelab-web`).
 pub fn start() {
     let _ = eframe::WebLogger::init(log::LevelFilter::Info);

@@ -380,6 +380,29 @@ test("downloads are byte for byte what shadelab render writes", async () => {
     }
 });
 
+test("the benchmark's gold sphere: its frame time in the browser, and the native frame's pixels", async () => {
+    const scene = path.join(root, "benches/scenes/gold-sphere-1024.toml");
+    const text = fs.readFileSync(scene, "utf8");
+    const page = await open();
+    const { times, pixels } = await page.evaluate(async (text) => {
+        const shadelab = await import("./shadelab-web.js");
+        return { times: shadelab.bench_frames(text, 15), pixels: Array.from(shadelab.bench_pixels(text)) };
+    }, text);
+    const sorted = [...times].sort((a, b) => a - b);
+    assert.equal(sorted.length, 15);
+    assert.ok(sorted[0] > 0 && sorted.every(Number.isFinite), `frame times ${sorted}`);
+    console.log(`# benchmark (benches/scenes/gold-sphere-1024.toml, one thread, wasm simd128): ` +
+        `median ${sorted[7].toFixed(2)} ms per frame, fastest ${sorted[0].toFixed(2)} ms (15 runs)`);
+    const folder = fs.mkdtempSync(path.join(shots, "bench-"));
+    execFileSync(nativeBin, ["render", scene, "--format", "png", "-o", folder]);
+    const native = decodePng(fs.readFileSync(path.join(folder, "gold-sphere-1024.png")));
+    assert.equal(pixels.length, native.data.length, "the same size");
+    const differing = pixels.filter((value, i) => value !== native.data[i]).length;
+    assert.equal(differing, 0, "the browser's frame is the native figure, byte for byte");
+    assert.deepEqual(page.problems, []);
+    await page.context().close();
+});
+
 test("diagrams and OBJ files open by file picker and by drag and drop", async () => {
     const page = await open();
     let s = await state(page);
