@@ -149,21 +149,31 @@ async function view(page, name) {
     return { width: w, height: h, data, scale };
 }
 
-/** The pixels that differ from the view's top-left (background) colour. */
+/** The pixels that differ from the view's top-left (background) colour; `inner` where the
+ * pixels 3 px away on each side do too (not a line's, a label's or an edge's). */
 function surface(v) {
     const bg = v.data.subarray(0, 3);
+    const shown = (x, y) => {
+        if (x < 0 || y < 0 || x >= v.width || y >= v.height) return false;
+        const i = (y * v.width + x) * 4;
+        return Math.abs(v.data[i] - bg[0]) + Math.abs(v.data[i + 1] - bg[1]) + Math.abs(v.data[i + 2] - bg[2]) > 40;
+    };
     const pixels = [];
     for (let i = 0; i < v.width * v.height; i++) {
-        const [r, g, b] = v.data.subarray(i * 4, i * 4 + 3);
-        if (Math.abs(r - bg[0]) + Math.abs(g - bg[1]) + Math.abs(b - bg[2]) > 40) {
-            pixels.push({ x: i % v.width, y: Math.floor(i / v.width), r, g, b, l: r + g + b });
+        const [x, y] = [i % v.width, Math.floor(i / v.width)];
+        if (shown(x, y)) {
+            const [r, g, b] = v.data.subarray(i * 4, i * 4 + 3);
+            const inner = shown(x - 3, y) && shown(x + 3, y) && shown(x, y - 3) && shown(x, y + 3);
+            pixels.push({ x, y, r, g, b, l: r + g + b, inner });
         }
     }
     return pixels;
 }
 
-/** Centre of the brightest 0.5 % of the surface. */
-function highlight(pixels) {
+/** Centre of the brightest 0.5 % of the surface's inner pixels (so not the overlays' light
+ * anti-aliased fringes). */
+function highlight(surface) {
+    const pixels = surface.filter((p) => p.inner);
     const top = [...pixels].sort((a, b) => b.l - a.l).slice(0, Math.max(1, pixels.length / 200));
     return { x: mean(top.map((p) => p.x)), y: mean(top.map((p) => p.y)), l: top[0].l };
 }
@@ -386,13 +396,15 @@ test("the benchmark's gold sphere: its frame time in the browser, and the native
     const page = await open();
     const { times, pixels } = await page.evaluate(async (text) => {
         const shadelab = await import("./shadelab-web.js");
-        return { times: shadelab.bench_frames(text, 15), pixels: Array.from(shadelab.bench_pixels(text)) };
+        return { times: shadelab.bench_frames(text, 60), pixels: Array.from(shadelab.bench_pixels(text)) };
     }, text);
-    const sorted = [...times].sort((a, b) => a - b);
-    assert.equal(sorted.length, 15);
-    assert.ok(sorted[0] > 0 && sorted.every(Number.isFinite), `frame times ${sorted}`);
+    assert.equal(times.length, 60);
+    assert.ok(times.every((t) => Number.isFinite(t) && t > 0), `frame times ${times}`);
+    // The first frames run before the browser has compiled the module's optimized tier.
+    const median = (list) => [...list].sort((a, b) => a - b)[Math.floor(list.length / 2)];
     console.log(`# benchmark (benches/scenes/gold-sphere-1024.toml, one thread, wasm simd128): ` +
-        `median ${sorted[7].toFixed(2)} ms per frame, fastest ${sorted[0].toFixed(2)} ms (15 runs)`);
+        `median ${median(times.slice(30)).toFixed(2)} ms per frame over the last 30 of 60 runs ` +
+        `(first ${times[0].toFixed(1)} ms, fastest ${Math.min(...times).toFixed(2)} ms)`);
     const folder = fs.mkdtempSync(path.join(shots, "bench-"));
     execFileSync(nativeBin, ["render", scene, "--format", "png", "-o", folder]);
     const native = decodePng(fs.readFileSync(path.join(folder, "gold-sphere-1024.png")));
