@@ -9,8 +9,9 @@
 //!   So one portable binary uses AVX2 where the CPU has it.
 //! - [`Portable`] (everywhere): each operation a plain loop over the lanes, stored as the
 //!   target's vector type (`__m256` on x86-64, two `v128` on wasm32), which LLVM turns
-//!   into two SSE2 instructions, or two `simd128` instructions in the browser when the
-//!   build enables them (`-C target-feature=+simd128`), or scalar code.
+//!   into two SSE2 instructions, or scalar code. In the browser, whose build enables
+//!   `simd128` (`-C target-feature=+simd128`), each operation is written out as two
+//!   `simd128` instructions instead.
 //!
 //! Only IEEE-exact operations are used (add, subtract, multiply, divide, square root,
 //! comparisons, integer and bit operations; no fused multiply-add, no approximate
@@ -124,6 +125,7 @@ type Bits = [u32; LANES];
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Portable;
 
+#[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
 impl Portable {
     #[inline(always)]
     fn f(a: Bits) -> [f32; LANES] {
@@ -154,6 +156,7 @@ impl Portable {
     }
 }
 
+#[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
 impl Isa for Portable {
     type F = Bits;
     type I = Bits;
@@ -299,6 +302,183 @@ impl Isa for Portable {
     #[inline(always)]
     fn i_max_lane(self, a: Bits) -> i32 {
         Self::i(a).iter().fold(i32::MIN, |m, &v| m.max(v))
+    }
+}
+
+/// [`Portable`] in the browser: each operation two `simd128` instructions, written out.
+/// LLVM turns the plain loops into them for most operations, but not `min` and `max`
+/// (whose lane rule, the first operand where the second is not larger, is `pmin`/`pmax`
+/// with the operands swapped), the lane masks' bits, `any` and the largest lane, which it
+/// left as extractions, scalar selects and insertions: a seventh of the kernel's
+/// instructions.
+#[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+mod simd128 {
+    use std::arch::wasm32::{self as w, v128};
+
+    use super::{Bits, Isa, LANES, Portable};
+
+    #[inline(always)]
+    fn both(a: Bits, b: Bits, op: impl Fn(v128, v128) -> v128) -> Bits {
+        [op(a[0], b[0]), op(a[1], b[1])]
+    }
+
+    #[inline(always)]
+    fn each(a: Bits, op: impl Fn(v128) -> v128) -> Bits {
+        [op(a[0]), op(a[1])]
+    }
+
+    impl Isa for Portable {
+        type F = Bits;
+        type I = Bits;
+
+        #[inline(always)]
+        fn f_load(self, values: [f32; LANES]) -> Bits {
+            bytemuck::cast(values)
+        }
+        #[inline(always)]
+        fn f_store(self, v: Bits) -> [f32; LANES] {
+            bytemuck::cast(v)
+        }
+        #[inline(always)]
+        fn i_load(self, values: [i32; LANES]) -> Bits {
+            bytemuck::cast(values)
+        }
+        #[inline(always)]
+        fn i_store(self, v: Bits) -> [i32; LANES] {
+            bytemuck::cast(v)
+        }
+        #[inline(always)]
+        fn f_splat(self, v: f32) -> Bits {
+            [w::f32x4_splat(v); 2]
+        }
+        #[inline(always)]
+        fn i_splat(self, v: i32) -> Bits {
+            [w::i32x4_splat(v); 2]
+        }
+        #[inline(always)]
+        fn f_add(self, a: Bits, b: Bits) -> Bits {
+            both(a, b, |x, y| w::f32x4_add(x, y))
+        }
+        #[inline(always)]
+        fn f_sub(self, a: Bits, b: Bits) -> Bits {
+            both(a, b, |x, y| w::f32x4_sub(x, y))
+        }
+        #[inline(always)]
+        fn f_mul(self, a: Bits, b: Bits) -> Bits {
+            both(a, b, |x, y| w::f32x4_mul(x, y))
+        }
+        #[inline(always)]
+        fn f_div(self, a: Bits, b: Bits) -> Bits {
+            both(a, b, |x, y| w::f32x4_div(x, y))
+        }
+        #[inline(always)]
+        fn f_sqrt(self, a: Bits) -> Bits {
+            each(a, |x| w::f32x4_sqrt(x))
+        }
+        // `pmin(x, y)` is `if y < x { y } else { x }`, `pmax(x, y)` is
+        // `if x < y { y } else { x }`.
+        #[inline(always)]
+        fn f_min(self, a: Bits, b: Bits) -> Bits {
+            both(b, a, |x, y| w::f32x4_pmin(x, y))
+        }
+        #[inline(always)]
+        fn f_max(self, a: Bits, b: Bits) -> Bits {
+            both(b, a, |x, y| w::f32x4_pmax(x, y))
+        }
+        #[inline(always)]
+        fn f_lt(self, a: Bits, b: Bits) -> Bits {
+            both(a, b, |x, y| w::f32x4_lt(x, y))
+        }
+        #[inline(always)]
+        fn f_le(self, a: Bits, b: Bits) -> Bits {
+            both(a, b, |x, y| w::f32x4_le(x, y))
+        }
+        #[inline(always)]
+        fn f_eq(self, a: Bits, b: Bits) -> Bits {
+            both(a, b, |x, y| w::f32x4_eq(x, y))
+        }
+        #[inline(always)]
+        fn f_bits(self, a: Bits) -> Bits {
+            a
+        }
+        #[inline(always)]
+        fn i_bits(self, a: Bits) -> Bits {
+            a
+        }
+        #[inline(always)]
+        fn i_to_f(self, a: Bits) -> Bits {
+            each(a, |x| w::f32x4_convert_i32x4(x))
+        }
+        #[inline(always)]
+        fn f_to_i_truncated(self, a: Bits) -> Bits {
+            each(a, |x| w::i32x4_trunc_sat_f32x4(x))
+        }
+        #[inline(always)]
+        fn i_add(self, a: Bits, b: Bits) -> Bits {
+            both(a, b, |x, y| w::i32x4_add(x, y))
+        }
+        #[inline(always)]
+        fn i_sub(self, a: Bits, b: Bits) -> Bits {
+            both(a, b, |x, y| w::i32x4_sub(x, y))
+        }
+        #[inline(always)]
+        fn i_and(self, a: Bits, b: Bits) -> Bits {
+            both(a, b, |x, y| w::v128_and(x, y))
+        }
+        #[inline(always)]
+        fn i_or(self, a: Bits, b: Bits) -> Bits {
+            both(a, b, |x, y| w::v128_or(x, y))
+        }
+        #[inline(always)]
+        fn i_xor(self, a: Bits, b: Bits) -> Bits {
+            both(a, b, |x, y| w::v128_xor(x, y))
+        }
+        #[inline(always)]
+        fn i_min(self, a: Bits, b: Bits) -> Bits {
+            both(a, b, |x, y| w::i32x4_min(x, y))
+        }
+        #[inline(always)]
+        fn i_shl<const N: i32>(self, a: Bits) -> Bits {
+            each(a, |a| w::i32x4_shl(a, N as u32))
+        }
+        #[inline(always)]
+        fn i_shr<const N: i32>(self, a: Bits) -> Bits {
+            each(a, |a| w::u32x4_shr(a, N as u32))
+        }
+        #[inline(always)]
+        fn i_eq(self, a: Bits, b: Bits) -> Bits {
+            both(a, b, |x, y| w::i32x4_eq(x, y))
+        }
+        #[inline(always)]
+        fn i_gt(self, a: Bits, b: Bits) -> Bits {
+            both(a, b, |x, y| w::i32x4_gt(x, y))
+        }
+        #[inline(always)]
+        fn f_select(self, mask: Bits, a: Bits, b: Bits) -> Bits {
+            self.i_select(mask, a, b)
+        }
+        #[inline(always)]
+        fn i_select(self, mask: Bits, a: Bits, b: Bits) -> Bits {
+            [
+                w::v128_bitselect(a[0], b[0], mask[0]),
+                w::v128_bitselect(a[1], b[1], mask[1]),
+            ]
+        }
+        #[inline(always)]
+        fn any(self, mask: Bits) -> bool {
+            w::v128_any_true(w::v128_or(mask[0], mask[1]))
+        }
+        #[inline(always)]
+        fn bits(self, mask: Bits) -> u32 {
+            u32::from(w::i32x4_bitmask(mask[0])) | u32::from(w::i32x4_bitmask(mask[1])) << 4
+        }
+        #[inline(always)]
+        fn i_max_lane(self, a: Bits) -> i32 {
+            let m = w::i32x4_max(a[0], a[1]);
+            let m = w::i32x4_max(m, w::i32x4_shuffle::<2, 3, 0, 1>(m, m));
+            let m = w::i32x4_max(m, w::i32x4_shuffle::<1, 0, 3, 2>(m, m));
+            w::i32x4_extract_lane::<0>(m)
+        }
     }
 }
 
