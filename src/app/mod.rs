@@ -60,14 +60,14 @@ enum PanelRoom {
     Both,
     /// One at a time beside the view: showing one hides the other.
     One,
-    /// None: a panel, when shown, takes the view's place.
-    None,
+    /// Neither: a panel, when shown, takes the view's place.
+    Neither,
 }
 
 impl PanelRoom {
     fn at(width: f32) -> Self {
         if width < NARROW {
-            Self::None
+            Self::Neither
         } else if width < ONE_PANEL {
             Self::One
         } else {
@@ -75,6 +75,7 @@ impl PanelRoom {
         }
     }
 }
+
 /// The file name of a document that was never saved.
 const UNTITLED: &str = "shadelab.toml";
 
@@ -637,12 +638,12 @@ impl ShadelabApp {
         if room != self.room {
             match room {
                 // Collapsing: the view first, panels on demand.
-                PanelRoom::None => {
+                PanelRoom::Neither => {
                     self.show_controls = false;
                     self.show_explanation = false;
                 }
                 PanelRoom::One => {
-                    self.show_controls = self.show_controls || self.room == PanelRoom::None;
+                    self.show_controls = self.show_controls || self.room == PanelRoom::Neither;
                     self.show_explanation = self.show_explanation && !self.show_controls;
                 }
                 PanelRoom::Both => {
@@ -683,7 +684,7 @@ impl ShadelabApp {
             self.side_panels(ui, doc, width);
         }
         let view_shown =
-            !(self.room == PanelRoom::None && (self.show_controls || self.show_explanation));
+            !(self.room == PanelRoom::Neither && (self.show_controls || self.show_explanation));
         if view_shown {
             egui::CentralPanel::default().show(ui, |ui| {
                 if let Some(doc) = &mut edited {
@@ -718,7 +719,7 @@ impl ShadelabApp {
     }
 
     fn side_panels(&mut self, ui: &mut egui::Ui, doc: &mut Diagram, width: f32) {
-        if self.room == PanelRoom::None {
+        if self.room == PanelRoom::Neither {
             // One panel at a time, over the whole window; its toggle brings the view back.
             if self.show_controls {
                 egui::CentralPanel::default().show(ui, |ui| {
@@ -828,7 +829,7 @@ impl ShadelabApp {
                 .toggle_value(&mut self.show_explanation, "Explanation")
                 .on_hover_text("Show or hide the probe readout, lobe and shader panel.");
             self.target("explanation", &explanation);
-            if self.room != PanelRoom::None {
+            if self.room != PanelRoom::Neither {
                 let compare = ui.toggle_value(&mut self.compare, "Compare").on_hover_text(
                     "Show flat, Gouraud and Phong shading side by side with the same settings (key C).",
                 );

@@ -313,7 +313,10 @@ impl ShadelabApp {
             ("compare", self.compare.to_string()),
             ("panels", panels.to_string()),
             ("active-panel", (active + 1).to_string()),
-            ("narrow", (self.room == super::PanelRoom::None).to_string()),
+            (
+                "narrow",
+                (self.room == super::PanelRoom::Neither).to_string(),
+            ),
             ("shown", shown.join(",")),
             ("error", error),
             ("targets", targets),
