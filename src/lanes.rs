@@ -156,27 +156,44 @@ impl Portable {
     }
 }
 
+/// The members of [`Portable`]'s [`Isa`] implementations (plain loops, or `simd128` in the
+/// browser) that only move lanes between arrays and [`Bits`], or reinterpret them.
+macro_rules! portable_storage {
+    () => {
+        type F = Bits;
+        type I = Bits;
+
+        #[inline(always)]
+        fn f_load(self, values: [f32; LANES]) -> Bits {
+            bytemuck::cast(values)
+        }
+        #[inline(always)]
+        fn f_store(self, v: Bits) -> [f32; LANES] {
+            bytemuck::cast(v)
+        }
+        #[inline(always)]
+        fn i_load(self, values: [i32; LANES]) -> Bits {
+            bytemuck::cast(values)
+        }
+        #[inline(always)]
+        fn i_store(self, v: Bits) -> [i32; LANES] {
+            bytemuck::cast(v)
+        }
+        #[inline(always)]
+        fn f_bits(self, a: Bits) -> Bits {
+            a
+        }
+        #[inline(always)]
+        fn i_bits(self, a: Bits) -> Bits {
+            a
+        }
+    };
+}
+
 #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
 impl Isa for Portable {
-    type F = Bits;
-    type I = Bits;
+    portable_storage!();
 
-    #[inline(always)]
-    fn f_load(self, values: [f32; LANES]) -> Bits {
-        bytemuck::cast(values)
-    }
-    #[inline(always)]
-    fn f_store(self, v: Bits) -> [f32; LANES] {
-        Self::f(v)
-    }
-    #[inline(always)]
-    fn i_load(self, values: [i32; LANES]) -> Bits {
-        bytemuck::cast(values)
-    }
-    #[inline(always)]
-    fn i_store(self, v: Bits) -> [i32; LANES] {
-        Self::i(v)
-    }
     #[inline(always)]
     fn f_splat(self, v: f32) -> Bits {
         self.f_load([v; LANES])
@@ -224,14 +241,6 @@ impl Isa for Portable {
     #[inline(always)]
     fn f_eq(self, a: Bits, b: Bits) -> Bits {
         Self::fm(a, b, |a, b| a == b)
-    }
-    #[inline(always)]
-    fn f_bits(self, a: Bits) -> Bits {
-        a
-    }
-    #[inline(always)]
-    fn i_bits(self, a: Bits) -> Bits {
-        a
     }
     #[inline(always)]
     fn i_to_f(self, a: Bits) -> Bits {
@@ -328,25 +337,8 @@ mod simd128 {
     }
 
     impl Isa for Portable {
-        type F = Bits;
-        type I = Bits;
+        portable_storage!();
 
-        #[inline(always)]
-        fn f_load(self, values: [f32; LANES]) -> Bits {
-            bytemuck::cast(values)
-        }
-        #[inline(always)]
-        fn f_store(self, v: Bits) -> [f32; LANES] {
-            bytemuck::cast(v)
-        }
-        #[inline(always)]
-        fn i_load(self, values: [i32; LANES]) -> Bits {
-            bytemuck::cast(values)
-        }
-        #[inline(always)]
-        fn i_store(self, v: Bits) -> [i32; LANES] {
-            bytemuck::cast(v)
-        }
         #[inline(always)]
         fn f_splat(self, v: f32) -> Bits {
             [w::f32x4_splat(v); 2]
@@ -396,14 +388,6 @@ mod simd128 {
         #[inline(always)]
         fn f_eq(self, a: Bits, b: Bits) -> Bits {
             both(a, b, |x, y| w::f32x4_eq(x, y))
-        }
-        #[inline(always)]
-        fn f_bits(self, a: Bits) -> Bits {
-            a
-        }
-        #[inline(always)]
-        fn i_bits(self, a: Bits) -> Bits {
-            a
         }
         #[inline(always)]
         fn i_to_f(self, a: Bits) -> Bits {
