@@ -318,8 +318,9 @@ impl Isa for Portable {
 /// LLVM turns the plain loops into them for most operations, but not `min` and `max`
 /// (whose lane rule, the first operand where the second is not larger, is `pmin`/`pmax`
 /// with the operands swapped), the lane masks' bits, `any` and the largest lane, which it
-/// left as extractions, scalar selects and insertions: a seventh of the kernel's
-/// instructions.
+/// left as lane extractions, scalar selects and insertions (the rasterizer's strip
+/// function had 556 extractions and 601 scalar selects; written out, 1 and 12, and the
+/// gold frame took half the time: BENCHMARKS.md).
 #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
 mod simd128 {
     use std::arch::wasm32::{self as w, v128};
