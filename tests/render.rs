@@ -699,3 +699,62 @@ fn lowering_in_jobs_builds_the_same_surface_however_the_jobs_run() {
     assert!(shadelab::shading::build_surface_with(&figure, &viewport, &threads) == alone);
     assert!(shadelab::shading::lower_with(&figure, &threads) == figure.lower());
 }
+
+#[test]
+fn a_perspective_surface_says_how_eye_positions_follow_from_the_screen() {
+    // A floor reaching behind the camera (its clipped triangles add vertices) and a sphere.
+    let floor = Object::new(geometry::plane(20)).transform(Transform {
+        scale: vec3(30.0, 1.0, 30.0),
+        ..Transform::default()
+    });
+    let sphere = Object::new(geometry::sphere(16, 32)).transform(Transform {
+        translate: vec3(0.8, 1.0, -4.0),
+        ..Transform::default()
+    });
+    let camera = Camera {
+        eye: vec3(0.0, 1.5, 0.0),
+        target: vec3(0.3, 0.5, -4.0),
+        near: 0.5,
+        ..Camera::default()
+    };
+    let figure = Figure::new(400.0, 300.0)
+        .camera(camera)
+        .light(Light::point(vec3(2.0, 4.0, 1.0)))
+        .object(floor)
+        .object(sphere);
+    let viewport = shadelab::camera::Viewport::new(&figure.camera, figure.size);
+    let mut surface = shadelab::shading::build_surface(&figure, &viewport);
+    let check = |surface: &shadelab::display::Surface| {
+        let e = surface.eye_from_screen.expect("a perspective camera");
+        let mut drawn = 0;
+        for t in &surface.triangles {
+            for &i in &t.vertices {
+                let v = &surface.vertices[i as usize];
+                let over_w = (v.screen * e.scale + e.offset).extend(-1.0);
+                let p = over_w / v.inv_w;
+                let error = (p - v.eye_position).length();
+                assert!(
+                    error <= 1e-4 * v.eye_position.length().max(1.0),
+                    "vertex {i}: {p} from the screen, {} lowered",
+                    v.eye_position
+                );
+                drawn += 1;
+            }
+        }
+        assert!(drawn > 1000);
+    };
+    check(&surface);
+    // Panels move surfaces on the canvas; the mapping moves with them.
+    surface.translate(Vec2::new(130.0, -45.0));
+    check(&surface);
+    let flat = Figure::new(400.0, 300.0)
+        .camera(ortho_camera())
+        .object(Object::new(geometry::sphere(8, 16)));
+    let viewport = shadelab::camera::Viewport::new(&flat.camera, flat.size);
+    assert!(
+        shadelab::shading::build_surface(&flat, &viewport)
+            .eye_from_screen
+            .is_none(),
+        "no such mapping under an orthographic camera"
+    );
+}

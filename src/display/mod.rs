@@ -16,8 +16,8 @@ pub use color::Color;
 pub use path::{LineCap, Path, PathCommand, PathShape, Stroke};
 pub(crate) use surface::to_viewer;
 pub use surface::{
-    GouraudTriangle, PhongTriangle, ShadingMode, Surface, SurfaceObject, SurfaceTriangle,
-    SurfaceVertex, TriangleAttributes, TriangleShading, perspective_correct,
+    EyeFromScreen, GouraudTriangle, PhongTriangle, ShadingMode, Surface, SurfaceObject,
+    SurfaceTriangle, SurfaceVertex, TriangleAttributes, TriangleShading, perspective_correct,
 };
 pub use text::{Anchor, FontStyle, TextShape, text_width};
 

@@ -79,6 +79,21 @@ pub struct Surface {
     pub lights: Vec<Light>,
     /// Whether V is the constant (0, 0, 1) (orthographic camera) or `normalize(−p)`.
     pub orthographic: bool,
+    /// How eye-space positions follow from screen positions, when every vertex is one
+    /// perspective camera's projection (lowering sets it; `None` for a surface built by
+    /// hand or seen orthographically). With it, the rasterizer takes a pixel's position
+    /// from its `1/w` instead of interpolating three more planes.
+    pub eye_from_screen: Option<EyeFromScreen>,
+}
+
+/// Eye-space `p / w` at canvas point (x, y) under a perspective camera:
+/// `(x·scale.x + offset.x, y·scale.y + offset.y, −1)`, `w` being the clip w (`−p.z`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EyeFromScreen {
+    /// `p.x/w` and `p.y/w` per canvas unit.
+    pub scale: Vec2,
+    /// `p.x/w` and `p.y/w` at the canvas origin.
+    pub offset: Vec2,
 }
 
 impl Surface {
@@ -172,6 +187,9 @@ impl Surface {
     pub fn translate(&mut self, offset: Vec2) {
         for v in &mut self.vertices {
             v.screen += offset;
+        }
+        if let Some(e) = &mut self.eye_from_screen {
+            e.offset -= e.scale * offset;
         }
     }
 }

@@ -302,6 +302,7 @@ pub(crate) fn flat_surface(
         objects: vec![object],
         lights,
         orthographic: true,
+        eye_from_screen: None,
     };
     for &[a, b, c] in triangles {
         let [pa, pb, pc] = [a, b, c].map(|i| vertices[i as usize]);

@@ -268,6 +268,7 @@ impl Rasterizer {
             bins: &self.bins,
             shaders: &self.shaders,
             simd: self.simd,
+            eye_from_pixel: eye_from_pixel(surface, scale),
         };
         // Strips are taken from one queue as jobs get to them (the first strip first), so
         // a job that starts late, or whose thread has other work, takes fewer.
@@ -291,6 +292,27 @@ impl Rasterizer {
             })
             .collect()
     }
+}
+
+/// [`Surface::eye_from_screen`] at the pixel centres of an image at `scale` (see
+/// [`strip::Frame::eye_from_pixel`]); `None` also when a triangle has a corner whose `1/w`
+/// is not positive and finite (its planes are then affine, see `setup`).
+fn eye_from_pixel(surface: &Surface, scale: f32) -> Option<(Vec2, Vec2)> {
+    let e = surface.eye_from_screen?;
+    let perspective = |i: u32| {
+        let inv_w = surface.vertices[i as usize].inv_w;
+        inv_w > 0.0 && inv_w <= f32::MAX
+    };
+    if !surface
+        .triangles
+        .iter()
+        .all(|t| t.vertices.iter().all(|&i| perspective(i)))
+    {
+        return None;
+    }
+    // Pixel (x, y) has its centre at canvas point ((x, y) + ½) / scale.
+    let a = e.scale / scale;
+    Some((a, e.offset + a * 0.5))
 }
 
 /// Every vertex of `surface` at `scale` in fixed point, into `snapped`.

@@ -82,8 +82,9 @@ pub(super) enum Fill {
     Flat(u32),
     /// Planes 2–4 are `colour / w`, plane 1 is `1/w`.
     Gouraud,
-    /// Planes 2–4 are `position / w`, 5–7 `normal / w`, plane 1 is `1/w`; the face normal
-    /// stands in where the interpolated one vanishes.
+    /// Planes 2–4 are `normal / w`, 5–7 `position / w`, plane 1 is `1/w`; the face normal
+    /// stands in where the interpolated one vanishes. (Where the frame has
+    /// [`super::strip::Frame::eye_from_pixel`], planes 5–7 are not read.)
     Phong { face_normal: Vec3 },
 }
 
@@ -268,7 +269,7 @@ fn vertex_values(
             let values = vertices.map(|v| {
                 let w = inv_w(v);
                 let (p, n) = (v.eye_position * w, v.eye_normal * w);
-                Portable.f_array([v.depth, w, p.x, p.y, p.z, n.x, n.y, n.z])
+                Portable.f_array([v.depth, w, n.x, n.y, n.z, p.x, p.y, p.z])
             });
             (
                 Fill::Phong {

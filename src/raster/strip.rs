@@ -21,7 +21,7 @@
 //! regions and threads give identical bytes. The hot loops run with AVX2 where the CPU has
 //! it, portable lanes elsewhere ([`crate::lanes`]), with identical results.
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 
 use super::edges::smooth_occlusion_edges;
 use super::setup::{Fill, Triangle, pixel_of};
@@ -48,6 +48,10 @@ pub(super) struct Frame<'a> {
     /// One prepared kernel per object of the surface.
     pub shaders: &'a [LaneShader],
     pub simd: Simd,
+    /// The surface's [`Surface::eye_from_screen`] per pixel (`p.x/w = a.x·column + b.x`,
+    /// `p.y/w = a.y·row + b.y` at pixel centres), when every drawn vertex is
+    /// perspective-correct: then Phong pixels take their position from `1/w`.
+    pub eye_from_pixel: Option<(Vec2, Vec2)>,
 }
 
 impl Frame<'_> {
@@ -588,10 +592,41 @@ fn one_triangle<S: Isa>(isa: S, frame: &Frame, t: &Triangle, x: i32, y: i32) -> 
         Fill::Flat(rgba) => isa.i(rgba as i32),
         Fill::Gouraud => gouraud(attributes::<S, 4>(isa, t, x, y)),
         Fill::Phong { face_normal } => {
-            phong(frame, t.object, attributes::<S, 7>(isa, t, x, y), || {
-                isa.vec3(face_normal)
-            })
+            let fallback = || isa.vec3(face_normal);
+            match frame.eye_from_pixel {
+                Some(mapping) => {
+                    let values = attributes::<S, 4>(isa, t, x, y);
+                    phong(
+                        frame,
+                        t.object,
+                        values,
+                        projected(isa, mapping, x, y),
+                        fallback,
+                    )
+                }
+                None => {
+                    let [inv_w, nx, ny, nz, px, py, pz] = attributes::<S, 7>(isa, t, x, y);
+                    let position = Vec3s {
+                        x: px,
+                        y: py,
+                        z: pz,
+                    };
+                    phong(frame, t.object, [inv_w, nx, ny, nz], position, fallback)
+                }
+            }
         }
+    }
+}
+
+/// `p / w` at the pixels of a run at columns `x …` of row `y` from the frame's
+/// [`Frame::eye_from_pixel`] `(a, b)`.
+#[inline(always)]
+fn projected<S: Isa>(isa: S, (a, b): (Vec2, Vec2), x: i32, y: i32) -> Vec3s<S> {
+    let columns = (isa.i(x) + isa.ramp(0)).to_f32();
+    Vec3s {
+        x: columns * a.x + b.x,
+        y: isa.f(a.y * y as f32 + b.y),
+        z: isa.f(-1.0),
     }
 }
 
@@ -626,7 +661,6 @@ fn several_triangles<S: Isa>(
             Fill::Flat(_) => isa.i_array(ids.map(|id| lookup.flat[id as usize] as i32)),
             Fill::Gouraud => gouraud(own_attributes::<S, 4>(isa, triangles, ids, group, x, y)),
             Fill::Phong { .. } => {
-                let values = own_attributes::<S, 7>(isa, triangles, ids, group, x, y);
                 // Each lane's own face normal where its interpolated normal vanishes.
                 let fallback = || {
                     let mut normals = isa.vec3(Vec3::Z);
@@ -638,7 +672,28 @@ fn several_triangles<S: Isa>(
                     }
                     normals
                 };
-                phong(frame, object, values, fallback)
+                match frame.eye_from_pixel {
+                    Some(mapping) => {
+                        let values = own_attributes::<S, 4>(isa, triangles, ids, group, x, y);
+                        phong(
+                            frame,
+                            object,
+                            values,
+                            projected(isa, mapping, x, y),
+                            fallback,
+                        )
+                    }
+                    None => {
+                        let [inv_w, nx, ny, nz, px, py, pz] =
+                            own_attributes::<S, 7>(isa, triangles, ids, group, x, y);
+                        let position = Vec3s {
+                            x: px,
+                            y: py,
+                            z: pz,
+                        };
+                        phong(frame, object, [inv_w, nx, ny, nz], position, fallback)
+                    }
+                }
             }
         };
         colors = isa.mask_bits(group).select_i32(shaded, colors);
@@ -700,27 +755,24 @@ fn gouraud<S: Isa>(values: [F32s<S>; 4]) -> I32s<S> {
     })
 }
 
-/// Phong colours of `object` from planes `1/w`, `position/w` and `normal/w`, with the
-/// `fallback` normals where the interpolated one vanishes (rare: the fallback is only
-/// built then).
+/// Phong colours of `object` from planes `1/w` and `normal/w` (`values`) and
+/// `position_w`, `position/w`, with the `fallback` normals where the interpolated one
+/// vanishes (rare: the fallback is only built then).
 #[inline(always)]
 fn phong<S: Isa>(
     frame: &Frame,
     object: u32,
-    values: [F32s<S>; 7],
+    values: [F32s<S>; 4],
+    position_w: Vec3s<S>,
     fallback: impl FnOnce() -> Vec3s<S>,
 ) -> I32s<S> {
     let isa = values[0].isa();
     let inv = isa.f(1.0) / values[0];
-    let position = Vec3s {
-        x: values[1] * inv,
-        y: values[2] * inv,
-        z: values[3] * inv,
-    };
+    let position = position_w.scale(inv);
     let normal = Vec3s {
-        x: values[4],
-        y: values[5],
-        z: values[6],
+        x: values[1],
+        y: values[2],
+        z: values[3],
     };
     let points =
         SurfacePoints::interpolated(position, normal, fallback, frame.surface.orthographic);

@@ -82,6 +82,7 @@ fn sample(
         bins: &bins,
         shaders: &[],
         simd: Simd::Best,
+        eye_from_pixel: None,
     };
     let mut worker = Worker::default();
     let width = region.width() as usize;

@@ -9,7 +9,9 @@ use glam::{Mat3, Vec2, Vec3, Vec4};
 
 use super::clip::{self, ClipVertex};
 use crate::camera::Viewport;
-use crate::display::{ShadingMode, Surface, SurfaceObject, SurfaceTriangle, SurfaceVertex};
+use crate::display::{
+    EyeFromScreen, ShadingMode, Surface, SurfaceObject, SurfaceTriangle, SurfaceVertex,
+};
 use crate::figure::{Figure, Object};
 use crate::geometry::{Mesh, normal_matrix};
 use crate::lighting::{Light, Rgb, SurfacePoint};
@@ -31,12 +33,43 @@ pub fn build_surface_with(figure: &Figure, viewport: &Viewport, workers: &dyn Wo
             .map(|l| l.to_eye(viewport.view))
             .collect(),
         orthographic: figure.camera.is_orthographic(),
+        eye_from_screen: eye_from_screen(viewport),
         ..Surface::default()
     };
     for object in &figure.objects {
         add_object(&mut surface, object, viewport, workers);
     }
     surface
+}
+
+/// `p / w` from the canvas position, when `viewport`'s projection is a perspective one
+/// whose clip x depends on eye x and z only, clip y on eye y and z only, and clip w is
+/// `−z`: then `x_ndc = P₀₀·x/w − P₀₂` (similarly for y), and the viewport maps `x_ndc`
+/// linearly to the canvas.
+fn eye_from_screen(viewport: &Viewport) -> Option<EyeFromScreen> {
+    let m = viewport.projection;
+    let at = |row: usize, col: usize| m.col(col)[row];
+    let perspective = at(3, 0) == 0.0
+        && at(3, 1) == 0.0
+        && at(3, 2) == -1.0
+        && at(3, 3) == 0.0
+        && at(0, 1) == 0.0
+        && at(0, 3) == 0.0
+        && at(1, 0) == 0.0
+        && at(1, 3) == 0.0;
+    let (p00, p11) = (at(0, 0), at(1, 1));
+    let size = viewport.size;
+    let finite = [p00, p11, size.x, size.y]
+        .iter()
+        .all(|v| v.is_finite() && *v != 0.0);
+    if !(perspective && finite) {
+        return None;
+    }
+    // screen.x = (x_ndc + 1)·W/2 and screen.y = (1 − y_ndc)·H/2 (`Viewport::clip_to_window`).
+    Some(EyeFromScreen {
+        scale: Vec2::new(2.0 / (size.x * p00), -2.0 / (size.y * p11)),
+        offset: Vec2::new((at(0, 2) - 1.0) / p00, (1.0 + at(1, 2)) / p11),
+    })
 }
 
 /// Mesh vertices below which projecting them is one job (a job costs a few microseconds
