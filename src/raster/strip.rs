@@ -605,17 +605,20 @@ fn one_triangle<S: Isa>(isa: S, frame: &Frame, t: &Triangle, x: i32, y: i32) -> 
                     )
                 }
                 None => {
-                    let [inv_w, nx, ny, nz, px, py, pz] = attributes::<S, 7>(isa, t, x, y);
-                    let position = Vec3s {
-                        x: px,
-                        y: py,
-                        z: pz,
-                    };
-                    phong(frame, t.object, [inv_w, nx, ny, nz], position, fallback)
+                    let (values, position) = with_position(attributes::<S, 7>(isa, t, x, y));
+                    phong(frame, t.object, values, position, fallback)
                 }
             }
         }
     }
+}
+
+/// Planes 1 ..= 7 of a Phong triangle read where the frame has no
+/// [`Frame::eye_from_pixel`]: `1/w` and `normal/w`, then `position/w`.
+#[inline(always)]
+fn with_position<S: Isa>(planes: [F32s<S>; 7]) -> ([F32s<S>; 4], Vec3s<S>) {
+    let [inv_w, nx, ny, nz, x, y, z] = planes;
+    ([inv_w, nx, ny, nz], Vec3s { x, y, z })
 }
 
 /// `p / w` at the pixels of a run at columns `x …` of row `y` from the frame's
@@ -684,14 +687,9 @@ fn several_triangles<S: Isa>(
                         )
                     }
                     None => {
-                        let [inv_w, nx, ny, nz, px, py, pz] =
-                            own_attributes::<S, 7>(isa, triangles, ids, group, x, y);
-                        let position = Vec3s {
-                            x: px,
-                            y: py,
-                            z: pz,
-                        };
-                        phong(frame, object, [inv_w, nx, ny, nz], position, fallback)
+                        let planes = own_attributes::<S, 7>(isa, triangles, ids, group, x, y);
+                        let (values, position) = with_position(planes);
+                        phong(frame, object, values, position, fallback)
                     }
                 }
             }
