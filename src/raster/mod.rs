@@ -26,7 +26,7 @@ use std::sync::{Arc, Mutex, PoisonError};
 
 use glam::Vec2;
 
-use crate::display::Surface;
+use crate::display::{ShadingMode, Surface};
 use crate::lighting::LaneShader;
 use setup::{pixel_of, snap};
 use strip::{Frame, STRIP_ROWS, Worker, bin};
@@ -295,19 +295,22 @@ impl Rasterizer {
 }
 
 /// [`Surface::eye_from_screen`] at the pixel centres of an image at `scale` (see
-/// [`strip::Frame::eye_from_pixel`]); `None` also when a triangle has a corner whose `1/w`
-/// is not positive and finite (its planes are then affine, see `setup`).
+/// [`strip::Frame::eye_from_pixel`]), for surfaces with Phong objects; `None` also when a
+/// Phong triangle has a corner whose `1/w` is not positive and finite (its planes are then
+/// affine, see `setup`). Only Phong triangles are looked at: only they read it.
 fn eye_from_pixel(surface: &Surface, scale: f32) -> Option<(Vec2, Vec2)> {
     let e = surface.eye_from_screen?;
+    let phong = |object: u32| surface.objects[object as usize].shading == ShadingMode::Phong;
+    if !(0..surface.objects.len() as u32).any(phong) {
+        return None;
+    }
     let perspective = |i: u32| {
         let inv_w = surface.vertices[i as usize].inv_w;
         inv_w > 0.0 && inv_w <= f32::MAX
     };
-    if !surface
-        .triangles
-        .iter()
-        .all(|t| t.vertices.iter().all(|&i| perspective(i)))
-    {
+    let usable = (surface.triangles.iter())
+        .all(|t| !phong(t.object) || t.vertices.iter().all(|&i| perspective(i)));
+    if !usable {
         return None;
     }
     // Pixel (x, y) has its centre at canvas point ((x, y) + ½) / scale.
