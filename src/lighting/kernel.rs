@@ -254,10 +254,12 @@ impl LaneShader {
                         let reflected = n.scale(n_dot_l * 2.0) - l;
                         reflected.dot(v)
                     };
-                    let bright = closeness.ge(isa.f(light.faint_highlight)).bits() & lit.bits();
-                    if bright != 0 {
+                    // Faint lanes get no term even when others are bright, so that a
+                    // point's colour never depends on the points beside it in the lanes.
+                    let bright = closeness.ge(isa.f(light.faint_highlight));
+                    if bright.bits() & lit.bits() != 0 {
                         let highlight = pow_unit(closeness.max(zero), shininess);
-                        let specular = lit.select(highlight * falloff, zero);
+                        let specular = lit.select(bright.select(highlight * falloff, zero), zero);
                         sum = sum + isa.vec3(light.specular).scale(specular);
                     }
                 }
@@ -675,6 +677,32 @@ mod tests {
         // The scenes are not all black.
         assert!(lit > 20_000, "{lit} lit points");
         assert!(worst <= 1);
+    }
+
+    #[test]
+    fn a_points_colour_does_not_depend_on_the_other_lanes() {
+        let mut rng = Rng::new(23);
+        for scene in 0..2000 {
+            let lights = random::lights(&mut rng, scene, Vec3::NEG_Z * 5.0);
+            let material = random::material(&mut rng);
+            let illumination = random::illumination(&mut rng, scene / 4);
+            let shader = LaneShader::new(&material, &lights, illumination);
+            let points = points(&mut rng, scene % 3 == 0);
+            // The unrounded colours, bit for bit.
+            let colors = |points: &[SurfacePoint; LANES]| {
+                let c = shader.shade(&lanes(Portable, points));
+                [c.x, c.y, c.z].map(|channel| channel.to_array().map(f32::to_bits))
+            };
+            let together = colors(&points);
+            for (k, point) in points.iter().enumerate() {
+                let alone = colors(&[*point; LANES]);
+                assert_eq!(
+                    together.map(|channel| channel[k]),
+                    alone.map(|channel| channel[0]),
+                    "scene {scene}, lane {k}"
+                );
+            }
+        }
     }
 
     #[test]
