@@ -36,17 +36,13 @@
 //! it shows in part are cut along the edge of what it shows, to the pixel (where meshes
 //! interpenetrate, or overlap cyclically).
 
-use std::cell::RefCell;
 use std::collections::{HashMap, HashSet};
 use std::sync::OnceLock;
 
 use glam::{DMat2, DVec2, Vec2, Vec3};
 
 use super::VectorOptions;
-use crate::display::{
-    Color, DisplayList, Path, Shape, Surface, SurfaceTriangle, TriangleAttributes, TriangleShading,
-    perspective_correct,
-};
+use crate::display::{Color, DisplayList, Path, Shape, Surface, SurfaceTriangle, TriangleShading};
 use crate::hash::FastHash;
 use crate::lanes::{F32s, Isa, LANES, Lanes, Portable, Vec3s};
 use crate::lighting::{LaneShader, Rgb, SurfacePoints};
@@ -258,12 +254,10 @@ pub fn vectorize(surface: &Surface, max_color_error: f32) -> VectorSurface {
     }
 
     let mut triangles = Vec::with_capacity(surface.triangles.len());
-    let mut visible = order
+    let visible = order
         .iter()
         .filter_map(|&index| Some((index, parents[index].as_ref()?)));
-    let mut current = visible.next();
-    while let Some((index, parent)) = current {
-        current = visible.next();
+    for (index, parent) in visible {
         let mut boundary = Vec::with_capacity(3);
         for k in 0..3 {
             let (a, b) = (parent.corners[k], parent.corners[(k + 1) % 3]);
@@ -317,7 +311,7 @@ pub fn vectorize(surface: &Surface, max_color_error: f32) -> VectorSurface {
             });
         }
         triangles.extend(pieces.into_iter().map(|t| {
-            let centre = parent.sample((t[0] + t[1] + t[2]) / 3.0);
+            let [centre] = parent.colors([(t[0] + t[1] + t[2]) / 3.0]);
             let corners = parent.corner_colors(t, tolerance);
             let mean = (corners[0] + corners[1] + corners[2]) / 3.0;
             let flat = unresolved.contains(&face_key(&t)) || difference(mean, centre) > tolerance;
@@ -326,7 +320,6 @@ pub fn vectorize(surface: &Surface, max_color_error: f32) -> VectorSurface {
                 colors: if flat { [centre; 3] } else { corners },
             }
         }));
-        parent.pass_samples_to(current.map(|(_, next)| next));
     }
     let mut painted = skirt(&triangles);
     let skirt = painted.len();
@@ -489,55 +482,51 @@ pub(super) fn surface_pictures<T: Send>(
     })
 }
 
-/// The Phong colours of points inside one triangle, from their perspective-corrected
-/// barycentric weights, [`LANES`] at a time (the work of [`Parent::colors_into`]), with
-/// AVX2 where the CPU has it: the lanes give the same bits either way.
-struct PhongChunks<'a> {
+/// The colours of points inside one Gouraud- or Phong-shaded triangle, [`LANES`] at a
+/// time (the work of [`Parent::colors_into`]), with AVX2 where the CPU has it: the lanes
+/// give the same bits either way.
+struct ChunkColors<'a> {
     parent: &'a Parent<'a>,
-    attributes: &'a TriangleAttributes,
     points: &'a [DVec2],
     out: &'a mut [Rgb],
 }
 
-impl PhongChunks<'_> {
+impl ChunkColors<'_> {
     #[inline(always)]
     fn run_with<S: Isa>(self, isa: S) {
-        let attributes = self.attributes;
+        let parent = self.parent;
         let chunks = self.points.chunks(LANES).zip(self.out.chunks_mut(LANES));
         for (points, out) in chunks {
-            // Lanes past the chunk repeat its last point.
-            let mut weights = [[0.0; LANES]; 3];
-            for (k, &p) in points.iter().enumerate() {
-                for (corner, &weight) in self.parent.bary(p).to_array().iter().enumerate() {
-                    weights[corner][k] = weight;
+            let weights = parent.bary_lanes(isa, points);
+            match &parent.shading {
+                TriangleShading::Phong(triangle) => {
+                    let attributes = &triangle.attributes;
+                    let points = SurfacePoints::interpolated(
+                        interpolate(&attributes.positions, &weights),
+                        interpolate(&attributes.normals, &weights),
+                        || isa.vec3(attributes.face_normal),
+                        attributes.orthographic,
+                    );
+                    let lit = parent.shader.shade(&points);
+                    let (r, g, b) = (lit.x.to_array(), lit.y.to_array(), lit.z.to_array());
+                    for (k, color) in out.iter_mut().enumerate() {
+                        *color = Rgb::new(r[k], g[k], b[k]);
+                    }
                 }
-            }
-            for lane in &mut weights {
-                let last = lane[points.len() - 1];
-                lane[points.len()..].fill(last);
-            }
-            let weights = [
-                isa.f_array(weights[0]),
-                isa.f_array(weights[1]),
-                isa.f_array(weights[2]),
-            ];
-            let points = SurfacePoints::interpolated(
-                interpolate(&attributes.positions, &weights),
-                interpolate(&attributes.normals, &weights),
-                || isa.vec3(attributes.face_normal),
-                attributes.orthographic,
-            );
-            let lit = self.parent.shader.shade(&points);
-            let (r, g, b) = (lit.x.to_array(), lit.y.to_array(), lit.z.to_array());
-            for (k, color) in out.iter_mut().enumerate() {
-                *color = Rgb::new(r[k], g[k], b[k]);
+                shading => {
+                    let [a, b, c] = weights.map(F32s::to_array);
+                    for (k, color) in out.iter_mut().enumerate() {
+                        let bary = Vec3::new(a[k], b[k], c[k]);
+                        *color = shading.color_at(bary).clamp(Rgb::ZERO, Rgb::ONE);
+                    }
+                }
             }
         }
     }
 }
 
 #[cfg(target_arch = "x86_64")]
-impl crate::lanes::Avx2Kernel for PhongChunks<'_> {
+impl crate::lanes::Avx2Kernel for ChunkColors<'_> {
     type Output = ();
     #[inline(always)]
     fn run(self, isa: crate::lanes::Avx2) {
@@ -569,10 +558,6 @@ struct Parent<'a> {
     /// Its object's model in lanes: Phong-shaded points are lit as the PNG backend lights
     /// pixels, [`LANES`] at a time.
     shader: &'a LaneShader,
-    /// Colours already computed at points of the refinement ([`Parent::sample`]), by the
-    /// points' bits: neighbouring candidate triangles share edge samples and corners, and
-    /// the accepted triangles' corner colours were computed while checking them.
-    samples: RefCell<HashMap<(u64, u64), Rgb, FastHash>>,
 }
 
 impl<'a> Parent<'a> {
@@ -596,7 +581,6 @@ impl<'a> Parent<'a> {
             ),
             shading: surface.triangle_shading(triangle),
             shader,
-            samples: RefCell::default(),
         })
     }
 
@@ -611,22 +595,12 @@ impl<'a> Parent<'a> {
 
     /// [`Parent::colors`] for a slice of points, into `out` (as long).
     fn colors_into(&self, points: &[DVec2], out: &mut [Rgb]) {
-        // (Often all of a call's points were sampled before.)
-        if points.is_empty() {
+        if let TriangleShading::Flat(color) = self.shading {
+            out.fill(color.clamp(Rgb::ZERO, Rgb::ONE));
             return;
         }
-        let TriangleShading::Phong(triangle) = &self.shading else {
-            for (p, color) in points.iter().zip(out) {
-                *color = self
-                    .shading
-                    .color_at(self.bary(*p))
-                    .clamp(Rgb::ZERO, Rgb::ONE);
-            }
-            return;
-        };
-        let chunks = PhongChunks {
+        let chunks = ChunkColors {
             parent: self,
-            attributes: &triangle.attributes,
             points,
             out,
         };
@@ -637,60 +611,34 @@ impl<'a> Parent<'a> {
         chunks.run_with(Portable);
     }
 
-    /// The perspective-corrected barycentric weights of canvas point `p` (clamped to the
-    /// triangle).
-    fn bary(&self, p: DVec2) -> Vec3 {
-        let l = self.inverse * (p - self.corners[0]);
-        let w = Vec3::new((1.0 - l.x - l.y) as f32, l.x as f32, l.y as f32).max(Vec3::ZERO);
-        let sum = w.x + w.y + w.z;
-        let screen = if sum > 0.0 { w / sum } else { Vec3::X };
-        perspective_correct(screen, self.inv_w)
-    }
-
-    /// [`Parent::colors`], remembered for the points the refinement samples again: only
-    /// the points not seen before are lit.
-    fn samples<const N: usize>(&self, points: [DVec2; N]) -> [Rgb; N] {
-        let key = |p: DVec2| (p.x.to_bits(), p.y.to_bits());
-        let mut out = [Rgb::ZERO; N];
-        let mut missing = [DVec2::ZERO; N];
-        let mut slots = [0usize; N];
-        let mut count = 0;
-        {
-            let samples = self.samples.borrow();
-            for (i, &p) in points.iter().enumerate() {
-                match samples.get(&key(p)) {
-                    Some(&color) => out[i] = color,
-                    None => {
-                        missing[count] = p;
-                        slots[count] = i;
-                        count += 1;
-                    }
-                }
-            }
+    /// The perspective-corrected barycentric weights of up to [`LANES`] canvas `points`
+    /// (clamped to the triangle; lanes past the points repeat the last one): the map to
+    /// screen weights per point in `f64`, the clamp, the normalization and
+    /// [`perspective_correct`](crate::display::perspective_correct) in lanes, giving
+    /// that function's bits.
+    #[inline(always)]
+    fn bary_lanes<S: Isa>(&self, isa: S, points: &[DVec2]) -> [F32s<S>; 3] {
+        let mut screen = [[0.0; LANES]; 3];
+        for k in 0..LANES {
+            let l = self.inverse * (points[k.min(points.len() - 1)] - self.corners[0]);
+            screen[0][k] = (1.0 - l.x - l.y) as f32;
+            screen[1][k] = l.x as f32;
+            screen[2][k] = l.y as f32;
         }
-        let mut lit = [Rgb::ZERO; N];
-        self.colors_into(&missing[..count], &mut lit[..count]);
-        let mut samples = self.samples.borrow_mut();
-        for k in 0..count {
-            out[slots[k]] = lit[k];
-            samples.insert(key(missing[k]), lit[k]);
-        }
-        out
-    }
-
-    /// [`Parent::samples`] at one point.
-    fn sample(&self, p: DVec2) -> Rgb {
-        self.samples([p])[0]
-    }
-
-    /// Forgets the remembered samples (once the triangle is refined) and hands their
-    /// table, emptied, to `next` (it keeps its capacity).
-    fn pass_samples_to(&self, next: Option<&Parent>) {
-        let mut samples = self.samples.take();
-        samples.clear();
-        if let Some(next) = next {
-            next.samples.replace(samples);
-        }
+        let zero = isa.f(0.0);
+        let w = screen.map(|lane| isa.f_array(lane).max(zero));
+        let sum = w[0] + w[1] + w[2];
+        let positive = sum.gt(zero);
+        let screen = [
+            positive.select(w[0] / sum, isa.f(1.0)),
+            positive.select(w[1] / sum, zero),
+            positive.select(w[2] / sum, zero),
+        ];
+        let inv_w = self.inv_w.to_array();
+        let weighted: [F32s<S>; 3] = std::array::from_fn(|k| screen[k] * inv_w[k]);
+        let sum = weighted[0] + weighted[1] + weighted[2];
+        let positive = sum.gt(zero);
+        std::array::from_fn(|k| positive.select(weighted[k] / sum, screen[k]))
     }
 
     /// The colours a vector triangle `t` inside this one gets at its corners: the colour
@@ -700,7 +648,7 @@ impl<'a> Parent<'a> {
     fn corner_colors(&self, t: [DVec2; 3], tolerance: f32) -> [Rgb; 3] {
         let centroid = (t[0] + t[1] + t[2]) / 3.0;
         let nudged = t.map(|p| p + (centroid - p) * NUDGE);
-        let c = self.samples([t[0], t[1], t[2], nudged[0], nudged[1], nudged[2]]);
+        let c = self.colors([t[0], t[1], t[2], nudged[0], nudged[1], nudged[2]]);
         [0, 1, 2].map(|k| {
             let (at, inside) = (c[k], c[k + 3]);
             if difference(at, inside) <= tolerance {
@@ -825,7 +773,7 @@ impl<'a> Parent<'a> {
         let points = GRID.map(|[i, j, k]| {
             (t[0] * f64::from(i) + t[1] * f64::from(j) + t[2] * f64::from(k)) / LEVEL
         });
-        let truths = self.samples(points);
+        let truths = self.colors(points);
         let mut errors: [f32; 12] =
             std::array::from_fn(|s| difference(truths[s], affine(weights[s])));
         // An edge that runs along a jump (two corners on a traced band edge, as the jump
@@ -836,7 +784,7 @@ impl<'a> Parent<'a> {
             std::array::from_fn(|s| GRID[s].contains(&0) && errors[s] > tolerance);
         if failing.contains(&true) {
             let centroid = (t[0] + t[1] + t[2]) / 3.0;
-            // The other samples stay where they are (and are remembered: no new colour).
+            // The other samples stay where they are.
             let inside: [DVec2; 12] = std::array::from_fn(|s| {
                 let p = points[s];
                 if failing[s] {
@@ -845,7 +793,7 @@ impl<'a> Parent<'a> {
                     p
                 }
             });
-            let colors = self.samples(inside);
+            let colors = self.colors(inside);
             for s in (0..GRID.len()).filter(|&s| failing[s]) {
                 let w = weights[s] + (Vec3::splat(1.0 / 3.0) - weights[s]) * NUDGE as f32;
                 let error = difference(colors[s], affine(w));
@@ -1074,4 +1022,64 @@ struct EdgeSplits {
     start: DVec2,
     end: DVec2,
     splits: Vec<f64>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::display::perspective_correct;
+    use crate::lighting::{Illumination, Material, Reflection};
+
+    /// The weights one point at a time, through the display list's own
+    /// [`perspective_correct`].
+    fn bary(parent: &Parent, p: DVec2) -> Vec3 {
+        let l = parent.inverse * (p - parent.corners[0]);
+        let w = Vec3::new((1.0 - l.x - l.y) as f32, l.x as f32, l.y as f32).max(Vec3::ZERO);
+        let sum = w.x + w.y + w.z;
+        let screen = if sum > 0.0 { w / sum } else { Vec3::X };
+        perspective_correct(screen, parent.inv_w)
+    }
+
+    #[test]
+    fn lane_weights_are_the_scalar_weights_bit_for_bit() {
+        let shader = LaneShader::new(
+            &Material::default(),
+            &[],
+            Illumination::Phong(Reflection::Phong),
+        );
+        let corners = [
+            DVec2::new(3.25, 1.5),
+            DVec2::new(97.0, 12.125),
+            DVec2::new(41.5, 80.0),
+        ];
+        let m = DMat2::from_cols(corners[1] - corners[0], corners[2] - corners[0]);
+        let parent = Parent {
+            corners,
+            inverse: m.inverse(),
+            inv_w: Vec3::new(0.31, 0.027, 1.9),
+            shading: TriangleShading::Flat(Rgb::ONE),
+            shader: &shader,
+        };
+        // Inside, on the edges and corners, and outside (clamped), in chunks of every
+        // length up to a full set of lanes.
+        let mut points: Vec<DVec2> = corners.to_vec();
+        for i in 0..40 {
+            for j in 0..40 {
+                points.push(DVec2::new(i as f64 * 2.7 - 5.0, j as f64 * 2.3 - 4.0));
+            }
+        }
+        points.push((corners[0] + corners[1]) / 2.0);
+        for chunk in points.chunks(LANES).chain(points.chunks(LANES - 3)) {
+            let lanes = parent.bary_lanes(Portable, chunk).map(F32s::to_array);
+            for (k, &p) in chunk.iter().enumerate() {
+                let expected = bary(&parent, p);
+                let got = Vec3::new(lanes[0][k], lanes[1][k], lanes[2][k]);
+                assert_eq!(
+                    got.to_array().map(f32::to_bits),
+                    expected.to_array().map(f32::to_bits),
+                    "{p}"
+                );
+            }
+        }
+    }
 }
