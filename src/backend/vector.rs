@@ -311,8 +311,7 @@ pub fn vectorize(surface: &Surface, max_color_error: f32) -> VectorSurface {
             });
         }
         triangles.extend(pieces.into_iter().map(|t| {
-            let [centre] = parent.colors([(t[0] + t[1] + t[2]) / 3.0]);
-            let corners = parent.corner_colors(t, tolerance);
+            let (corners, centre) = parent.corner_colors(t, tolerance);
             let mean = (corners[0] + corners[1] + corners[2]) / 3.0;
             let flat = unresolved.contains(&face_key(&t)) || difference(mean, centre) > tolerance;
             VectorTriangle {
@@ -644,19 +643,21 @@ impl<'a> Parent<'a> {
     /// The colours a vector triangle `t` inside this one gets at its corners: the colour
     /// at the corner, unless it differs by more than `tolerance` from the colour a little
     /// way ([`NUDGE`]) towards the centroid, i.e. the corner sits on a colour jump; then
-    /// the colour of the triangle's own side.
-    fn corner_colors(&self, t: [DVec2; 3], tolerance: f32) -> [Rgb; 3] {
+    /// the colour of the triangle's own side. Also returns the colour at the centroid,
+    /// lit with them (seven points take one set of lanes, as six do).
+    fn corner_colors(&self, t: [DVec2; 3], tolerance: f32) -> ([Rgb; 3], Rgb) {
         let centroid = (t[0] + t[1] + t[2]) / 3.0;
         let nudged = t.map(|p| p + (centroid - p) * NUDGE);
-        let c = self.colors([t[0], t[1], t[2], nudged[0], nudged[1], nudged[2]]);
-        [0, 1, 2].map(|k| {
+        let c = self.colors([t[0], t[1], t[2], nudged[0], nudged[1], nudged[2], centroid]);
+        let corners = [0, 1, 2].map(|k| {
             let (at, inside) = (c[k], c[k + 3]);
             if difference(at, inside) <= tolerance {
                 at
             } else {
                 inside
             }
-        })
+        });
+        (corners, c[6])
     }
 
     /// Band edges crossing this triangle, as polylines between the colour jumps found on
@@ -767,7 +768,7 @@ impl<'a> Parent<'a> {
             [0, 1, 3], [0, 2, 2], [0, 3, 1], [1, 0, 3], [1, 1, 2], [1, 2, 1],
             [1, 3, 0], [2, 0, 2], [2, 1, 1], [2, 2, 0], [3, 0, 1], [3, 1, 0],
         ];
-        let corners = self.corner_colors(t, tolerance);
+        let (corners, _) = self.corner_colors(t, tolerance);
         let affine = |w: Vec3| corners[0] * w.x + corners[1] * w.y + corners[2] * w.z;
         let weights = GRID.map(|w| Vec3::from(w.map(f32::from)) / LEVEL as f32);
         let points = GRID.map(|[i, j, k]| {
@@ -784,19 +785,18 @@ impl<'a> Parent<'a> {
             std::array::from_fn(|s| GRID[s].contains(&0) && errors[s] > tolerance);
         if failing.contains(&true) {
             let centroid = (t[0] + t[1] + t[2]) / 3.0;
-            // The other samples stay where they are.
-            let inside: [DVec2; 12] = std::array::from_fn(|s| {
-                let p = points[s];
-                if failing[s] {
-                    p + (centroid - p) * NUDGE
-                } else {
-                    p
-                }
-            });
-            let colors = self.colors(inside);
+            // Only the failing samples, moved (usually fewer than a set of lanes).
+            let (mut moved, mut inside, mut count) = ([0; 12], [DVec2::ZERO; 12], 0);
             for s in (0..GRID.len()).filter(|&s| failing[s]) {
+                moved[count] = s;
+                inside[count] = points[s] + (centroid - points[s]) * NUDGE;
+                count += 1;
+            }
+            let mut colors = [Rgb::ZERO; 12];
+            self.colors_into(&inside[..count], &mut colors[..count]);
+            for (&s, color) in moved[..count].iter().zip(colors) {
                 let w = weights[s] + (Vec3::splat(1.0 / 3.0) - weights[s]) * NUDGE as f32;
-                let error = difference(colors[s], affine(w));
+                let error = difference(color, affine(w));
                 if error <= tolerance {
                     errors[s] = error;
                 }
