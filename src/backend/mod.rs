@@ -17,16 +17,24 @@ pub mod vector;
 pub(crate) fn for_each_parallel(count: usize, work: impl Fn(usize) + Sync) {
     #[cfg(not(target_arch = "wasm32"))]
     if count > 1 {
-        let work = &work;
-        rayon_core::in_place_scope(|scope| {
-            for i in 1..count {
-                scope.spawn(move |_| work(i));
-            }
-            work(0);
-        });
+        rayon_core::in_place_scope(|scope| spawn_jobs(scope, count, &work));
         return;
     }
     (0..count).for_each(work);
+}
+
+/// `job(k)` for every `k` in `0..count` in `scope`: jobs 1.. spawned into its pool, job 0
+/// run on the calling thread, which then helps with the rest until the scope ends.
+#[cfg(not(target_arch = "wasm32"))]
+pub(crate) fn spawn_jobs<'scope>(
+    scope: &rayon_core::Scope<'scope>,
+    count: usize,
+    job: &'scope (dyn Fn(usize) + Sync),
+) {
+    for k in 1..count {
+        scope.spawn(move |_| job(k));
+    }
+    job(0);
 }
 
 /// `work(i)` for every `i` in `0..count` as [`for_each_parallel`] does it, in the order of

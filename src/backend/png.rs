@@ -439,12 +439,7 @@ impl Workers for Threads {
         if count > 1
             && let Some(pool) = workers(self.threads() - 1)
         {
-            pool.in_place_scope(|scope| {
-                for k in 1..count {
-                    scope.spawn(move |_| job(k));
-                }
-                job(0);
-            });
+            pool.in_place_scope(|scope| super::spawn_jobs(scope, count, job));
             return;
         }
         (0..count).for_each(job);
