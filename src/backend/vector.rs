@@ -207,7 +207,12 @@ pub fn vectorize(surface: &Surface, max_color_error: f32) -> VectorSurface {
     // Edge splits: the union of what every triangle using an edge needs.
     let mut edges: HashMap<EdgeKey, EdgeSplits, FastHash> = HashMap::default();
     for parent in parents.iter().flatten() {
-        for k in 0..3 {
+        // Each edge's colours just inside its ends and at its quarter points, for all three
+        // edges in one call (fifteen points in two sets of lanes rather than six).
+        let mut sides = [None; 3];
+        let mut points = [DVec2::ZERO; 15];
+        let mut count = 0;
+        for (k, side) in sides.iter_mut().enumerate() {
             let (a, b) = (parent.corners[k], parent.corners[(k + 1) % 3]);
             let Some((key, reversed)) = EdgeKey::new(a, b) else {
                 continue;
@@ -220,24 +225,32 @@ pub fn vectorize(surface: &Surface, max_color_error: f32) -> VectorSurface {
                     splits: Vec::new(),
                 }
             });
-            let (start, end) = (entry.start, entry.end);
             let along = Line {
                 parent,
-                origin: start,
-                direction: end - start,
+                origin: entry.start,
+                direction: entry.end - entry.start,
             };
-            let length = (end - start).length();
+            let length = along.direction.length();
             let inset = (JUMP_PRECISION / length).min(0.25);
-            let [c0, c1] = along.colors([inset, 1.0 - inset]);
-            split_segment(
-                &along,
-                (0.0, c0),
-                (1.0, c1),
-                length,
-                tolerance * EDGE_SHARE,
-                0,
-                &mut entry.splits,
-            );
+            for t in [inset, 1.0 - inset].into_iter().chain(QUARTERS) {
+                points[count] = along.at(t);
+                count += 1;
+            }
+            *side = Some((key, along, length));
+        }
+        let mut colors = [Rgb::ZERO; 15];
+        parent.colors_into(&points[..count], &mut colors[..count]);
+        for ((key, along, length), c) in sides.into_iter().flatten().zip(colors.chunks_exact(5)) {
+            let (a, b) = ((0.0, c[0]), (1.0, c[1]));
+            let Some(edge) = edges.get_mut(&key) else {
+                continue;
+            };
+            if !stays_whole(a, b, length, 0) {
+                let [q1, q2, q3] = QUARTERS;
+                let points = [a, (q1, c[2]), (q2, c[3]), (q3, c[4]), b];
+                let tolerance = tolerance * EDGE_SHARE;
+                split_sampled(&along, points, length, tolerance, 0, &mut edge.splits);
+            }
         }
     }
     for edge in edges.values_mut() {
@@ -901,22 +914,49 @@ fn split_segment(
     depth: u32,
     out: &mut Vec<f64>,
 ) {
-    let span = b.0 - a.0;
-    if span * length < MIN_EDGE || depth > 24 {
+    if stays_whole(a, b, length, depth) {
         return;
     }
-    let at = [0.25, 0.5, 0.75].map(|s| a.0 + span * s);
+    let span = b.0 - a.0;
+    let at = QUARTERS.map(|s| a.0 + span * s);
     let colors = f.colors(at);
-    let samples = [0, 1, 2].map(|k| (at[k], colors[k]));
-    let error = samples
-        .iter()
-        .zip([0.25, 0.5, 0.75])
-        .map(|(&(_, c), s)| difference(c, a.1.lerp(b.1, s)))
+    let points = [
+        a,
+        (at[0], colors[0]),
+        (at[1], colors[1]),
+        (at[2], colors[2]),
+        b,
+    ];
+    split_sampled(f, points, length, tolerance, depth, out);
+}
+
+/// The quarter points of a segment's parameter range, where [`split_segment`] samples it.
+const QUARTERS: [f64; 3] = [0.25, 0.5, 0.75];
+
+/// Whether [`split_segment`] leaves segment `[a, b]` whole without sampling it: shorter
+/// than [`MIN_EDGE`], or split too often already.
+fn stays_whole(a: (f64, Rgb), b: (f64, Rgb), length: f64, depth: u32) -> bool {
+    (b.0 - a.0) * length < MIN_EDGE || depth > 24
+}
+
+/// [`split_segment`] with the colours known at `points`: the segment's ends and, between
+/// them, its quarter points.
+fn split_sampled(
+    f: &Line,
+    points: [(f64, Rgb); 5],
+    length: f64,
+    tolerance: f32,
+    depth: u32,
+    out: &mut Vec<f64>,
+) {
+    let [a, _, middle, _, b] = points;
+    let error = (points[1..4].iter())
+        .zip(QUARTERS)
+        .map(|(&(_, c), s)| difference(c, a.1.lerp(b.1, s as f32)))
         .fold(0.0, f32::max);
     if error <= tolerance {
         return;
     }
-    let points = [a, samples[0], samples[1], samples[2], b];
     let steepest = (0..4)
         .max_by(|&i, &j| {
             difference(points[i].1, points[i + 1].1)
@@ -930,7 +970,6 @@ fn split_segment(
         split_segment(f, a, (t, left), length, tolerance, depth + 1, out);
         split_segment(f, (t, right), b, length, tolerance, depth + 1, out);
     } else {
-        let middle = samples[1];
         out.push(middle.0);
         split_segment(f, a, middle, length, tolerance, depth + 1, out);
         split_segment(f, middle, b, length, tolerance, depth + 1, out);
@@ -988,9 +1027,13 @@ struct Line<'p, 'a> {
 }
 
 impl Line<'_, '_> {
+    /// The canvas point at parameter `t`.
+    fn at(&self, t: f64) -> DVec2 {
+        self.origin + self.direction * t
+    }
+
     fn colors<const N: usize>(&self, at: [f64; N]) -> [Rgb; N] {
-        self.parent
-            .colors(at.map(|t| self.origin + self.direction * t))
+        self.parent.colors(at.map(|t| self.at(t)))
     }
 }
 
