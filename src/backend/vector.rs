@@ -1112,7 +1112,7 @@ mod tests {
             }
         }
         points.push((corners[0] + corners[1]) / 2.0);
-        for chunk in points.chunks(LANES).chain(points.chunks(LANES - 3)) {
+        for chunk in (1..=LANES).flat_map(|n| points.chunks(n)) {
             let lanes = parent.bary_lanes(Portable, chunk).map(F32s::to_array);
             for (k, &p) in chunk.iter().enumerate() {
                 let expected = bary(&parent, p);
