@@ -515,6 +515,7 @@ impl ChunkColors<'_> {
                     let attributes = &triangle.attributes;
                     let points = SurfacePoints::interpolated(
                         interpolate(&attributes.positions, &weights),
+                        isa.f(1.0),
                         interpolate(&attributes.normals, &weights),
                         || isa.vec3(attributes.face_normal),
                         attributes.orthographic,

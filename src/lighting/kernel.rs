@@ -24,8 +24,13 @@ use crate::lanes::{F32s, I32s, Isa, Lanes, Mask, Vec3s};
 /// [`SurfacePoint`](super::SurfacePoint)).
 #[derive(Clone, Copy, Debug)]
 pub struct SurfacePoints<S: Isa> {
-    /// Positions `p`.
-    pub position: Vec3s<S>,
+    /// Positions `p`, each times its [`inv_w`](Self::inv_w): `p/w` as a rasterizer
+    /// interpolates it, or `p` itself where `inv_w` is 1.
+    pub position_w: Vec3s<S>,
+    /// Positive `1/w` factors of [`position_w`](Self::position_w). Directions from the
+    /// points need no division by them (`light·(1/w) − p/w` points the way `light − p`
+    /// does); only distances do.
+    pub inv_w: F32s<S>,
     /// Unit normals `N`.
     pub normal: Vec3s<S>,
     /// Unit vectors `V` towards the viewer.
@@ -33,18 +38,19 @@ pub struct SurfacePoints<S: Isa> {
 }
 
 impl<S: Isa> SurfacePoints<S> {
-    /// The points at `position`, with the interpolated `normal` made unit (the `fallback`
-    /// normals where it vanishes; they are built only then, which is rare) and V towards
-    /// an eye at the origin, or the constant (0, 0, 1) when `orthographic`: what both the
-    /// rasterizer and the vector refinement light at a Phong-shaded point.
+    /// The points at `position_w / inv_w`, with the interpolated `normal` made unit (the
+    /// `fallback` normals where it vanishes; they are built only then, which is rare) and
+    /// V towards an eye at the origin, or the constant (0, 0, 1) when `orthographic`: what
+    /// both the rasterizer and the vector refinement light at a Phong-shaded point.
     #[inline(always)]
     pub(crate) fn interpolated(
-        position: Vec3s<S>,
+        position_w: Vec3s<S>,
+        inv_w: F32s<S>,
         normal: Vec3s<S>,
         fallback: impl FnOnce() -> Vec3s<S>,
         orthographic: bool,
     ) -> Self {
-        let isa = position.x.isa();
+        let isa = inv_w.isa();
         let squared = normal.dot(normal);
         let unit = normal.scale(isa.f(1.0) / squared.sqrt());
         let usable = finite_positive(squared);
@@ -56,10 +62,11 @@ impl<S: Isa> SurfacePoints<S> {
         let to_viewer = if orthographic {
             isa.vec3(Vec3::Z)
         } else {
-            direction_or(-position, isa.vec3(Vec3::Z))
+            direction_or(-position_w, isa.vec3(Vec3::Z))
         };
         Self {
-            position,
+            position_w,
+            inv_w,
             normal,
             to_viewer,
         }
@@ -204,16 +211,17 @@ impl LaneShader {
     pub fn shade<S: Isa>(&self, points: &SurfacePoints<S>) -> Vec3s<S> {
         let n = points.normal;
         let v = points.to_viewer;
-        let p = points.position;
-        let isa = p.x.isa();
+        let (p_w, inv_w) = (points.position_w, points.inv_w);
+        let isa = inv_w.isa();
         let mut sum = isa.vec3(self.ambient);
         let mut any_lit = isa.f(0.0);
         for light in &self.lights {
             let (l, distance_factor, spot) = match light.kind {
                 LaneLightKind::Directional { to_light } => (isa.vec3(to_light), isa.f(1.0), None),
                 LaneLightKind::Point { position } => {
-                    let (l, distance) = direction_and_length(isa.vec3(position) - p);
-                    (l, attenuation(light.attenuation, distance), None)
+                    let (l, distance_w) =
+                        direction_and_length(isa.vec3(position).scale(inv_w) - p_w);
+                    (l, attenuation(light.attenuation, distance_w, inv_w), None)
                 }
                 LaneLightKind::Spot {
                     position,
@@ -221,12 +229,17 @@ impl LaneShader {
                     exponent,
                     cos_cutoff,
                 } => {
-                    let (l, distance) = direction_and_length(isa.vec3(position) - p);
+                    let (l, distance_w) =
+                        direction_and_length(isa.vec3(position).scale(inv_w) - p_w);
                     let cos_phi = (-l).dot(isa.vec3(direction));
                     let inside = cos_phi.ge(isa.f(cos_cutoff));
                     let cone = pow_unit(cos_phi.max(isa.f(0.0)), exponent);
                     let spot = inside.select(cone, isa.f(0.0));
-                    (l, attenuation(light.attenuation, distance), Some(spot))
+                    (
+                        l,
+                        attenuation(light.attenuation, distance_w, inv_w),
+                        Some(spot),
+                    )
                 }
             };
             let falloff = match spot {
@@ -358,13 +371,19 @@ fn faint_highlight(specular: Rgb, attenuation: Option<Attenuation>, shininess: f
     }
 }
 
-/// `1 / (kc + kl·d + kq·d²)`, 0 where the denominator is not positive.
+/// `1 / (kc + kl·d + kq·d²)` at distances `d = distance_w / inv_w`, 0 where the
+/// denominator is not positive.
 #[inline(always)]
-fn attenuation<S: Isa>(attenuation: Option<Attenuation>, d: F32s<S>) -> F32s<S> {
-    let isa = d.isa();
+fn attenuation<S: Isa>(
+    attenuation: Option<Attenuation>,
+    distance_w: F32s<S>,
+    inv_w: F32s<S>,
+) -> F32s<S> {
+    let isa = inv_w.isa();
     let Some(a) = attenuation else {
         return isa.f(1.0);
     };
+    let d = distance_w / inv_w;
     let denominator = isa.f(a.constant) + d * a.linear + d * a.quadratic * d;
     let positive = denominator.gt(isa.f(0.0));
     positive.select(isa.f(1.0) / denominator, isa.f(0.0))
@@ -609,35 +628,46 @@ mod tests {
         })
     }
 
-    fn lanes<S: Isa>(isa: S, points: &[SurfacePoint; LANES]) -> SurfacePoints<S> {
-        let vectors = |f: fn(&SurfacePoint) -> Vec3| Vec3s {
-            x: isa.f_array(points.each_ref().map(|p| f(p).x)),
-            y: isa.f_array(points.each_ref().map(|p| f(p).y)),
-            z: isa.f_array(points.each_ref().map(|p| f(p).z)),
+    /// The lanes of `points`, their positions given as `p·(1/w)` with the `inv_w` of each
+    /// (1 for a position as it is).
+    fn lanes<S: Isa>(
+        isa: S,
+        points: &[SurfacePoint; LANES],
+        inv_w: [f32; LANES],
+    ) -> SurfacePoints<S> {
+        let vectors = |f: &dyn Fn(usize) -> Vec3| Vec3s {
+            x: isa.f_array(std::array::from_fn(|k| f(k).x)),
+            y: isa.f_array(std::array::from_fn(|k| f(k).y)),
+            z: isa.f_array(std::array::from_fn(|k| f(k).z)),
         };
         SurfacePoints {
-            position: vectors(|p| p.position),
-            normal: vectors(|p| p.normal),
-            to_viewer: vectors(|p| p.to_viewer),
+            position_w: vectors(&|k| points[k].position * inv_w[k]),
+            inv_w: isa.f_array(inv_w),
+            normal: vectors(&|k| points[k].normal),
+            to_viewer: vectors(&|k| points[k].to_viewer),
         }
     }
 
     /// The packed colours the lane kernel gives with every instruction set the CPU has;
     /// they must agree bit for bit.
-    fn kernel_colors(shader: &LaneShader, points: &[SurfacePoint; LANES]) -> [i32; LANES] {
-        let portable = to_rgba8(shader.shade(&lanes(Portable, points))).to_array();
+    fn kernel_colors(
+        shader: &LaneShader,
+        points: &[SurfacePoint; LANES],
+        inv_w: [f32; LANES],
+    ) -> [i32; LANES] {
+        let portable = to_rgba8(shader.shade(&lanes(Portable, points, inv_w))).to_array();
         #[cfg(target_arch = "x86_64")]
         if let Some(isa) = crate::lanes::Avx2::detect() {
-            struct Shade<'a>(&'a LaneShader, &'a [SurfacePoint; LANES]);
+            struct Shade<'a>(&'a LaneShader, &'a [SurfacePoint; LANES], [f32; LANES]);
             impl crate::lanes::Avx2Kernel for Shade<'_> {
                 type Output = [i32; LANES];
                 #[inline(always)]
                 fn run(self, isa: crate::lanes::Avx2) -> [i32; LANES] {
-                    to_rgba8(self.0.shade(&lanes(isa, self.1))).to_array()
+                    to_rgba8(self.0.shade(&lanes(isa, self.1, self.2))).to_array()
                 }
             }
             assert_eq!(
-                isa.run(Shade(shader, points)),
+                isa.run(Shade(shader, points, inv_w)),
                 portable,
                 "AVX2 and portable"
             );
@@ -656,7 +686,15 @@ mod tests {
             let illumination = random::illumination(&mut rng, scene / 4);
             let shader = LaneShader::new(&material, &lights, illumination);
             let points = points(&mut rng, scene % 3 == 0);
-            let colors = kernel_colors(&shader, &points);
+            // Positions as they are, or times a `1/w` as the rasterizer gives them.
+            let inv_w = std::array::from_fn(|_| {
+                if scene % 2 == 0 {
+                    1.0
+                } else {
+                    rng.range(0.05, 4.0)
+                }
+            });
+            let colors = kernel_colors(&shader, &points, inv_w);
             for (point, color) in points.iter().zip(colors) {
                 let [r, g, b] = to_rgb8(shade(&material, &lights, illumination, point));
                 let lanes = (color as u32).to_le_bytes();
@@ -688,14 +726,15 @@ mod tests {
             let illumination = random::illumination(&mut rng, scene / 4);
             let shader = LaneShader::new(&material, &lights, illumination);
             let points = points(&mut rng, scene % 3 == 0);
+            let inv_w: [f32; LANES] = std::array::from_fn(|_| rng.range(0.05, 4.0));
             // The unrounded colours, bit for bit.
-            let colors = |points: &[SurfacePoint; LANES]| {
-                let c = shader.shade(&lanes(Portable, points));
+            let colors = |points: &[SurfacePoint; LANES], inv_w| {
+                let c = shader.shade(&lanes(Portable, points, inv_w));
                 [c.x, c.y, c.z].map(|channel| channel.to_array().map(f32::to_bits))
             };
-            let together = colors(&points);
+            let together = colors(&points, inv_w);
             for (k, point) in points.iter().enumerate() {
-                let alone = colors(&[*point; LANES]);
+                let alone = colors(&[*point; LANES], [inv_w[k]; LANES]);
                 assert_eq!(
                     together.map(|channel| channel[k]),
                     alone.map(|channel| channel[0]),

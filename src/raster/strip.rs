@@ -764,15 +764,12 @@ fn phong<S: Isa>(
     position_w: Vec3s<S>,
     fallback: impl FnOnce() -> Vec3s<S>,
 ) -> I32s<S> {
-    let isa = values[0].isa();
-    let inv = isa.f(1.0) / values[0];
-    let position = position_w.scale(inv);
     let normal = Vec3s {
         x: values[1],
         y: values[2],
         z: values[3],
     };
-    let points =
-        SurfacePoints::interpolated(position, normal, fallback, frame.surface.orthographic);
+    let orthographic = frame.surface.orthographic;
+    let points = SurfacePoints::interpolated(position_w, values[0], normal, fallback, orthographic);
     to_rgba8(frame.shaders[object as usize].shade(&points))
 }
