@@ -55,11 +55,10 @@ fn shade_runs<S: Isa>(isa: S, shader: &LaneShader, runs: &[Run]) -> f32 {
     let mut sum = isa.f(0.0);
     for run in runs {
         let v: [F32s<S>; 7] = [0, 1, 2, 3, 4, 5, 6].map(|i| isa.f_array(run[i]));
-        let inv = isa.f(1.0) / v[0];
-        let position = Vec3s {
-            x: v[1] * inv,
-            y: v[2] * inv,
-            z: v[3] * inv,
+        let position_w = Vec3s {
+            x: v[1],
+            y: v[2],
+            z: v[3],
         };
         let normal = unit(Vec3s {
             x: v[4],
@@ -67,9 +66,10 @@ fn shade_runs<S: Isa>(isa: S, shader: &LaneShader, runs: &[Run]) -> f32 {
             z: v[6],
         });
         let lit = shader.shade(&SurfacePoints {
-            position,
+            position_w,
+            inv_w: v[0],
             normal,
-            to_viewer: unit(-position),
+            to_viewer: unit(-position_w),
         });
         sum = sum + lit.x;
     }
