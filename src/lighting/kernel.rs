@@ -628,6 +628,13 @@ mod tests {
         })
     }
 
+    /// Scene `scene`'s random lights, material and illumination (see [`random`]).
+    fn random_model(rng: &mut Rng, scene: usize) -> (Vec<Light>, Material, Illumination) {
+        let lights = random::lights(rng, scene, Vec3::NEG_Z * 5.0);
+        let material = random::material(rng);
+        (lights, material, random::illumination(rng, scene / 4))
+    }
+
     /// The lanes of `points`, their positions given as `p·(1/w)` with the `inv_w` of each
     /// (1 for a position as it is).
     fn lanes<S: Isa>(
@@ -681,9 +688,7 @@ mod tests {
         let mut worst = 0;
         let mut lit = 0;
         for scene in 0..4000 {
-            let lights = random::lights(&mut rng, scene, Vec3::NEG_Z * 5.0);
-            let material = random::material(&mut rng);
-            let illumination = random::illumination(&mut rng, scene / 4);
+            let (lights, material, illumination) = random_model(&mut rng, scene);
             let shader = LaneShader::new(&material, &lights, illumination);
             let points = points(&mut rng, scene % 3 == 0);
             // Positions as they are, or times a `1/w` as the rasterizer gives them.
@@ -721,9 +726,7 @@ mod tests {
     fn a_points_colour_does_not_depend_on_the_other_lanes() {
         let mut rng = Rng::new(23);
         for scene in 0..2000 {
-            let lights = random::lights(&mut rng, scene, Vec3::NEG_Z * 5.0);
-            let material = random::material(&mut rng);
-            let illumination = random::illumination(&mut rng, scene / 4);
+            let (lights, material, illumination) = random_model(&mut rng, scene);
             let shader = LaneShader::new(&material, &lights, illumination);
             let points = points(&mut rng, scene % 3 == 0);
             let inv_w: [f32; LANES] = std::array::from_fn(|_| rng.range(0.05, 4.0));
