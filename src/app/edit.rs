@@ -10,6 +10,7 @@ use crate::diagram::{
     CameraSpec, CustomMaterial, Diagram, LightSpec, LightType, MaterialSpec, MeshSpec, ObjectSpec,
     ProbeSpec, ProjectionKind, ShadingSpec,
 };
+use crate::figure::Object;
 use crate::lighting::{Material, PRESETS};
 
 /// The scene the app opens with when there is no file and nothing remembered: a gold
@@ -225,8 +226,10 @@ pub fn light_handle(light: &LightSpec, camera: &CameraSpec) -> Option<DVec3> {
 }
 
 /// Moves a light's handle to the screen point `at` (canvas units of `figure`), keeping it
-/// in the plane through its current place that faces the camera. A directional light
-/// turns to shine from the new place towards the target.
+/// in the plane through its current place that faces the camera. Where that plane runs
+/// through an object, a point or spot light comes forward along the pointer's ray to hover
+/// in front of it instead. A directional light turns to shine from the new place towards
+/// the target.
 pub fn drag_light(light: &mut LightSpec, figure: &Figure, camera: &CameraSpec, at: Vec2) {
     let Some(handle) = light_handle(light, camera) else {
         return;
@@ -251,6 +254,10 @@ pub fn drag_light(light: &mut LightSpec, figure: &Figure, camera: &CameraSpec, a
         DVec3::from(camera.target)
     };
     let t = (plane - origin).dot(forward) / denominator;
+    let t = match light.kind {
+        LightType::Point | LightType::Spot => outside_objects(figure, origin, direction, t),
+        _ => t,
+    };
     let moved = origin + direction * t;
     let round = |v: DVec3| (v * 1000.0).round() / 1000.0;
     match light.kind {
@@ -262,6 +269,93 @@ pub fn drag_light(light: &mut LightSpec, figure: &Figure, camera: &CameraSpec, a
         }
         LightType::Ambient => {}
     }
+}
+
+/// `t`, or a parameter nearer the eye on the ray `origin + t·direction` (world space)
+/// where the point is outside every object: a light dragged into a closed object would
+/// light only its inside, and the side facing the student would go dark.
+///
+/// A point is inside an object when the ray beyond it leaves the object's surface more
+/// often than it enters it (triangles face outwards: the ray leaves through those facing
+/// along it). A ray through an edge or a corner meets several triangles there, all
+/// leaving or all entering, so this does not depend on the ray missing the mesh's edges,
+/// as counting crossings would. An open mesh, such as a floor, has no inside: a ray
+/// beyond a point above it enters it and never leaves.
+///
+/// An inside point moves to where the ray last entered the object before it, less a
+/// quarter of the chord the ray cuts through the object, so that the light hovers in front
+/// of the surface rather than on it; when the ray starts inside (the eye is in the
+/// object), it stays.
+fn outside_objects(figure: &Figure, origin: DVec3, direction: DVec3, t: f64) -> f64 {
+    let crossings: Vec<Vec<Crossing>> = (figure.objects.iter())
+        .map(|object| ray_crossings(object, origin, direction))
+        .collect();
+    let mut t = t;
+    // Moving out of one object can land inside another one in front of it; each step
+    // moves towards the eye, so as many steps as objects reach a point outside all.
+    for _ in 0..figure.objects.len() {
+        let inside = crossings.iter().find_map(|hits| {
+            let beyond = hits.iter().filter(|h| h.t > t);
+            let leaving = beyond.clone().filter(|h| !h.entering).count();
+            if leaving <= beyond.clone().count() - leaving {
+                return None;
+            }
+            let exit = (beyond.filter(|h| !h.entering).map(|h| h.t)).min_by(f64::total_cmp)?;
+            let entry = (hits.iter().filter(|h| h.entering && h.t <= t))
+                .map(|h| h.t)
+                .max_by(f64::total_cmp)?;
+            (entry > 0.0).then_some((entry, exit))
+        });
+        let Some((entry, exit)) = inside else {
+            break;
+        };
+        // Never as far as the eye, however long the chord.
+        t = (entry - (exit - entry) * 0.25).max(entry * 0.5);
+    }
+    t
+}
+
+/// Where a line meets one of an object's triangles.
+#[derive(Clone, Copy, Debug)]
+struct Crossing {
+    /// The line's parameter there.
+    t: f64,
+    /// Whether the line goes into the object there: against the triangle's outward side.
+    entering: bool,
+}
+
+/// Where the line `origin + t·direction` (world space) meets the triangles of `object`,
+/// on both sides of `origin`, in mesh order. Points on a triangle's edges count, so a line
+/// through an edge meets both triangles that share it.
+fn ray_crossings(object: &Object, origin: DVec3, direction: DVec3) -> Vec<Crossing> {
+    let model = object.transform.matrix().as_dmat4();
+    let world: Vec<DVec3> = (object.mesh.positions.iter())
+        .map(|&p| model.transform_point3(p.as_dvec3()))
+        .collect();
+    let mut hits = Vec::new();
+    for t in &object.mesh.triangles {
+        let [a, b, c] = t.map(|i| world[i as usize]);
+        // Möller and Trumbore: solve origin + t·direction = a + u·(b − a) + v·(c − a).
+        // `det` is −direction·((b − a) × (c − a)): positive against the outward normal of
+        // a counter-clockwise triangle.
+        let (ab, ac) = (b - a, c - a);
+        let p = direction.cross(ac);
+        let det = ab.dot(p);
+        if det.abs() < 1e-12 {
+            continue;
+        }
+        let s = origin - a;
+        let u = s.dot(p) / det;
+        let q = s.cross(ab);
+        let v = direction.dot(q) / det;
+        if u >= 0.0 && v >= 0.0 && u + v <= 1.0 {
+            hits.push(Crossing {
+                t: ac.dot(q) / det,
+                entering: det > 0.0,
+            });
+        }
+    }
+    hits
 }
 
 /// Where "Add light" puts a new light: up and to the left in the view, a third of the way
@@ -384,6 +478,59 @@ mod tests {
             // Positions are rounded to 1/1000 for the document.
             ((moved - eye).dot(forward) - (before - eye).dot(forward)).abs() < 2e-3,
             "stays in the plane facing the camera: {moved}"
+        );
+    }
+
+    /// The light's depth along the view direction of `camera`.
+    fn view_depth(camera: &CameraSpec, p: DVec3) -> f64 {
+        let (eye, target) = (DVec3::from(camera.eye), DVec3::from(camera.target));
+        (p - eye).dot((target - eye).normalize())
+    }
+
+    #[test]
+    fn a_light_dragged_over_a_sphere_hovers_in_front_of_it() {
+        let mut doc = default_diagram();
+        // In the plane through the sphere's centre, which the drag keeps.
+        doc.lights[1].position = Some([-1.5, 1.4, 0.0]);
+        let figure = resolve(&doc, std::path::Path::new("."), &Disk).unwrap();
+        let camera = doc.camera.clone();
+        let centre = figure.world_to_screen(Vec3::ZERO).unwrap();
+        drag_light(&mut doc.lights[1], &figure, &camera, centre);
+        let moved = DVec3::from(doc.lights[1].position.unwrap());
+        let screen = figure.world_to_screen(moved.as_vec3()).unwrap();
+        assert!(
+            (screen - centre).length() < 0.25,
+            "under the pointer: {screen}"
+        );
+        // The ray from the eye through the centre enters the unit sphere at z = 1 and
+        // leaves at z = −1 (up to its facets); a quarter of that chord in front.
+        assert!(moved.z > 1.0, "in front of the sphere: {moved}");
+        assert!((moved.length() - 1.5).abs() < 0.01, "{moved}");
+        // Beside the sphere the drag keeps the plane it now has.
+        let beside = figure.world_to_screen(Vec3::new(1.6, 0.0, 1.5)).unwrap();
+        let depth = view_depth(&camera, moved);
+        drag_light(&mut doc.lights[1], &figure, &camera, beside);
+        let moved = DVec3::from(doc.lights[1].position.unwrap());
+        assert!((view_depth(&camera, moved) - depth).abs() < 2e-3, "{moved}");
+    }
+
+    #[test]
+    fn a_light_over_a_floor_keeps_its_plane() {
+        let mut doc = default_diagram();
+        doc.objects[0] = ObjectSpec::new(MeshSpec::Plane { divisions: 4 });
+        doc.objects[0].transform.scale = [4.0; 3];
+        doc.objects[0].transform.translate = [0.0, -1.0, 0.0];
+        doc.lights[1].position = Some([-1.5, 1.4, 0.0]);
+        let figure = resolve(&doc, std::path::Path::new("."), &Disk).unwrap();
+        let camera = doc.camera.clone();
+        let before = view_depth(&camera, DVec3::from(doc.lights[1].position.unwrap()));
+        // Above the floor, which the ray beyond the light crosses once.
+        let at = figure.world_to_screen(Vec3::new(0.3, 0.5, 0.0)).unwrap();
+        drag_light(&mut doc.lights[1], &figure, &camera, at);
+        let moved = DVec3::from(doc.lights[1].position.unwrap());
+        assert!(
+            (view_depth(&camera, moved) - before).abs() < 2e-3,
+            "{moved}"
         );
     }
 }
