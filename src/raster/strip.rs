@@ -67,8 +67,12 @@ impl Frame<'_> {
     }
 }
 
-/// One worker's buffers, kept from frame to frame.
+/// One worker's buffers, kept from frame to frame. Aligned to two cache lines (a line and
+/// the one the CPU fetches with it): the workers of a frame sit side by side in one vector,
+/// and without it one worker's list lengths, written at every triangle, would share a
+/// line with the next worker's.
 #[derive(Clone, Debug, Default)]
+#[repr(align(128))]
 pub(super) struct Worker {
     /// The current strip's set-up triangles.
     triangles: Vec<Triangle>,

@@ -94,34 +94,46 @@ fn add_object(surface: &mut Surface, object: &Object, viewport: &Viewport, worke
     let base = surface.vertices.len();
     let count = mesh.positions.len();
     // Every mesh vertex projected, in jobs of consecutive vertices; colours (Gouraud's per
-    // vertex, flat's per face) are lit below, only for what is drawn.
+    // vertex, flat's per face) are lit below, only for what is drawn. The first job
+    // appends to the surface's own list of vertices (taken out meanwhile), the others'
+    // lists are appended to it after them: no list is filled with placeholders first,
+    // which took a third of the projection's time on two threads.
     let vertex_jobs = job_count(workers, count, VERTICES_PER_JOB);
-    let project = |p: Vec3, n: Vec3| project_vertex(p, n, model_view, normal_m, viewport);
-    let mut clip: Vec<Vec4> = Vec::with_capacity(count);
-    if vertex_jobs == 1 {
-        surface.vertices.reserve(count);
-        for (&p, &n) in mesh.positions.iter().zip(&mesh.normals) {
-            let (c, vertex) = project(p, n);
+    let chunk = count.div_ceil(vertex_jobs);
+    let projected: Vec<Mutex<(Vec<Vec4>, Vec<SurfaceVertex>)>> =
+        (0..vertex_jobs).map(|_| Mutex::default()).collect();
+    if let Some(first) = projected.first() {
+        first.lock().unwrap_or_else(PoisonError::into_inner).1 =
+            std::mem::take(&mut surface.vertices);
+    }
+    workers.run(vertex_jobs, &|k| {
+        let mut guard = projected[k].lock().unwrap_or_else(PoisonError::into_inner);
+        // Filled as locals: the lists' lengths in the shared vector of jobs would share a
+        // cache line with the other jobs' and go back and forth between the cores at
+        // every push.
+        let (mut clip, mut vertices) = std::mem::take(&mut *guard);
+        let range = k * chunk..((k + 1) * chunk).min(count);
+        // The first job's lists get room for the others' too, appended to them below.
+        let room = if k == 0 { count } else { range.len() };
+        clip.reserve_exact(room);
+        vertices.reserve(room);
+        for (&p, &n) in mesh.positions[range.clone()]
+            .iter()
+            .zip(&mesh.normals[range])
+        {
+            let (c, vertex) = project_vertex(p, n, model_view, normal_m, viewport);
             clip.push(c);
-            surface.vertices.push(vertex);
+            vertices.push(vertex);
         }
-    } else {
-        clip.resize(count, Vec4::ZERO);
-        surface.vertices.resize(base + count, UNSET_VERTEX);
-        let chunk = count.div_ceil(vertex_jobs);
-        let chunks: Vec<Mutex<(&mut [Vec4], &mut [SurfaceVertex])>> = (clip.chunks_mut(chunk))
-            .zip(surface.vertices[base..].chunks_mut(chunk))
-            .map(Mutex::new)
-            .collect();
-        workers.run(chunks.len(), &|k| {
-            let mut guard = chunks[k].lock().unwrap_or_else(PoisonError::into_inner);
-            let (clip, vertices) = &mut *guard;
-            let (positions, normals) = (&mesh.positions[k * chunk..], &mesh.normals[k * chunk..]);
-            let outputs = clip.iter_mut().zip(vertices.iter_mut());
-            for ((c, vertex), (&p, &n)) in outputs.zip(positions.iter().zip(normals)) {
-                (*c, *vertex) = project(p, n);
-            }
-        });
+        *guard = (clip, vertices);
+    });
+    let mut projected =
+        (projected.into_iter()).map(|m| m.into_inner().unwrap_or_else(PoisonError::into_inner));
+    let (mut clip, vertices) = projected.next().unwrap_or_default();
+    surface.vertices = vertices;
+    for (c, v) in projected {
+        clip.extend(c);
+        surface.vertices.extend(v);
     }
     // The triangles in jobs of whole faces; each job's new (clipped) vertices follow the
     // mesh's and the earlier jobs' ones, as one pass over the faces would place them.
@@ -161,8 +173,11 @@ fn add_object(surface: &mut Surface, object: &Object, viewport: &Viewport, worke
         viewport,
     };
     workers.run(parts.len(), &|k| {
-        let mut part = parts[k].lock().unwrap_or_else(PoisonError::into_inner);
+        let mut guard = parts[k].lock().unwrap_or_else(PoisonError::into_inner);
+        // Filled as a local, as the projected vertices above.
+        let mut part = std::mem::take(&mut *guard);
         lowering.triangles(starts[k]..starts[k + 1], &mut part);
+        *guard = part;
     });
     let first_new = (base + count) as u32;
     for (k, part) in parts.into_iter().enumerate() {
@@ -194,16 +209,6 @@ fn add_object(surface: &mut Surface, object: &Object, viewport: &Viewport, worke
         );
     }
 }
-
-/// A vertex slot before its projection is written.
-const UNSET_VERTEX: SurfaceVertex = SurfaceVertex {
-    screen: Vec2::ZERO,
-    depth: 0.0,
-    inv_w: 0.0,
-    eye_position: Vec3::ZERO,
-    eye_normal: Vec3::Z,
-    color: Rgb::ZERO,
-};
 
 /// A mesh vertex at `p` with normal `n`: its clip position and its surface vertex (not
 /// yet lit).
