@@ -277,9 +277,9 @@ pub fn drag_light(light: &mut LightSpec, figure: &Figure, camera: &CameraSpec, a
 ///
 /// A point is inside an object when the ray beyond it leaves the object's surface more
 /// often than it enters it (triangles face outwards: the ray leaves through those facing
-/// along it). A ray through an edge or a corner meets several triangles there, all
-/// leaving or all entering, so this does not depend on the ray missing the mesh's edges,
-/// as counting crossings would. An open mesh, such as a floor, has no inside: a ray
+/// along it). A ray through an edge or a corner away from the silhouette meets each
+/// triangle there the same way, all leaving or all entering, so this does not depend on
+/// the ray missing the mesh's edges, as counting crossings would. An open mesh, such as a floor, has no inside: a ray
 /// beyond a point above it enters it and never leaves.
 ///
 /// An inside point moves to where the ray last entered the object before it, less a
@@ -291,8 +291,8 @@ fn outside_objects(figure: &Figure, origin: DVec3, direction: DVec3, t: f64) -> 
         .map(|object| ray_crossings(object, origin, direction))
         .collect();
     let mut t = t;
-    // Moving out of one object can land inside another one in front of it; each step
-    // moves towards the eye, so as many steps as objects reach a point outside all.
+    // Moving out of one object can land inside another one in front of it: up to one
+    // step per object, each towards the eye.
     for _ in 0..figure.objects.len() {
         let inside = crossings.iter().find_map(|hits| {
             let beyond = hits.iter().filter(|h| h.t > t);
