@@ -11,6 +11,7 @@ use crate::diagram::{
     ProbeSpec, ProjectionKind, ShadingSpec,
 };
 use crate::figure::Object;
+use crate::geometry::ray_triangle;
 use crate::lighting::{Material, PRESETS};
 
 /// The scene the app opens with when there is no file and nothing remembered: a gold
@@ -328,34 +329,18 @@ struct Crossing {
 /// on both sides of `origin`, in mesh order. Points on a triangle's edges count, so a line
 /// through an edge meets both triangles that share it.
 fn ray_crossings(object: &Object, origin: DVec3, direction: DVec3) -> Vec<Crossing> {
-    let model = object.transform.matrix().as_dmat4();
-    let world: Vec<DVec3> = (object.mesh.positions.iter())
-        .map(|&p| model.transform_point3(p.as_dvec3()))
+    let model = object.transform.matrix();
+    let world: Vec<Vec3> = (object.mesh.positions.iter())
+        .map(|&p| model.transform_point3(p))
         .collect();
-    let mut hits = Vec::new();
-    for t in &object.mesh.triangles {
-        let [a, b, c] = t.map(|i| world[i as usize]);
-        // Möller and Trumbore: solve origin + t·direction = a + u·(b − a) + v·(c − a).
-        // `det` is −direction·((b − a) × (c − a)): positive against the outward normal of
-        // a counter-clockwise triangle.
-        let (ab, ac) = (b - a, c - a);
-        let p = direction.cross(ac);
-        let det = ab.dot(p);
-        if det.abs() < 1e-12 {
-            continue;
-        }
-        let s = origin - a;
-        let u = s.dot(p) / det;
-        let q = s.cross(ab);
-        let v = direction.dot(q) / det;
-        if u >= 0.0 && v >= 0.0 && u + v <= 1.0 {
-            hits.push(Crossing {
-                t: ac.dot(q) / det,
-                entering: det > 0.0,
-            });
-        }
-    }
-    hits
+    let (origin, direction) = (origin.as_vec3(), direction.as_vec3());
+    (object.mesh.triangles.iter())
+        .filter_map(|t| ray_triangle(origin, direction, t.map(|i| world[i as usize])))
+        .map(|(t, entering)| Crossing {
+            t: f64::from(t),
+            entering,
+        })
+        .collect()
 }
 
 /// Where "Add light" puts a new light: up and to the left in the view, a third of the way

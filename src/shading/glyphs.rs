@@ -10,6 +10,7 @@ use crate::display::{
     text_width,
 };
 use crate::figure::Vector;
+use crate::geometry::ray_triangle;
 use crate::lighting::{Light, LightKind};
 use crate::math;
 
@@ -113,26 +114,10 @@ fn cast(depth: &SceneDepth<'_>, origin: Vec3, direction: Vec3) -> Option<f32> {
     let surface = depth.surface();
     let mut best: Option<f32> = None;
     for triangle in &surface.triangles {
-        let [a, b, c] = triangle
-            .vertices
-            .map(|i| surface.vertices[i as usize].eye_position);
-        let (e1, e2) = (b - a, c - a);
-        let p = direction.cross(e2);
-        let det = e1.dot(p);
-        if det.abs() < 1e-12 {
+        let corners = (triangle.vertices).map(|i| surface.vertices[i as usize].eye_position);
+        let Some((t, _)) = ray_triangle(origin, direction, corners) else {
             continue;
-        }
-        let s = origin - a;
-        let u = s.dot(p) / det;
-        if !(0.0..=1.0).contains(&u) {
-            continue;
-        }
-        let q = s.cross(e1);
-        let v = direction.dot(q) / det;
-        if v < 0.0 || u + v > 1.0 {
-            continue;
-        }
-        let t = e2.dot(q) / det;
+        };
         if t > 1e-5 && best.is_none_or(|b| t < b) {
             best = Some(t);
         }
