@@ -122,6 +122,23 @@ fn every_diagram_matches_its_gallery_image() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
+/// Threads take a surface's strips from a queue, and the background and the silhouette are
+/// drawn while they rasterize: which thread does what must not change a byte.
+#[test]
+fn every_diagram_draws_the_same_pixels_on_any_number_of_threads() {
+    for stem in diagrams() {
+        let path = root().join("diagrams").join(format!("{stem}.toml"));
+        let sheet = shadelab::diagram::load_sheet(&path).unwrap_or_else(|e| panic!("{e}"));
+        let list = sheet.display_list();
+        let draw = |threads| shadelab::backend::png::render_with_threads(&list, 1.0, threads);
+        let one = draw(1).expect("renders");
+        for threads in [2, 3] {
+            let many = draw(threads).expect("renders");
+            assert!(one.data() == many.data(), "{stem} on {threads} threads");
+        }
+    }
+}
+
 #[test]
 fn the_gallery_holds_only_the_diagrams_figures() {
     let stems = diagrams();
