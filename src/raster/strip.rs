@@ -577,15 +577,20 @@ fn shade<S: Isa>(
 /// The pixels of a row whose triangles are all flat: each id's colour in `flat`.
 #[inline(always)]
 fn flat_row(flat: &[u32], ids: &[i32], out: &mut [[u8; 4]]) {
-    for (pixels, ids) in out.chunks_mut(LANES).zip(ids.chunks(LANES)) {
-        // Runs outside the surface in one step.
-        if ids.iter().all(|&id| id == 0) {
-            pixels.fill([0; 4]);
-            continue;
-        }
-        for (pixel, &id) in pixels.iter_mut().zip(ids) {
-            *pixel = flat[id as usize].to_le_bytes();
-        }
+    let whole = out.len() / LANES * LANES;
+    let (runs, rest) = out.split_at_mut(whole);
+    // Whole runs as arrays: the look-ups unrolled, and runs outside the surface in one step.
+    for (pixels, ids) in runs.chunks_exact_mut(LANES).zip(ids.chunks_exact(LANES)) {
+        let ids: [i32; LANES] = ids.try_into().unwrap();
+        let pixels: &mut [[u8; 4]; LANES] = pixels.try_into().unwrap();
+        *pixels = if ids == [0; LANES] {
+            [[0; 4]; LANES]
+        } else {
+            ids.map(|id| flat[id as usize].to_le_bytes())
+        };
+    }
+    for (pixel, &id) in rest.iter_mut().zip(&ids[whole..]) {
+        *pixel = flat[id as usize].to_le_bytes();
     }
 }
 
