@@ -280,8 +280,8 @@ pub fn drag_light(light: &mut LightSpec, figure: &Figure, camera: &CameraSpec, a
 /// often than it enters it (triangles face outwards: the ray leaves through those facing
 /// along it). A ray through an edge or a corner away from the silhouette meets each
 /// triangle there the same way, all leaving or all entering, so this does not depend on
-/// the ray missing the mesh's edges, as counting crossings would. An open mesh, such as a floor, has no inside: a ray
-/// beyond a point above it enters it and never leaves.
+/// the ray missing the mesh's edges, as counting crossings would. An open mesh, such as a
+/// floor, has no inside: a ray beyond a point above it enters it and never leaves.
 ///
 /// An inside point moves to where the ray last entered the object before it, less a
 /// quarter of the chord the ray cuts through the object, so that the light hovers in front
