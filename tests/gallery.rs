@@ -29,11 +29,16 @@ fn diagrams() -> Vec<String> {
     stems
 }
 
-/// What `shadelab render --format png` writes for a diagram, decoded.
-fn render(stem: &str) -> Pixmap {
+/// A bundled diagram's display list.
+fn display_list(stem: &str) -> shadelab::display::DisplayList {
     let path = root().join("diagrams").join(format!("{stem}.toml"));
     let sheet = shadelab::diagram::load_sheet(&path).unwrap_or_else(|e| panic!("{e}"));
-    let png = shadelab::backend::png::encode(&sheet.display_list(), 1.0).expect("renders");
+    sheet.display_list()
+}
+
+/// What `shadelab render --format png` writes for a diagram, decoded.
+fn render(stem: &str) -> Pixmap {
+    let png = shadelab::backend::png::encode(&display_list(stem), 1.0).expect("renders");
     Pixmap::decode_png(&png).expect("valid PNG")
 }
 
@@ -127,9 +132,7 @@ fn every_diagram_matches_its_gallery_image() {
 #[test]
 fn every_diagram_draws_the_same_pixels_on_any_number_of_threads() {
     for stem in diagrams() {
-        let path = root().join("diagrams").join(format!("{stem}.toml"));
-        let sheet = shadelab::diagram::load_sheet(&path).unwrap_or_else(|e| panic!("{e}"));
-        let list = sheet.display_list();
+        let list = display_list(&stem);
         let draw = |threads| shadelab::backend::png::render_with_threads(&list, 1.0, threads);
         let one = draw(1).expect("renders");
         for threads in [2, 3] {
