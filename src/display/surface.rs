@@ -8,6 +8,10 @@ use glam::{Vec2, Vec3, Vec3A};
 
 use super::Path;
 
+use std::collections::{BTreeMap, HashMap};
+
+use crate::hash::FastHash;
+
 use crate::lighting::{Illumination, Light, Material, Rgb, SurfacePoint, shade, unit_or};
 
 /// Where the lighting equation is evaluated.
@@ -317,63 +321,131 @@ fn snapped(p: Vec2) -> SnappedPoint {
     ((p.x * 256.0).round() as i64, (p.y * 256.0).round() as i64)
 }
 
-/// The indices of `points`, those of equal points next to each other and each run of them
-/// in increasing order: a stable radix sort of the points packed into 64-bit keys, 11
-/// bits a pass (a comparison sort, when the points span too much to pack).
-fn places_by_point(points: &[SnappedPoint]) -> Vec<u32> {
-    const DIGIT: u32 = 11;
-    let Some(&first) = points.first() else {
-        return Vec::new();
-    };
-    let (lo, hi) = points.iter().fold((first, first), |(lo, hi), &(x, y)| {
-        ((lo.0.min(x), lo.1.min(y)), (hi.0.max(x), hi.1.max(y)))
-    });
-    let span_bits = |lo: i64, hi: i64| {
-        hi.checked_sub(lo)
-            .map(|d| u64::BITS - (d as u64).leading_zeros())
-    };
-    let (Some(x_bits), Some(y_bits)) = (span_bits(lo.0, hi.0), span_bits(lo.1, hi.1)) else {
-        return sorted_places(points);
-    };
-    if x_bits + y_bits > u64::BITS {
-        return sorted_places(points);
-    }
-    let mut items: Vec<(u64, u32)> = (points.iter().enumerate())
-        .map(|(place, &(x, y))| {
-            // A shift by all 64 bits comes only with an x span of 0.
-            let x = ((x - lo.0) as u64).checked_shl(y_bits).unwrap_or(0);
-            (x | (y - lo.1) as u64, place as u32)
-        })
-        .collect();
-    let mut spare = vec![(0, 0); items.len()];
-    let mut counts = vec![0usize; 1 << DIGIT];
-    for pass in 0..(x_bits + y_bits).div_ceil(DIGIT) {
-        let digit = |key: u64| (key >> (pass * DIGIT)) as usize & ((1 << DIGIT) - 1);
-        counts.fill(0);
-        for &(key, _) in &items {
-            counts[digit(key)] += 1;
-        }
-        let mut start = 0;
-        for count in &mut counts {
-            (*count, start) = (start, start + *count);
-        }
-        for &item in &items {
-            let slot = &mut counts[digit(item.0)];
-            spare[*slot] = item;
-            *slot += 1;
-        }
-        std::mem::swap(&mut items, &mut spare);
-    }
-    items.into_iter().map(|(_, place)| place).collect()
+/// The open edges between two snapped points, from the smaller to the larger: their net
+/// count, and where the first one each way starts.
+#[derive(Default)]
+struct SnappedPair {
+    net: i32,
+    forward_start: Option<Vec2>,
+    backward_start: Option<Vec2>,
 }
 
-/// [`places_by_point`] by a comparison sort.
-fn sorted_places(points: &[SnappedPoint]) -> Vec<u32> {
-    let mut items: Vec<(SnappedPoint, u32)> = (points.iter().enumerate())
-        .map(|(place, &point)| (point, place as u32))
-        .collect();
-    items.sort_unstable();
-    items.into_iter().map(|(_, place)| place).collect()
+/// Triangle edges between two vertex indices that no edge the other way has cancelled
+/// yet: a linear-probing hash table of each pair's net count, which deletes a pair as
+/// soon as the count is 0 again (so it stays as small as the edges open at one time).
+struct OpenEdges {
+    /// A power of two of slots, at most half of them taken.
+    slots: Vec<OpenPair>,
+    taken: usize,
+    /// How many pairs were opened so far: the next one's [`OpenPair::order`].
+    opened: u32,
+}
+
+#[derive(Clone, Copy)]
+struct OpenPair {
+    /// The smaller vertex index in the high half, the larger in the low half;
+    /// [`OpenEdges::FREE`] in a free slot.
+    key: u64,
+    /// Edges from the smaller index to the larger, minus those the other way.
+    net: i32,
+    /// When the pair was opened, in triangle order.
+    order: u32,
+}
+
+impl OpenEdges {
+    /// Never a key: its two indices would be equal, and such edges are not added.
+    const FREE: u64 = u64::MAX;
+
+    fn new() -> Self {
+        Self {
+            slots: vec![Self::free(); 1 << 10],
+            taken: 0,
+            opened: 0,
+        }
+    }
+
+    fn free() -> OpenPair {
+        OpenPair {
+            key: Self::FREE,
+            net: 0,
+            order: 0,
+        }
+    }
+
+    /// Where the probe for `key` starts: the top bits of a multiplicative hash.
+    fn home(&self, key: u64) -> usize {
+        let bits = self.slots.len().trailing_zeros();
+        (key.wrapping_mul(0x9e37_79b9_7f4a_7c15) >> (u64::BITS - bits)) as usize
+    }
+
+    /// Counts the edge from vertex `a` to vertex `b` (`a ≠ b`).
+    fn add(&mut self, a: u32, b: u32) {
+        let key = u64::from(a.min(b)) << 32 | u64::from(a.max(b));
+        let step = if a < b { 1 } else { -1 };
+        let mask = self.slots.len() - 1;
+        let mut i = self.home(key);
+        loop {
+            let slot = &mut self.slots[i];
+            if slot.key == key {
+                slot.net += step;
+                if slot.net == 0 {
+                    self.remove(i);
+                }
+                return;
+            }
+            if slot.key == Self::FREE {
+                *slot = OpenPair {
+                    key,
+                    net: step,
+                    order: self.opened,
+                };
+                self.opened += 1;
+                self.taken += 1;
+                if 2 * self.taken > self.slots.len() {
+                    self.grow();
+                }
+                return;
+            }
+            i = (i + 1) & mask;
+        }
+    }
+
+    /// Frees slot `hole`, moving later pairs of its probe sequence back so that every
+    /// pair stays reachable from its home slot without passing a free one.
+    fn remove(&mut self, mut hole: usize) {
+        let mask = self.slots.len() - 1;
+        self.slots[hole].key = Self::FREE;
+        self.taken -= 1;
+        let mut i = hole;
+        loop {
+            i = (i + 1) & mask;
+            let key = self.slots[i].key;
+            if key == Self::FREE {
+                return;
+            }
+            // The pair at `i` may fill the hole if the hole lies on its way from home.
+            let home = self.home(key);
+            if (i.wrapping_sub(home) & mask) >= (i.wrapping_sub(hole) & mask) {
+                self.slots[hole] = self.slots[i];
+                self.slots[i].key = Self::FREE;
+                hole = i;
+            }
+        }
+    }
+
+    /// Twice the slots, every pair placed again.
+    fn grow(&mut self) {
+        let larger = vec![Self::free(); 2 * self.slots.len()];
+        let old = std::mem::replace(&mut self.slots, larger);
+        let mask = self.slots.len() - 1;
+        for pair in old.into_iter().filter(|p| p.key != Self::FREE) {
+            let mut i = self.home(pair.key);
+            while self.slots[i].key != Self::FREE {
+                i = (i + 1) & mask;
+            }
+            self.slots[i] = pair;
+        }
+    }
 }
 
 /// A directed boundary edge waiting to be chained: its start point and its end key.
@@ -391,96 +463,69 @@ impl Surface {
     /// vertices with different normals) do not count as boundaries. The result does not
     /// depend on hash order (figures are byte-for-byte reproducible).
     pub fn outline(&self) -> Path {
-        use std::collections::BTreeMap;
-        // Vertices that snap to the same point (a mesh's seams and poles) share one id.
-        // Ids are numbered in the order the triangles first use them, so that the rows
-        // below are filled in nearly the order of the triangles. Each used vertex is
-        // snapped once and sorted with its point: a hash map of a dense mesh's points
-        // misses the cache on almost every vertex.
-        let mut ids = vec![u32::MAX; self.vertices.len()];
-        // The used vertices, in the order the triangles first use them (their places).
-        let mut used: Vec<u32> = Vec::new();
-        for t in &self.triangles {
-            for &v in &t.vertices {
-                if ids[v as usize] == u32::MAX {
-                    // Listed; the id itself is set below.
-                    ids[v as usize] = 0;
-                    used.push(v);
-                }
-            }
-        }
-        let points: Vec<SnappedPoint> = (used.iter())
-            .map(|&v| snapped(self.vertices[v as usize].screen))
-            .collect();
-        // For each place, the first place of its point.
-        let mut first_place = vec![0u32; used.len()];
-        let order = places_by_point(&points);
-        for same in order.chunk_by(|&a, &b| points[a as usize] == points[b as usize]) {
-            for &place in same {
-                first_place[place as usize] = same[0];
-            }
-        }
-        let mut keys: Vec<SnappedPoint> = Vec::new();
-        let mut place_ids = vec![0u32; used.len()];
-        for (place, &v) in used.iter().enumerate() {
-            let first = first_place[place] as usize;
-            if first == place {
-                place_ids[place] = keys.len() as u32;
-                keys.push(points[place]);
-            }
-            ids[v as usize] = place_ids[first];
-        }
-        // Each edge between two distinct ids, in the row of its smaller id: (smaller id,
-        // (larger id, whether it runs from the smaller one, its start vertex)).
-        let mut undirected = Vec::with_capacity(self.triangles.len() * 3);
+        // First by vertex index: a triangle edge that a neighbour runs the other way over
+        // the same two vertices cancels it (nearly every edge inside a mesh). The open
+        // edges at any moment are few (about a row of a mesh's triangles, the silhouette
+        // so far and its seams), so the table stays in the cache whatever the mesh's size.
+        // Each pair of vertices keeps its net count (positive from the smaller index to
+        // the larger) and when it first opened, so that what is left comes out in
+        // triangle order.
+        let mut open = OpenEdges::new();
         for t in &self.triangles {
             let [i, j, k] = t.vertices;
             for (a, b) in [(i, j), (j, k), (k, i)] {
-                let (from, to) = (ids[a as usize], ids[b as usize]);
-                if from != to {
-                    undirected.push((from.min(to), (from.max(to), from < to, a)));
+                if a != b {
+                    open.add(a, b);
                 }
             }
         }
-        // Compressed rows: `first[s]..first[s + 1]` holds the edges of row `s`, in
-        // triangle order.
-        let mut first = vec![0u32; keys.len() + 1];
-        for &(row, _) in &undirected {
-            first[row as usize + 1] += 1;
-        }
-        for s in 1..first.len() {
-            first[s] += first[s - 1];
-        }
-        let mut cursor = first.clone();
-        let mut edges = vec![(0u32, false, 0u32); undirected.len()];
-        for &(row, edge) in &undirected {
-            edges[cursor[row as usize] as usize] = edge;
-            cursor[row as usize] += 1;
-        }
-        // An edge met as often in both directions is interior; what one direction has
-        // more of is boundary, starting at that direction's first vertex in triangle
-        // order (the sort is stable).
-        let mut boundary = Vec::new();
-        for s in 0..keys.len() {
-            let row = &mut edges[first[s] as usize..first[s + 1] as usize];
-            row.sort_by_key(|&(other, _, _)| other);
-            for run in row.chunk_by(|a, b| a.0 == b.0) {
-                let forward = run.iter().filter(|e| e.1).count() as i32;
-                let net = 2 * forward - run.len() as i32;
-                // The direction with more edges has one in the run.
-                if net != 0
-                    && let Some(&(other, _, vertex)) = run.iter().find(|e| e.1 == (net > 0))
-                {
-                    let (a, b) = if net > 0 {
-                        (s as u32, other)
-                    } else {
-                        (other, s as u32)
-                    };
-                    let from = self.vertices[vertex as usize].screen;
-                    boundary.push(((keys[a as usize], keys[b as usize]), (from, net.abs())));
-                }
+        let mut left: Vec<(u32, u32, u32, i32)> = (open.slots.iter())
+            .filter(|slot| slot.key != OpenEdges::FREE)
+            .map(|slot| {
+                let (small, large) = ((slot.key >> 32) as u32, slot.key as u32);
+                let (from, to) = if slot.net > 0 {
+                    (small, large)
+                } else {
+                    (large, small)
+                };
+                (slot.order, from, to, slot.net.abs())
+            })
+            .collect();
+        left.sort_unstable();
+        // Then by position: vertices that snap to the same point (a mesh's seams and poles,
+        // a clipped triangle's new corners) are one, and edges over the same two points
+        // cancel as above. What one direction has more of is boundary, starting at that
+        // direction's first vertex in triangle order.
+        let mut pairs: HashMap<(SnappedPoint, SnappedPoint), SnappedPair, FastHash> =
+            HashMap::default();
+        for &(_, from, to, count) in &left {
+            let (start, end) = (
+                self.vertices[from as usize].screen,
+                self.vertices[to as usize].screen,
+            );
+            let (ka, kb) = (snapped(start), snapped(end));
+            if ka == kb {
+                continue;
+            }
+            let pair = pairs.entry((ka.min(kb), ka.max(kb))).or_default();
+            if ka < kb {
+                pair.net += count;
+                pair.forward_start.get_or_insert(start);
+            } else {
+                pair.net -= count;
+                pair.backward_start.get_or_insert(start);
             }
         }
+        let mut boundary: Vec<((SnappedPoint, SnappedPoint), (Vec2, i32))> = (pairs.into_iter())
+            .filter_map(|((small, large), pair)| {
+                let (key, start) = if pair.net > 0 {
+                    ((small, large), pair.forward_start?)
+                } else {
+                    ((large, small), pair.backward_start?)
+                };
+                (pair.net != 0).then_some((key, (start, pair.net.abs())))
+            })
+            .collect();
         let mut outgoing: BTreeMap<SnappedPoint, Vec<BoundaryEdge>> = BTreeMap::new();
         boundary.sort_unstable_by_key(|(key, _)| *key);
         for ((ka, kb), (from, n)) in boundary.into_iter().rev() {
@@ -561,42 +606,6 @@ mod tests {
     }
 
     #[test]
-    fn the_radix_sort_of_points_is_the_comparison_sort() {
-        // A small random generator (xorshift), points with many repeats, spans from none
-        // to more than 64 bits together (the comparison sort's fallback).
-        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            state
-        };
-        for span in [0, 1, 7, 300, 1 << 20, 1 << 40, i64::MAX] {
-            for n in [0, 1, 2, 17, 5000] {
-                let points: Vec<SnappedPoint> = (0..n)
-                    .map(|_| {
-                        let coordinate = |r: u64| (r % (span as u64 / 2 + 1)) as i64 - span / 4;
-                        (coordinate(next()), coordinate(next()))
-                    })
-                    .collect();
-                assert_eq!(
-                    places_by_point(&points),
-                    sorted_places(&points),
-                    "{span} {n}"
-                );
-            }
-        }
-        let extremes = [
-            (i64::MIN, 0),
-            (i64::MAX, 0),
-            (0, i64::MIN),
-            (0, 0),
-            (i64::MIN, 0),
-        ];
-        assert_eq!(places_by_point(&extremes), sorted_places(&extremes));
-    }
-
-    #[test]
     fn a_seam_of_duplicated_vertices_is_not_part_of_the_outline() {
         // A square as two triangles whose shared edge has its own vertices on each side
         // (2 and 4, 0 and 5 share points), as a mesh's seam does.
@@ -662,5 +671,104 @@ mod tests {
         let twice = surface(&points, &[[0, 1, 2], [0, 1, 2]]);
         let loops = loops(&twice.outline());
         assert_eq!(loops.iter().map(Vec::len).sum::<usize>(), 6, "{loops:?}");
+    }
+
+    #[test]
+    fn the_outline_is_what_is_left_once_opposite_edges_cancel() {
+        // Random triangles over a 12 × 12 grid whose points are each two vertices (as at
+        // a seam), so edges meet in both directions, several times, by index and by
+        // position; thousands of pairs open at once make the edge table grow and delete
+        // out of order. The reference counts every edge by position directly.
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = move |n: u64| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state % n) as u32
+        };
+        let side = 12;
+        let grid = side * side;
+        let points: Vec<[f32; 2]> = (0..2 * grid)
+            .map(|v| {
+                [
+                    (v % grid % side) as f32 * 10.0,
+                    (v % grid / side) as f32 * 10.0,
+                ]
+            })
+            .collect();
+        let mut triangles = Vec::new();
+        while triangles.len() < 3000 {
+            let mut t = [0; 3].map(|_| next(2 * grid as u64));
+            let [a, b, c] = t.map(|v| Vec2::from(points[v as usize]));
+            let area = (b - a).perp_dot(c - a);
+            if area < 0.0 {
+                t.swap(1, 2);
+            }
+            if area != 0.0 {
+                triangles.push(t);
+            }
+        }
+        let mut net: BTreeMap<([i64; 2], [i64; 2]), i32> = BTreeMap::new();
+        let key = |p: [f32; 2]| p.map(|c| c as i64);
+        for t in &triangles {
+            for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+                let (a, b) = (key(points[a as usize]), key(points[b as usize]));
+                *net.entry((a.min(b), a.max(b))).or_default() += if a < b { 1 } else { -1 };
+            }
+        }
+        let mut expected: Vec<([i64; 2], [i64; 2])> = Vec::new();
+        for (&(a, b), &n) in &net {
+            let edge = if n > 0 { (a, b) } else { (b, a) };
+            expected.extend(std::iter::repeat_n(edge, n.unsigned_abs() as usize));
+        }
+        expected.sort();
+        let mut drawn: Vec<([i64; 2], [i64; 2])> = Vec::new();
+        for points in loops(&surface(&points, &triangles).outline()) {
+            for (k, &p) in points.iter().enumerate() {
+                drawn.push((key(p), key(points[(k + 1) % points.len()])));
+            }
+        }
+        drawn.sort();
+        assert!(expected.len() > 100, "{}", expected.len());
+        assert_eq!(drawn, expected);
+    }
+
+    #[test]
+    fn the_open_edge_table_holds_each_pair_once_with_its_net_count() {
+        // Edges among 300 vertices in random order: tens of thousands of additions, with
+        // pairs opened, cancelled and opened again, through several doublings.
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state % 300) as u32
+        };
+        let mut open = OpenEdges::new();
+        let mut reference: BTreeMap<u64, i32> = BTreeMap::new();
+        for step in 0..60_000 {
+            let (a, b) = (next(), next());
+            if a == b {
+                continue;
+            }
+            open.add(a, b);
+            let key = u64::from(a.min(b)) << 32 | u64::from(a.max(b));
+            let net = reference.entry(key).or_default();
+            *net += if a < b { 1 } else { -1 };
+            if *net == 0 {
+                reference.remove(&key);
+            }
+            if step % 10_000 == 0 || step == 59_999 {
+                let mut held: Vec<(u64, i32)> = (open.slots.iter())
+                    .filter(|slot| slot.key != OpenEdges::FREE)
+                    .map(|slot| (slot.key, slot.net))
+                    .collect();
+                held.sort();
+                let expected: Vec<(u64, i32)> = reference.iter().map(|(&k, &n)| (k, n)).collect();
+                assert_eq!(held, expected, "after {step} edges");
+                assert_eq!(open.taken, expected.len());
+            }
+        }
+        assert!(open.slots.len() > 1 << 12, "{}", open.slots.len());
     }
 }
