@@ -735,24 +735,23 @@ fn num(out: &mut String, value: f32) {
     num_with(out, value as f64, 2);
 }
 
-/// [`num`] with `decimals` decimals (at most 9).
+/// [`num`] with `decimals` decimals (at most 9). Digits are written by hand: a figure's
+/// SVG holds hundreds of thousands of numbers, and `write!` took a tenth of its time.
 fn num_with(out: &mut String, value: f64, decimals: u32) {
     let decimals = decimals.min(9);
     let unit = 10u64.pow(decimals);
     let value = if value.is_finite() { value } else { 0.0 };
-    let scaled = (value * unit as f64).round();
-    if scaled.is_nan() || scaled.abs() >= 9e18 {
+    let Some(scaled) = rounded(value * unit as f64) else {
         out.push('0');
         return;
-    }
-    let scaled = scaled as i64;
+    };
     if scaled < 0 {
         out.push('-');
     }
     let magnitude = scaled.unsigned_abs();
     let (whole, mut fraction) = (magnitude / unit, magnitude % unit);
     if whole != 0 || fraction == 0 {
-        let _ = write!(out, "{whole}");
+        digits(out, whole, 1);
     }
     if fraction != 0 {
         let mut width = decimals as usize;
@@ -760,7 +759,35 @@ fn num_with(out: &mut String, value: f64, decimals: u32) {
             fraction /= 10;
             width -= 1;
         }
-        let _ = write!(out, ".{fraction:0width$}");
+        out.push('.');
+        digits(out, fraction, width);
+    }
+}
+
+/// `x` rounded to the nearest integer, halves away from zero, as [`f64::round`] does
+/// (a library call on the x86-64 baseline; truncation is one instruction, and the
+/// fraction it leaves is exact); `None` from 9·10¹⁸ in magnitude on.
+fn rounded(x: f64) -> Option<i64> {
+    if !(x.abs() < 9e18) {
+        return None;
+    }
+    let whole = x as i64;
+    let fraction = x - whole as f64;
+    Some(whole + i64::from(fraction >= 0.5) - i64::from(fraction <= -0.5))
+}
+
+/// `n` in decimal, with leading zeros up to `width` digits (at most 20).
+fn digits(out: &mut String, mut n: u64, width: usize) {
+    let mut ascii = [b'0'; 20];
+    let mut start = ascii.len();
+    while n > 0 {
+        start -= 1;
+        ascii[start] = b'0' + (n % 10) as u8;
+        n /= 10;
+    }
+    let start = start.min(ascii.len() - width.min(ascii.len()));
+    for &digit in &ascii[start..] {
+        out.push(char::from(digit));
     }
 }
 
@@ -809,6 +836,62 @@ mod tests {
             s.push(',');
         }
         assert_eq!(s, "0,0,12,-3.5,.25,1,100.1,0,");
+    }
+
+    #[test]
+    fn numbers_are_written_as_rounding_and_formatting_would() {
+        // The formatter's definition: round the scaled value, then print its whole and
+        // fractional parts, trimmed.
+        fn reference(value: f64, decimals: u32) -> String {
+            let unit = 10f64.powi(decimals as i32);
+            let scaled = (value * unit).round();
+            if !value.is_finite() || !(scaled.abs() < 9e18) {
+                return "0".into();
+            }
+            let text = format!("{:.*}", decimals as usize, scaled / unit);
+            let text = if text.contains('.') {
+                text.trim_end_matches('0').trim_end_matches('.')
+            } else {
+                &text
+            };
+            let text = text.replacen("0.", ".", usize::from(text.starts_with("0.")));
+            let text = text.replacen("-0.", "-.", 1);
+            if text == "-0" { "0".into() } else { text }
+        }
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let mut values = vec![
+            0.5,
+            -0.5,
+            1.5,
+            2.5,
+            -2.5,
+            0.125,
+            1e15,
+            -1e15,
+            9.1e18,
+            f64::INFINITY,
+        ];
+        for _ in 0..20_000 {
+            // Values from 10⁻⁴ to 10⁸, with short and long fractions, of both signs.
+            let r = next();
+            let magnitude = 10f64.powi((r % 13) as i32 - 4) * ((r >> 8) % 1000) as f64 / 1000.0;
+            let quantum = [1.0, 0.5, 0.25, 0.01, 1e-3][(r >> 20) as usize % 5];
+            let value = (magnitude / quantum).floor() * quantum;
+            values.push(if r >> 63 == 1 { -value } else { value });
+        }
+        for &value in &values {
+            for decimals in [0, 1, 2, 3, 6] {
+                let mut ours = String::new();
+                num_with(&mut ours, value, decimals);
+                assert_eq!(ours, reference(value, decimals), "{value} at {decimals}");
+            }
+        }
     }
 
     #[test]
