@@ -46,16 +46,49 @@ fn distances(c: Vec4) -> [f32; 6] {
     ]
 }
 
-/// Whether every corner is inside every plane (the common case: no clipping needed).
-pub fn is_inside(corners: &[Vec4; 3]) -> bool {
-    corners
-        .iter()
-        .all(|&c| distances(c).iter().all(|&d| d >= 0.0))
-}
+/// Where one clip position lies against the six planes and the eye, tested once per
+/// vertex so that a triangle's tests are bit operations on its corners' codes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ClipCode(u8);
 
-/// Whether all corners are outside one plane (the triangle cannot be visible).
-pub fn is_outside(corners: &[Vec4; 3]) -> bool {
-    (0..6).any(|plane| corners.iter().all(|&c| distances(c)[plane] < 0.0))
+impl ClipCode {
+    /// Bits 0–5: outside plane k (its distance is below 0).
+    const OUTSIDE: u8 = 0b11_1111;
+    /// Not inside every plane: some distance is not ≥ 0 (NaN is neither inside nor
+    /// outside).
+    const NOT_INSIDE: u8 = 1 << 6;
+    /// In front of the eye: `w > 0`.
+    const IN_FRONT: u8 = 1 << 7;
+
+    /// The code of clip position `c`.
+    pub fn of(c: Vec4) -> Self {
+        let mut code = 0;
+        for (plane, d) in distances(c).into_iter().enumerate() {
+            code |= u8::from(d < 0.0) << plane;
+            if !(d >= 0.0) {
+                code |= Self::NOT_INSIDE;
+            }
+        }
+        if c.w > 0.0 {
+            code |= Self::IN_FRONT;
+        }
+        Self(code)
+    }
+
+    /// Whether all three corners are in front of the eye.
+    pub fn all_in_front(codes: [Self; 3]) -> bool {
+        codes.iter().all(|c| c.0 & Self::IN_FRONT != 0)
+    }
+
+    /// Whether every corner is inside every plane (the common case: no clipping needed).
+    pub fn all_inside(codes: [Self; 3]) -> bool {
+        (codes[0].0 | codes[1].0 | codes[2].0) & Self::NOT_INSIDE == 0
+    }
+
+    /// Whether all corners are outside one plane (the triangle cannot be visible).
+    pub fn all_outside_one_plane(codes: [Self; 3]) -> bool {
+        codes[0].0 & codes[1].0 & codes[2].0 & Self::OUTSIDE != 0
+    }
 }
 
 /// Clips a convex polygon against all six planes (Sutherland–Hodgman). The intersection

@@ -7,7 +7,7 @@ use std::sync::{Mutex, PoisonError};
 
 use glam::{Mat3, Vec2, Vec3, Vec4};
 
-use super::clip::{self, ClipVertex};
+use super::clip::{self, ClipCode, ClipVertex};
 use crate::camera::Viewport;
 use crate::display::{
     EyeFromScreen, ShadingMode, Surface, SurfaceObject, SurfaceTriangle, SurfaceVertex,
@@ -100,40 +100,51 @@ fn add_object(surface: &mut Surface, object: &Object, viewport: &Viewport, worke
     // which took a third of the projection's time on two threads.
     let vertex_jobs = job_count(workers, count, VERTICES_PER_JOB);
     let chunk = count.div_ceil(vertex_jobs);
-    let projected: Vec<Mutex<(Vec<Vec4>, Vec<SurfaceVertex>)>> =
-        (0..vertex_jobs).map(|_| Mutex::default()).collect();
+    let projected: Vec<Mutex<ProjectedPart>> = (0..vertex_jobs).map(|_| Mutex::default()).collect();
     if let Some(first) = projected.first() {
-        first.lock().unwrap_or_else(PoisonError::into_inner).1 =
-            std::mem::take(&mut surface.vertices);
+        first
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner)
+            .vertices = std::mem::take(&mut surface.vertices);
     }
     workers.run(vertex_jobs, &|k| {
         let mut guard = projected[k].lock().unwrap_or_else(PoisonError::into_inner);
         // Filled as locals: the lists' lengths in the shared vector of jobs would share a
         // cache line with the other jobs' and go back and forth between the cores at
         // every push.
-        let (mut clip, mut vertices) = std::mem::take(&mut *guard);
+        let mut part = std::mem::take(&mut *guard);
         let range = k * chunk..((k + 1) * chunk).min(count);
         // The first job's lists get room for the others' too, appended to them below.
         let room = if k == 0 { count } else { range.len() };
-        clip.reserve_exact(room);
-        vertices.reserve(room);
+        part.clip.reserve_exact(room);
+        part.cull.reserve_exact(room);
+        part.vertices.reserve(room);
         for (&p, &n) in mesh.positions[range.clone()]
             .iter()
             .zip(&mesh.normals[range])
         {
             let (c, vertex) = project_vertex(p, n, model_view, normal_m, viewport);
-            clip.push(c);
-            vertices.push(vertex);
+            part.clip.push(c);
+            part.cull.push(CullVertex {
+                screen: vertex.screen,
+                code: ClipCode::of(c),
+            });
+            part.vertices.push(vertex);
         }
-        *guard = (clip, vertices);
+        *guard = part;
     });
     let mut projected =
         (projected.into_iter()).map(|m| m.into_inner().unwrap_or_else(PoisonError::into_inner));
-    let (mut clip, vertices) = projected.next().unwrap_or_default();
+    let ProjectedPart {
+        mut clip,
+        mut cull,
+        vertices,
+    } = projected.next().unwrap_or_default();
     surface.vertices = vertices;
-    for (c, v) in projected {
-        clip.extend(c);
-        surface.vertices.extend(v);
+    for part in projected {
+        clip.extend(part.clip);
+        cull.extend(part.cull);
+        surface.vertices.extend(part.vertices);
     }
     // The triangles in jobs of whole faces; each job's new (clipped) vertices follow the
     // mesh's and the earlier jobs' ones, as one pass over the faces would place them.
@@ -166,6 +177,7 @@ fn add_object(surface: &mut Surface, object: &Object, viewport: &Viewport, worke
         surface,
         mesh,
         clip: &clip,
+        cull: &cull,
         own: base..base + count,
         object: index,
         settings,
@@ -293,6 +305,8 @@ struct ObjectLowering<'a> {
     mesh: &'a Mesh,
     /// Each mesh vertex's clip position.
     clip: &'a [Vec4],
+    /// Each mesh vertex's screen position and clip code.
+    cull: &'a [CullVertex],
     /// The mesh's vertices in the surface.
     own: Range<usize>,
     /// The object's index in the surface.
@@ -300,6 +314,23 @@ struct ObjectLowering<'a> {
     settings: SurfaceObject,
     normal_m: Mat3,
     viewport: &'a Viewport,
+}
+
+/// What one projection job made of its mesh vertices, in order.
+#[derive(Default)]
+struct ProjectedPart {
+    clip: Vec<Vec4>,
+    cull: Vec<CullVertex>,
+    vertices: Vec<SurfaceVertex>,
+}
+
+/// What culling and the clip tests read of a projected mesh vertex, packed apart from the
+/// surface vertex so that the pass over every triangle, half of which it culls, loads 12
+/// bytes a corner rather than a whole vertex.
+#[derive(Clone, Copy)]
+struct CullVertex {
+    screen: Vec2,
+    code: ClipCode,
 }
 
 /// The triangles one job drew (after the surface's earlier ones, for the first job), with
@@ -319,6 +350,7 @@ impl ObjectLowering<'_> {
             surface,
             mesh,
             clip,
+            cull,
             settings,
             normal_m,
             viewport,
@@ -343,19 +375,20 @@ impl ObjectLowering<'_> {
             let first_drawn = part.triangles.len();
             let first_without = without_normal.len();
             for t in &mesh.triangles[run.clone()] {
-                let corners = t.map(|i| clip[i as usize]);
+                let [a, b, c] = t.map(|i| cull[i as usize]);
+                let codes = [a.code, b.code, c.code];
                 let unclipped = make(t.map(|i| base + i));
                 // In front of the eye, a triangle facing away stays facing away however
                 // it is clipped: culled before the clip tests (half of a closed mesh).
-                let in_front = corners.iter().all(|c| c.w > 0.0);
-                let area = surface.signed_area(&unclipped);
-                if in_front && area >= 0.0 {
+                // The signed area as `Surface::signed_area` computes it.
+                let area = (b.screen - a.screen).perp_dot(c.screen - a.screen);
+                if ClipCode::all_in_front(codes) && area >= 0.0 {
                     continue;
                 }
-                if clip::is_outside(&corners) {
+                if ClipCode::all_outside_one_plane(codes) {
                     continue;
                 }
-                if clip::is_inside(&corners) {
+                if ClipCode::all_inside(codes) {
                     push_front_facing(&mut part.triangles, unclipped, area);
                     continue;
                 }
