@@ -124,3 +124,43 @@ fn intersect(a: &ClipVertex, da: f32, b: &ClipVertex, db: f32) -> ClipVertex {
         b.lerp(a, db / (db - da))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn clip_codes_answer_what_the_plane_distances_say() {
+        // Corners inside, outside, on the planes, behind the eye and NaN, in triples.
+        let corners = [
+            Vec4::new(0.0, 0.0, 0.0, 1.0),
+            Vec4::new(1.9, -1.9, 0.9, 1.0),
+            Vec4::new(2.0, 0.0, 1.0, 1.0),
+            Vec4::new(2.5, 0.0, 0.0, 1.0),
+            Vec4::new(0.0, -3.0, 0.0, 1.0),
+            Vec4::new(0.0, 0.0, -1.5, 1.0),
+            Vec4::new(0.0, 0.0, 0.0, -1.0),
+            Vec4::new(0.0, 0.0, 0.0, 0.0),
+            Vec4::new(f32::NAN, 0.0, 0.0, 1.0),
+        ];
+        for a in corners {
+            for b in corners {
+                for c in corners {
+                    let triangle = [a, b, c];
+                    let codes = triangle.map(ClipCode::of);
+                    let inside = (triangle.iter()).all(|&v| distances(v).iter().all(|&d| d >= 0.0));
+                    let outside =
+                        (0..6).any(|plane| triangle.iter().all(|&v| distances(v)[plane] < 0.0));
+                    let in_front = triangle.iter().all(|v| v.w > 0.0);
+                    assert_eq!(ClipCode::all_inside(codes), inside, "{triangle:?}");
+                    assert_eq!(
+                        ClipCode::all_outside_one_plane(codes),
+                        outside,
+                        "{triangle:?}"
+                    );
+                    assert_eq!(ClipCode::all_in_front(codes), in_front, "{triangle:?}");
+                }
+            }
+        }
+    }
+}
