@@ -758,3 +758,82 @@ fn a_perspective_surface_says_how_eye_positions_follow_from_the_screen() {
         "no such mapping under an orthographic camera"
     );
 }
+
+#[test]
+fn lowered_flat_faces_and_gouraud_vertices_are_lit_by_the_model() {
+    // Lowering lights flat faces and Gouraud vertices eight at a time; each colour must be
+    // the model's (`Surface::shade_point`, the scalar reference) at that face's centroid
+    // and normal or that vertex, within 1/255, for every light type and formula.
+    use shadelab::lighting::{Illumination, Reflection, SurfacePoint};
+    let lights = [
+        Light::ambient(vec3(0.1, 0.1, 0.1)),
+        Light::point(vec3(2.0, 3.0, 2.0)).with_attenuation(1.0, 0.1, 0.05),
+        Light::spot(vec3(-1.5, 2.0, 1.5), vec3(0.5, -0.6, -0.4), 8.0, 35.0),
+        Light::directional(vec3(-0.3, -0.5, -1.0)),
+    ];
+    let illuminations = [
+        Illumination::Phong(Reflection::Phong),
+        Illumination::Phong(Reflection::BlinnPhong),
+        Illumination::ToonBands { levels: 4 },
+    ];
+    for projection in [
+        Projection::Perspective { fov_y_deg: 40.0 },
+        Projection::Orthographic { height: 3.0 },
+    ] {
+        for illumination in illuminations {
+            let sphere = |x: f32, shading| {
+                Object::new(geometry::sphere(13, 22))
+                    .transform(Transform {
+                        translate: vec3(x, 0.0, 0.0),
+                        ..Transform::default()
+                    })
+                    .shading(shading)
+                    .illumination(illumination)
+                    .material(Material::preset("copper").expect("copper"))
+            };
+            let camera = Camera {
+                eye: vec3(0.0, 1.0, 5.0),
+                projection,
+                ..Camera::default()
+            };
+            let mut figure = Figure::new(300.0, 200.0)
+                .camera(camera)
+                .object(sphere(-1.1, ShadingMode::Flat))
+                .object(sphere(1.1, ShadingMode::Gouraud));
+            for light in &lights {
+                figure = figure.light(*light);
+            }
+            let viewport = shadelab::camera::Viewport::new(&figure.camera, figure.size);
+            let surface = shadelab::shading::build_surface(&figure, &viewport);
+            let near = |got: Vec3, point: SurfacePoint, object: usize| {
+                let expected = surface.shade_point(&surface.objects[object], &point);
+                let error = (got - expected).abs().max_element();
+                assert!(
+                    error <= 1.0 / 255.0,
+                    "{got} against {expected} ({illumination:?})"
+                );
+            };
+            let (mut faces, mut vertices) = (0, 0);
+            for t in &surface.triangles {
+                let point = |position, normal| SurfacePoint {
+                    position,
+                    normal,
+                    to_viewer: surface.to_viewer(position),
+                };
+                if t.object == 0 {
+                    near(t.face_color, point(t.face_centroid, t.face_normal), 0);
+                    faces += 1;
+                } else {
+                    for v in t.vertices.map(|i| surface.vertices[i as usize]) {
+                        near(v.color, point(v.eye_position, v.eye_normal), 1);
+                        vertices += 1;
+                    }
+                }
+            }
+            assert!(
+                faces > 100 && vertices > 300,
+                "{faces} faces, {vertices} vertices"
+            );
+        }
+    }
+}

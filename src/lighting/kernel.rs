@@ -1,5 +1,6 @@
 //! The reflection model for [`LANES`](crate::lanes::LANES) points at once: the per-pixel kernel of the
-//! rasterizer.
+//! rasterizer and of the vector refinement, and what lights flat faces and Gouraud
+//! vertices when a mesh is lowered.
 //!
 //! [`light_terms`](super::light_terms) stays the definition; this is the same model
 //! arranged for throughput, and a test holds it to the scalar [`shade`](super::shade)

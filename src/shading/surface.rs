@@ -14,7 +14,8 @@ use crate::display::{
 };
 use crate::figure::{Figure, Object};
 use crate::geometry::{Mesh, normal_matrix};
-use crate::lighting::{Light, Rgb, SurfacePoint};
+use crate::lanes::{Isa, LANES, Lanes, Portable, Vec3s};
+use crate::lighting::{LaneShader, Light, Rgb, SurfacePoint, SurfacePoints};
 use crate::triangulate::triangulate_polygon;
 use crate::workers::{OneThread, Workers, job_count};
 
@@ -284,17 +285,19 @@ fn light_drawn_vertices(
         .div_ceil(job_count(workers, own.len(), VERTICES_PER_JOB));
     let chunks: Vec<Mutex<&mut [SurfaceVertex]>> =
         (vertices[own].chunks_mut(chunk)).map(Mutex::new).collect();
+    let shader = LaneShader::new(&settings.material, lights, settings.illumination);
     workers.run(chunks.len(), &|k| {
         let mut guard = chunks[k].lock().unwrap_or_else(PoisonError::into_inner);
         let drawn = &drawn[k * chunk..];
-        for (vertex, _) in guard.iter_mut().zip(drawn).filter(|(_, d)| **d) {
-            vertex.color = lit_color(
-                lights,
-                *orthographic,
-                settings,
-                vertex.eye_position,
-                vertex.eye_normal,
-            );
+        let (places, points): (Vec<usize>, Vec<(Vec3, Vec3)>) = (guard.iter().enumerate())
+            .zip(drawn)
+            .filter(|(_, d)| **d)
+            .map(|((i, v), _)| (i, (v.eye_position, v.eye_normal)))
+            .unzip();
+        let mut colors = vec![Rgb::ZERO; points.len()];
+        light_points(&shader, *orthographic, &points, &mut colors);
+        for (i, color) in places.into_iter().zip(colors) {
+            guard[i].color = color;
         }
     });
 }
@@ -362,6 +365,10 @@ impl ObjectLowering<'_> {
         let first_new = self.own.end as u32;
         // Added vertices whose normal vanished, to get their face's normal.
         let mut without_normal: Vec<usize> = Vec::new();
+        // Flat faces drawn, lit together at the end: each one's centroid and normal, and
+        // the triangles of the part that it covers.
+        let mut unlit: Vec<(Vec3, Vec3)> = Vec::new();
+        let mut unlit_triangles: Vec<Range<usize>> = Vec::new();
         // A triangle of this object; its face's frame and colour are set once the face is
         // done.
         let make = |vertices: [u32; 3]| SurfaceTriangle {
@@ -455,15 +462,23 @@ impl ObjectLowering<'_> {
             for &vertex in &without_normal[first_without..] {
                 part.vertices[vertex].eye_normal = frame.normal;
             }
-            let color = match settings.shading {
-                ShadingMode::Flat if part.triangles.len() > first_drawn => {
-                    surface_color(surface, &settings, frame.centroid, frame.normal)
-                }
-                _ => Rgb::ZERO,
-            };
+            if settings.shading == ShadingMode::Flat && part.triangles.len() > first_drawn {
+                unlit.push((frame.centroid, frame.normal));
+                unlit_triangles.push(first_drawn..part.triangles.len());
+            }
             for triangle in &mut part.triangles[first_drawn..] {
                 triangle.face_normal = frame.normal;
                 triangle.face_centroid = frame.centroid;
+            }
+        }
+        if unlit.is_empty() {
+            return;
+        }
+        let shader = LaneShader::new(&settings.material, &surface.lights, settings.illumination);
+        let mut colors = vec![Rgb::ZERO; unlit.len()];
+        light_points(&shader, surface.orthographic, &unlit, &mut colors);
+        for (triangles, color) in unlit_triangles.into_iter().zip(colors) {
+            for triangle in &mut part.triangles[triangles] {
                 triangle.face_color = color;
             }
         }
@@ -481,6 +496,85 @@ fn push_front_facing(
     if area < 0.0 {
         triangle.vertices.swap(1, 2);
         triangles.push(triangle);
+    }
+}
+
+/// Lights `points` (each an eye-space position and unit normal) with `shader` into `out`,
+/// [`LANES`] at a time with AVX2 where the CPU has it, as the rasterizer lights Phong
+/// pixels. A lane's colour does not depend on the points beside it, so how faces fall
+/// into jobs and lane sets changes no colour.
+fn light_points(shader: &LaneShader, orthographic: bool, points: &[(Vec3, Vec3)], out: &mut [Rgb]) {
+    let kernel = PointColors {
+        shader,
+        orthographic,
+        points,
+        out,
+    };
+    #[cfg(target_arch = "x86_64")]
+    if let Some(isa) = crate::lanes::Avx2::detect() {
+        return isa.run(kernel);
+    }
+    kernel.run_with(Portable);
+}
+
+/// The arguments of [`light_points`].
+struct PointColors<'a> {
+    shader: &'a LaneShader,
+    orthographic: bool,
+    points: &'a [(Vec3, Vec3)],
+    out: &'a mut [Rgb],
+}
+
+impl PointColors<'_> {
+    #[inline(always)]
+    fn run_with<S: Isa>(self, isa: S) {
+        for (points, out) in self.points.chunks(LANES).zip(self.out.chunks_mut(LANES)) {
+            // Coordinates gathered lane by lane; a short last set repeats its last point
+            // in the lanes past it.
+            let mut coordinates = [[0.0; LANES]; 9];
+            for k in 0..LANES {
+                let (p, n) = points[k.min(points.len() - 1)];
+                let v = crate::display::to_viewer(self.orthographic, p);
+                for (lanes, value) in coordinates
+                    .iter_mut()
+                    .zip([p, n, v].iter().flat_map(|c| c.to_array()))
+                {
+                    lanes[k] = value;
+                }
+            }
+            let [px, py, pz, nx, ny, nz, vx, vy, vz] = coordinates.map(|c| isa.f_array(c));
+            let lit = self.shader.shade(&SurfacePoints {
+                position_w: Vec3s {
+                    x: px,
+                    y: py,
+                    z: pz,
+                },
+                inv_w: isa.f(1.0),
+                normal: Vec3s {
+                    x: nx,
+                    y: ny,
+                    z: nz,
+                },
+                to_viewer: Vec3s {
+                    x: vx,
+                    y: vy,
+                    z: vz,
+                },
+            });
+            let (r, g, b) = (lit.x.to_array(), lit.y.to_array(), lit.z.to_array());
+            for (k, color) in out.iter_mut().enumerate() {
+                *color = Rgb::new(r[k], g[k], b[k]);
+            }
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+impl crate::lanes::Avx2Kernel for PointColors<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn run(self, isa: crate::lanes::Avx2) {
+        self.run_with(isa)
     }
 }
 
