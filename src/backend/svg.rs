@@ -768,7 +768,7 @@ fn num_with(out: &mut String, value: f64, decimals: u32) {
 /// (a library call on the x86-64 baseline; truncation is one instruction, and the
 /// fraction it leaves is exact); `None` from 9·10¹⁸ in magnitude on.
 fn rounded(x: f64) -> Option<i64> {
-    if !(x.abs() < 9e18) {
+    if x.is_nan() || x.abs() >= 9e18 {
         return None;
     }
     let whole = x as i64;
@@ -845,7 +845,7 @@ mod tests {
         fn reference(value: f64, decimals: u32) -> String {
             let unit = 10f64.powi(decimals as i32);
             let scaled = (value * unit).round();
-            if !value.is_finite() || !(scaled.abs() < 9e18) {
+            if !value.is_finite() || scaled.is_nan() || scaled.abs() >= 9e18 {
                 return "0".into();
             }
             let text = format!("{:.*}", decimals as usize, scaled / unit);

@@ -65,7 +65,7 @@ impl ClipCode {
         let mut code = 0;
         for (plane, d) in distances(c).into_iter().enumerate() {
             code |= u8::from(d < 0.0) << plane;
-            if !(d >= 0.0) {
+            if d.is_nan() || d < 0.0 {
                 code |= Self::NOT_INSIDE;
             }
         }
