@@ -62,12 +62,14 @@ impl ClipCode {
 
     /// The code of clip position `c`.
     pub fn of(c: Vec4) -> Self {
-        let mut code = 0;
-        for (plane, d) in distances(c).into_iter().enumerate() {
-            code |= u8::from(d < 0.0) << plane;
-            if d.is_nan() || d < 0.0 {
-                code |= Self::NOT_INSIDE;
-            }
+        // The six distances as two vectors; the second's last two lanes are 0, inside.
+        let [a, b, e, f, g, h] = distances(c);
+        let (first, second) = (Vec4::new(a, b, e, f), Vec4::new(g, h, 0.0, 0.0));
+        let outside = first.cmplt(Vec4::ZERO).bitmask() | second.cmplt(Vec4::ZERO).bitmask() << 4;
+        let inside = first.cmpge(Vec4::ZERO).all() && second.cmpge(Vec4::ZERO).all();
+        let mut code = outside as u8;
+        if !inside {
+            code |= Self::NOT_INSIDE;
         }
         if c.w > 0.0 {
             code |= Self::IN_FRONT;
