@@ -1,5 +1,6 @@
 //! Frame times of the lighting pipeline: lowering a figure and rasterizing it, per shading
-//! mode, at the app's view size (800²) and at 1024².
+//! mode, at the app's view size (800²) and at 1024²; and the silhouette outline that
+//! anti-aliases a surface's edge, for the gold sphere's 16k triangles and for 200k.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use glam::vec3;
@@ -40,6 +41,16 @@ fn benches(c: &mut Criterion) {
                 b.iter(|| shadelab::backend::png::render(&list, 1.0))
             });
         }
+    }
+    for (name, stacks) in [("16k", 64), ("200k", 224)] {
+        let f = Figure::new(1024.0, 1024.0)
+            .light(Light::point(vec3(3.0, 3.0, 5.0)))
+            .object(Object::new(geometry::sphere(stacks, 2 * stacks)).shading(ShadingMode::Flat));
+        let list = f.display_list();
+        let Some(Shape::Surface(surface)) = list.shapes.first() else {
+            panic!("a surface")
+        };
+        c.bench_function(&format!("outline/{name}"), |b| b.iter(|| surface.outline()));
     }
 }
 
