@@ -479,7 +479,8 @@ impl Surface {
                 }
             }
         }
-        let mut left: Vec<(u32, u32, u32, i32)> = (open.slots.iter())
+        // (when opened, from, to, how many times), from and to in the net direction.
+        let mut unmatched: Vec<(u32, u32, u32, i32)> = (open.slots.iter())
             .filter(|slot| slot.key != OpenEdges::FREE)
             .map(|slot| {
                 let (small, large) = ((slot.key >> 32) as u32, slot.key as u32);
@@ -491,14 +492,14 @@ impl Surface {
                 (slot.order, from, to, slot.net.abs())
             })
             .collect();
-        left.sort_unstable();
+        unmatched.sort_unstable();
         // Then by position: vertices that snap to the same point (a mesh's seams and poles,
         // a clipped triangle's new corners) are one, and edges over the same two points
         // cancel as above. What one direction has more of is boundary, starting at that
         // direction's first vertex in triangle order.
         let mut pairs: HashMap<(SnappedPoint, SnappedPoint), SnappedPair, FastHash> =
             HashMap::default();
-        for &(_, from, to, count) in &left {
+        for &(_, from, to, count) in &unmatched {
             let (start, end) = (
                 self.vertices[from as usize].screen,
                 self.vertices[to as usize].screen,
@@ -517,13 +518,10 @@ impl Surface {
             }
         }
         let mut boundary: Vec<((SnappedPoint, SnappedPoint), (Vec2, i32))> = (pairs.into_iter())
-            .filter_map(|((small, large), pair)| {
-                let (key, start) = if pair.net > 0 {
-                    ((small, large), pair.forward_start?)
-                } else {
-                    ((large, small), pair.backward_start?)
-                };
-                (pair.net != 0).then_some((key, (start, pair.net.abs())))
+            .filter_map(|((small, large), pair)| match pair.net.signum() {
+                1 => Some(((small, large), (pair.forward_start?, pair.net))),
+                -1 => Some(((large, small), (pair.backward_start?, -pair.net))),
+                _ => None,
             })
             .collect();
         let mut outgoing: BTreeMap<SnappedPoint, Vec<BoundaryEdge>> = BTreeMap::new();
