@@ -48,7 +48,7 @@ fn distances(c: Vec4) -> [f32; 6] {
 
 /// Where one clip position lies against the six planes and the eye, tested once per
 /// vertex so that a triangle's tests are bit operations on its corners' codes.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug)]
 pub struct ClipCode(u8);
 
 impl ClipCode {
