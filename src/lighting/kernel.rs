@@ -340,7 +340,7 @@ fn direction_or<S: Isa>(v: Vec3s<S>, fallback: Vec3s<S>) -> Vec3s<S> {
 /// exactly the bit patterns 1 ..= 0x7f7f_ffff, one unsigned comparison (as the scalar
 /// model tests them).
 #[inline(always)]
-fn finite_positive<S: Isa>(x: F32s<S>) -> Mask<S> {
+pub(crate) fn finite_positive<S: Isa>(x: F32s<S>) -> Mask<S> {
     let isa = x.isa();
     let flip = isa.i(i32::MIN);
     let shifted = (x.to_bits() - isa.i(1)) ^ flip;

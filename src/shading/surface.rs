@@ -5,7 +5,7 @@
 use std::ops::Range;
 use std::sync::{Mutex, PoisonError};
 
-use glam::{Mat3, Vec2, Vec3, Vec4};
+use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 
 use super::clip::{self, ClipCode, ClipVertex};
 use crate::camera::Viewport;
@@ -15,7 +15,7 @@ use crate::display::{
 use crate::figure::{Figure, Object};
 use crate::geometry::{Mesh, normal_matrix};
 use crate::lanes::{Isa, LANES, Lanes, Portable, Vec3s};
-use crate::lighting::{LaneShader, Light, Rgb, SurfacePoint, SurfacePoints};
+use crate::lighting::{LaneShader, Light, Rgb, SurfacePoint, SurfacePoints, finite_positive};
 use crate::triangulate::triangulate_polygon;
 use crate::workers::{OneThread, Workers, job_count};
 
@@ -120,18 +120,16 @@ fn add_object(surface: &mut Surface, object: &Object, viewport: &Viewport, worke
         part.clip.reserve_exact(room);
         part.cull.reserve_exact(room);
         part.vertices.reserve(room);
-        for (&p, &n) in mesh.positions[range.clone()]
-            .iter()
-            .zip(&mesh.normals[range])
-        {
-            let (c, vertex) = project_vertex(p, n, model_view, normal_m, viewport);
-            part.clip.push(c);
-            part.cull.push(CullVertex {
-                screen: vertex.screen,
-                code: ClipCode::of(c),
-            });
-            part.vertices.push(vertex);
-        }
+        project_vertices(
+            VertexProjection {
+                positions: &mesh.positions[range.clone()],
+                normals: &mesh.normals[range],
+                model_view,
+                normal_m,
+                viewport,
+            },
+            &mut part,
+        );
         *guard = part;
     });
     let mut projected =
@@ -223,32 +221,130 @@ fn add_object(surface: &mut Surface, object: &Object, viewport: &Viewport, worke
     }
 }
 
-/// A mesh vertex at `p` with normal `n`: its clip position and its surface vertex (not
-/// yet lit).
-fn project_vertex(
-    p: Vec3,
-    n: Vec3,
-    model_view: glam::Mat4,
+/// Mesh vertices to project: positions and normals, and the matrices and viewport.
+struct VertexProjection<'a> {
+    positions: &'a [Vec3],
+    normals: &'a [Vec3],
+    model_view: Mat4,
     normal_m: Mat3,
-    viewport: &Viewport,
-) -> (Vec4, SurfaceVertex) {
-    let eye_position = model_view.transform_point3(p);
-    let c = viewport.projection * eye_position.extend(1.0);
-    let (screen, depth, inv_w) = viewport.clip_to_window(c);
-    let (screen, depth) = if c.w > 0.0 {
-        (screen, depth)
-    } else {
-        (Vec2::ZERO, 0.0)
-    };
-    let vertex = SurfaceVertex {
-        screen,
-        depth,
-        inv_w,
-        eye_position,
-        eye_normal: (normal_m * n).normalize_or(Vec3::Z),
-        color: Rgb::ZERO,
-    };
-    (c, vertex)
+    viewport: &'a Viewport,
+}
+
+/// Appends each vertex's clip position, culling record and surface vertex (not yet lit)
+/// to `part`, [`LANES`] vertices at a time with AVX2 where the CPU has it. Every value is
+/// computed by the operations glam's `transform_point3`, `Mat4 * Vec4`, `Mat3 * Vec3`,
+/// `normalize_or` and [`Viewport::clip_to_window`] use, in their order, so the bits are
+/// theirs.
+fn project_vertices(vertices: VertexProjection, part: &mut ProjectedPart) {
+    let kernel = ProjectVertices { vertices, part };
+    #[cfg(target_arch = "x86_64")]
+    if let Some(isa) = crate::lanes::Avx2::detect() {
+        return isa.run(kernel);
+    }
+    kernel.run_with(Portable);
+}
+
+/// The arguments of [`project_vertices`].
+struct ProjectVertices<'a, 'b> {
+    vertices: VertexProjection<'a>,
+    part: &'b mut ProjectedPart,
+}
+
+impl ProjectVertices<'_, '_> {
+    #[inline(always)]
+    fn run_with<S: Isa>(self, isa: S) {
+        let VertexProjection {
+            positions,
+            normals,
+            model_view: m,
+            normal_m: nm,
+            viewport,
+        } = self.vertices;
+        let part = self.part;
+        let proj = viewport.projection;
+        for (positions, normals) in positions.chunks(LANES).zip(normals.chunks(LANES)) {
+            // Coordinates gathered lane by lane; a short last set repeats its last vertex.
+            let mut coordinates = [[0.0; LANES]; 6];
+            for k in 0..LANES {
+                let i = k.min(positions.len() - 1);
+                let values = positions[i]
+                    .to_array()
+                    .into_iter()
+                    .chain(normals[i].to_array());
+                for (lanes, value) in coordinates.iter_mut().zip(values) {
+                    lanes[k] = value;
+                }
+            }
+            // No closures make lane values: one compiled on its own has no AVX2.
+            let [px, py, pz, nx, ny, nz] = coordinates;
+            let (px, py, pz) = (isa.f_array(px), isa.f_array(py), isa.f_array(pz));
+            let (nx, ny, nz) = (isa.f_array(nx), isa.f_array(ny), isa.f_array(nz));
+            // `transform_point3`: w + (z·p.z + (y·p.y + x·p.x)), column by column.
+            let [m0, m1, m2, m3] = [m.x_axis, m.y_axis, m.z_axis, m.w_axis];
+            let ex = isa.f(m3.x) + (isa.f(m2.x) * pz + (isa.f(m1.x) * py + isa.f(m0.x) * px));
+            let ey = isa.f(m3.y) + (isa.f(m2.y) * pz + (isa.f(m1.y) * py + isa.f(m0.y) * px));
+            let ez = isa.f(m3.z) + (isa.f(m2.z) * pz + (isa.f(m1.z) * py + isa.f(m0.z) * px));
+            // `Mat4 * Vec4` with w = 1: ((x·e.x + y·e.y) + z·e.z) + w·1.
+            let [p0, p1, p2, p3] = [proj.x_axis, proj.y_axis, proj.z_axis, proj.w_axis * 1.0];
+            let cx = isa.f(p0.x) * ex + isa.f(p1.x) * ey + isa.f(p2.x) * ez + isa.f(p3.x);
+            let cy = isa.f(p0.y) * ex + isa.f(p1.y) * ey + isa.f(p2.y) * ez + isa.f(p3.y);
+            let cz = isa.f(p0.z) * ex + isa.f(p1.z) * ey + isa.f(p2.z) * ez + isa.f(p3.z);
+            let cw = isa.f(p0.w) * ex + isa.f(p1.w) * ey + isa.f(p2.w) * ez + isa.f(p3.w);
+            // `clip_to_window`, and the origin at depth 0 behind the eye.
+            let (zero, one) = (isa.f(0.0), isa.f(1.0));
+            let in_front = cw.gt(zero);
+            let (qx, qy, qz, qw) = (cx / cw, cy / cw, cz / cw, one / cw);
+            let sx = in_front.select((qx + 1.0) * 0.5 * viewport.size.x, zero);
+            let sy = in_front.select((one - qy) * 0.5 * viewport.size.y, zero);
+            let depth = in_front.select(qz * 0.5 + 0.5, zero);
+            // `Mat3 * Vec3`: (x·n.x + y·n.y) + z·n.z, then `normalize_or(Z)`.
+            let [n0, n1, n2] = [nm.x_axis, nm.y_axis, nm.z_axis];
+            let tx = isa.f(n0.x) * nx + isa.f(n1.x) * ny + isa.f(n2.x) * nz;
+            let ty = isa.f(n0.y) * nx + isa.f(n1.y) * ny + isa.f(n2.y) * nz;
+            let tz = isa.f(n0.z) * nx + isa.f(n1.z) * ny + isa.f(n2.z) * nz;
+            let reciprocal = one / (tx * tx + ty * ty + tz * tz).sqrt();
+            let usable = finite_positive(reciprocal);
+            let (tx, ty, tz) = (
+                usable.select(tx * reciprocal, zero).to_array(),
+                usable.select(ty * reciprocal, zero).to_array(),
+                usable.select(tz * reciprocal, one).to_array(),
+            );
+            let (ex, ey, ez) = (ex.to_array(), ey.to_array(), ez.to_array());
+            let (cx, cy, cz, cw) = (cx.to_array(), cy.to_array(), cz.to_array(), cw.to_array());
+            let (sx, sy, depth, qw) = (
+                sx.to_array(),
+                sy.to_array(),
+                depth.to_array(),
+                qw.to_array(),
+            );
+            for k in 0..positions.len() {
+                let c = Vec4::new(cx[k], cy[k], cz[k], cw[k]);
+                let screen = Vec2::new(sx[k], sy[k]);
+                part.clip.push(c);
+                part.cull.push(CullVertex {
+                    screen,
+                    code: ClipCode::of(c),
+                });
+                part.vertices.push(SurfaceVertex {
+                    screen,
+                    depth: depth[k],
+                    inv_w: qw[k],
+                    eye_position: Vec3::new(ex[k], ey[k], ez[k]),
+                    eye_normal: Vec3::new(tx[k], ty[k], tz[k]),
+                    color: Rgb::ZERO,
+                });
+            }
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+impl crate::lanes::Avx2Kernel for ProjectVertices<'_, '_> {
+    type Output = ();
+    #[inline(always)]
+    fn run(self, isa: crate::lanes::Avx2) {
+        self.run_with(isa)
+    }
 }
 
 /// Lights the mesh vertices (surface vertices `own`) that the triangles from
@@ -542,23 +638,24 @@ impl PointColors<'_> {
                     lanes[k] = value;
                 }
             }
-            let [px, py, pz, nx, ny, nz, vx, vy, vz] = coordinates.map(|c| isa.f_array(c));
+            // No closures make lane values: one compiled on its own has no AVX2.
+            let [px, py, pz, nx, ny, nz, vx, vy, vz] = coordinates;
             let lit = self.shader.shade(&SurfacePoints {
                 position_w: Vec3s {
-                    x: px,
-                    y: py,
-                    z: pz,
+                    x: isa.f_array(px),
+                    y: isa.f_array(py),
+                    z: isa.f_array(pz),
                 },
                 inv_w: isa.f(1.0),
                 normal: Vec3s {
-                    x: nx,
-                    y: ny,
-                    z: nz,
+                    x: isa.f_array(nx),
+                    y: isa.f_array(ny),
+                    z: isa.f_array(nz),
                 },
                 to_viewer: Vec3s {
-                    x: vx,
-                    y: vy,
-                    z: vz,
+                    x: isa.f_array(vx),
+                    y: isa.f_array(vy),
+                    z: isa.f_array(vz),
                 },
             });
             let (r, g, b) = (lit.x.to_array(), lit.y.to_array(), lit.z.to_array());
@@ -659,5 +756,103 @@ pub(super) fn face_frame(
             Vec3::ZERO
         },
         normal: normal.unwrap_or(Vec3::Z),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// What [`project_vertices`] computes for one vertex, by glam and the viewport.
+    fn project_vertex(
+        p: Vec3,
+        n: Vec3,
+        model_view: Mat4,
+        normal_m: Mat3,
+        viewport: &Viewport,
+    ) -> (Vec4, SurfaceVertex) {
+        let eye_position = model_view.transform_point3(p);
+        let c = viewport.projection * eye_position.extend(1.0);
+        let (screen, depth, inv_w) = viewport.clip_to_window(c);
+        let (screen, depth) = if c.w > 0.0 {
+            (screen, depth)
+        } else {
+            (Vec2::ZERO, 0.0)
+        };
+        let vertex = SurfaceVertex {
+            screen,
+            depth,
+            inv_w,
+            eye_position,
+            eye_normal: (normal_m * n).normalize_or(Vec3::Z),
+            color: Rgb::ZERO,
+        };
+        (c, vertex)
+    }
+
+    #[test]
+    fn vertices_projected_in_lanes_have_the_bits_of_one_at_a_time() {
+        // Vertices around and behind the eye, in a perspective and an orthographic view,
+        // with a shearing model matrix; normals of all lengths, zero among them.
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 40) as f32 / (1u64 << 24) as f32 * 8.0 - 4.0
+        };
+        let mut positions: Vec<Vec3> = (0..1003)
+            .map(|_| Vec3::new(next(), next(), next()))
+            .collect();
+        let mut normals: Vec<Vec3> = (0..1003)
+            .map(|_| Vec3::new(next(), next(), next()))
+            .collect();
+        positions[7] = Vec3::new(0.0, 1.0, 5.0);
+        normals[3] = Vec3::ZERO;
+        normals[4] = Vec3::splat(1e-30);
+        let model = Mat4::from_cols_array(&[
+            1.2, 0.1, 0.0, 0.0, 0.3, 0.9, 0.2, 0.0, 0.0, -0.4, 1.1, 0.0, 0.5, -0.2, 0.3, 1.0,
+        ]);
+        for projection in [
+            crate::camera::Projection::Perspective { fov_y_deg: 50.0 },
+            crate::camera::Projection::Orthographic { height: 4.0 },
+        ] {
+            let camera = crate::camera::Camera {
+                eye: Vec3::new(0.0, 1.0, 5.0),
+                projection,
+                ..crate::camera::Camera::default()
+            };
+            let viewport = Viewport::new(&camera, Vec2::new(640.0, 480.0));
+            let model_view = viewport.view * model;
+            let normal_m = normal_matrix(model_view).expect("invertible");
+            let mut part = ProjectedPart::default();
+            project_vertices(
+                VertexProjection {
+                    positions: &positions,
+                    normals: &normals,
+                    model_view,
+                    normal_m,
+                    viewport: &viewport,
+                },
+                &mut part,
+            );
+            assert_eq!(part.vertices.len(), positions.len());
+            for (k, (&p, &n)) in positions.iter().zip(&normals).enumerate() {
+                let (c, v) = project_vertex(p, n, model_view, normal_m, &viewport);
+                let bits = |v: &SurfaceVertex| {
+                    [v.screen.x, v.screen.y, v.depth, v.inv_w]
+                        .into_iter()
+                        .chain(v.eye_position.to_array())
+                        .chain(v.eye_normal.to_array())
+                        .map(f32::to_bits)
+                        .collect::<Vec<_>>()
+                };
+                assert_eq!(bits(&part.vertices[k]), bits(&v), "vertex {k}");
+                assert_eq!(
+                    part.clip[k].to_array().map(f32::to_bits),
+                    c.to_array().map(f32::to_bits)
+                );
+            }
+        }
     }
 }
