@@ -858,13 +858,7 @@ mod tests {
             let text = text.replacen("-0.", "-.", 1);
             if text == "-0" { "0".into() } else { text }
         }
-        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            state
-        };
+        let mut rng = crate::lighting::random::Rng::new(3);
         let mut values = vec![
             0.5,
             -0.5,
@@ -879,7 +873,7 @@ mod tests {
         ];
         for _ in 0..20_000 {
             // Values from 10⁻⁴ to 10⁸, with short and long fractions, of both signs.
-            let r = next();
+            let r = rng.next();
             let magnitude = 10f64.powi((r % 13) as i32 - 4) * ((r >> 8) % 1000) as f64 / 1000.0;
             let quantum = [1.0, 0.5, 0.25, 0.01, 1e-3][(r >> 20) as usize % 5];
             let value = (magnitude / quantum).floor() * quantum;

@@ -560,6 +560,7 @@ impl Surface {
 mod tests {
     use super::*;
     use crate::display::PathCommand;
+    use crate::lighting::random::Rng;
 
     /// A surface of `triangles` over vertices at `points` (positive signed area each).
     fn surface(points: &[[f32; 2]], triangles: &[[u32; 3]]) -> Surface {
@@ -677,13 +678,7 @@ mod tests {
         // a seam), so edges meet in both directions, several times, by index and by
         // position; thousands of pairs open at once make the edge table grow and delete
         // out of order. The reference counts every edge by position directly.
-        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
-        let mut next = move |n: u64| {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state % n) as u32
-        };
+        let mut rng = Rng::new(1);
         let side = 12;
         let grid = side * side;
         let points: Vec<[f32; 2]> = (0..2 * grid)
@@ -696,7 +691,7 @@ mod tests {
             .collect();
         let mut triangles = Vec::new();
         while triangles.len() < 3000 {
-            let mut t = [0; 3].map(|_| next(2 * grid as u64));
+            let mut t = [0; 3].map(|_| rng.below(2 * grid) as u32);
             let [a, b, c] = t.map(|v| Vec2::from(points[v as usize]));
             let area = (b - a).perp_dot(c - a);
             if area < 0.0 {
@@ -735,17 +730,11 @@ mod tests {
     fn the_open_edge_table_holds_each_pair_once_with_its_net_count() {
         // Edges among 300 vertices in random order: tens of thousands of additions, with
         // pairs opened, cancelled and opened again, through several doublings.
-        let mut state = 0x2545_f491_4f6c_dd1d_u64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state % 300) as u32
-        };
+        let mut rng = Rng::new(2);
         let mut open = OpenEdges::new();
         let mut reference: BTreeMap<u64, i32> = BTreeMap::new();
         for step in 0..60_000 {
-            let (a, b) = (next(), next());
+            let (a, b) = (rng.below(300) as u32, rng.below(300) as u32);
             if a == b {
                 continue;
             }

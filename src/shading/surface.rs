@@ -794,13 +794,8 @@ mod tests {
     fn vertices_projected_in_lanes_have_the_bits_of_one_at_a_time() {
         // Vertices around and behind the eye, in a perspective and an orthographic view,
         // with a shearing model matrix; normals of all lengths, zero among them.
-        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 40) as f32 / (1u64 << 24) as f32 * 8.0 - 4.0
-        };
+        let mut rng = crate::lighting::random::Rng::new(4);
+        let mut next = move || rng.range(-4.0, 4.0);
         let mut positions: Vec<Vec3> = (0..1003)
             .map(|_| Vec3::new(next(), next(), next()))
             .collect();
