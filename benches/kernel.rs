@@ -81,11 +81,10 @@ struct Kernel<'a> {
     runs: &'a [Run],
 }
 
-#[cfg(target_arch = "x86_64")]
-impl shadelab::lanes::Avx2Kernel for Kernel<'_> {
+impl shadelab::lanes::Kernel for Kernel<'_> {
     type Output = f32;
     #[inline(always)]
-    fn run(self, isa: shadelab::lanes::Avx2) -> f32 {
+    fn run_with<S: Isa>(self, isa: S) -> f32 {
         shade_runs(isa, self.shader, self.runs)
     }
 }

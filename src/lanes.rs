@@ -125,6 +125,26 @@ type Bits = [u32; LANES];
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Portable;
 
+/// A computation written once over the lanes of any instruction set, for [`run`] and
+/// [`Avx2::run`]. `run_with` must be `#[inline(always)]`, as must everything it calls with
+/// lane types, so that under [`Avx2::run`] it is compiled for AVX2.
+pub trait Kernel {
+    /// What it returns.
+    type Output;
+    /// Runs it on `isa`'s lanes.
+    fn run_with<S: Isa>(self, isa: S) -> Self::Output;
+}
+
+/// Runs `kernel` with AVX2 where the CPU has it, else with [`Portable`] lanes.
+#[inline(always)]
+pub fn run<K: Kernel>(kernel: K) -> K::Output {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(isa) = Avx2::detect() {
+        return isa.run(kernel);
+    }
+    kernel.run_with(Portable)
+}
+
 #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
 impl Portable {
     #[inline(always)]
@@ -468,38 +488,29 @@ mod simd128 {
 }
 
 #[cfg(target_arch = "x86_64")]
-pub use avx2::{Avx2, Avx2Kernel};
+pub use avx2::Avx2;
 
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
     use std::arch::x86_64::{__m256, __m256i};
 
-    use super::{Isa, LANES};
+    use super::{Isa, Kernel, LANES};
 
     /// AVX2, one 256-bit register per lane set: a token that exists only where the CPU
     /// has AVX2 (see the module docs).
     #[derive(Clone, Copy, Debug)]
     pub struct Avx2(pulp::x86::V3);
 
-    /// A kernel to run with [`Avx2::run`].
-    pub trait Avx2Kernel {
-        /// What it returns.
-        type Output;
-        /// Runs it. Must be `#[inline(always)]`, as must everything it calls with lane
-        /// types, so that it is compiled for AVX2.
-        fn run(self, isa: Avx2) -> Self::Output;
-    }
-
     struct Op<K> {
         isa: Avx2,
         kernel: K,
     }
 
-    impl<K: Avx2Kernel> pulp::WithSimd for Op<K> {
+    impl<K: Kernel> pulp::WithSimd for Op<K> {
         type Output = K::Output;
         #[inline(always)]
         fn with_simd<S: pulp::Simd>(self, _: S) -> K::Output {
-            self.kernel.run(self.isa)
+            self.kernel.run_with(self.isa)
         }
     }
 
@@ -511,7 +522,7 @@ mod avx2 {
 
         /// Runs `kernel` inside a function compiled with AVX2 enabled.
         #[inline(always)]
-        pub fn run<K: Avx2Kernel>(self, kernel: K) -> K::Output {
+        pub fn run<K: Kernel>(self, kernel: K) -> K::Output {
             pulp::Simd::vectorize(self.0, Op { isa: self, kernel })
         }
     }

@@ -44,7 +44,7 @@ use glam::{DMat2, DVec2, Vec2, Vec3};
 use super::VectorOptions;
 use crate::display::{Color, DisplayList, Path, Shape, Surface, SurfaceTriangle, TriangleShading};
 use crate::hash::FastHash;
-use crate::lanes::{F32s, Isa, LANES, Lanes, Portable, Vec3s};
+use crate::lanes::{F32s, Isa, Kernel, LANES, Lanes, Vec3s};
 use crate::lighting::{LaneShader, Rgb, SurfacePoints};
 use crate::raster::{Shown, Visibility, rasterize};
 use crate::triangulate::refine_convex;
@@ -503,7 +503,8 @@ struct ChunkColors<'a> {
     out: &'a mut [Rgb],
 }
 
-impl ChunkColors<'_> {
+impl Kernel for ChunkColors<'_> {
+    type Output = ();
     #[inline(always)]
     fn run_with<S: Isa>(self, isa: S) {
         let parent = self.parent;
@@ -535,15 +536,6 @@ impl ChunkColors<'_> {
                 }
             }
         }
-    }
-}
-
-#[cfg(target_arch = "x86_64")]
-impl crate::lanes::Avx2Kernel for ChunkColors<'_> {
-    type Output = ();
-    #[inline(always)]
-    fn run(self, isa: crate::lanes::Avx2) {
-        self.run_with(isa)
     }
 }
 
@@ -612,16 +604,11 @@ impl<'a> Parent<'a> {
             out.fill(color.clamp(Rgb::ZERO, Rgb::ONE));
             return;
         }
-        let chunks = ChunkColors {
+        crate::lanes::run(ChunkColors {
             parent: self,
             points,
             out,
-        };
-        #[cfg(target_arch = "x86_64")]
-        if let Some(isa) = crate::lanes::Avx2::detect() {
-            return isa.run(chunks);
-        }
-        chunks.run_with(Portable);
+        });
     }
 
     /// The perspective-corrected barycentric weights of up to [`LANES`] canvas `points`
@@ -1072,6 +1059,7 @@ struct EdgeSplits {
 mod tests {
     use super::*;
     use crate::display::perspective_correct;
+    use crate::lanes::Portable;
     use crate::lighting::{Illumination, Material, Reflection};
 
     /// The weights one point at a time, through the display list's own

@@ -4,14 +4,13 @@
 //! so a backend can colour a pixel centre, a refined vector triangle or a probe with
 //! [`Surface::color_at`], which calls the lighting core: there is no second formula.
 
+use std::collections::{BTreeMap, HashMap};
+
 use glam::{Vec2, Vec3, Vec3A};
 
 use super::Path;
 
-use std::collections::{BTreeMap, HashMap};
-
 use crate::hash::FastHash;
-
 use crate::lighting::{Illumination, Light, Material, Rgb, SurfacePoint, shade, unit_or};
 
 /// Where the lighting equation is evaluated.

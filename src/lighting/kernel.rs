@@ -667,10 +667,10 @@ mod tests {
         #[cfg(target_arch = "x86_64")]
         if let Some(isa) = crate::lanes::Avx2::detect() {
             struct Shade<'a>(&'a LaneShader, &'a [SurfacePoint; LANES], [f32; LANES]);
-            impl crate::lanes::Avx2Kernel for Shade<'_> {
+            impl crate::lanes::Kernel for Shade<'_> {
                 type Output = [i32; LANES];
                 #[inline(always)]
-                fn run(self, isa: crate::lanes::Avx2) -> [i32; LANES] {
+                fn run_with<S: Isa>(self, isa: S) -> [i32; LANES] {
                     to_rgba8(self.0.shade(&lanes(isa, self.1, self.2))).to_array()
                 }
             }

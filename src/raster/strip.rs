@@ -27,7 +27,7 @@ use super::edges::smooth_occlusion_edges;
 use super::setup::{Fill, Triangle, pixel_of};
 use super::{PixelRect, Simd};
 use crate::display::Surface;
-use crate::lanes::{F32s, I32s, Isa, LANES, Lanes, Mask, Portable, Vec3s};
+use crate::lanes::{F32s, I32s, Isa, Kernel, LANES, Lanes, Mask, Portable, Vec3s};
 use crate::lighting::{LaneShader, SurfacePoints, to_rgba8};
 
 /// Rows per strip.
@@ -272,7 +272,8 @@ struct Strip<'a, 'b> {
     out: &'a mut [[u8; 4]],
 }
 
-impl Strip<'_, '_> {
+impl Kernel for Strip<'_, '_> {
+    type Output = bool;
     #[inline(always)]
     fn run_with<S: Isa>(self, isa: S) -> bool {
         let overlap = visibility::<S, false>(isa, self.triangles, self.buffer, &mut []);
@@ -286,15 +287,6 @@ impl Strip<'_, '_> {
             self.out,
         );
         overlap
-    }
-}
-
-#[cfg(target_arch = "x86_64")]
-impl crate::lanes::Avx2Kernel for Strip<'_, '_> {
-    type Output = bool;
-    #[inline(always)]
-    fn run(self, isa: crate::lanes::Avx2) -> bool {
-        self.run_with(isa)
     }
 }
 
@@ -361,22 +353,14 @@ struct Depth<'a, 'b> {
     covered: Option<&'a mut [u32]>,
 }
 
-impl Depth<'_, '_> {
+impl Kernel for Depth<'_, '_> {
+    type Output = ();
     #[inline(always)]
     fn run_with<S: Isa>(self, isa: S) {
         match self.covered {
             Some(covered) => visibility::<S, true>(isa, self.triangles, self.buffer, covered),
             None => visibility::<S, false>(isa, self.triangles, self.buffer, &mut []),
         };
-    }
-}
-
-#[cfg(target_arch = "x86_64")]
-impl crate::lanes::Avx2Kernel for Depth<'_, '_> {
-    type Output = ();
-    #[inline(always)]
-    fn run(self, isa: crate::lanes::Avx2) {
-        self.run_with(isa)
     }
 }
 

@@ -14,7 +14,7 @@ use crate::display::{
 };
 use crate::figure::{Figure, Object};
 use crate::geometry::{Mesh, normal_matrix};
-use crate::lanes::{Isa, LANES, Lanes, Portable, Vec3s};
+use crate::lanes::{Isa, Kernel, LANES, Lanes, Vec3s};
 use crate::lighting::{LaneShader, Light, Rgb, SurfacePoint, SurfacePoints, finite_positive};
 use crate::triangulate::triangulate_polygon;
 use crate::workers::{OneThread, Workers, job_count};
@@ -236,12 +236,7 @@ struct VertexProjection<'a> {
 /// `normalize_or` and [`Viewport::clip_to_window`] use, in their order, so the bits are
 /// theirs.
 fn project_vertices(vertices: VertexProjection, part: &mut ProjectedPart) {
-    let kernel = ProjectVertices { vertices, part };
-    #[cfg(target_arch = "x86_64")]
-    if let Some(isa) = crate::lanes::Avx2::detect() {
-        return isa.run(kernel);
-    }
-    kernel.run_with(Portable);
+    crate::lanes::run(ProjectVertices { vertices, part });
 }
 
 /// The arguments of [`project_vertices`].
@@ -250,7 +245,8 @@ struct ProjectVertices<'a, 'b> {
     part: &'b mut ProjectedPart,
 }
 
-impl ProjectVertices<'_, '_> {
+impl Kernel for ProjectVertices<'_, '_> {
+    type Output = ();
     #[inline(always)]
     fn run_with<S: Isa>(self, isa: S) {
         let VertexProjection {
@@ -335,15 +331,6 @@ impl ProjectVertices<'_, '_> {
                 });
             }
         }
-    }
-}
-
-#[cfg(target_arch = "x86_64")]
-impl crate::lanes::Avx2Kernel for ProjectVertices<'_, '_> {
-    type Output = ();
-    #[inline(always)]
-    fn run(self, isa: crate::lanes::Avx2) {
-        self.run_with(isa)
     }
 }
 
@@ -600,17 +587,12 @@ fn push_front_facing(
 /// pixels. A lane's colour does not depend on the points beside it, so how faces fall
 /// into jobs and lane sets changes no colour.
 fn light_points(shader: &LaneShader, orthographic: bool, points: &[(Vec3, Vec3)], out: &mut [Rgb]) {
-    let kernel = PointColors {
+    crate::lanes::run(PointColors {
         shader,
         orthographic,
         points,
         out,
-    };
-    #[cfg(target_arch = "x86_64")]
-    if let Some(isa) = crate::lanes::Avx2::detect() {
-        return isa.run(kernel);
-    }
-    kernel.run_with(Portable);
+    });
 }
 
 /// The arguments of [`light_points`].
@@ -621,7 +603,8 @@ struct PointColors<'a> {
     out: &'a mut [Rgb],
 }
 
-impl PointColors<'_> {
+impl Kernel for PointColors<'_> {
+    type Output = ();
     #[inline(always)]
     fn run_with<S: Isa>(self, isa: S) {
         for (points, out) in self.points.chunks(LANES).zip(self.out.chunks_mut(LANES)) {
@@ -663,15 +646,6 @@ impl PointColors<'_> {
                 *color = Rgb::new(r[k], g[k], b[k]);
             }
         }
-    }
-}
-
-#[cfg(target_arch = "x86_64")]
-impl crate::lanes::Avx2Kernel for PointColors<'_> {
-    type Output = ();
-    #[inline(always)]
-    fn run(self, isa: crate::lanes::Avx2) {
-        self.run_with(isa)
     }
 }
 
