@@ -187,6 +187,15 @@ fn add_object(surface: &mut Surface, object: &Object, viewport: &Viewport, worke
         let mut guard = parts[k].lock().unwrap_or_else(PoisonError::into_inner);
         // Filled as a local, as the projected vertices above.
         let mut part = std::mem::take(&mut *guard);
+        // Room for every triangle of the range (fewer are drawn unless clipping adds
+        // some), and in the first job's list for the other jobs' too: growing the lists
+        // by doubling copied a 200 k mesh's drawn triangles about twice over.
+        let room = if k == 0 {
+            mesh.triangles.len()
+        } else {
+            starts[k + 1] - starts[k]
+        };
+        part.triangles.reserve(room);
         lowering.triangles(starts[k]..starts[k + 1], &mut part);
         *guard = part;
     });
