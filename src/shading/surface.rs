@@ -457,10 +457,19 @@ impl ObjectLowering<'_> {
         let first_new = self.own.end as u32;
         // Added vertices whose normal vanished, to get their face's normal.
         let mut without_normal: Vec<usize> = Vec::new();
-        // Flat faces drawn, lit together at the end: each one's centroid and normal, and
-        // the triangles of the part that it covers.
-        let mut unlit: Vec<(Vec3, Vec3)> = Vec::new();
-        let mut unlit_triangles: Vec<Range<usize>> = Vec::new();
+        // Flat faces drawn and not lit yet: each one's centroid and normal, and the
+        // triangles of the part that it covers. They are lit in batches while their
+        // triangles are still in the cache.
+        let flat = settings.shading == ShadingMode::Flat;
+        let mut faces = UnlitFaces {
+            shader: flat.then(|| {
+                LaneShader::new(&settings.material, &surface.lights, settings.illumination)
+            }),
+            orthographic: surface.orthographic,
+            points: Vec::with_capacity(UnlitFaces::BATCH),
+            triangles: Vec::with_capacity(UnlitFaces::BATCH),
+            colors: Vec::with_capacity(UnlitFaces::BATCH),
+        };
         // A triangle of this object; its face's frame and colour are set once the face is
         // done.
         let make = |vertices: [u32; 3]| SurfaceTriangle {
@@ -554,29 +563,56 @@ impl ObjectLowering<'_> {
             for &vertex in &without_normal[first_without..] {
                 part.vertices[vertex].eye_normal = frame.normal;
             }
-            if settings.shading == ShadingMode::Flat && part.triangles.len() > first_drawn {
-                unlit.push((frame.centroid, frame.normal));
-                unlit_triangles.push(first_drawn..part.triangles.len());
-            }
             for triangle in &mut part.triangles[first_drawn..] {
                 triangle.face_normal = frame.normal;
                 triangle.face_centroid = frame.centroid;
             }
-        }
-        if unlit.is_empty() {
-            return;
-        }
-        let shader = LaneShader::new(&settings.material, &surface.lights, settings.illumination);
-        let mut colors = vec![Rgb::ZERO; unlit.len()];
-        light_points(&shader, surface.orthographic, &unlit, &mut colors);
-        for (triangles, color) in unlit_triangles.into_iter().zip(colors) {
-            for triangle in &mut part.triangles[triangles] {
-                triangle.face_color = color;
+            if flat && part.triangles.len() > first_drawn {
+                faces.points.push((frame.centroid, frame.normal));
+                faces.triangles.push(first_drawn..part.triangles.len());
+                if faces.points.len() == UnlitFaces::BATCH {
+                    faces.light(&mut part.triangles);
+                }
             }
         }
+        faces.light(&mut part.triangles);
     }
 }
 
+/// Flat faces drawn by a triangle job and not lit yet (see [`ObjectLowering::triangles`]).
+struct UnlitFaces {
+    /// The object's shader; `None` unless it is flat-shaded.
+    shader: Option<LaneShader>,
+    orthographic: bool,
+    /// Each face's centroid and unit normal.
+    points: Vec<(Vec3, Vec3)>,
+    /// The triangles of the part each face covers.
+    triangles: Vec<Range<usize>>,
+    colors: Vec<Rgb>,
+}
+
+impl UnlitFaces {
+    /// Faces lit at once: a multiple of the lanes, and few enough that their triangles
+    /// (52 bytes each) are still in the L1 cache when their colours are written.
+    const BATCH: usize = 64;
+
+    /// Lights the faces gathered so far into their triangles' colours, and forgets them.
+    fn light(&mut self, triangles: &mut [SurfaceTriangle]) {
+        let Some(shader) = self.shader.as_ref().filter(|_| !self.points.is_empty()) else {
+            return;
+        };
+        self.colors.clear();
+        self.colors.resize(self.points.len(), Rgb::ZERO);
+        light_points(shader, self.orthographic, &self.points, &mut self.colors);
+        for (range, &color) in self.triangles.iter().zip(&self.colors) {
+            for triangle in &mut triangles[range.clone()] {
+                triangle.face_color = color;
+            }
+        }
+        self.points.clear();
+        self.triangles.clear();
+    }
+}
 /// Keeps a triangle of signed area `area` if it faces the camera, ordering it so its
 /// signed area is positive. Front faces are counter-clockwise in NDC (y up), so negative in
 /// canvas space (y down).
