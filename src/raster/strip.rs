@@ -105,22 +105,20 @@ impl Worker {
             x1: region.x1.saturating_add(1),
             y1: y1.saturating_add(1),
         };
-        let mut buffer = begin(
-            frame,
-            &frame.bins[strip as usize],
-            bounds,
-            &mut self.triangles,
-            &mut self.depth,
-            &mut self.ids,
-        );
-        let stride = buffer.stride;
         let rows = PixelRect { y0, y1, ..region };
-        self.lookup.fill(&self.triangles);
-        let overlap = rasterize_strip(frame, &self.triangles, &self.lookup, &mut buffer, rows, out);
+        let overlap = rasterize_strip(Strip {
+            frame,
+            bin: &frame.bins[strip as usize],
+            bounds,
+            worker: self,
+            rows,
+            out,
+        });
         if overlap {
+            let stride = stride(bounds);
             self.owners.clear();
             for y in 0..bounds.height() as usize {
-                let row = &buffer.ids[y * stride..y * stride + bounds.width() as usize];
+                let row = &self.ids[y * stride..y * stride + bounds.width() as usize];
                 self.owners.extend(row.iter().map(|&id| {
                     if id > 0 {
                         self.triangles[id as usize - 1].index + 1
@@ -145,27 +143,25 @@ impl Worker {
         mut depths: Option<&mut [f32]>,
         covered: Option<&mut [u32]>,
     ) {
-        let mut buffer = begin(
+        depth_only(Depth {
             frame,
-            &frame.bins[strip],
-            rows,
-            &mut self.triangles,
-            &mut self.depth,
-            &mut self.ids,
-        );
-        let stride = buffer.stride;
-        depth_only(frame.simd, &self.triangles, &mut buffer, covered);
+            bin: &frame.bins[strip],
+            bounds: rows,
+            worker: self,
+            covered,
+        });
+        let stride = stride(rows);
         let width = rows.width() as usize;
         for y in 0..rows.height() as usize {
             for x in 0..width {
-                let id = buffer.ids[y * stride + x];
+                let id = self.ids[y * stride + x];
                 ids[y * width + x] = if id > 0 {
                     self.triangles[id as usize - 1].index + 1
                 } else {
                     0
                 };
                 if let Some(depths) = depths.as_deref_mut() {
-                    depths[y * width + x] = buffer.depth[y * stride + x];
+                    depths[y * width + x] = self.depth[y * stride + x];
                 }
             }
         }
@@ -204,8 +200,16 @@ pub(super) fn bin(
     }
 }
 
+/// The values per row of the visibility buffer over `bounds`: the row plus [`LANES`] of
+/// slack for the last run.
+fn stride(bounds: PixelRect) -> usize {
+    bounds.width() as usize + LANES
+}
+
 /// Sets up the triangles of `bin` for the pixels of `bounds` into `triangles`, and clears
-/// the visibility buffer (`depth`, `ids`) over `bounds`.
+/// the visibility buffer (`depth`, `ids`) over `bounds`. Inlined into the lane kernels, so
+/// that the set-up's attribute lanes use their instructions (the same bits).
+#[inline(always)]
 fn begin<'a>(
     frame: &Frame,
     bin: &[u32],
@@ -221,7 +225,7 @@ fn begin<'a>(
             triangles.push(triangle);
         }
     }
-    let stride = bounds.width() as usize + LANES;
+    let stride = stride(bounds);
     let size = stride * bounds.height() as usize;
     depth.clear();
     depth.resize(size, f32::INFINITY);
@@ -235,26 +239,12 @@ fn begin<'a>(
     }
 }
 
-/// Visibility and shading of one strip; returns whether some pixel centre of its buffer
-/// was covered twice. With AVX2 where [`Simd::Best`] allows it, else portable lanes.
-fn rasterize_strip(
-    frame: &Frame,
-    triangles: &[Triangle],
-    lookup: &Lookup,
-    buffer: &mut Buffer,
-    rows: PixelRect,
-    out: &mut [[u8; 4]],
-) -> bool {
-    let strip = Strip {
-        frame,
-        triangles,
-        lookup,
-        buffer,
-        rows,
-        out,
-    };
+/// Set-up, visibility and shading of one strip (see [`Strip`]); returns whether some
+/// pixel centre of its buffer was covered twice. With AVX2 where [`Simd::Best`] allows it,
+/// else portable lanes.
+fn rasterize_strip(strip: Strip) -> bool {
     #[cfg(target_arch = "x86_64")]
-    if frame.simd == Simd::Best
+    if strip.frame.simd == Simd::Best
         && let Some(isa) = crate::lanes::Avx2::detect()
     {
         return isa.run(strip);
@@ -262,29 +252,34 @@ fn rasterize_strip(
     strip.run_with(Portable)
 }
 
-/// The arguments of [`rasterize_strip`].
-struct Strip<'a, 'b> {
+/// The arguments of [`rasterize_strip`]: the triangles of `bin` are set up for the pixels
+/// of `bounds` (the strip's rows with a border) into `worker`'s buffers, and `rows` are
+/// shaded into `out`.
+struct Strip<'a> {
     frame: &'a Frame<'a>,
-    triangles: &'a [Triangle],
-    lookup: &'a Lookup,
-    buffer: &'a mut Buffer<'b>,
+    bin: &'a [u32],
+    bounds: PixelRect,
+    worker: &'a mut Worker,
     rows: PixelRect,
     out: &'a mut [[u8; 4]],
 }
 
-impl Kernel for Strip<'_, '_> {
+impl Kernel for Strip<'_> {
     type Output = bool;
     #[inline(always)]
     fn run_with<S: Isa>(self, isa: S) -> bool {
-        let overlap = visibility::<S, false>(isa, self.triangles, self.buffer, &mut []);
+        let Worker {
+            triangles,
+            depth,
+            ids,
+            lookup,
+            ..
+        } = self.worker;
+        let mut buffer = begin(self.frame, self.bin, self.bounds, triangles, depth, ids);
+        lookup.fill(triangles);
+        let overlap = visibility::<S, false>(isa, triangles, &mut buffer, &mut []);
         shade(
-            isa,
-            self.frame,
-            self.triangles,
-            self.lookup,
-            self.buffer,
-            self.rows,
-            self.out,
+            isa, self.frame, triangles, lookup, &buffer, self.rows, self.out,
         );
         overlap
     }
@@ -325,20 +320,9 @@ impl Lookup {
 }
 
 /// The depth buffer alone (see [`Worker::depth_rows`]).
-fn depth_only(
-    // Only x86-64 has a choice of instruction sets.
-    #[cfg_attr(not(target_arch = "x86_64"), allow(unused_variables))] simd: Simd,
-    triangles: &[Triangle],
-    buffer: &mut Buffer,
-    covered: Option<&mut [u32]>,
-) {
-    let depth = Depth {
-        triangles,
-        buffer,
-        covered,
-    };
+fn depth_only(depth: Depth) {
     #[cfg(target_arch = "x86_64")]
-    if simd == Simd::Best
+    if depth.frame.simd == Simd::Best
         && let Some(isa) = crate::lanes::Avx2::detect()
     {
         return isa.run(depth);
@@ -346,20 +330,29 @@ fn depth_only(
     depth.run_with(Portable)
 }
 
-/// The arguments of [`depth_only`].
-struct Depth<'a, 'b> {
-    triangles: &'a [Triangle],
-    buffer: &'a mut Buffer<'b>,
+/// The arguments of [`depth_only`]: as [`Strip`]'s, and the covered centres to count.
+struct Depth<'a> {
+    frame: &'a Frame<'a>,
+    bin: &'a [u32],
+    bounds: PixelRect,
+    worker: &'a mut Worker,
     covered: Option<&'a mut [u32]>,
 }
 
-impl Kernel for Depth<'_, '_> {
+impl Kernel for Depth<'_> {
     type Output = ();
     #[inline(always)]
     fn run_with<S: Isa>(self, isa: S) {
+        let Worker {
+            triangles,
+            depth,
+            ids,
+            ..
+        } = self.worker;
+        let mut buffer = begin(self.frame, self.bin, self.bounds, triangles, depth, ids);
         match self.covered {
-            Some(covered) => visibility::<S, true>(isa, self.triangles, self.buffer, covered),
-            None => visibility::<S, false>(isa, self.triangles, self.buffer, &mut []),
+            Some(covered) => visibility::<S, true>(isa, triangles, &mut buffer, covered),
+            None => visibility::<S, false>(isa, triangles, &mut buffer, &mut []),
         };
     }
 }
