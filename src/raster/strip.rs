@@ -47,6 +47,8 @@ pub(super) struct Frame<'a> {
     pub bins: &'a [Vec<u32>],
     /// One prepared kernel per object of the surface.
     pub shaders: &'a [LaneShader],
+    /// Only x86-64 has a choice of instruction sets.
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
     pub simd: Simd,
     /// The surface's [`Surface::eye_from_screen`] per pixel (`p.x/w = a.x·column + b.x`,
     /// `p.y/w = a.y·row + b.y` at pixel centres), when every drawn vertex is
