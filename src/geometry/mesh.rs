@@ -2,6 +2,8 @@
 
 use glam::Vec3;
 
+use crate::lanes::{F32s, Isa, Kernel, LANES, Lanes, Mask, Vec3s};
+
 /// An indexed triangle mesh with one normal per vertex.
 ///
 /// Triangles are counter-clockwise seen from outside (the side their vertex normals point
@@ -127,12 +129,10 @@ impl Mesh {
         if self.triangles.is_empty() {
             return Err(MeshError::Empty);
         }
-        for (vertex, (p, n)) in self.positions.iter().zip(&mut self.normals).enumerate() {
-            if !p.is_finite() || !n.is_finite() {
-                return Err(MeshError::NonFinite { vertex });
-            }
-            *n = n.try_normalize().ok_or(MeshError::ZeroNormal { vertex })?;
-        }
+        crate::lanes::run(UnitNormals {
+            positions: &self.positions,
+            normals: &mut self.normals,
+        })?;
         let count = self.positions.len() as u32;
         if let Some(triangle) = self
             .triangles
@@ -154,5 +154,145 @@ impl Mesh {
             .extend(other.triangles.iter().map(|t| t.map(|i| i + base)));
         self.triangle_faces
             .extend(other.triangle_faces.iter().map(|f| f + face_base));
+    }
+}
+
+/// Checks that every position and normal is finite and makes every normal unit, as
+/// [`Mesh::validate`] documents: [`LANES`] vertices at a time, with the operations (and
+/// so the bits) of glam's `try_normalize` one vertex at a time. A set of vertices with a
+/// bad one is done one vertex at a time, to name the first.
+struct UnitNormals<'a> {
+    positions: &'a [Vec3],
+    normals: &'a mut [Vec3],
+}
+
+impl Kernel for UnitNormals<'_> {
+    type Output = Result<(), MeshError>;
+    #[inline(always)]
+    fn run_with<S: Isa>(self, isa: S) -> Result<(), MeshError> {
+        let sets = self
+            .positions
+            .chunks(LANES)
+            .zip(self.normals.chunks_mut(LANES));
+        for (set, (positions, normals)) in sets.enumerate() {
+            if let (Ok(p), Ok(n)) = (
+                <&[Vec3; LANES]>::try_from(positions),
+                <&mut [Vec3; LANES]>::try_from(&mut *normals),
+            ) {
+                let (p, normal) = (gather(isa, p), gather(isa, n));
+                // glam: `1 / sqrt(x·x + y·y + z·z)`, usable when finite and positive.
+                let rcp = isa.f(1.0) / normal.dot(normal).sqrt();
+                let usable = finite3(p) & finite3(normal) & finite(rcp);
+                if (usable & rcp.gt(isa.f(0.0))).all() {
+                    let unit = normal.scale(rcp);
+                    let (x, y, z) = (unit.x.to_array(), unit.y.to_array(), unit.z.to_array());
+                    for (k, n) in n.iter_mut().enumerate() {
+                        *n = Vec3::new(x[k], y[k], z[k]);
+                    }
+                    continue;
+                }
+            }
+            for (k, (p, n)) in positions.iter().zip(normals).enumerate() {
+                let vertex = set * LANES + k;
+                if !p.is_finite() || !n.is_finite() {
+                    return Err(MeshError::NonFinite { vertex });
+                }
+                *n = n.try_normalize().ok_or(MeshError::ZeroNormal { vertex })?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The vectors `v` as lanes.
+#[inline(always)]
+fn gather<S: Isa>(isa: S, v: &[Vec3; LANES]) -> Vec3s<S> {
+    // A loop, not `array::from_fn`: a closure compiled on its own has no AVX2.
+    let mut c = [[0.0; LANES]; 3];
+    for (k, v) in v.iter().enumerate() {
+        [c[0][k], c[1][k], c[2][k]] = v.to_array();
+    }
+    Vec3s {
+        x: isa.f_array(c[0]),
+        y: isa.f_array(c[1]),
+        z: isa.f_array(c[2]),
+    }
+}
+
+/// The lanes that are neither infinite nor NaN (`v − v` is 0 exactly for them).
+#[inline(always)]
+fn finite<S: Isa>(v: F32s<S>) -> Mask<S> {
+    (v - v).eq(v.isa().f(0.0))
+}
+
+/// The lanes whose three coordinates are [`finite`].
+#[inline(always)]
+fn finite3<S: Isa>(v: Vec3s<S>) -> Mask<S> {
+    finite(v.x) & finite(v.y) & finite(v.z)
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::{Vec3, vec3};
+
+    use super::{Mesh, MeshError};
+    use crate::lighting::random::Rng;
+
+    /// `validate` one vertex at a time, as glam gives it: the reference for the lanes.
+    fn validated_one_at_a_time(mesh: &mut Mesh) -> Result<(), MeshError> {
+        for (vertex, (p, n)) in mesh.positions.iter().zip(&mut mesh.normals).enumerate() {
+            if !p.is_finite() || !n.is_finite() {
+                return Err(MeshError::NonFinite { vertex });
+            }
+            *n = n.try_normalize().ok_or(MeshError::ZeroNormal { vertex })?;
+        }
+        Ok(())
+    }
+
+    /// A coordinate of any size, and sometimes 0, a subnormal, infinite or NaN.
+    fn coordinate(rng: &mut Rng, bad: bool) -> f32 {
+        match rng.below(if bad { 8 } else { 6 }) {
+            0 => 0.0,
+            1 => rng.range(-1.0, 1.0) * 1e-30,
+            2 => rng.range(-1.0, 1.0) * 1e15,
+            6 => f32::INFINITY * rng.range(-1.0, 1.0).signum(),
+            7 => f32::NAN,
+            _ => rng.range(-3.0, 3.0),
+        }
+    }
+
+    #[test]
+    fn normals_made_unit_in_lanes_have_the_bits_of_one_at_a_time_and_the_same_errors() {
+        let mut rng = Rng::new(17);
+        let mut errors = 0;
+        for case in 0..400 {
+            let count = 1 + rng.below(60);
+            // Most meshes are good; the others have a bad vertex somewhere (or several).
+            let bad = case % 3 == 0;
+            let mut mesh = Mesh::default();
+            for _ in 0..count {
+                let bad_here = bad && rng.below(count) < 2;
+                let p = vec3(rng.range(-5.0, 5.0), coordinate(&mut rng, bad_here), 1.0);
+                let n = Vec3::from(std::array::from_fn(|_| coordinate(&mut rng, bad_here)));
+                mesh.push_vertex(p, n);
+            }
+            let face = mesh.next_face();
+            mesh.push_triangle([0, 0, 0], face);
+            let mut reference = mesh.clone();
+            let expected = validated_one_at_a_time(&mut reference);
+            let got = mesh.validate();
+            assert_eq!(got, expected, "case {case}");
+            errors += usize::from(got.is_err());
+            if got.is_ok() {
+                let bits = |m: &Mesh| {
+                    (m.normals.iter())
+                        .flat_map(|n| n.to_array().map(f32::to_bits))
+                        .collect::<Vec<_>>()
+                };
+                assert_eq!(bits(&mesh), bits(&reference), "case {case}");
+            }
+        }
+        // Both outcomes are exercised.
+        assert!((40..360).contains(&errors), "{errors} meshes failed");
     }
 }
