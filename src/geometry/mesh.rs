@@ -219,10 +219,11 @@ fn gather<S: Isa>(isa: S, v: &[Vec3; LANES]) -> Vec3s<S> {
     }
 }
 
-/// The lanes that are neither infinite nor NaN (`v − v` is 0 exactly for them).
+/// The lanes that are neither infinite nor NaN (`0·v` is ±0 exactly for them).
 #[inline(always)]
 fn finite<S: Isa>(v: F32s<S>) -> Mask<S> {
-    (v - v).eq(v.isa().f(0.0))
+    let zero = v.isa().f(0.0);
+    (v * zero).eq(zero)
 }
 
 /// The lanes whose three coordinates are [`finite`].
