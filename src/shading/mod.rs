@@ -100,7 +100,12 @@ pub fn lower_with(figure: &Figure, workers: &dyn Workers) -> Lowered {
     let probes: Vec<Option<ProbeReadout>> =
         figure.probes.iter().map(|p| pick(&surface, p.at)).collect();
     let (overlays, glyphs) = scene_overlays(figure, &viewport, &surface);
-    let scene = screen_bounds(&surface);
+    // Only probes' readouts need the surface's box, a pass over every drawn corner.
+    let scene = if figure.probes.is_empty() {
+        None
+    } else {
+        screen_bounds(&surface)
+    };
     let lights = figure.lights.clone();
     let scene_surface = !surface.triangles.is_empty();
     if scene_surface {
