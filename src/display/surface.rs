@@ -329,13 +329,23 @@ struct SnappedPair {
     backward_start: Option<Vec2>,
 }
 
-/// Triangle edges between two vertex indices that no edge the other way has cancelled
-/// yet: a linear-probing hash table of each pair's net count, which deletes a pair as
-/// soon as the count is 0 again (so it stays as small as the edges open at one time).
+/// Triangle edges between two vertex indices, with each pair's net count: a
+/// linear-probing hash table. A pair whose count returns to 0 (closed: an edge the other
+/// way cancelled it) keeps its slot rather than being deleted, since deleting moves the
+/// pairs after it and branches unpredictably on every edge. Closed slots go when the table
+/// is rebuilt, each time half its slots are used: a mesh's open pairs are few at any
+/// moment (about a row of its triangles and the silhouette so far), so the table stays
+/// small enough for the cache whatever the mesh's size.
 struct OpenEdges {
-    /// A power of two of slots, at most half of them taken.
+    /// A power of two of slots.
     slots: Vec<OpenPair>,
-    taken: usize,
+    /// Slots holding a pair, open or closed.
+    used: usize,
+    /// The number of used slots that makes [`OpenEdges::add`] rebuild the table.
+    limit: usize,
+    /// The open pairs while the table is rebuilt (kept, so that rebuilding allocates
+    /// only when the table grows).
+    live: Vec<OpenPair>,
     /// How many pairs were opened so far: the next one's [`OpenPair::order`].
     opened: u32,
 }
@@ -345,9 +355,11 @@ struct OpenPair {
     /// The smaller vertex index in the high half, the larger in the low half;
     /// [`OpenEdges::FREE`] in a free slot.
     key: u64,
-    /// Edges from the smaller index to the larger, minus those the other way.
+    /// Edges from the smaller index to the larger, minus those the other way; 0 in a free
+    /// slot, and in a closed pair's.
     net: i32,
-    /// When the pair was opened, in triangle order.
+    /// When the pair was last opened (its count went from 0 to another value), in
+    /// triangle order.
     order: u32,
 }
 
@@ -355,10 +367,26 @@ impl OpenEdges {
     /// Never a key: its two indices would be equal, and such edges are not added.
     const FREE: u64 = u64::MAX;
 
+    /// The fewest slots a table has.
+    const MIN_SLOTS: usize = 1 << 10;
+
+    /// Tables up to this many slots (1 MB) get sixteen slots per open pair when rebuilt
+    /// and are rebuilt at half full, so that a rebuild is followed by at least seven times
+    /// as many new pairs as it moved. (The 100 k drawn triangles of a 200 k-triangle
+    /// sphere, best of 200 in a stand-alone copy: 1.33 ms against 2.65 ms with deletion;
+    /// eight slots a pair, 1.46 ms; four, 2.1 ms. Its 8 k-triangle gold sphere: 0.087 ms
+    /// against 0.063 ms, the one mesh measured where deletion was faster.) Larger tables,
+    /// which only triangle sets with many edges open at once need (a triangle soup), get
+    /// two to four slots per open pair and are rebuilt at three quarters full: no more
+    /// memory than a table with deletion takes.
+    const SMALL_SLOTS: usize = 1 << 16;
+
     fn new() -> Self {
         Self {
-            slots: vec![Self::free(); 1 << 10],
-            taken: 0,
+            slots: vec![Self::free(); Self::MIN_SLOTS],
+            used: 0,
+            limit: Self::MIN_SLOTS / 2,
+            live: Vec::new(),
             opened: 0,
         }
     }
@@ -378,72 +406,62 @@ impl OpenEdges {
     }
 
     /// Counts the edge from vertex `a` to vertex `b` (`a ≠ b`).
+    #[inline(always)]
     fn add(&mut self, a: u32, b: u32) {
         let key = u64::from(a.min(b)) << 32 | u64::from(a.max(b));
         let step = if a < b { 1 } else { -1 };
         let mask = self.slots.len() - 1;
         let mut i = self.home(key);
-        loop {
-            let slot = &mut self.slots[i];
-            if slot.key == key {
-                slot.net += step;
-                if slot.net == 0 {
-                    self.remove(i);
-                }
-                return;
-            }
-            if slot.key == Self::FREE {
-                *slot = OpenPair {
-                    key,
-                    net: step,
-                    order: self.opened,
-                };
-                self.opened += 1;
-                self.taken += 1;
-                if 2 * self.taken > self.slots.len() {
-                    self.grow();
-                }
-                return;
-            }
+        while self.slots[i].key != key && self.slots[i].key != Self::FREE {
             i = (i + 1) & mask;
+        }
+        let opened = self.opened;
+        let slot = &mut self.slots[i];
+        let fresh = slot.key == Self::FREE;
+        // A free slot's count is 0 too: a new pair opens as a closed one reopens.
+        let opening = slot.net == 0;
+        slot.order = if opening { opened } else { slot.order };
+        slot.key = key;
+        slot.net += step;
+        self.opened += u32::from(opening);
+        self.used += usize::from(fresh);
+        if self.used > self.limit {
+            self.rebuild();
         }
     }
 
-    /// Frees slot `hole`, moving later pairs of its probe sequence back so that every
-    /// pair stays reachable from its home slot without passing a free one.
-    fn remove(&mut self, mut hole: usize) {
-        let mask = self.slots.len() - 1;
-        self.slots[hole].key = Self::FREE;
-        self.taken -= 1;
-        let mut i = hole;
-        loop {
-            i = (i + 1) & mask;
-            let key = self.slots[i].key;
-            if key == Self::FREE {
-                return;
-            }
-            // The pair at `i` may fill the hole if the hole lies on its way from home.
-            let home = self.home(key);
-            if (i.wrapping_sub(home) & mask) >= (i.wrapping_sub(hole) & mask) {
-                self.slots[hole] = self.slots[i];
-                self.slots[i].key = Self::FREE;
-                hole = i;
-            }
-        }
-    }
-
-    /// Twice the slots, every pair placed again.
-    fn grow(&mut self) {
-        let larger = vec![Self::free(); 2 * self.slots.len()];
-        let old = std::mem::replace(&mut self.slots, larger);
-        let mask = self.slots.len() - 1;
-        for pair in old.into_iter().filter(|p| p.key != Self::FREE) {
+    /// The open pairs placed again in a table sized for them (see
+    /// [`OpenEdges::SMALL_SLOTS`]); closed pairs are dropped.
+    #[inline(never)]
+    fn rebuild(&mut self) {
+        let mut live = std::mem::take(&mut self.live);
+        live.clear();
+        live.extend(self.slots.iter().filter(|p| p.net != 0));
+        let small = (16 * live.len()).next_power_of_two().max(Self::MIN_SLOTS);
+        let (len, limit) = if small <= Self::SMALL_SLOTS {
+            (small, small / 2)
+        } else {
+            let len = (2 * live.len()).next_power_of_two();
+            (len, len / 4 * 3)
+        };
+        self.slots.clear();
+        self.slots.resize(len, Self::free());
+        let mask = len - 1;
+        for pair in &live {
             let mut i = self.home(pair.key);
             while self.slots[i].key != Self::FREE {
                 i = (i + 1) & mask;
             }
-            self.slots[i] = pair;
+            self.slots[i] = *pair;
         }
+        self.used = live.len();
+        self.limit = limit;
+        self.live = live;
+    }
+
+    /// The open pairs, in no particular order.
+    fn open(&self) -> impl Iterator<Item = &OpenPair> {
+        self.slots.iter().filter(|p| p.net != 0)
     }
 }
 
@@ -479,8 +497,7 @@ impl Surface {
             }
         }
         // (when opened, from, to, how many times), from and to in the net direction.
-        let mut unmatched: Vec<(u32, u32, u32, i32)> = (open.slots.iter())
-            .filter(|slot| slot.key != OpenEdges::FREE)
+        let mut unmatched: Vec<(u32, u32, u32, i32)> = (open.open())
             .map(|slot| {
                 let (small, large) = ((slot.key >> 32) as u32, slot.key as u32);
                 let (from, to) = if slot.net > 0 {
@@ -726,35 +743,41 @@ mod tests {
     }
 
     #[test]
-    fn the_open_edge_table_holds_each_pair_once_with_its_net_count() {
+    fn the_open_edge_table_holds_each_open_pair_once_with_its_net_count_and_opening() {
         // Edges among 300 vertices in random order: tens of thousands of additions, with
-        // pairs opened, cancelled and opened again, through several doublings.
+        // pairs opened, cancelled and opened again, through several rebuilds of growing
+        // tables. The reference is a map of each open pair's count and opening number.
         let mut rng = Rng::new(2);
         let mut open = OpenEdges::new();
-        let mut reference: BTreeMap<u64, i32> = BTreeMap::new();
+        let mut reference: BTreeMap<u64, (i32, u32)> = BTreeMap::new();
+        let mut opened = 0;
+        let mut sizes = std::collections::BTreeSet::new();
         for step in 0..60_000 {
             let (a, b) = (rng.below(300) as u32, rng.below(300) as u32);
             if a == b {
                 continue;
             }
             open.add(a, b);
+            sizes.insert(open.slots.len());
             let key = u64::from(a.min(b)) << 32 | u64::from(a.max(b));
-            let net = reference.entry(key).or_default();
+            let (net, _) = reference.entry(key).or_insert_with(|| {
+                opened += 1;
+                (0, opened - 1)
+            });
             *net += if a < b { 1 } else { -1 };
             if *net == 0 {
                 reference.remove(&key);
             }
             if step % 10_000 == 0 || step == 59_999 {
-                let mut held: Vec<(u64, i32)> = (open.slots.iter())
-                    .filter(|slot| slot.key != OpenEdges::FREE)
-                    .map(|slot| (slot.key, slot.net))
-                    .collect();
+                let mut held: Vec<(u64, i32, u32)> =
+                    open.open().map(|p| (p.key, p.net, p.order)).collect();
                 held.sort();
-                let expected: Vec<(u64, i32)> = reference.iter().map(|(&k, &n)| (k, n)).collect();
+                let expected: Vec<(u64, i32, u32)> =
+                    reference.iter().map(|(&k, &(n, o))| (k, n, o)).collect();
                 assert_eq!(held, expected, "after {step} edges");
-                assert_eq!(open.taken, expected.len());
+                assert!(open.used >= expected.len() && open.used <= open.limit);
             }
         }
-        assert!(open.slots.len() > 1 << 12, "{}", open.slots.len());
+        assert!(sizes.len() > 3 && open.slots.len() > 1 << 12, "{sizes:?}");
     }
 }
