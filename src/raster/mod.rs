@@ -26,7 +26,7 @@ use std::sync::{Arc, Mutex, PoisonError};
 
 use glam::Vec2;
 
-use crate::display::{ShadingMode, Surface};
+use crate::display::{ShadingMode, Surface, SurfaceTriangle};
 use crate::lighting::LaneShader;
 use setup::{pixel_of, snap};
 use strip::{Frame, STRIP_ROWS, Worker, bin};
@@ -360,17 +360,33 @@ pub fn covered_region(surface: &Surface, width: u32, height: u32, scale: f32) ->
         return None;
     }
     // Snapping is monotonic, so the box of the snapped corners is the snapped box (NaN
-    // snaps to 0, so it counts as 0 here).
-    let mut min = Vec2::INFINITY;
-    let mut max = Vec2::NEG_INFINITY;
-    for triangle in &surface.triangles {
-        for &i in &triangle.vertices {
-            let p = surface.vertices[i as usize].screen;
-            let p = Vec2::select(p.is_nan_mask(), Vec2::ZERO, p);
-            min = min.min(p);
-            max = max.max(p);
+    // snaps to 0, so it counts as 0 here). Each triangle's corners are combined first,
+    // and two triangles at a time go into two boxes: a chain of one `min` per corner
+    // waits on each one's latency.
+    let corner = |i: u32| {
+        let p = surface.vertices[i as usize].screen;
+        Vec2::select(p.is_nan_mask(), Vec2::ZERO, p)
+    };
+    let corners = |t: &SurfaceTriangle| {
+        let [a, b, c] = t.vertices.map(corner);
+        (a.min(b).min(c), a.max(b).max(c))
+    };
+    let mut boxes = [(Vec2::INFINITY, Vec2::NEG_INFINITY); 2];
+    let pairs = surface.triangles.chunks_exact(2);
+    let last = pairs.remainder().first();
+    for pair in pairs {
+        for (t, (min, max)) in pair.iter().zip(&mut boxes) {
+            let (lo, hi) = corners(t);
+            *min = min.min(lo);
+            *max = max.max(hi);
         }
     }
+    if let Some(t) = last {
+        let (lo, hi) = corners(t);
+        boxes[0] = (boxes[0].0.min(lo), boxes[0].1.max(hi));
+    }
+    let min = boxes[0].0.min(boxes[1].0);
+    let max = boxes[0].1.max(boxes[1].1);
     let [x0, y0] = snap(min, scale).map(pixel_of);
     let [x1, y1] = snap(max, scale).map(pixel_of);
     let clamp = |v: i64, size: u32| v.clamp(0, size as i64) as u32;
@@ -627,6 +643,19 @@ mod tests {
             assert_eq!(
                 covered_region(&s, 500, 400, scale),
                 Some(by_vertex(&s, scale))
+            );
+        }
+        // The first triangles alone, odd and even counts (the box takes them in pairs),
+        // the last one reaching furthest.
+        for count in 1..=9 {
+            let mut first = s.clone();
+            first.triangles.truncate(count);
+            let last = first.triangles[count - 1].vertices[0] as usize;
+            first.vertices[last].screen += glam::vec2(60.0 + count as f32, 40.0);
+            assert_eq!(
+                covered_region(&first, 500, 400, 1.0),
+                Some(by_vertex(&first, 1.0)),
+                "{count} triangles"
             );
         }
         // A vertex at NaN snaps to the origin; one at infinity to the snapping limit.
