@@ -26,9 +26,10 @@ use std::sync::{Arc, Mutex, PoisonError};
 
 use glam::Vec2;
 
-use crate::display::{ShadingMode, Surface, SurfaceTriangle};
+use crate::display::{ShadingMode, Surface, SurfaceTriangle, SurfaceVertex};
+use crate::lanes::{Isa, Kernel, LANES, Lanes};
 use crate::lighting::LaneShader;
-use setup::{pixel_of, snap};
+use setup::{pixel_of, snap, snap_lanes};
 use strip::{Frame, STRIP_ROWS, Worker, bin};
 pub use visibility::{DepthBuffer, Shown, Visibility, depth_buffer};
 
@@ -318,10 +319,46 @@ fn eye_from_pixel(surface: &Surface, scale: f32) -> Option<(Vec2, Vec2)> {
     Some((a, e.offset + a * 0.5))
 }
 
-/// Every vertex of `surface` at `scale` in fixed point, into `snapped`.
+/// Every vertex of `surface` at `scale` in fixed point, into `snapped`: [`snap`] of each,
+/// [`LANES`] vertices at a time (see [`SnapVertices`]).
 fn snap_vertices(surface: &Surface, scale: f32, snapped: &mut Vec<[i64; 2]>) {
     snapped.clear();
-    snapped.extend(surface.vertices.iter().map(|v| snap(v.screen, scale)));
+    snapped.reserve(surface.vertices.len());
+    crate::lanes::run(SnapVertices {
+        vertices: &surface.vertices,
+        scale,
+        snapped,
+    });
+}
+
+/// The arguments of [`snap_vertices`], as a lane kernel: with AVX2 where the CPU has it
+/// (the bits are the same on every instruction set).
+struct SnapVertices<'a> {
+    vertices: &'a [SurfaceVertex],
+    scale: f32,
+    snapped: &'a mut Vec<[i64; 2]>,
+}
+
+impl Kernel for SnapVertices<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn run_with<S: Isa>(self, isa: S) {
+        let sets = self.vertices.chunks_exact(LANES);
+        let rest = sets.remainder();
+        for set in sets {
+            let (mut x, mut y) = ([0.0; LANES], [0.0; LANES]);
+            for (k, v) in set.iter().enumerate() {
+                [x[k], y[k]] = v.screen.to_array();
+            }
+            let x = snap_lanes(isa.f_array(x), self.scale).to_array();
+            let y = snap_lanes(isa.f_array(y), self.scale).to_array();
+            for k in 0..LANES {
+                self.snapped.push([i64::from(x[k]), i64::from(y[k])]);
+            }
+        }
+        self.snapped
+            .extend(rest.iter().map(|v| snap(v.screen, self.scale)));
+    }
 }
 
 /// One part of a frame from [`Rasterizer::jobs`]: strips of its rows, taken from a queue
@@ -616,6 +653,40 @@ mod tests {
             .collect();
         assert_eq!(joined, whole.pixels);
         assert!(whole.pixels.iter().filter(|p| p[3] == 255).count() > 1000);
+    }
+
+    #[test]
+    fn vertices_snapped_in_lanes_are_snapped_one_at_a_time() {
+        // Coordinates of every kind: halves of a fixed-point step either way (where the
+        // rounding turns), large, beyond the snapping limit, infinite and NaN; counts that
+        // are not whole sets of lanes.
+        let mut rng = Rng::new(23);
+        let mut coordinate = |scale: f32| -> f32 {
+            let step = 1.0 / (setup::SUBPIXEL as f32 * scale);
+            match rng.below(8) {
+                0 => (rng.below(4000) as f32 - 2000.0 + 0.5) * step,
+                1 => (rng.below(4000) as f32 - 2000.0) * step,
+                2 => rng.range(-1.0, 1.0) * 1e7,
+                3 => rng.range(-1.0, 1.0) * 1e30,
+                4 => [f32::INFINITY, f32::NEG_INFINITY, f32::NAN][rng.below(3)],
+                _ => rng.range(-50.0, 600.0),
+            }
+        };
+        for count in [0, 1, 7, 8, 9, 100, 1003] {
+            for scale in [1.0, 2.5, 0.37] {
+                let mut s = surface();
+                s.vertices.truncate(1);
+                s.vertices.resize(count, s.vertices[0]);
+                for v in &mut s.vertices {
+                    v.screen = glam::vec2(coordinate(scale), coordinate(scale));
+                }
+                let mut snapped = Vec::new();
+                snap_vertices(&s, scale, &mut snapped);
+                let one_at_a_time: Vec<[i64; 2]> =
+                    s.vertices.iter().map(|v| snap(v.screen, scale)).collect();
+                assert_eq!(snapped, one_at_a_time, "{count} vertices at {scale}");
+            }
+        }
     }
 
     #[test]

@@ -5,7 +5,7 @@ use glam::{Vec2, Vec3};
 
 use super::PixelRect;
 use crate::display::{ShadingMode, Surface, SurfaceTriangle, perspective_correct};
-use crate::lanes::{F32s, LANES, Lanes, Portable};
+use crate::lanes::{F32s, I32s, Isa, LANES, Lanes, Portable};
 use crate::lighting::to_rgb8;
 
 /// Sub-pixel precision: coordinates are snapped to 1/`SUBPIXEL` pixel.
@@ -39,6 +39,25 @@ pub(super) fn snap_coordinate(v: f32, scale: f32) -> i64 {
 #[inline(always)]
 pub(super) fn snap(p: Vec2, scale: f32) -> [i64; 2] {
     [snap_coordinate(p.x, scale), snap_coordinate(p.y, scale)]
+}
+
+/// [`snap_coordinate`] of each lane, by the same operations: the result fits `i32`, since
+/// the clamp keeps it within ±2²⁹.
+#[inline(always)]
+pub(super) fn snap_lanes<S: Isa>(v: F32s<S>, scale: f32) -> I32s<S> {
+    let isa = v.isa();
+    let s = SUBPIXEL as f32;
+    let product = v * scale * s;
+    // NaN snaps to 0, as the scalar conversion gives it (the lanes' clamp would make it
+    // the lower limit).
+    let fixed = product
+        .eq(product)
+        .select(product.clamp(-SNAP_LIMIT * s, SNAP_LIMIT * s), isa.f(0.0));
+    let whole = fixed.truncate_i32();
+    let fraction = fixed - whole.to_f32();
+    let (one, zero) = (isa.i(1), isa.i(0));
+    whole + fraction.ge(isa.f(0.5)).select_i32(one, zero)
+        - fraction.le(isa.f(-0.5)).select_i32(one, zero)
 }
 
 /// The pixel column or row holding a fixed-point coordinate.

@@ -613,6 +613,7 @@ impl UnlitFaces {
         self.triangles.clear();
     }
 }
+
 /// Keeps a triangle of signed area `area` if it faces the camera, ordering it so its
 /// signed area is positive. Front faces are counter-clockwise in NDC (y up), so negative in
 /// canvas space (y down).
