@@ -374,11 +374,11 @@ impl OpenEdges {
     /// and are rebuilt at half full, so that a rebuild is followed by at least seven times
     /// as many new pairs as it moved. (The 100 k drawn triangles of a 200 k-triangle
     /// sphere, best of 200 in a stand-alone copy: 1.33 ms against 2.65 ms with deletion;
-    /// eight slots a pair, 1.46 ms; four, 2.1 ms. Its 8 k-triangle gold sphere: 0.087 ms
-    /// against 0.063 ms, the one mesh measured where deletion was faster.) Larger tables,
-    /// which only triangle sets with many edges open at once need (a triangle soup), get
-    /// two to four slots per open pair and are rebuilt at three quarters full: no more
-    /// memory than a table with deletion takes.
+    /// eight slots a pair, 1.46 ms. Its 8 k-triangle gold sphere: 0.087 ms against
+    /// 0.063 ms, the one mesh measured where deletion was faster.) Larger tables, which
+    /// only triangle sets with many edges open at once need (a triangle soup), get two to
+    /// four slots per open pair and are rebuilt at three quarters full: about the memory
+    /// of a table with deletion.
     const SMALL_SLOTS: usize = 1 << 16;
 
     fn new() -> Self {
