@@ -786,13 +786,13 @@ impl ShadelabApp {
         let ctx = ui.ctx().clone();
         egui::MenuBar::new().ui(ui, |ui| {
             let file = ui.menu_button("File", |ui| self.file_menu(ui, &ctx));
-            self.target("file", &file.response);
+            self.target(ui, "file", &file.response);
             let edit = ui.menu_button("Edit", |ui| {
                 let undo = ui.add_enabled(
                     self.undoer.has_undo(&self.doc),
                     egui::Button::new("Undo").shortcut_text("Ctrl+Z"),
                 );
-                self.target("undo", &undo);
+                self.target(ui, "undo", &undo);
                 if undo.clicked() {
                     self.undo();
                 }
@@ -800,44 +800,44 @@ impl ShadelabApp {
                     self.undoer.has_redo(&self.doc),
                     egui::Button::new("Redo").shortcut_text("Ctrl+Shift+Z"),
                 );
-                self.target("redo", &redo);
+                self.target(ui, "redo", &redo);
                 if redo.clicked() {
                     self.redo();
                 }
             });
-            self.target("edit", &edit.response);
+            self.target(ui, "edit", &edit.response);
             let view = ui.menu_button("View", |ui| {
                 let controls = ui.checkbox(&mut self.show_controls, "Controls panel");
-                self.target("show-controls", &controls);
+                self.target(ui, "show-controls", &controls);
                 let explanation = ui.checkbox(&mut self.show_explanation, "Explanation panel");
-                self.target("show-explanation", &explanation);
+                self.target(ui, "show-explanation", &explanation);
                 let compare = ui.checkbox(&mut self.compare, "Compare flat, Gouraud, Phong (C)");
-                self.target("show-compare", &compare);
+                self.target(ui, "show-compare", &compare);
                 let reset = ui.button("Reset view");
-                self.target("menu-reset-view", &reset);
+                self.target(ui, "menu-reset-view", &reset);
                 if reset.clicked() {
                     self.reset_view();
                 }
             });
-            self.target("view-menu", &view.response);
+            self.target(ui, "view-menu", &view.response);
             ui.separator();
             let controls = ui
                 .toggle_value(&mut self.show_controls, "Controls")
                 .on_hover_text("Show or hide the controls panel.");
-            self.target("controls", &controls);
+            self.target(ui, "controls", &controls);
             let explanation = ui
                 .toggle_value(&mut self.show_explanation, "Explanation")
                 .on_hover_text("Show or hide the probe readout, lobe and shader panel.");
-            self.target("explanation", &explanation);
+            self.target(ui, "explanation", &explanation);
             if self.room != PanelRoom::Neither {
                 let compare = ui.toggle_value(&mut self.compare, "Compare").on_hover_text(
                     "Show flat, Gouraud and Phong shading side by side with the same settings (key C).",
                 );
-                self.target("compare", &compare);
+                self.target(ui, "compare", &compare);
                 let reset = ui
                     .button("Reset view")
                     .on_hover_text("Put the camera back where the file (or the default scene) has it.");
-                self.target("reset-view", &reset);
+                self.target(ui, "reset-view", &reset);
                 if reset.clicked() {
                     self.reset_view();
                 }
@@ -859,7 +859,7 @@ impl ShadelabApp {
                 "Open a diagram (.toml), or an OBJ file as the selected object's mesh (or drop \
                  one on the window). In the browser, pick a diagram and its OBJ files together.",
             );
-        self.target("open", &open);
+        self.target(ui, "open", &open);
         if open.clicked() {
             self.ask(ctx, Purpose::Open);
         }
@@ -885,7 +885,7 @@ impl ShadelabApp {
                     ui.vertical(|ui| {
                         for name in column {
                             let item = ui.button(*name);
-                            self.target(&format!("diagram-{name}"), &item);
+                            self.target(ui, &format!("diagram-{name}"), &item);
                             if item.clicked() && self.open_lecture_diagram(name) {
                                 // The address bar links to what is shown.
                                 #[cfg(target_arch = "wasm32")]
@@ -899,7 +899,7 @@ impl ShadelabApp {
         let lecture = lecture
             .response
             .on_hover_text("Open one of the lecture's figures; Save then asks where to keep it.");
-        self.target("lecture-diagrams", &lecture);
+        self.target(ui, "lecture-diagrams", &lecture);
         ui.separator();
         let (save_label, export_label) = if cfg!(target_arch = "wasm32") {
             ("Download diagram (.toml)", "Download")
@@ -909,7 +909,7 @@ impl ShadelabApp {
         let save = ui
             .add(egui::Button::new(save_label).shortcut_text("Ctrl+S"))
             .on_hover_text("The scene as a diagram file that `shadelab render` draws identically.");
-        self.target("save", &save);
+        self.target(ui, "save", &save);
         if save.clicked() {
             self.save_action(ctx);
         }
@@ -938,7 +938,7 @@ impl ShadelabApp {
             let item = ui
                 .add(button)
                 .on_hover_text("The figure exactly as `shadelab render` writes it.");
-            self.target(&format!("export-{}", format.extension()), &item);
+            self.target(ui, &format!("export-{}", format.extension()), &item);
             if item.clicked() {
                 self.ask(ctx, Purpose::Export(format));
             }
@@ -949,18 +949,22 @@ impl ShadelabApp {
             let copy = ui.button("Copy link").on_hover_text(
                 "Copy a link that opens this exact scene (it also goes into the address bar).",
             );
-            self.target("copy-link", &copy);
+            self.target(ui, "copy-link", &copy);
             if copy.clicked() {
                 self.copy_link(ctx);
             }
         }
     }
 
-    /// Names the rectangle of `response` in the page state the browser test reads (see
-    /// [`web`]); nothing natively.
-    fn target(&mut self, _name: &str, _response: &egui::Response) {
+    /// Names the rectangle of `response`, drawn in `ui`, in the page state the browser
+    /// test reads (see [`web`]); nothing natively. Not while `ui` is a popup's sizing
+    /// pass: that pass is invisible and takes no clicks, so a click at the rectangle it
+    /// reports would land on nothing and close the menu.
+    fn target(&mut self, _ui: &egui::Ui, _name: &str, _response: &egui::Response) {
         #[cfg(target_arch = "wasm32")]
-        self.web.target(_name, _response.rect);
+        if !_ui.is_sizing_pass() {
+            self.web.target(_name, _response.rect);
+        }
     }
 
     /// Undoes the last document edit (Ctrl+Z).
