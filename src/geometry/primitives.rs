@@ -24,26 +24,41 @@ pub fn sphere(stacks: u32, slices: u32) -> Mesh {
             (math::sin(azimuth), math::cos(azimuth))
         })
         .collect();
+    // Whole rings and rows at a time through `extend`, whose lengths are known, rather
+    // than a push per vertex and triangle: a 200 k-triangle sphere is generated in every
+    // frame of a benchmark, on one thread.
     for i in 0..=stacks {
         let polar = PI * i as f32 / stacks as f32;
         let (sin_polar, cos_polar) = (math::sin(polar), math::cos(polar));
-        for &(sin_azimuth, cos_azimuth) in &azimuths {
-            let n = vec3(sin_polar * sin_azimuth, cos_polar, sin_polar * cos_azimuth);
-            mesh.push_vertex(n, n);
-        }
+        mesh.positions
+            .extend(azimuths.iter().map(|&(sin_azimuth, cos_azimuth)| {
+                vec3(sin_polar * sin_azimuth, cos_polar, sin_polar * cos_azimuth)
+            }));
     }
+    mesh.normals.extend_from_slice(&mesh.positions);
+    // Each band cell is face `i·slices + j`; the cells of the first and last bands meet
+    // at a pole and keep one triangle each.
     let row = slices + 1;
     for i in 0..stacks {
-        for j in 0..slices {
-            let (a, b) = (i * row + j, (i + 1) * row + j);
-            let (c, d) = (b + 1, a + 1);
-            let face = mesh.next_face();
-            if i != 0 {
-                mesh.push_triangle([a, b, d], face);
-            }
-            if i != stacks - 1 {
-                mesh.push_triangle([b, c, d], face);
-            }
+        let cells = (0..slices).map(|j| (i * slices + j, i * row + j, (i + 1) * row + j));
+        if i != 0 && i != stacks - 1 {
+            mesh.triangles.extend(
+                cells
+                    .clone()
+                    .flat_map(|(_, a, b)| [[a, b, a + 1], [b, b + 1, a + 1]]),
+            );
+            mesh.triangle_faces
+                .extend(cells.flat_map(|(face, ..)| [face, face]));
+        } else {
+            let top = i == 0;
+            mesh.triangles.extend(cells.clone().map(|(_, a, b)| {
+                if top {
+                    [b, b + 1, a + 1]
+                } else {
+                    [a, b, a + 1]
+                }
+            }));
+            mesh.triangle_faces.extend(cells.map(|(face, ..)| face));
         }
     }
     mesh
@@ -201,4 +216,62 @@ pub fn plane(divisions: u32) -> Mesh {
         }
     }
     mesh
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The sphere built one vertex and one cell at a time, each cell's triangles pushed
+    /// as one face: the layout the generator's whole-row version must give.
+    fn sphere_cell_by_cell(stacks: u32, slices: u32) -> Mesh {
+        let mut mesh = Mesh::default();
+        for i in 0..=stacks {
+            let polar = PI * i as f32 / stacks as f32;
+            for j in 0..=slices {
+                let azimuth = TAU * j as f32 / slices as f32;
+                let n = vec3(
+                    math::sin(polar) * math::sin(azimuth),
+                    math::cos(polar),
+                    math::sin(polar) * math::cos(azimuth),
+                );
+                mesh.push_vertex(n, n);
+            }
+        }
+        let row = slices + 1;
+        for i in 0..stacks {
+            for j in 0..slices {
+                let (a, b) = (i * row + j, (i + 1) * row + j);
+                let face = mesh.next_face();
+                if i != 0 {
+                    mesh.push_triangle([a, b, a + 1], face);
+                }
+                if i != stacks - 1 {
+                    mesh.push_triangle([b, b + 1, a + 1], face);
+                }
+            }
+        }
+        mesh
+    }
+
+    #[test]
+    fn the_sphere_is_built_cell_by_cell_in_mesh_order() {
+        for (stacks, slices) in [(2, 3), (3, 4), (8, 16), (71, 142)] {
+            let (whole_rows, by_cell) =
+                (sphere(stacks, slices), sphere_cell_by_cell(stacks, slices));
+            assert_eq!(
+                whole_rows.positions, by_cell.positions,
+                "{stacks} × {slices}"
+            );
+            assert_eq!(whole_rows.normals, by_cell.normals, "{stacks} × {slices}");
+            assert_eq!(
+                whole_rows.triangles, by_cell.triangles,
+                "{stacks} × {slices}"
+            );
+            assert_eq!(
+                whole_rows.triangle_faces, by_cell.triangle_faces,
+                "{stacks} × {slices}"
+            );
+        }
+    }
 }
