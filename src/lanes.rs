@@ -145,6 +145,24 @@ pub fn run<K: Kernel>(kernel: K) -> K::Output {
     kernel.run_with(Portable)
 }
 
+/// Lanes strictly between 0 and infinity (NaN is neither): positive finite floats are
+/// exactly the bit patterns 1 ..= 0x7f7f_ffff, one unsigned comparison (as the scalar
+/// model tests them).
+#[inline(always)]
+pub(crate) fn finite_positive<S: Isa>(x: F32s<S>) -> Mask<S> {
+    let isa = x.isa();
+    let flip = isa.i(i32::MIN);
+    let shifted = (x.to_bits() - isa.i(1)) ^ flip;
+    isa.i(f32::MAX.to_bits() as i32 ^ i32::MIN).gt(shifted)
+}
+
+/// Lanes that are neither infinite nor NaN (`0·x` is ±0 exactly for them).
+#[inline(always)]
+pub(crate) fn finite<S: Isa>(x: F32s<S>) -> Mask<S> {
+    let zero = x.isa().f(0.0);
+    (x * zero).eq(zero)
+}
+
 #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
 impl Portable {
     #[inline(always)]

@@ -2,7 +2,7 @@
 
 use glam::Vec3;
 
-use crate::lanes::{F32s, Isa, Kernel, LANES, Lanes, Mask, Vec3s};
+use crate::lanes::{Isa, Kernel, LANES, Lanes, Mask, Vec3s, finite, finite_positive};
 
 /// An indexed triangle mesh with one normal per vertex.
 ///
@@ -182,8 +182,7 @@ impl Kernel for UnitNormals<'_> {
                 let (p, normal) = (gather(isa, p), gather(isa, n));
                 // glam: `1 / sqrt(x·x + y·y + z·z)`, usable when finite and positive.
                 let rcp = isa.f(1.0) / normal.dot(normal).sqrt();
-                let usable = finite3(p) & finite3(normal) & finite(rcp);
-                if (usable & rcp.gt(isa.f(0.0))).all() {
+                if (finite3(p) & finite3(normal) & finite_positive(rcp)).all() {
                     let unit = normal.scale(rcp);
                     let (x, y, z) = (unit.x.to_array(), unit.y.to_array(), unit.z.to_array());
                     for (k, n) in n.iter_mut().enumerate() {
@@ -217,13 +216,6 @@ fn gather<S: Isa>(isa: S, v: &[Vec3; LANES]) -> Vec3s<S> {
         y: isa.f_array(c[1]),
         z: isa.f_array(c[2]),
     }
-}
-
-/// The lanes that are neither infinite nor NaN (`0·v` is ±0 exactly for them).
-#[inline(always)]
-fn finite<S: Isa>(v: F32s<S>) -> Mask<S> {
-    let zero = v.isa().f(0.0);
-    (v * zero).eq(zero)
 }
 
 /// The lanes whose three coordinates are [`finite`].

@@ -19,7 +19,7 @@
 use glam::Vec3;
 
 use super::{Attenuation, Illumination, Light, LightKind, Material, Reflection, Rgb};
-use crate::lanes::{F32s, I32s, Isa, Lanes, Mask, Vec3s};
+use crate::lanes::{F32s, I32s, Isa, Lanes, Vec3s, finite_positive};
 
 /// [`LANES`](crate::lanes::LANES) points being lit, in eye space (the lanes of a
 /// [`SurfacePoint`](super::SurfacePoint)).
@@ -334,17 +334,6 @@ fn direction_or<S: Isa>(v: Vec3s<S>, fallback: Vec3s<S>) -> Vec3s<S> {
     let squared = v.dot(v);
     let unit = v.scale(isa.f(1.0) / squared.sqrt());
     Vec3s::select(finite_positive(squared), unit, fallback)
-}
-
-/// Lanes strictly between 0 and infinity (NaN is neither): positive finite floats are
-/// exactly the bit patterns 1 ..= 0x7f7f_ffff, one unsigned comparison (as the scalar
-/// model tests them).
-#[inline(always)]
-pub(crate) fn finite_positive<S: Isa>(x: F32s<S>) -> Mask<S> {
-    let isa = x.isa();
-    let flip = isa.i(i32::MIN);
-    let shifted = (x.to_bits() - isa.i(1)) ^ flip;
-    isa.i(f32::MAX.to_bits() as i32 ^ i32::MIN).gt(shifted)
 }
 
 /// [`LaneLight::faint_highlight`] for a light of `specular` colour (`ks·Ls`) and

@@ -15,7 +15,6 @@ mod light;
 mod material;
 mod model;
 
-pub(crate) use kernel::finite_positive;
 #[cfg(test)]
 pub(crate) use kernel::random;
 pub(crate) use kernel::to_rgba8;

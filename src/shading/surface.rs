@@ -14,8 +14,8 @@ use crate::display::{
 };
 use crate::figure::{Figure, Object};
 use crate::geometry::{Mesh, normal_matrix};
-use crate::lanes::{Isa, Kernel, LANES, Lanes, Vec3s};
-use crate::lighting::{LaneShader, Light, Rgb, SurfacePoint, SurfacePoints, finite_positive};
+use crate::lanes::{Isa, Kernel, LANES, Lanes, Vec3s, finite_positive};
+use crate::lighting::{LaneShader, Light, Rgb, SurfacePoint, SurfacePoints};
 use crate::triangulate::triangulate_polygon;
 use crate::workers::{OneThread, Workers, job_count};
 
