@@ -916,46 +916,58 @@ mod bench {
         let mut clock = Instant::now();
         let mut lap = |stage: usize, clock: &mut Instant| {
             let now = Instant::now();
-            stages[stage] = Some((now - *clock).as_secs_f64() * 1e3);
+            let time = stages[stage].unwrap_or(0.0) + (now - *clock).as_secs_f64() * 1e3;
+            stages[stage] = Some(time);
             *clock = now;
         };
         let document = diagram::parse(source, file)?;
         let sheet = diagram::resolve_sheet(&document, source, file, files)?;
         lap(0, &mut clock);
-        let (list, _) = sheet.lower_with(&shadelab::backend::png::Threads(threads));
-        lap(1, &mut clock);
-        let too_large = || {
-            Diagnostic::whole_file(
-                file,
-                format!("at --scale {} the image is empty or too large", args.scale),
-            )
-        };
-        let bytes = match args.format {
-            BenchFormat::Raster | BenchFormat::Png => {
-                let pixmap = renderer
-                    .draw(&list, args.scale, threads)
-                    .ok_or_else(too_large)?;
-                lap(2, &mut clock);
-                if args.format == BenchFormat::Png {
-                    let png = shadelab::backend::png::encode_pixmap(pixmap)
-                        .ok_or_else(|| Diagnostic::whole_file(file, "cannot encode PNG"))?;
-                    lap(3, &mut clock);
-                    png.len()
-                } else {
-                    pixmap.data().len()
+        // Lowering and drawing run on the renderer's threads, as the app's do: handing the
+        // work to them counts as lowering, handing the result back as the last stage.
+        let (list, bytes) = shadelab::backend::png::run_frame(threads, || {
+            let (list, _) = sheet.lower_with(&shadelab::backend::png::Threads(threads));
+            lap(1, &mut clock);
+            let too_large = || {
+                Diagnostic::whole_file(
+                    file,
+                    format!("at --scale {} the image is empty or too large", args.scale),
+                )
+            };
+            let bytes = match args.format {
+                BenchFormat::Raster | BenchFormat::Png => {
+                    let pixmap = renderer
+                        .draw(&list, args.scale, threads)
+                        .ok_or_else(too_large)?;
+                    lap(2, &mut clock);
+                    if args.format == BenchFormat::Png {
+                        let png = shadelab::backend::png::encode_pixmap(pixmap)
+                            .ok_or_else(|| Diagnostic::whole_file(file, "cannot encode PNG"))?;
+                        lap(3, &mut clock);
+                        png.len()
+                    } else {
+                        pixmap.data().len()
+                    }
                 }
-            }
-            BenchFormat::Svg => {
-                let svg = shadelab::backend::svg::encode(&list, &VectorOptions::default());
-                lap(3, &mut clock);
-                svg.len()
-            }
-            BenchFormat::Pdf => {
-                let pdf = shadelab::backend::pdf::encode(&list, &VectorOptions::default());
-                lap(3, &mut clock);
-                pdf.len()
-            }
+                BenchFormat::Svg => {
+                    let svg = shadelab::backend::svg::encode(&list, &VectorOptions::default());
+                    lap(3, &mut clock);
+                    svg.len()
+                }
+                BenchFormat::Pdf => {
+                    let pdf = shadelab::backend::pdf::encode(&list, &VectorOptions::default());
+                    lap(3, &mut clock);
+                    pdf.len()
+                }
+            };
+            Ok::<_, Diagnostic>((list, bytes))
+        })?;
+        let last = if args.format == BenchFormat::Raster {
+            2
+        } else {
+            3
         };
+        lap(last, &mut clock);
         Ok(Frame {
             stages,
             list,

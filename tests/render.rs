@@ -698,6 +698,10 @@ fn lowering_in_jobs_builds_the_same_surface_however_the_jobs_run() {
     let threads = shadelab::backend::png::Threads(2);
     assert!(shadelab::shading::build_surface_with(&figure, &viewport, &threads) == alone);
     assert!(shadelab::shading::lower_with(&figure, &threads) == figure.lower());
+    let in_frame = shadelab::backend::png::run_frame(2, || {
+        shadelab::shading::build_surface_with(&figure, &viewport, &threads)
+    });
+    assert!(in_frame == alone, "lowered on a frame's pool");
 }
 
 #[test]

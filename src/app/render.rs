@@ -455,7 +455,11 @@ mod threaded {
                         while let Ok(newer) = inbox.try_recv() {
                             request = newer;
                         }
-                        if outbox.send(render(&request, &mut cache)).is_err() {
+                        let threads = crate::backend::png::default_threads();
+                        let frame = crate::backend::png::run_frame(threads, || {
+                            render(&request, &mut cache)
+                        });
+                        if outbox.send(frame).is_err() {
                             break;
                         }
                         ctx.request_repaint();

@@ -24,7 +24,8 @@ pub(crate) fn for_each_parallel(count: usize, work: impl Fn(usize) + Sync) {
 }
 
 /// `job(k)` for every `k` in `0..count` in `scope`: jobs 1.. spawned into its pool, job 0
-/// run on the calling thread, which then helps with the rest until the scope ends.
+/// run on the calling thread. When that is one of the pool's threads, it then runs those
+/// no other thread has taken yet (else it sleeps until they are done).
 #[cfg(not(target_arch = "wasm32"))]
 pub(crate) fn spawn_jobs<'scope>(
     scope: &rayon_core::Scope<'scope>,

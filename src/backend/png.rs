@@ -31,8 +31,8 @@ pub fn render(list: &DisplayList, scale: f32) -> Option<Pixmap> {
 /// web). The pixels are the same for every thread count.
 pub fn render_with_threads(list: &DisplayList, scale: f32, threads: usize) -> Option<Pixmap> {
     let mut renderer = Renderer::new();
-    renderer.draw(list, scale, threads)?;
-    renderer.into_pixmap()
+    let drawn = run_frame(threads, || renderer.draw(list, scale, threads).is_some());
+    if drawn { renderer.into_pixmap() } else { None }
 }
 
 /// The zlib level of PNG images (figures, and images in SVGs). Measured on the figure
@@ -342,15 +342,15 @@ fn fill(pixmap: &mut Pixmap, color: tiny_skia::Color, threads: usize) {
 /// own meanwhile; returns what `alongside` returns.
 #[cfg(not(target_arch = "wasm32"))]
 fn run_jobs<T>(first: RasterJob, others: Vec<RasterJob>, alongside: impl FnOnce() -> T) -> T {
-    match workers(others.len()) {
-        Some(pool) => pool.in_place_scope(|scope| {
+    with_scope(others.len(), |scope| match scope {
+        Some(scope) => {
             for job in others {
                 scope.spawn(move |_| job.run());
             }
             let result = alongside();
             first.run();
             result
-        }),
+        }
         None => {
             let result = alongside();
             first.run();
@@ -359,7 +359,7 @@ fn run_jobs<T>(first: RasterJob, others: Vec<RasterJob>, alongside: impl FnOnce(
             }
             result
         }
-    }
+    })
 }
 
 /// On the web there are no threads: one after the other.
@@ -380,26 +380,70 @@ fn run_all(mut work: Vec<impl FnOnce() + Send>) {
         return;
     }
     let first = work.remove(0);
-    match workers(work.len()) {
-        Some(pool) => pool.in_place_scope(|scope| {
+    with_scope(work.len(), |scope| match scope {
+        Some(scope) => {
             for w in work {
                 scope.spawn(move |_| w());
             }
             first();
-        }),
+        }
         None => {
             first();
             work.into_iter().for_each(|w| w());
         }
+    });
+}
+
+/// Runs `op` with a scope whose spawned jobs other threads take, for `helpers` jobs: the
+/// pool this thread works for, when it is one of a pool's threads (a frame run by
+/// [`run_frame`]), or else a pool of `helpers` threads ([`workers`]). `None` when
+/// `helpers` is 0 or no thread can be started: then `op` does all the work itself.
+///
+/// Inside a pool, waiting for the scope's jobs means taking them: a job no thread has
+/// taken yet is run by this one, instead of waking a sleeping thread for it and sleeping
+/// until it is done: two wake-ups, of 30 to 100 µs each on a virtual machine (see
+/// [`workers`]).
+#[cfg(not(target_arch = "wasm32"))]
+fn with_scope<'scope, R>(
+    helpers: usize,
+    op: impl FnOnce(Option<&rayon_core::Scope<'scope>>) -> R,
+) -> R {
+    if helpers == 0 {
+        return op(None);
+    }
+    if rayon_core::current_thread_index().is_some() {
+        return rayon_core::in_place_scope(|scope| op(Some(scope)));
+    }
+    match workers(helpers) {
+        Some(pool) => pool.in_place_scope(|scope| op(Some(scope))),
+        None => op(None),
     }
 }
 
+/// Runs `frame` (lowering and drawing with [`Threads`]`(threads)` and `threads`) on a pool
+/// of `threads` threads, so that each of its parallel steps hands work to threads of the
+/// same pool ([`with_scope`]); on the calling thread when `threads` is 1, on the web, or
+/// when this thread is already one of a pool's. What is computed is the same either way.
+pub fn run_frame<R: Send>(threads: usize, frame: impl FnOnce() -> R + Send) -> R {
+    #[cfg(not(target_arch = "wasm32"))]
+    if threads > 1
+        && rayon_core::current_thread_index().is_none()
+        && let Some(pool) = workers(threads)
+    {
+        return pool.install(frame);
+    }
+    #[cfg(target_arch = "wasm32")]
+    let _ = threads;
+    frame()
+}
+
 /// A pool of `count` worker threads that wait between frames, one pool per count asked
-/// for, kept for the life of the process (a renderer asks for one count, the thread count
-/// it is given, less one for its own thread). Handing a job to a waiting worker takes
-/// about 8 µs, starting a thread about 40 µs (a 1024² Phong frame on two threads is
-/// 3.9 ms). `None` when there is nothing to hand over, or no thread can be started: then
-/// the work is done on the calling thread.
+/// for, kept for the life of the process: a frame's pool ([`run_frame`]), or the helpers
+/// of a thread outside any pool (the thread count it is given, less one for itself).
+/// A worker that has gone to sleep takes 30 to 100 µs to wake on a 2-core virtual machine
+/// (`cargo bench --bench handoff`; a 1024² Phong frame on two threads is about 3.5 ms).
+/// `None` when there is nothing to hand over, or no thread can be started: then the work
+/// is done on the calling thread.
 #[cfg(not(target_arch = "wasm32"))]
 fn workers(count: usize) -> Option<&'static rayon_core::ThreadPool> {
     use std::sync::{Mutex, PoisonError};
@@ -436,10 +480,11 @@ impl Workers for Threads {
 
     fn run(&self, count: usize, job: &(dyn Fn(usize) + Sync)) {
         #[cfg(not(target_arch = "wasm32"))]
-        if count > 1
-            && let Some(pool) = workers(self.threads() - 1)
-        {
-            pool.in_place_scope(|scope| super::spawn_jobs(scope, count, job));
+        if count > 1 {
+            with_scope(self.threads() - 1, |scope| match scope {
+                Some(scope) => super::spawn_jobs(scope, count, job),
+                None => (0..count).for_each(job),
+            });
             return;
         }
         (0..count).for_each(job);
@@ -512,4 +557,35 @@ fn to_skia_path(path: &Path) -> Option<tiny_skia::Path> {
         }
     }
     builder.finish()
+}
+
+#[cfg(all(test, not(target_arch = "wasm32")))]
+mod tests {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+
+    use super::{Threads, run_frame};
+    use crate::workers::Workers;
+
+    #[test]
+    fn a_frame_runs_on_a_pool_whose_steps_run_every_job_once() {
+        let (in_pool, counts) = run_frame(2, || {
+            let counts: Vec<AtomicUsize> = (0..64).map(|_| AtomicUsize::new(0)).collect();
+            Threads(2).run(counts.len(), &|k| {
+                counts[k].fetch_add(1, Ordering::Relaxed);
+            });
+            (rayon_core::current_thread_index().is_some(), counts)
+        });
+        assert!(in_pool);
+        assert!(counts.iter().all(|c| c.load(Ordering::Relaxed) == 1));
+    }
+
+    #[test]
+    fn a_frame_on_one_thread_or_inside_a_frame_runs_where_it_is_called() {
+        assert_eq!(run_frame(1, rayon_core::current_thread_index), None);
+        let (outer, inner) = run_frame(2, || {
+            let outer = std::thread::current().id();
+            (outer, run_frame(2, || std::thread::current().id()))
+        });
+        assert_eq!(outer, inner);
+    }
 }

@@ -73,8 +73,10 @@ fn eye_from_screen(viewport: &Viewport) -> Option<EyeFromScreen> {
     })
 }
 
-/// Mesh vertices below which projecting them is one job (a job costs a few microseconds
-/// to hand over, about what 500 vertices take).
+/// Mesh vertices below which projecting them is one job. (A split costs a few
+/// microseconds with [`Workers`] that run a job no other thread has taken yet on the
+/// thread that made it, as a frame's thread pool does, even where waking a sleeping
+/// thread takes 100 µs.)
 const VERTICES_PER_JOB: usize = 4096;
 /// Mesh triangles below which culling, clipping and lighting them is one job.
 const TRIANGLES_PER_JOB: usize = 4096;
