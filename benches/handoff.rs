@@ -1,9 +1,10 @@
-//! What handing one parallel step of a frame to a second thread costs, when that thread
-//! has gone to sleep since its last job (as it has after the serial parts of a frame):
-//! two jobs of 25 to 400 µs each (the steps of lowering a 20 k to a 200 k triangle mesh), run by `Threads(2)` from a thread outside any pool (each
-//! step wakes a worker, then sleeps until the worker is done) and from inside
-//! `run_frame` (the step's jobs wait on the deque of a thread that is awake, and the
-//! worker takes one only if it wakes in time). Each sample waits 1 ms first, untimed.
+//! What handing one parallel step of a frame to a second thread costs when that thread
+//! has gone to sleep since its last job, as it has after the serial parts of a frame. Each
+//! step is two jobs of 25 to 400 µs (the steps of lowering a 20 k to a 200 k triangle
+//! mesh), run by `Threads(2)` from a thread outside any pool (the step wakes a worker, then
+//! sleeps until the worker is done) and from inside `run_frame` (the step's jobs wait on
+//! the deque of a thread that is awake, and the worker takes one only if it wakes in
+//! time). Each step follows an untimed pause of 1 ms.
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};

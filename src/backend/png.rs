@@ -420,10 +420,11 @@ fn with_scope<'scope, R>(
     }
 }
 
-/// Runs `frame` (lowering and drawing with [`Threads`]`(threads)` and `threads`) on a pool
-/// of `threads` threads, so that each of its parallel steps hands work to threads of the
-/// same pool ([`with_scope`]); on the calling thread when `threads` is 1, on the web, or
-/// when this thread is already one of a pool's. What is computed is the same either way.
+/// Runs `frame`, a frame lowered with [`Threads`]`(threads)` and drawn on `threads`
+/// threads, on a pool of `threads` threads, so that each of its parallel steps hands work
+/// to threads of the same pool ([`with_scope`]). Runs it on the calling thread when
+/// `threads` is 1, on the web, or when this thread is already one of a pool's. What is
+/// computed is the same either way.
 pub fn run_frame<R: Send>(threads: usize, frame: impl FnOnce() -> R + Send) -> R {
     #[cfg(not(target_arch = "wasm32"))]
     if threads > 1
