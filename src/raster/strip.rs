@@ -9,10 +9,11 @@
 //!    the exact span of each row from their edge functions, so slivers cost what they
 //!    cover) and depth-tested, leaving the nearest triangle's id and depth per pixel.
 //! 3. **Shading**: each pixel is shaded exactly once, whatever the overdraw: runs of
-//!    [`LANES`] pixels of a row, whose lanes take the attributes of the triangle they show
-//!    (a run crossing several triangles evaluates each one's planes and selects per lane),
-//!    then one call of the lane kernel ([`LaneShader`]) per object in the run. A strip
-//!    whose triangles are all flat skips this: each pixel looks its triangle's colour up.
+//!    [`LANES`] pixels, 4 × 2 ([`Tile`]), whose lanes take the attributes of the triangle
+//!    they show (a run crossing several triangles evaluates each one's planes and selects
+//!    per lane), then one call of the lane kernel ([`LaneShader`]) per object in the run.
+//!    A strip whose triangles are all flat skips this: each pixel looks its triangle's
+//!    colour up.
 //! 4. Where a pixel centre was covered twice in the strip (one part of the surface in
 //!    front of another), occlusion edges are anti-aliased ([`super::edges`]).
 //!
@@ -491,21 +492,50 @@ fn depth_test<S: Isa>(
 }
 
 /// The first `N` attribute planes after the depth (planes 1 ..= N) of triangle `t` in the
-/// lanes of a run at columns `x …` of row `y` (see [`super::setup::Planes`]).
+/// lanes of `tile` (see [`super::setup::Planes`]).
 #[inline(always)]
-fn attributes<S: Isa, const N: usize>(isa: S, t: &Triangle, x: i32, y: i32) -> [F32s<S>; N] {
-    let dy = (y - t.origin[1]) as f32;
-    let offsets = (isa.i(x - t.origin[0]) + isa.ramp(0)).to_f32();
+fn attributes<S: Isa, const N: usize>(isa: S, t: &Triangle, tile: Tile) -> [F32s<S>; N] {
+    let dx = (tile.columns(isa) - isa.i(t.origin[0])).to_f32();
+    let dy = (tile.rows(isa) - isa.i(t.origin[1])).to_f32();
     // A loop, not `array::from_fn`: a closure compiled on its own has no AVX2.
-    let mut values = [offsets; N];
+    let mut values = [dx; N];
     for (j, value) in values.iter_mut().enumerate() {
-        let base = t.planes.c[j + 1] + t.planes.dy[j + 1] * dy;
-        *value = isa.f(base) + offsets * t.planes.dx[j + 1];
+        let base = isa.f(t.planes.c[j + 1]) + dy * t.planes.dy[j + 1];
+        *value = base + dx * t.planes.dx[j + 1];
     }
     values
 }
 
-/// Shades the pixels of `rows` from the visibility buffer into `out`.
+/// The pixels a run of [`LANES`] shades: [`TILE_COLUMNS`] columns from `x` of rows `y`
+/// and `y + 1`, the first row in the first half of the lanes. Runs of two short rows
+/// meet fewer triangles than runs of one long row: at 20 k triangles a run of 8 × 1
+/// pixels shows 2.2 triangles on average, one of 4 × 2 pixels 1.7, and every further
+/// triangle is a set of planes more to evaluate.
+#[derive(Clone, Copy)]
+struct Tile {
+    x: i32,
+    y: i32,
+}
+
+/// Columns of a [`Tile`].
+const TILE_COLUMNS: usize = LANES / 2;
+
+impl Tile {
+    /// Each lane's column.
+    #[inline(always)]
+    fn columns<S: Isa>(self, isa: S) -> I32s<S> {
+        isa.i(self.x) + isa.i_array(std::array::from_fn(|k| (k % TILE_COLUMNS) as i32))
+    }
+
+    /// Each lane's row.
+    #[inline(always)]
+    fn rows<S: Isa>(self, isa: S) -> I32s<S> {
+        isa.i(self.y) + isa.i_array(std::array::from_fn(|k| (k / TILE_COLUMNS) as i32))
+    }
+}
+
+/// Shades the pixels of `rows` from the visibility buffer into `out`: rows whose
+/// triangles are all flat by look-up, others in [`Tile`]s.
 #[inline(always)]
 fn shade<S: Isa>(
     isa: S,
@@ -517,39 +547,63 @@ fn shade<S: Isa>(
     out: &mut [[u8; 4]],
 ) {
     let width = rows.width() as usize;
-    for y in rows.y0..rows.y1 {
-        let out_row = &mut out[(y - rows.y0) as usize * width..][..width];
-        let start =
-            (y - buffer.bounds.y0) as usize * buffer.stride + (rows.x0 - buffer.bounds.x0) as usize;
-        if lookup.all_flat {
-            flat_row(&lookup.flat, &buffer.ids[start..start + width], out_row);
-            continue;
+    let start = |y: u32| {
+        (y - buffer.bounds.y0) as usize * buffer.stride + (rows.x0 - buffer.bounds.x0) as usize
+    };
+    if lookup.all_flat {
+        for (y, out_row) in (rows.y0..rows.y1).zip(out.chunks_exact_mut(width)) {
+            flat_row(&lookup.flat, &buffer.ids[start(y)..][..width], out_row);
         }
-        for (run, pixels) in out_row.chunks_mut(LANES).enumerate() {
-            let i = start + run * LANES;
-            // The buffer holds a border column and slack past the row: lanes past the
-            // region are shaded too, and not copied.
-            let ids: [i32; LANES] = buffer.ids[i..i + LANES].try_into().unwrap();
+        return;
+    }
+    for (y, out_rows) in (rows.y0..rows.y1).step_by(2).zip(out.chunks_mut(2 * width)) {
+        let first = start(y);
+        let pair = out_rows.len() > width;
+        for column in (0..width).step_by(TILE_COLUMNS) {
+            // The buffer holds a border and slack past the row: lanes past the region are
+            // shaded too, and not stored. Lanes of a row past the strip's (the border)
+            // show nothing.
+            let row = |start: usize| -> [i32; TILE_COLUMNS] {
+                *buffer.ids[start + column..].first_chunk().unwrap()
+            };
+            let mut ids: [i32; LANES] = bytemuck::cast([row(first), row(first + buffer.stride)]);
+            if !pair {
+                ids[TILE_COLUMNS..].fill(0);
+            }
             let lanes = isa.i_array(ids);
             let top = lanes.max_lane();
-            if top == 0 {
-                pixels.fill([0; 4]);
-                continue;
-            }
-            let x = (rows.x0 as usize + run * LANES) as i32;
-            let shown = lanes.gt(isa.i(0));
-            let colors = if (lanes.eq(isa.i(top)) | !shown).all() {
-                let t = &triangles[top as usize - 1];
-                shown.select_i32(one_triangle(isa, frame, t, x, y as i32), isa.i(0))
-            } else {
-                several_triangles(isa, frame, triangles, lookup, ids, x, y as i32)
+            let tile = Tile {
+                x: (rows.x0 as usize + column) as i32,
+                y: y as i32,
             };
-            let bytes = colors.to_array().map(|c| (c as u32).to_le_bytes());
-            match <&mut [[u8; 4]; LANES]>::try_from(&mut *pixels) {
-                Ok(run) => *run = bytes,
-                Err(_) => pixels.copy_from_slice(&bytes[..pixels.len()]),
+            let colors = if top == 0 {
+                [0; LANES]
+            } else {
+                let shown = lanes.gt(isa.i(0));
+                let colors = if (lanes.eq(isa.i(top)) | !shown).all() {
+                    let t = &triangles[top as usize - 1];
+                    shown.select_i32(one_triangle(isa, frame, t, tile), isa.i(0))
+                } else {
+                    several_triangles(isa, frame, triangles, lookup, ids, tile)
+                };
+                colors.to_array()
+            };
+            let [top, bottom]: [[[u8; 4]; TILE_COLUMNS]; 2] = bytemuck::cast(colors);
+            store(&mut out_rows[column..width], top);
+            if pair {
+                store(&mut out_rows[width + column..], bottom);
             }
         }
+    }
+}
+
+/// The first pixels of `row`, as many as it has of `pixels`: a whole tile's row in one
+/// store.
+#[inline(always)]
+fn store(row: &mut [[u8; 4]], pixels: [[u8; 4]; TILE_COLUMNS]) {
+    match row.first_chunk_mut::<TILE_COLUMNS>() {
+        Some(whole) => *whole = pixels,
+        None => row.copy_from_slice(&pixels[..row.len()]),
     }
 }
 
@@ -573,27 +627,27 @@ fn flat_row(flat: &[u32], ids: &[i32], out: &mut [[u8; 4]]) {
     }
 }
 
-/// The packed colours of a run at columns `x …` of row `y`, every lane inside `t`.
+/// The packed colours of `tile`, every lane inside `t`.
 #[inline(always)]
-fn one_triangle<S: Isa>(isa: S, frame: &Frame, t: &Triangle, x: i32, y: i32) -> I32s<S> {
+fn one_triangle<S: Isa>(isa: S, frame: &Frame, t: &Triangle, tile: Tile) -> I32s<S> {
     match t.fill {
         Fill::Flat(rgba) => isa.i(rgba as i32),
-        Fill::Gouraud => gouraud(attributes::<S, 4>(isa, t, x, y)),
+        Fill::Gouraud => gouraud(attributes::<S, 4>(isa, t, tile)),
         Fill::Phong { face_normal } => {
             let fallback = || isa.vec3(face_normal);
             match frame.eye_from_pixel {
                 Some(mapping) => {
-                    let values = attributes::<S, 4>(isa, t, x, y);
+                    let values = attributes::<S, 4>(isa, t, tile);
                     phong(
                         frame,
                         t.object,
                         values,
-                        projected(isa, mapping, x, y),
+                        projected(isa, mapping, tile),
                         fallback,
                     )
                 }
                 None => {
-                    let (values, position) = with_position(attributes::<S, 7>(isa, t, x, y));
+                    let (values, position) = with_position(attributes::<S, 7>(isa, t, tile));
                     phong(frame, t.object, values, position, fallback)
                 }
             }
@@ -609,14 +663,12 @@ fn with_position<S: Isa>(planes: [F32s<S>; 7]) -> ([F32s<S>; 4], Vec3s<S>) {
     ([inv_w, nx, ny, nz], Vec3s { x, y, z })
 }
 
-/// `p / w` at the pixels of a run at columns `x …` of row `y` from the frame's
-/// [`Frame::eye_from_pixel`] `(a, b)`.
+/// `p / w` at the pixels of `tile` from the frame's [`Frame::eye_from_pixel`] `(a, b)`.
 #[inline(always)]
-fn projected<S: Isa>(isa: S, (a, b): (Vec2, Vec2), x: i32, y: i32) -> Vec3s<S> {
-    let columns = (isa.i(x) + isa.ramp(0)).to_f32();
+fn projected<S: Isa>(isa: S, (a, b): (Vec2, Vec2), tile: Tile) -> Vec3s<S> {
     Vec3s {
-        x: columns * a.x + b.x,
-        y: isa.f(a.y * y as f32 + b.y),
+        x: tile.columns(isa).to_f32() * a.x + b.x,
+        y: tile.rows(isa).to_f32() * a.y + b.y,
         z: isa.f(-1.0),
     }
 }
@@ -631,8 +683,7 @@ fn several_triangles<S: Isa>(
     triangles: &[Triangle],
     lookup: &Lookup,
     ids: [i32; LANES],
-    x: i32,
-    y: i32,
+    tile: Tile,
 ) -> I32s<S> {
     let lanes = isa.i_array(ids);
     let mut colors = isa.i(0);
@@ -650,7 +701,7 @@ fn several_triangles<S: Isa>(
         todo &= !group;
         let shaded = match triangles[ids[first] as usize - 1].fill {
             Fill::Flat(_) => isa.i_array(ids.map(|id| lookup.flat[id as usize] as i32)),
-            Fill::Gouraud => gouraud(own_attributes::<S, 4>(isa, triangles, ids, group, x, y)),
+            Fill::Gouraud => gouraud(own_attributes::<S, 4>(isa, triangles, ids, group, tile)),
             Fill::Phong { .. } => {
                 // Each lane's own face normal where its interpolated normal vanishes.
                 let fallback = || {
@@ -665,17 +716,17 @@ fn several_triangles<S: Isa>(
                 };
                 match frame.eye_from_pixel {
                     Some(mapping) => {
-                        let values = own_attributes::<S, 4>(isa, triangles, ids, group, x, y);
+                        let values = own_attributes::<S, 4>(isa, triangles, ids, group, tile);
                         phong(
                             frame,
                             object,
                             values,
-                            projected(isa, mapping, x, y),
+                            projected(isa, mapping, tile),
                             fallback,
                         )
                     }
                     None => {
-                        let planes = own_attributes::<S, 7>(isa, triangles, ids, group, x, y);
+                        let planes = own_attributes::<S, 7>(isa, triangles, ids, group, tile);
                         let (values, position) = with_position(planes);
                         phong(frame, object, values, position, fallback)
                     }
@@ -695,16 +746,15 @@ fn own_attributes<S: Isa, const N: usize>(
     triangles: &[Triangle],
     ids: [i32; LANES],
     group: u32,
-    x: i32,
-    y: i32,
+    tile: Tile,
 ) -> [F32s<S>; N] {
     let lanes = isa.i_array(ids);
     let mut rest = group;
     // The first triangle's values in every lane, then each other's in its own.
     let (first, _) = next_triangle(isa, lanes, ids, &mut rest).expect("the group shows lanes");
-    let mut values = attributes::<S, N>(isa, &triangles[first as usize - 1], x, y);
+    let mut values = attributes::<S, N>(isa, &triangles[first as usize - 1], tile);
     while let Some((id, mask)) = next_triangle(isa, lanes, ids, &mut rest) {
-        let own = attributes::<S, N>(isa, &triangles[id as usize - 1], x, y);
+        let own = attributes::<S, N>(isa, &triangles[id as usize - 1], tile);
         for j in 0..N {
             values[j] = mask.select(own[j], values[j]);
         }
