@@ -1,10 +1,13 @@
 //! The raster backend: tiny-skia draws the display list into a pixmap, and encodes PNG.
 //!
 //! Surfaces are rasterized by [`crate::raster`] (exact, seam-free interiors) over their
-//! bounding box, then composited through the anti-aliased coverage of the surface's
-//! silhouette (a tiny-skia mask): interior pixels keep their exact values and only the
-//! outline is blended. Edges where one part of a surface passes in front of
+//! bounding box, then composited, strip by strip as they are rasterized, through the
+//! anti-aliased coverage of the surface's silhouette (a tiny-skia mask): interior pixels
+//! keep their exact values and only the outline is blended. Edges where one part of a surface passes in front of
 //! another, inside the outline, are anti-aliased by the rasterizer itself.
+
+use std::ops::Range;
+use std::sync::{Mutex, OnceLock, PoisonError};
 
 use tiny_skia::{
     FillRule, IntSize, LineCap as SkiaCap, LineJoin, Mask, Paint, PathBuilder, Pixmap, StrokeDash,
@@ -12,7 +15,9 @@ use tiny_skia::{
 };
 
 use crate::display::{Color, DisplayList, LineCap, Path, PathCommand, Shape, Stroke, Surface};
-use crate::raster::{PixelRect, RasterJob, Rasterizer, covered_neighbour, covered_region};
+use crate::raster::{
+    FinishedStrip, PixelRect, RasterJob, Rasterizer, covered_neighbour, covered_region, strips,
+};
 use crate::workers::Workers;
 
 /// The largest image side this backend draws, in pixels.
@@ -89,7 +94,7 @@ fn encode_image(data: &[u8], width: u32, height: u32, color: png::ColorType) -> 
 pub struct Renderer {
     pixmap: Option<Pixmap>,
     rasterizer: Rasterizer,
-    /// A surface's pixels over its covered region.
+    /// A surface's pixels over its covered region, where [`StripCompositor`] keeps them.
     pixels: Vec<[u8; 4]>,
     /// The anti-aliased coverage of a surface's silhouette over the same region.
     coverage: Vec<u8>,
@@ -158,6 +163,9 @@ impl Renderer {
     /// anti-aliased coverage of its silhouette: interior pixels keep their exact values,
     /// and only the outline is blended. Fills the pixmap with `background` first, if
     /// given and the surface covers a pixel; returns the background still to be filled.
+    ///
+    /// The coverage is found on this thread while other threads rasterize, and each strip
+    /// is composited by the job that rasterized it ([`StripCompositor`]).
     fn draw_surface(
         &mut self,
         pixmap: &mut Pixmap,
@@ -175,93 +183,232 @@ impl Renderer {
         let Some((region, size)) = area else {
             return background;
         };
-        let count = region.width() as usize * region.height() as usize;
+        let (width, rows) = (region.width() as usize, region.height() as usize);
+        let count = width * rows;
         let Self {
             rasterizer,
             pixels,
             coverage,
             ..
         } = self;
-        // The rasterizer writes every pixel of the region: no need to clear.
+        // Only the kept rows are written: no need to clear.
         pixels.resize(count, [0; 4]);
         let parts = worth_splitting(threads, count, RASTER_PIXELS_PER_THREAD);
-        // With no other thread rasterizing, the background is filled in bands first.
-        let background = match background {
-            Some(background) if parts == 1 => {
-                fill(pixmap, background, threads);
-                None
-            }
-            background => background,
+        let background = background.map(|c| {
+            let c = c.premultiply().to_color_u8();
+            [c.red(), c.green(), c.blue(), c.alpha()]
+        });
+        let stride = pixmap.width() as usize;
+        let (above, rest) = pixmap
+            .data_mut()
+            .split_at_mut(region.y0 as usize * stride * 4);
+        let (middle, below) = rest.split_at_mut(rows * stride * 4);
+        let strips: Vec<Range<usize>> = strips(region).collect();
+        let targets = split_rows(middle, stride * 4, &strips)
+            .into_iter()
+            .zip(split_rows(pixels, width, &strips))
+            .collect();
+        let compositor = StripCompositor {
+            x0: region.x0 as usize,
+            width,
+            rows,
+            stride,
+            background,
+            coverage: OnceLock::new(),
+            waiting: Mutex::new(Vec::new()),
         };
-        let mut jobs = rasterizer.jobs(surface, scale, region, pixels, parts);
+        let composite_strip =
+            |strip: FinishedStrip, target: StripTarget| compositor.strip(strip, target);
+        let mut jobs = rasterizer.jobs(surface, scale, region, targets, parts, &composite_strip);
         let first = jobs.remove(0);
         let mut mask = std::mem::take(coverage);
-        let target = &mut *pixmap;
-        // The background, the silhouette and its coverage are done on this thread while
-        // the others rasterize. (Without an outline nothing is composited.)
-        *coverage = run_jobs(first, jobs, move || {
+        // The background outside the region's rows, the silhouette and its coverage are
+        // done on this thread while the others rasterize. (Without an outline nothing is
+        // composited.)
+        run_jobs(first, jobs, || {
             if let Some(background) = background {
-                target.fill(background);
+                for rows in [above, below] {
+                    bytemuck::cast_slice_mut::<u8, [u8; 4]>(rows).fill(background);
+                }
             }
-            let Some(outline) = to_skia_path(&surface.outline()).and_then(|p| {
+            let outline = to_skia_path(&surface.outline()).and_then(|p| {
                 p.transform(
                     Transform::from_scale(scale, scale)
                         .post_translate(-(region.x0 as f32), -(region.y0 as f32)),
                 )
-            }) else {
-                return Vec::new();
-            };
+            });
             mask.clear();
-            mask.resize(count, 0);
-            match Mask::from_vec(mask, size) {
-                Some(mut mask) => {
-                    mask.fill_path(&outline, FillRule::Winding, true, Transform::identity());
-                    mask.take()
+            if let Some(outline) = outline {
+                mask.resize(count, 0);
+                if let Some(mut silhouette) = Mask::from_vec(std::mem::take(&mut mask), size) {
+                    silhouette.fill_path(&outline, FillRule::Winding, true, Transform::identity());
+                    mask = silhouette.take();
                 }
-                None => Vec::new(),
             }
+            compositor.set_coverage(mask);
         });
-        if coverage.len() != count {
-            return None;
-        }
-        // Bands of rows composited side by side.
-        let stride = pixmap.width() as usize;
-        let rows = region.height() as usize;
-        let bands = worth_splitting(threads, count, COPY_PIXELS_PER_THREAD);
-        let band = rows.div_ceil(bands).max(1);
-        let start = region.y0 as usize * stride * 4;
-        let data = &mut pixmap.data_mut()[start..start + rows * stride * 4];
-        let (pixels, coverage) = (&pixels[..], &coverage[..]);
-        let composites = data
-            .chunks_mut(band * stride * 4)
-            .enumerate()
-            .map(|(k, rows)| move || composite(rows, stride, region, k * band, pixels, coverage));
-        run_all(composites.collect());
+        *coverage = compositor.finish(&strips, middle, pixels);
         None
     }
 }
 
-/// Paints `pixels` (straight RGBA8 over `region`, alpha 255 where the surface covers the
-/// pixel centre) with the silhouette `coverage` of each pixel onto `target_rows`: whole
-/// pixmap rows of `stride` pixels, the region's rows from `first_row` on. Source over,
-/// exact where the coverage is full. A partly covered pixel whose centre the surface
-/// misses takes the colour of its first covered neighbour in row order (as
-/// [`crate::raster::RasterImage::dilate`] gives it), and black when it has none.
-fn composite(
-    target_rows: &mut [u8],
+/// What a strip of a surface is composited into: the pixmap's rows of the strip, and its
+/// rows of the surface's kept pixels.
+type StripTarget<'a> = (&'a mut [u8], &'a mut [[u8; 4]]);
+
+/// Composites a surface's strips into the pixmap as the raster jobs finish them, each
+/// while its pixels are in the cache, once the silhouette's coverage is known. A row next
+/// to another strip waits for [`StripCompositor::finish`]: a partly covered pixel whose
+/// centre the surface misses takes the colour of a neighbour, which may be in the other
+/// strip. For those rows each strip keeps its first two and last two rows, and a strip
+/// finished before the coverage was is kept whole.
+struct StripCompositor {
+    /// The region's first column in the pixmap, and its columns.
+    x0: usize,
+    width: usize,
+    /// The region's rows.
+    rows: usize,
+    /// Pixels per pixmap row.
     stride: usize,
-    region: PixelRect,
-    first_row: usize,
-    pixels: &[[u8; 4]],
-    coverage: &[u8],
-) {
+    /// The premultiplied colour a strip's pixmap rows are filled with first, if any.
+    background: Option<[u8; 4]>,
+    /// The silhouette's coverage of each pixel of the region, once it is known; empty
+    /// when nothing is composited.
+    coverage: OnceLock<Vec<u8>>,
+    /// The first rows of the strips finished before the coverage was known.
+    waiting: Mutex<Vec<usize>>,
+}
+
+impl StripCompositor {
+    /// Fills a finished strip's pixmap rows with the background, then composites the
+    /// rows that need no other strip, or keeps the whole strip when the coverage is not
+    /// known yet.
+    fn strip(&self, strip: FinishedStrip, (target, kept): StripTarget) {
+        let Range { start, end } = strip.rows;
+        let (width, stride) = (self.width, self.stride);
+        if let Some(background) = self.background {
+            bytemuck::cast_slice_mut::<u8, [u8; 4]>(target).fill(background);
+        }
+        let Some(coverage) = self.coverage.get() else {
+            kept.copy_from_slice(strip.pixels);
+            let mut waiting = self.waiting.lock().unwrap_or_else(PoisonError::into_inner);
+            waiting.push(start);
+            return;
+        };
+        if coverage.is_empty() {
+            return;
+        }
+        let now = start + usize::from(start > 0)..end - usize::from(end < self.rows);
+        if !now.is_empty() {
+            let source = Source {
+                pixels: strip.pixels,
+                width,
+                first: now.start - start,
+            };
+            composite(
+                &mut target[(now.start - start) * stride * 4..(now.end - start) * stride * 4],
+                stride,
+                self.x0,
+                source,
+                &coverage[now.start * width..now.end * width],
+            );
+        }
+        for row in (0..end - start).filter(|&r| r < 2 || end - start - r <= 2) {
+            let row = row * width..(row + 1) * width;
+            kept[row.clone()].copy_from_slice(&strip.pixels[row]);
+        }
+    }
+
+    /// Makes the coverage known to the strips finished from now on.
+    fn set_coverage(&self, coverage: Vec<u8>) {
+        // Set once per compositor, by the one thread that finds it.
+        let _ = self.coverage.set(coverage);
+    }
+
+    /// Composites the rows that waited, from the `kept` pixels of the region, into
+    /// `region_rows`, the pixmap's rows of the region, once every one of `strips` is
+    /// finished; returns the coverage, for its buffer.
+    fn finish(self, strips: &[Range<usize>], region_rows: &mut [u8], kept: &[[u8; 4]]) -> Vec<u8> {
+        let (width, stride) = (self.width, self.stride);
+        let coverage = self.coverage.into_inner().unwrap_or_default();
+        if coverage.len() != width * self.rows {
+            return coverage;
+        }
+        let waiting = (self.waiting.into_inner()).unwrap_or_else(PoisonError::into_inner);
+        for strip in strips {
+            let Range { start, end } = strip.clone();
+            let first = if waiting.contains(&start) {
+                start..end
+            } else {
+                start..start + usize::from(start > 0)
+            };
+            let last = (end < self.rows && end > first.end).then_some(end - 1..end);
+            for rows in std::iter::once(first).chain(last) {
+                let source = Source {
+                    pixels: kept,
+                    width,
+                    first: rows.start,
+                };
+                composite(
+                    &mut region_rows[rows.start * stride * 4..rows.end * stride * 4],
+                    stride,
+                    self.x0,
+                    source,
+                    &coverage[rows.start * width..rows.end * width],
+                );
+            }
+        }
+        coverage
+    }
+}
+
+/// `data`, rows of `row` values each, cut into the rows of each of `strips` (consecutive
+/// ranges from row 0).
+fn split_rows<'a, P>(
+    mut data: &'a mut [P],
+    row: usize,
+    strips: &[Range<usize>],
+) -> Vec<&'a mut [P]> {
+    strips
+        .iter()
+        .map(|rows| {
+            let (strip, rest) = std::mem::take(&mut data).split_at_mut(rows.len() * row);
+            data = rest;
+            strip
+        })
+        .collect()
+}
+
+/// Pixels of a surface's region, rows of `width` from some row on: row `first` of
+/// `pixels` is the first row being composited.
+struct Source<'a> {
+    pixels: &'a [[u8; 4]],
+    width: usize,
+    first: usize,
+}
+
+/// Paints `source` (straight RGBA8, alpha 255 where the surface covers the pixel centre)
+/// with the silhouette `coverage` of each pixel onto `target_rows`: whole pixmap rows of
+/// `stride` pixels, the region's from column `x0`, one per row of `coverage`. Source
+/// over, exact where the coverage is full. A partly covered pixel whose centre the
+/// surface misses takes the colour of its first covered neighbour in row order among the
+/// rows of `source` (as [`crate::raster::RasterImage::dilate`] gives it), and black when
+/// it has none.
+fn composite(target_rows: &mut [u8], stride: usize, x0: usize, source: Source, coverage: &[u8]) {
     const RUN: usize = 8;
-    let (width, rows) = (region.width() as usize, region.height() as usize);
-    for (k, target_row) in target_rows.chunks_exact_mut(stride * 4).enumerate() {
-        let y = first_row + k;
-        let start = region.x0 as usize * 4;
-        let target = &mut target_row[start..start + width * 4];
-        let row_coverage = &coverage[y * width..(y + 1) * width];
+    let Source {
+        pixels,
+        width,
+        first,
+    } = source;
+    let height = pixels.len() / width;
+    for (k, (target_row, row_coverage)) in target_rows
+        .chunks_exact_mut(stride * 4)
+        .zip(coverage.chunks_exact(width))
+        .enumerate()
+    {
+        let y = first + k;
+        let target = &mut target_row[x0 * 4..(x0 + width) * 4];
         let row_pixels = &pixels[y * width..(y + 1) * width];
         let mut x = 0;
         while x < width {
@@ -292,7 +439,7 @@ fn composite(
                 }
                 let mut source = row_pixels[x];
                 if source[3] == 0 {
-                    let neighbour = covered_neighbour(pixels, width, rows, x, y);
+                    let neighbour = covered_neighbour(pixels, width, height, x, y);
                     source = neighbour.map_or([0, 0, 0, 255], |[r, g, b, _]| [r, g, b, 255]);
                 }
                 let dst = &mut target[x * 4..x * 4 + 4];
@@ -314,7 +461,7 @@ fn composite(
 /// a thread costs about 35 µs (a 64 × 48 frame took 0.03 ms on one thread and 0.14 ms on
 /// two); a Phong-shaded pixel about 7 ns.
 const RASTER_PIXELS_PER_THREAD: usize = 1 << 13;
-/// The same for the background fill and compositing, which write a few bytes a pixel.
+/// The same for the background fill, which writes four bytes a pixel.
 const COPY_PIXELS_PER_THREAD: usize = 1 << 16;
 
 /// How many of `threads` to share the work on `pixels` pixels between, at least
@@ -341,7 +488,11 @@ fn fill(pixmap: &mut Pixmap, color: tiny_skia::Color, threads: usize) {
 /// Runs `first` on this thread after `alongside`, and each of `others` on a worker of its
 /// own meanwhile; returns what `alongside` returns.
 #[cfg(not(target_arch = "wasm32"))]
-fn run_jobs<T>(first: RasterJob, others: Vec<RasterJob>, alongside: impl FnOnce() -> T) -> T {
+fn run_jobs<T, S: Send>(
+    first: RasterJob<S>,
+    others: Vec<RasterJob<S>>,
+    alongside: impl FnOnce() -> T,
+) -> T {
     with_scope(others.len(), |scope| match scope {
         Some(scope) => {
             for job in others {
@@ -364,7 +515,11 @@ fn run_jobs<T>(first: RasterJob, others: Vec<RasterJob>, alongside: impl FnOnce(
 
 /// On the web there are no threads: one after the other.
 #[cfg(target_arch = "wasm32")]
-fn run_jobs<T>(first: RasterJob, others: Vec<RasterJob>, alongside: impl FnOnce() -> T) -> T {
+fn run_jobs<T, S: Send>(
+    first: RasterJob<S>,
+    others: Vec<RasterJob<S>>,
+    alongside: impl FnOnce() -> T,
+) -> T {
     let result = alongside();
     first.run();
     for job in others {
@@ -564,8 +719,114 @@ fn to_skia_path(path: &Path) -> Option<tiny_skia::Path> {
 mod tests {
     use std::sync::atomic::{AtomicUsize, Ordering};
 
-    use super::{Threads, run_frame};
+    use std::ops::Range;
+    use std::sync::{Mutex, OnceLock};
+
+    use super::{Source, StripCompositor, Threads, composite, run_frame, split_rows};
+    use crate::lighting::random::Rng;
+    use crate::raster::{FinishedStrip, PixelRect, strips};
     use crate::workers::Workers;
+
+    /// Strips composited in any order, with the coverage known from any point on, give
+    /// the bytes of the whole region composited at once: the rows that wait for their
+    /// neighbours, and the strips kept whole, are composited from the right pixels.
+    #[test]
+    fn strips_composited_as_they_finish_equal_the_region_composited_at_once() {
+        let mut rng = Rng::new(11);
+        let (stride, x0, width) = (45, 3, 37);
+        for rows in [1, 2, 31, 32, 33, 34, 65, 97] {
+            // Alpha 0 or 255, and coverage full, partial or none, in patches, so that
+            // partly covered pixels whose centre is missed sit on every strip's edges.
+            let mut pixels = vec![[0; 4]; width * rows];
+            let mut coverage = vec![0; width * rows];
+            for (pixel, c) in pixels.iter_mut().zip(&mut coverage) {
+                let colour = [
+                    rng.below(256) as u8,
+                    rng.below(256) as u8,
+                    rng.below(256) as u8,
+                ];
+                let covered = rng.below(3) != 0;
+                *pixel = [
+                    colour[0],
+                    colour[1],
+                    colour[2],
+                    if covered { 255 } else { 0 },
+                ];
+                *c = match rng.below(4) {
+                    0 => 0,
+                    1 => rng.below(256) as u8,
+                    _ => 255,
+                };
+            }
+            let pixmap: Vec<u8> = (0..stride * rows * 4)
+                .map(|_| rng.below(256) as u8)
+                .collect();
+            let background = [20, 40, 60, 255];
+            let region = PixelRect {
+                x0: x0 as u32,
+                y0: 0,
+                x1: (x0 + width) as u32,
+                y1: rows as u32,
+            };
+            let strips: Vec<Range<usize>> = strips(region).collect();
+            for fill in [None, Some(background)] {
+                let mut expected = pixmap.clone();
+                if let Some(fill) = fill {
+                    bytemuck::cast_slice_mut::<u8, [u8; 4]>(&mut expected).fill(fill);
+                }
+                let all = Source {
+                    pixels: &pixels,
+                    width,
+                    first: 0,
+                };
+                composite(&mut expected, stride, x0, all, &coverage);
+                let n = strips.len();
+                let orders = [
+                    (0..n).collect::<Vec<_>>(),
+                    (0..n).rev().collect(),
+                    (0..n).step_by(2).chain((1..n).step_by(2)).collect(),
+                ];
+                for order in &orders {
+                    for known_after in 0..=n {
+                        let mut target = pixmap.clone();
+                        let mut kept = vec![[9; 4]; width * rows];
+                        let compositor = StripCompositor {
+                            x0,
+                            width,
+                            rows,
+                            stride,
+                            background: fill,
+                            coverage: OnceLock::new(),
+                            waiting: Mutex::new(Vec::new()),
+                        };
+                        let mut targets: Vec<_> = split_rows(&mut target, stride * 4, &strips)
+                            .into_iter()
+                            .zip(split_rows(&mut kept, width, &strips))
+                            .map(Some)
+                            .collect();
+                        for (done, &k) in order.iter().enumerate() {
+                            if done == known_after {
+                                compositor.set_coverage(coverage.clone());
+                            }
+                            let rows = strips[k].clone();
+                            let strip = FinishedStrip {
+                                pixels: &pixels[rows.start * width..rows.end * width],
+                                rows,
+                            };
+                            compositor.strip(strip, targets[k].take().unwrap());
+                        }
+                        compositor.set_coverage(coverage.clone());
+                        let found = compositor.finish(&strips, &mut target, &kept);
+                        assert_eq!(found, coverage);
+                        assert!(
+                            target == expected,
+                            "{rows} rows, order {order:?}, coverage known after {known_after} strips, background {fill:?}"
+                        );
+                    }
+                }
+            }
+        }
+    }
 
     #[test]
     fn a_frame_runs_on_a_pool_whose_steps_run_every_job_once() {

@@ -22,6 +22,7 @@ mod setup;
 mod strip;
 mod visibility;
 
+use std::ops::Range;
 use std::sync::{Arc, Mutex, PoisonError};
 
 use glam::Vec2;
@@ -216,31 +217,35 @@ impl Rasterizer {
         region: PixelRect,
         out: &mut [[u8; 4]],
     ) {
-        for job in self.jobs(surface, scale, region, out, 1) {
+        let targets = strip_targets(region, out);
+        let copy = |strip: FinishedStrip, rows: &mut [[u8; 4]]| rows.copy_from_slice(strip.pixels);
+        for job in self.jobs(surface, scale, region, targets, 1, &copy) {
             job.run();
         }
     }
 
     /// The work of [`Rasterizer::rasterize_into`] as `parts` jobs (at least one), to be
     /// run on as many threads, in any order and at any time: each takes strips of rows
-    /// from a queue they share until none is left. The pixels are the same whatever
-    /// `parts` is and whichever job rasterizes which strip.
+    /// from a queue they share until none is left, and hands each strip's pixels, while
+    /// they are still in the cache, to `finish` with the strip's target, `targets[k]` for
+    /// strip `k` of [`strips`]. The pixels are the same whatever `parts` is and whichever
+    /// job rasterizes which strip.
     ///
     /// # Panics
-    /// If `out` does not hold exactly the region's pixels.
-    pub fn jobs<'a>(
+    /// If there is not one target per strip.
+    pub fn jobs<'a, T: Send>(
         &'a mut self,
         surface: &'a Surface,
         scale: f32,
         region: PixelRect,
-        out: &'a mut [[u8; 4]],
+        targets: Vec<T>,
         parts: usize,
-    ) -> Vec<RasterJob<'a>> {
-        let width = region.width() as usize;
+        finish: &'a (dyn Fn(FinishedStrip, T) + Sync),
+    ) -> Vec<RasterJob<'a, T>> {
         assert_eq!(
-            out.len(),
-            width * region.height() as usize,
-            "the output holds the region"
+            targets.len(),
+            strips(region).len(),
+            "one target per strip of the region"
         );
         let parts = parts.clamp(1, region.height().div_ceil(STRIP_ROWS).max(1) as usize);
         self.shaders.truncate(surface.objects.len());
@@ -273,16 +278,9 @@ impl Rasterizer {
         };
         // Strips are taken from one queue as jobs get to them (the first strip first), so
         // a job that starts late, or whose thread has other work, takes fewer.
-        let mut strips: Vec<(u32, &'a mut [[u8; 4]])> = if width > 0 {
-            out.chunks_mut(STRIP_ROWS as usize * width)
-                .enumerate()
-                .map(|(strip, rows)| (strip as u32, rows))
-                .collect()
-        } else {
-            Vec::new()
-        };
-        strips.reverse();
-        let queue = Arc::new(Mutex::new(strips));
+        let mut queue: Vec<(u32, T)> = (0..).zip(targets).collect();
+        queue.reverse();
+        let queue = Arc::new(Mutex::new(queue));
         self.workers
             .iter_mut()
             .take(parts)
@@ -290,6 +288,7 @@ impl Rasterizer {
                 frame,
                 worker,
                 queue: Arc::clone(&queue),
+                finish,
             })
             .collect()
     }
@@ -361,30 +360,64 @@ impl Kernel for SnapVertices<'_> {
     }
 }
 
-/// One part of a frame from [`Rasterizer::jobs`]: strips of its rows, taken from a queue
-/// the frame's jobs share.
-pub struct RasterJob<'a> {
-    frame: Frame<'a>,
-    worker: &'a mut Worker,
-    queue: Arc<StripQueue<'a>>,
+/// The rows of each strip a frame of `region` is rasterized in, relative to the region's
+/// first row: the strips [`Rasterizer::jobs`] hands out, top to bottom.
+pub fn strips(region: PixelRect) -> impl ExactSizeIterator<Item = Range<usize>> {
+    let (rows, strip) = (region.height() as usize, STRIP_ROWS as usize);
+    (0..rows.div_ceil(strip)).map(move |k| k * strip..((k + 1) * strip).min(rows))
 }
 
-/// The strips of a frame no job has taken yet (index and rows of the output), the next
-/// one last.
-type StripQueue<'a> = Mutex<Vec<(u32, &'a mut [[u8; 4]])>>;
+/// `out`, the pixels of `region` row by row, cut into the rows of each of its [`strips`].
+fn strip_targets(region: PixelRect, out: &mut [[u8; 4]]) -> Vec<&mut [[u8; 4]]> {
+    let width = region.width() as usize;
+    assert_eq!(
+        out.len(),
+        width * region.height() as usize,
+        "the output holds the region"
+    );
+    if width == 0 {
+        return strips(region).map(|_| Default::default()).collect();
+    }
+    out.chunks_mut(STRIP_ROWS as usize * width).collect()
+}
 
-impl RasterJob<'_> {
-    /// Rasterizes strips into their rows of the output until none is left.
+/// A strip a [`RasterJob`] has rasterized.
+pub struct FinishedStrip<'a> {
+    /// Its rows, relative to the region's first row (as [`strips`] gives them).
+    pub rows: Range<usize>,
+    /// Its pixels, row by row (straight RGBA8, as [`Rasterizer::rasterize_into`] gives).
+    pub pixels: &'a [[u8; 4]],
+}
+
+/// One part of a frame from [`Rasterizer::jobs`]: strips of its rows, taken from a queue
+/// the frame's jobs share.
+pub struct RasterJob<'a, T> {
+    frame: Frame<'a>,
+    worker: &'a mut Worker,
+    queue: Arc<StripQueue<T>>,
+    finish: &'a (dyn Fn(FinishedStrip, T) + Sync),
+}
+
+/// The strips of a frame no job has taken yet (index and target), the next one last.
+type StripQueue<T> = Mutex<Vec<(u32, T)>>;
+
+impl<T> RasterJob<'_, T> {
+    /// Rasterizes strips and hands them on until none is left.
     pub fn run(self) {
         let RasterJob {
             frame,
             worker,
             queue,
+            finish,
         } = self;
         // A job that panicked while holding the lock took only its strip.
         let next = || queue.lock().unwrap_or_else(PoisonError::into_inner).pop();
-        while let Some((strip, rows)) = next() {
-            worker.strip(&frame, strip, rows);
+        while let Some((strip, target)) = next() {
+            let (y0, y1) = frame.strip_rows(strip);
+            let first = (y0 - frame.region.y0) as usize;
+            let rows = first..first + (y1 - y0) as usize;
+            let pixels = worker.strip(&frame, strip);
+            finish(FinishedStrip { rows, pixels }, target);
         }
     }
 }
@@ -572,13 +605,11 @@ mod tests {
                 );
                 // Three jobs on three threads, which take the strips as they come.
                 let mut split = vec![[0; 4]; image.pixels.len()];
-                let jobs = threads.jobs(
-                    &surface,
-                    1.0,
-                    PixelRect::image(width, height),
-                    &mut split,
-                    3,
-                );
+                let region = PixelRect::image(width, height);
+                let targets = strip_targets(region, &mut split);
+                let copy =
+                    |strip: FinishedStrip, rows: &mut [[u8; 4]]| rows.copy_from_slice(strip.pixels);
+                let jobs = threads.jobs(&surface, 1.0, region, targets, 3, &copy);
                 std::thread::scope(|scope| {
                     for job in jobs {
                         scope.spawn(move || job.run());

@@ -86,6 +86,9 @@ pub(super) struct Worker {
     /// Surface triangle plus one per pixel, for the occlusion-edge pass.
     owners: Vec<u32>,
     lookup: Lookup,
+    /// The pixels of the current strip's rows: small enough to stay in the L2 cache
+    /// until whoever takes the strip has used them.
+    pixels: Vec<[u8; 4]>,
 }
 
 /// A strip's visibility buffer: `stride` values per row (the row plus [`LANES`] of slack
@@ -98,8 +101,8 @@ struct Buffer<'a> {
 }
 
 impl Worker {
-    /// Rasterizes strip `strip` into `out`, its rows of the region.
-    pub fn strip(&mut self, frame: &Frame, strip: u32, out: &mut [[u8; 4]]) {
+    /// Rasterizes strip `strip`: its rows of the region, row by row.
+    pub fn strip(&mut self, frame: &Frame, strip: u32) -> &[[u8; 4]] {
         let (y0, y1) = frame.strip_rows(strip);
         let region = frame.region;
         let bounds = PixelRect {
@@ -109,13 +112,15 @@ impl Worker {
             y1: y1.saturating_add(1),
         };
         let rows = PixelRect { y0, y1, ..region };
+        // Every pixel of the rows is written: no need to clear.
+        self.pixels
+            .resize(rows.width() as usize * rows.height() as usize, [0; 4]);
         let overlap = rasterize_strip(Strip {
             frame,
             bin: &frame.bins[strip as usize],
             bounds,
             worker: self,
             rows,
-            out,
         });
         if overlap {
             let stride = stride(bounds);
@@ -130,8 +135,10 @@ impl Worker {
                     }
                 }));
             }
+            let out = &mut self.pixels;
             smooth_occlusion_edges(frame.surface, frame.scale, &self.owners, bounds, rows, out);
         }
+        &self.pixels
     }
 
     /// The depth buffer of `rows` (no border) of strip `strip`: for each pixel the
@@ -257,14 +264,13 @@ fn rasterize_strip(strip: Strip) -> bool {
 
 /// The arguments of [`rasterize_strip`]: the triangles of `bin` are set up for the pixels
 /// of `bounds` (the strip's rows with a border) into `worker`'s buffers, and `rows` are
-/// shaded into `out`.
+/// shaded into its pixels.
 struct Strip<'a> {
     frame: &'a Frame<'a>,
     bin: &'a [u32],
     bounds: PixelRect,
     worker: &'a mut Worker,
     rows: PixelRect,
-    out: &'a mut [[u8; 4]],
 }
 
 impl Kernel for Strip<'_> {
@@ -276,13 +282,14 @@ impl Kernel for Strip<'_> {
             depth,
             ids,
             lookup,
+            pixels,
             ..
         } = self.worker;
         let mut buffer = begin(self.frame, self.bin, self.bounds, triangles, depth, ids);
         lookup.fill(triangles);
         let overlap = visibility::<S, false>(isa, triangles, &mut buffer, &mut []);
         shade(
-            isa, self.frame, triangles, lookup, &buffer, self.rows, self.out,
+            isa, self.frame, triangles, lookup, &buffer, self.rows, pixels,
         );
         overlap
     }
