@@ -3,8 +3,9 @@
 //! Surfaces are rasterized by [`crate::raster`] (exact, seam-free interiors) over their
 //! bounding box, then composited, strip by strip as they are rasterized, through the
 //! anti-aliased coverage of the surface's silhouette (a tiny-skia mask): interior pixels
-//! keep their exact values and only the outline is blended. Edges where one part of a surface passes in front of
-//! another, inside the outline, are anti-aliased by the rasterizer itself.
+//! keep their exact values and only the outline is blended. Edges where one part of a
+//! surface passes in front of another, inside the outline, are anti-aliased by the
+//! rasterizer itself.
 
 use std::ops::Range;
 use std::sync::{Mutex, OnceLock, PoisonError};
@@ -194,10 +195,7 @@ impl Renderer {
         // Only the kept rows are written: no need to clear.
         pixels.resize(count, [0; 4]);
         let parts = worth_splitting(threads, count, RASTER_PIXELS_PER_THREAD);
-        let background = background.map(|c| {
-            let c = c.premultiply().to_color_u8();
-            [c.red(), c.green(), c.blue(), c.alpha()]
-        });
+        let background = background.map(premultiplied);
         let stride = pixmap.width() as usize;
         let (above, rest) = pixmap
             .data_mut()
@@ -472,8 +470,7 @@ fn worth_splitting(threads: usize, pixels: usize, per_thread: usize) -> usize {
 
 /// [`Pixmap::fill`] in bands of rows side by side on up to `threads` threads.
 fn fill(pixmap: &mut Pixmap, color: tiny_skia::Color, threads: usize) {
-    let c = color.premultiply().to_color_u8();
-    let pixel = [c.red(), c.green(), c.blue(), c.alpha()];
+    let pixel = premultiplied(color);
     let row = pixmap.width() as usize * 4;
     let pixels = pixmap.width() as usize * pixmap.height() as usize;
     let bands = worth_splitting(threads, pixels, COPY_PIXELS_PER_THREAD);
@@ -483,6 +480,12 @@ fn fill(pixmap: &mut Pixmap, color: tiny_skia::Color, threads: usize) {
         .chunks_mut(band)
         .map(|band| move || bytemuck::cast_slice_mut::<u8, [u8; 4]>(band).fill(pixel));
     run_all(bands.collect());
+}
+
+/// `color` as a pixel of a pixmap: premultiplied RGBA8.
+fn premultiplied(color: tiny_skia::Color) -> [u8; 4] {
+    let c = color.premultiply().to_color_u8();
+    [c.red(), c.green(), c.blue(), c.alpha()]
 }
 
 /// Runs `first` on this thread after `alongside`, and each of `others` on a worker of its
@@ -660,8 +663,12 @@ fn run_all(work: Vec<impl FnOnce() + Send>) {
 pub fn default_threads() -> usize {
     #[cfg(target_arch = "wasm32")]
     return 1;
+    // Asked once: on Linux the answer reads cgroup files, and the app asks every frame.
     #[cfg(not(target_arch = "wasm32"))]
-    std::thread::available_parallelism().map_or(1, |n| n.get().min(16))
+    {
+        static THREADS: OnceLock<usize> = OnceLock::new();
+        *THREADS.get_or_init(|| std::thread::available_parallelism().map_or(1, |n| n.get().min(16)))
+    }
 }
 
 fn color(c: Color) -> tiny_skia::Color {
@@ -717,9 +724,8 @@ fn to_skia_path(path: &Path) -> Option<tiny_skia::Path> {
 
 #[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests {
-    use std::sync::atomic::{AtomicUsize, Ordering};
-
     use std::ops::Range;
+    use std::sync::atomic::{AtomicUsize, Ordering};
     use std::sync::{Mutex, OnceLock};
 
     use super::{Source, StripCompositor, Threads, composite, run_frame, split_rows};

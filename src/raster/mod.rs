@@ -31,7 +31,7 @@ use crate::display::{ShadingMode, Surface, SurfaceTriangle, SurfaceVertex};
 use crate::lanes::{Isa, Kernel, LANES, Lanes};
 use crate::lighting::LaneShader;
 use setup::{pixel_of, snap, snap_lanes};
-use strip::{Frame, STRIP_ROWS, Worker, bin};
+use strip::{Frame, STRIP_ROWS, Worker, bin, strip_rows};
 pub use visibility::{DepthBuffer, Shown, Visibility, depth_buffer};
 
 /// A rasterized surface: straight RGBA8 pixels, row 0 at the top; alpha is 255 where a
@@ -218,8 +218,7 @@ impl Rasterizer {
         out: &mut [[u8; 4]],
     ) {
         let targets = strip_targets(region, out);
-        let copy = |strip: FinishedStrip, rows: &mut [[u8; 4]]| rows.copy_from_slice(strip.pixels);
-        for job in self.jobs(surface, scale, region, targets, 1, &copy) {
+        for job in self.jobs(surface, scale, region, targets, 1, &copy_strip) {
             job.run();
         }
     }
@@ -363,8 +362,18 @@ impl Kernel for SnapVertices<'_> {
 /// The rows of each strip a frame of `region` is rasterized in, relative to the region's
 /// first row: the strips [`Rasterizer::jobs`] hands out, top to bottom.
 pub fn strips(region: PixelRect) -> impl ExactSizeIterator<Item = Range<usize>> {
-    let (rows, strip) = (region.height() as usize, STRIP_ROWS as usize);
-    (0..rows.div_ceil(strip)).map(move |k| k * strip..((k + 1) * strip).min(rows))
+    (0..region.height().div_ceil(STRIP_ROWS)).map(move |k| relative_rows(region, k))
+}
+
+/// The rows of strip `strip` of `region`, relative to the region's first row.
+fn relative_rows(region: PixelRect, strip: u32) -> Range<usize> {
+    let (y0, y1) = strip_rows(region, strip);
+    (y0 - region.y0) as usize..(y1 - region.y0) as usize
+}
+
+/// Copies a finished strip's pixels into `rows`, its rows of an image of the region.
+fn copy_strip(strip: FinishedStrip, rows: &mut [[u8; 4]]) {
+    rows.copy_from_slice(strip.pixels);
 }
 
 /// `out`, the pixels of `region` row by row, cut into the rows of each of its [`strips`].
@@ -413,9 +422,7 @@ impl<T> RasterJob<'_, T> {
         // A job that panicked while holding the lock took only its strip.
         let next = || queue.lock().unwrap_or_else(PoisonError::into_inner).pop();
         while let Some((strip, target)) = next() {
-            let (y0, y1) = frame.strip_rows(strip);
-            let first = (y0 - frame.region.y0) as usize;
-            let rows = first..first + (y1 - y0) as usize;
+            let rows = relative_rows(frame.region, strip);
             let pixels = worker.strip(&frame, strip);
             finish(FinishedStrip { rows, pixels }, target);
         }
@@ -607,9 +614,7 @@ mod tests {
                 let mut split = vec![[0; 4]; image.pixels.len()];
                 let region = PixelRect::image(width, height);
                 let targets = strip_targets(region, &mut split);
-                let copy =
-                    |strip: FinishedStrip, rows: &mut [[u8; 4]]| rows.copy_from_slice(strip.pixels);
-                let jobs = threads.jobs(&surface, 1.0, region, targets, 3, &copy);
+                let jobs = threads.jobs(&surface, 1.0, region, targets, 3, &copy_strip);
                 std::thread::scope(|scope| {
                     for job in jobs {
                         scope.spawn(move || job.run());

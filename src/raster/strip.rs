@@ -65,9 +65,14 @@ impl Frame<'_> {
 
     /// The rows of strip `strip`.
     pub fn strip_rows(&self, strip: u32) -> (u32, u32) {
-        let y0 = self.region.y0 + strip * STRIP_ROWS;
-        (y0, (y0 + STRIP_ROWS).min(self.region.y1))
+        strip_rows(self.region, strip)
     }
+}
+
+/// The rows `y0..y1` of strip `strip` of `region`.
+pub(super) fn strip_rows(region: PixelRect, strip: u32) -> (u32, u32) {
+    let y0 = region.y0 + strip * STRIP_ROWS;
+    (y0, (y0 + STRIP_ROWS).min(region.y1))
 }
 
 /// One worker's buffers, kept from frame to frame. Aligned to two cache lines (a line and
