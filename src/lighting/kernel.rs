@@ -450,21 +450,32 @@ fn exp2<S: Isa>(y: F32s<S>) -> F32s<S> {
 /// below ½, whose sum ties up to 1.)
 const ROUND_UP: f32 = f32::from_bits(0x3eff_ffff);
 
-/// The 8-bit values of clamped colours, `round(255·c)` per channel as
+/// The 8-bit values of colours clamped to [0, 1], `round(255·c)` per channel as
 /// [`to_rgb8`](super::to_rgb8) gives them (by other steps, which are fewer in lanes),
 /// packed as little-endian RGBA words with alpha 255.
 #[inline(always)]
 pub(crate) fn to_rgba8<S: Isa>(color: Vec3s<S>) -> I32s<S> {
+    unit_to_rgba8(Vec3s {
+        x: color.x.clamp(0.0, 1.0),
+        y: color.y.clamp(0.0, 1.0),
+        z: color.z.clamp(0.0, 1.0),
+    })
+}
+
+/// [`to_rgba8`] of colours already in [0, 1] (not NaN), such as
+/// [`LaneShader::shade`] gives: clamping them again changes no bit.
+#[inline(always)]
+pub(crate) fn unit_to_rgba8<S: Isa>(color: Vec3s<S>) -> I32s<S> {
     let (r, g, b) = (byte(color.x), byte(color.y), byte(color.z));
     r | g.shl::<8>() | b.shl::<16>() | color.x.isa().i(0xff00_0000_u32 as i32)
 }
 
-/// `round(255·clamp(c, 0, 1))` in each lane. (A function, not a closure in
-/// [`to_rgba8`]: closures are not inlined for certain, and one compiled on its own has no
-/// AVX2, so each lane operation in it became a call.)
+/// `round(255·c)` in each lane, for `c` in [0, 1]. (A function, not a closure in
+/// [`unit_to_rgba8`]: closures are not inlined for certain, and one compiled on its own
+/// has no AVX2, so each lane operation in it became a call.)
 #[inline(always)]
 fn byte<S: Isa>(c: F32s<S>) -> I32s<S> {
-    (c.clamp(0.0, 1.0) * 255.0 + ROUND_UP).truncate_i32()
+    (c * 255.0 + ROUND_UP).truncate_i32()
 }
 
 /// Random lights, materials and formulas for the tests that hold the lane kernel (and the
@@ -827,6 +838,10 @@ mod tests {
                 to_rgba8(Portable.vec3(Vec3::new(c, 1.0 - c, c * 0.5))).to_array()[3] as u32;
             let [r, g, b] = super::super::to_rgb8(Vec3::new(c, 1.0 - c, c * 0.5));
             assert_eq!(lanes.to_le_bytes(), [r, g, b, 255], "{c}");
+            if (0.0..=1.0).contains(&c) {
+                let unit = unit_to_rgba8(Portable.vec3(Vec3::new(c, 1.0 - c, c * 0.5)));
+                assert_eq!(unit.to_array()[3] as u32, lanes, "{c}");
+            }
         }
         let nan = to_rgba8(Portable.vec3(Vec3::NAN)).to_array()[0] as u32;
         assert_eq!(nan.to_le_bytes(), [0, 0, 0, 255]);

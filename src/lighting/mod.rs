@@ -17,8 +17,8 @@ mod model;
 
 #[cfg(test)]
 pub(crate) use kernel::random;
-pub(crate) use kernel::to_rgba8;
 pub use kernel::{LaneShader, SurfacePoints};
+pub(crate) use kernel::{to_rgba8, unit_to_rgba8};
 pub use light::{Attenuation, Light, LightKind};
 pub use material::{Material, MaterialPreset, PRESETS};
 pub(crate) use model::unit_or;

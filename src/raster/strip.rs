@@ -29,7 +29,7 @@ use super::setup::{Fill, Triangle, pixel_of};
 use super::{PixelRect, Simd};
 use crate::display::Surface;
 use crate::lanes::{F32s, I32s, Isa, Kernel, LANES, Lanes, Mask, Portable, Vec3s};
-use crate::lighting::{LaneShader, SurfacePoints, to_rgba8};
+use crate::lighting::{LaneShader, SurfacePoints, to_rgba8, unit_to_rgba8};
 
 /// Rows per strip.
 pub(super) const STRIP_ROWS: u32 = 32;
@@ -507,15 +507,67 @@ fn depth_test<S: Isa>(
 /// lanes of `tile` (see [`super::setup::Planes`]).
 #[inline(always)]
 fn attributes<S: Isa, const N: usize>(isa: S, t: &Triangle, tile: Tile) -> [F32s<S>; N] {
-    let dx = (tile.columns(isa) - isa.i(t.origin[0])).to_f32();
-    let dy = (tile.rows(isa) - isa.i(t.origin[1])).to_f32();
-    // A loop, not `array::from_fn`: a closure compiled on its own has no AVX2.
-    let mut values = [dx; N];
-    for (j, value) in values.iter_mut().enumerate() {
-        let base = isa.f(t.planes.c[j + 1]) + dy * t.planes.dy[j + 1];
-        *value = base + dx * t.planes.dx[j + 1];
+    PlaneLanes::of(isa, t).at(tile)
+}
+
+/// Planes 1 ..= N of a triangle in every lane, or of each lane's own triangle: their
+/// origins and coefficients (see [`super::setup::Planes`]).
+#[derive(Clone, Copy)]
+struct PlaneLanes<S: Isa, const N: usize> {
+    origin: [I32s<S>; 2],
+    c: [F32s<S>; N],
+    dx: [F32s<S>; N],
+    dy: [F32s<S>; N],
+}
+
+impl<S: Isa, const N: usize> PlaneLanes<S, N> {
+    /// Triangle `t`'s planes in every lane.
+    #[inline(always)]
+    fn of(isa: S, t: &Triangle) -> Self {
+        // Loops and arrays written out, not `map` or `array::from_fn`: a closure compiled
+        // on its own has no AVX2 (here one cost 1 % of a frame's instructions).
+        let mut planes = Self {
+            origin: [isa.i(t.origin[0]), isa.i(t.origin[1])],
+            c: [isa.f(0.0); N],
+            dx: [isa.f(0.0); N],
+            dy: [isa.f(0.0); N],
+        };
+        for j in 0..N {
+            planes.c[j] = isa.f(t.planes.c[j + 1]);
+            planes.dx[j] = isa.f(t.planes.dx[j + 1]);
+            planes.dy[j] = isa.f(t.planes.dy[j + 1]);
+        }
+        planes
     }
-    values
+
+    /// `other`'s planes in the lanes of `mask`, these elsewhere.
+    #[inline(always)]
+    fn select(self, mask: Mask<S>, other: Self) -> Self {
+        let mut planes = self;
+        for k in 0..2 {
+            planes.origin[k] = mask.select_i32(other.origin[k], self.origin[k]);
+        }
+        for j in 0..N {
+            planes.c[j] = mask.select(other.c[j], self.c[j]);
+            planes.dx[j] = mask.select(other.dx[j], self.dx[j]);
+            planes.dy[j] = mask.select(other.dy[j], self.dy[j]);
+        }
+        planes
+    }
+
+    /// The values at the pixels of `tile`: `(c + dy·(y − oy)) + dx·(x − ox)` in each lane,
+    /// by the same operations whichever triangle a lane shows.
+    #[inline(always)]
+    fn at(self, tile: Tile) -> [F32s<S>; N] {
+        let isa = self.c[0].isa();
+        let columns = (tile.columns(isa) - self.origin[0]).to_f32();
+        let rows = (tile.rows(isa) - self.origin[1]).to_f32();
+        let mut values = [columns; N];
+        for (j, value) in values.iter_mut().enumerate() {
+            *value = (self.c[j] + rows * self.dy[j]) + columns * self.dx[j];
+        }
+        values
+    }
 }
 
 /// The pixels a run of [`LANES`] shades: [`TILE_COLUMNS`] columns from `x` of rows `y`
@@ -751,7 +803,8 @@ fn several_triangles<S: Isa>(
 }
 
 /// Planes 1 ..= N (see [`attributes`]) of the triangles the lanes of `group` show
-/// (`ids`), each lane its own triangle's; lanes outside `group` get the first one's.
+/// (`ids`), each lane its own triangle's; lanes outside `group` get the first one's. The
+/// lanes take their triangles' coefficients, then the planes are evaluated once.
 #[inline(always)]
 fn own_attributes<S: Isa, const N: usize>(
     isa: S,
@@ -762,16 +815,12 @@ fn own_attributes<S: Isa, const N: usize>(
 ) -> [F32s<S>; N] {
     let lanes = isa.i_array(ids);
     let mut rest = group;
-    // The first triangle's values in every lane, then each other's in its own.
     let (first, _) = next_triangle(isa, lanes, ids, &mut rest).expect("the group shows lanes");
-    let mut values = attributes::<S, N>(isa, &triangles[first as usize - 1], tile);
+    let mut planes = PlaneLanes::<S, N>::of(isa, &triangles[first as usize - 1]);
     while let Some((id, mask)) = next_triangle(isa, lanes, ids, &mut rest) {
-        let own = attributes::<S, N>(isa, &triangles[id as usize - 1], tile);
-        for j in 0..N {
-            values[j] = mask.select(own[j], values[j]);
-        }
+        planes = planes.select(mask, PlaneLanes::of(isa, &triangles[id as usize - 1]));
     }
-    values
+    planes.at(tile)
 }
 
 /// The id (`ids`, as lanes `lanes`) of the first lane in `rest` and the lanes showing it,
@@ -821,5 +870,5 @@ fn phong<S: Isa>(
     };
     let orthographic = frame.surface.orthographic;
     let points = SurfacePoints::interpolated(position_w, values[0], normal, fallback, orthographic);
-    to_rgba8(frame.shaders[object as usize].shade(&points))
+    unit_to_rgba8(frame.shaders[object as usize].shade(&points))
 }
