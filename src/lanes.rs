@@ -84,6 +84,8 @@ pub trait Isa: Copy + Send + Sync + 'static {
     fn i_add(self, a: Self::I, b: Self::I) -> Self::I;
     /// `a − b`, wrapping.
     fn i_sub(self, a: Self::I, b: Self::I) -> Self::I;
+    /// `a · b`, wrapping (the low 32 bits of the product).
+    fn i_mul(self, a: Self::I, b: Self::I) -> Self::I;
     /// `a & b`.
     fn i_and(self, a: Self::I, b: Self::I) -> Self::I;
     /// `a | b`.
@@ -297,6 +299,10 @@ impl Isa for Portable {
         Self::ii(a, b, i32::wrapping_sub)
     }
     #[inline(always)]
+    fn i_mul(self, a: Bits, b: Bits) -> Bits {
+        Self::ii(a, b, i32::wrapping_mul)
+    }
+    #[inline(always)]
     fn i_and(self, a: Bits, b: Bits) -> Bits {
         Self::ii(a, b, |a, b| a & b)
     }
@@ -443,6 +449,10 @@ mod simd128 {
         #[inline(always)]
         fn i_sub(self, a: Bits, b: Bits) -> Bits {
             both(a, b, |x, y| w::i32x4_sub(x, y))
+        }
+        #[inline(always)]
+        fn i_mul(self, a: Bits, b: Bits) -> Bits {
+            both(a, b, |x, y| w::i32x4_mul(x, y))
         }
         #[inline(always)]
         fn i_and(self, a: Bits, b: Bits) -> Bits {
@@ -643,6 +653,10 @@ mod avx2 {
         #[inline(always)]
         fn i_sub(self, a: __m256i, b: __m256i) -> __m256i {
             self.0.avx2._mm256_sub_epi32(a, b)
+        }
+        #[inline(always)]
+        fn i_mul(self, a: __m256i, b: __m256i) -> __m256i {
+            self.0.avx2._mm256_mullo_epi32(a, b)
         }
         #[inline(always)]
         fn i_and(self, a: __m256i, b: __m256i) -> __m256i {
@@ -1051,6 +1065,7 @@ operator!(F32s, Mul, mul, f_mul);
 operator!(F32s, Div, div, f_div);
 operator!(I32s, Add, add, i_add);
 operator!(I32s, Sub, sub, i_sub);
+operator!(I32s, Mul, mul, i_mul);
 operator!(I32s, BitAnd, bitand, i_and);
 operator!(I32s, BitOr, bitor, i_or);
 operator!(I32s, BitXor, bitxor, i_xor);
@@ -1229,10 +1244,20 @@ mod tests {
         assert_eq!((-isa.f(0.0)).to_array()[0].to_bits(), (-0.0f32).to_bits());
     }
 
+    fn integer_products_wrap<S: Isa>(isa: S) {
+        let a = [0, 1, -7, 46_341, i32::MAX, i32::MIN, 65_536, -3];
+        let b = [5, -1, 9, 46_341, 2, -1, 65_536, i32::MIN];
+        let product = (isa.i_array(a) * isa.i_array(b)).to_array();
+        for k in 0..LANES {
+            assert_eq!(product[k], a[k].wrapping_mul(b[k]), "{} · {}", a[k], b[k]);
+        }
+    }
+
     #[test]
     fn portable_lanes() {
         rounding_helpers_match_std(Portable);
         masks_select_and_count_lanes(Portable);
+        integer_products_wrap(Portable);
     }
 
     #[cfg(target_arch = "x86_64")]
@@ -1241,6 +1266,7 @@ mod tests {
         if let Some(isa) = Avx2::detect() {
             rounding_helpers_match_std(isa);
             masks_select_and_count_lanes(isa);
+            integer_products_wrap(isa);
         }
     }
 }

@@ -243,11 +243,20 @@ impl Triangle {
     }
 
     /// The edge steps of consecutive lanes, for the visibility pass's scan of small
-    /// triangles: `k·step_x` in lane k.
+    /// triangles: `k·step_x` in lane k, one lane multiply per edge. A small triangle's box
+    /// spans fewer than ([`SMALL_SIDE`] + 1) · 256 fixed-point steps, so `|k·step_x|` <
+    /// 8 · 65 · 256² < 2²⁶ fits the lanes.
     #[inline(always)]
-    pub fn lane_steps(&self) -> [[i32; LANES]; 3] {
-        self.step_x
-            .map(|s| std::array::from_fn(|k| (s * k as i64) as i32))
+    pub fn lane_steps<S: Isa>(&self, isa: S) -> [I32s<S>; 3] {
+        debug_assert!(self.small, "only a small triangle's steps fit i32");
+        let lane = isa.ramp(0);
+        // Written out, not `map`: a closure compiled on its own has no AVX2.
+        let [a, b, c] = self.step_x;
+        [
+            isa.i(a as i32) * lane,
+            isa.i(b as i32) * lane,
+            isa.i(c as i32) * lane,
+        ]
     }
 }
 

@@ -435,7 +435,7 @@ fn scan_box<S: Isa, const COUNT: bool, const RUNS: usize>(
     let lane = isa.ramp(0);
     let mut overlap = isa.i(0);
     let mut count = 0;
-    let [s0, s1, s2] = t.lane_steps().map(|s| isa.i_array(s));
+    let [s0, s1, s2] = t.lane_steps(isa);
     let run = t.step_x.map(|s| (s * LANES as i64) as i32);
     let mut row = t.e0.map(|e| e as i32);
     for y in t.y0..=t.y1 {
