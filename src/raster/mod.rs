@@ -31,7 +31,7 @@ use crate::display::{ShadingMode, Surface, SurfaceTriangle, SurfaceVertex};
 use crate::lanes::{Isa, Kernel, LANES, Lanes};
 use crate::lighting::LaneShader;
 use setup::{pixel_of, snap, snap_lanes};
-use strip::{Frame, STRIP_ROWS, Worker, bin, strip_rows};
+use strip::{Frame, STRIP_ROWS, Worker, bin, strip_count, strip_rows};
 pub use visibility::{DepthBuffer, Shown, Visibility, depth_buffer};
 
 /// A rasterized surface: straight RGBA8 pixels, row 0 at the top; alpha is 255 where a
@@ -246,7 +246,7 @@ impl Rasterizer {
             strips(region).len(),
             "one target per strip of the region"
         );
-        let parts = parts.clamp(1, region.height().div_ceil(STRIP_ROWS).max(1) as usize);
+        let parts = parts.clamp(1, strip_count(region).max(1) as usize);
         self.shaders.truncate(surface.objects.len());
         for (i, object) in surface.objects.iter().enumerate() {
             match self.shaders.get_mut(i) {
@@ -362,7 +362,7 @@ impl Kernel for SnapVertices<'_> {
 /// The rows of each strip a frame of `region` is rasterized in, relative to the region's
 /// first row: the strips [`Rasterizer::jobs`] hands out, top to bottom.
 pub fn strips(region: PixelRect) -> impl ExactSizeIterator<Item = Range<usize>> {
-    (0..region.height().div_ceil(STRIP_ROWS)).map(move |k| relative_rows(region, k))
+    (0..strip_count(region)).map(move |k| relative_rows(region, k))
 }
 
 /// The rows of strip `strip` of `region`, relative to the region's first row.

@@ -10,8 +10,9 @@
 //!    cover) and depth-tested, leaving the nearest triangle's id and depth per pixel.
 //! 3. **Shading**: each pixel is shaded exactly once, whatever the overdraw: runs of
 //!    [`LANES`] pixels, 4 × 2 ([`Tile`]), whose lanes take the attributes of the triangle
-//!    they show (a run crossing several triangles evaluates each one's planes and selects
-//!    per lane), then one call of the lane kernel ([`LaneShader`]) per object in the run.
+//!    they show (in a run crossing several triangles each lane selects its triangle's
+//!    plane coefficients, and the planes are evaluated once), then one call of the lane
+//!    kernel ([`LaneShader`]) per object in the run.
 //!    A strip whose triangles are all flat skips this: each pixel looks its triangle's
 //!    colour up.
 //! 4. Where a pixel centre was covered twice in the strip (one part of the surface in
@@ -60,13 +61,18 @@ pub(super) struct Frame<'a> {
 impl Frame<'_> {
     /// How many strips the region has.
     pub fn strips(&self) -> u32 {
-        self.region.height().div_ceil(STRIP_ROWS)
+        strip_count(self.region)
     }
 
     /// The rows of strip `strip`.
     pub fn strip_rows(&self, strip: u32) -> (u32, u32) {
         strip_rows(self.region, strip)
     }
+}
+
+/// How many strips `region` is rasterized in.
+pub(super) fn strip_count(region: PixelRect) -> u32 {
+    region.height().div_ceil(STRIP_ROWS)
 }
 
 /// The rows `y0..y1` of strip `strip` of `region`.
@@ -192,7 +198,7 @@ pub(super) fn bin(
     region: PixelRect,
     bins: &mut Vec<Vec<u32>>,
 ) {
-    let strips = region.height().div_ceil(STRIP_ROWS) as usize;
+    let strips = strip_count(region) as usize;
     // Longer lists are kept, with their buffers, for larger frames.
     bins.resize_with(strips.max(bins.len()), Vec::new);
     for bin in bins.iter_mut() {
