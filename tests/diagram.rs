@@ -254,6 +254,43 @@ fn a_sweep_makes_a_grid_with_headers() {
     assert_eq!(surfaces, 6);
 }
 
+#[test]
+fn headers_wider_than_their_space_are_set_smaller_and_row_headers_stop_widening_the_grid() {
+    use shadelab::display::{FontStyle, text_width};
+    let with_labels = |columns: &str, rows: &str| {
+        let text = PANELS.split("[layout]").next().unwrap().to_owned()
+            + &format!(
+                "[sweep]\ncolumns = {{ set = \"objects.0.material.shininess\", values = [1.0, 10.0], labels = [\"{columns}\", \"x\"] }}\n\
+                 rows = {{ set = \"lights.0.direction\", values = [[0, 0, -1], [1, 0, -1]], labels = [\"{rows}\", \"y\"] }}\n"
+            );
+        sheet(&text).expect("valid")
+    };
+    let short = with_labels("n", "front");
+    let long = "a header far wider than the hundred-unit panel";
+    let wide = with_labels(long, long);
+    let header = |s: &shadelab::Sheet, i: usize| s.labels[i].clone();
+    assert_eq!(
+        header(&short, 1).size,
+        18.0,
+        "a header that fits keeps its size"
+    );
+    let (column, row) = (header(&wide, 1), header(&wide, 3));
+    assert_eq!((column.text.as_str(), row.text.as_str()), (long, long));
+    // The panel is 100 wide and the gap 8 (the layout default): a column header fits
+    // in 108, a row header in three quarters of the panel.
+    assert!(column.size < 18.0);
+    let column_width = text_width(long, FontStyle::Sans, column.size);
+    assert!((column_width - 108.0).abs() < 0.01, "{column_width}");
+    let row_width = text_width(long, FontStyle::Sans, row.size);
+    assert!((row_width - 75.0).abs() < 0.01, "{row_width}");
+    let longer = with_labels("n", &format!("{long}, and longer still"));
+    assert_eq!(
+        longer.size, wide.size,
+        "the grid is as wide as for the long header"
+    );
+    assert!(short.size.x < wide.size.x);
+}
+
 /// An OBJ file in memory that counts how often it is read.
 struct CountedObj {
     reads: std::cell::Cell<usize>,

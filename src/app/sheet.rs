@@ -3,7 +3,9 @@
 //! controls edit one panel's whole document; [`write_back`] turns that edit into an edit
 //! of the file: a key the panel replaces changes in the panel's `set` table (or the
 //! sweep's value for that panel), every other key changes in the base document, so in
-//! every panel that does not replace it. A one-panel diagram is simply replaced.
+//! every panel that does not replace it. A one-panel diagram is simply replaced. Headers
+//! and captions written for values the edit changed are replaced by text that names the
+//! new values ([`diagram::replace_stale_texts`]).
 
 use serde::Deserialize;
 use toml::Value;
@@ -86,7 +88,8 @@ pub fn write_back(
         set_path(&mut base, &path, value)?;
     }
     let base = Diagram::deserialize(base).map_err(|e| e.message().to_owned())?;
-    let result = keep_sheet(base, &sheet);
+    let mut result = keep_sheet(base, &sheet);
+    diagram::replace_stale_texts(doc, &mut result)?;
     let index = panels(doc)?
         .iter()
         .position(|p| p == panel)
@@ -366,5 +369,164 @@ caption = "white"
         let mut edited = panels[0].document.clone();
         crate::app::edit::set_shading(&mut edited.objects[0], crate::diagram::ShadingSpec::Phong);
         assert!(write_back(&doc, &panels[0], &edited).is_err());
+    }
+
+    /// The texts a sheet draws (its title, headers and captions), when it resolves.
+    fn try_sheet_texts(doc: &Diagram) -> Option<Vec<String>> {
+        let source = toml::to_string(doc).unwrap();
+        let path = Path::new("diagrams/edited.toml");
+        let sheet =
+            crate::diagram::resolve_sheet(doc, &source, path, &crate::diagram::bundled::Bundled);
+        Some(sheet.ok()?.labels.into_iter().map(|l| l.text).collect())
+    }
+
+    fn sheet_texts(doc: &Diagram) -> Vec<String> {
+        try_sheet_texts(doc).unwrap()
+    }
+
+    /// `panel`'s document with `key` set to `value`.
+    fn edited(panel: &PanelDocument, key: &str, value: Value) -> Diagram {
+        let mut table = Value::try_from(&panel.document).unwrap();
+        set_dotted(&mut table, key, Some(value)).unwrap();
+        Diagram::deserialize(table).unwrap()
+    }
+
+    fn bundled(name: &str) -> Diagram {
+        let (path, source) = crate::diagram::bundled::diagram(name).unwrap();
+        parse(source, Path::new(&path)).unwrap()
+    }
+
+    #[test]
+    fn an_edited_sweep_value_is_headed_by_the_new_value() {
+        let doc = bundled("gouraud-mesh-resolution");
+        let panels = panels(&doc).unwrap();
+        let mesh = toml::toml! { sphere = { stacks = 110, slices = 12 } };
+        let written = write_back(
+            &doc,
+            &panels[0],
+            &edited(&panels[0], "objects.0.mesh", Value::Table(mesh)),
+        )
+        .unwrap();
+        let texts = sheet_texts(&written);
+        assert!(
+            texts.contains(&"mesh = sphere (slices = 12, stacks = 110)".to_owned()),
+            "{texts:?}"
+        );
+        assert!(!texts.contains(&"6 × 12".to_owned()), "{texts:?}");
+        for kept in ["12 × 24", "24 × 48", "96 × 192"] {
+            assert!(texts.contains(&kept.to_owned()), "{kept} in {texts:?}");
+        }
+    }
+
+    #[test]
+    fn a_dragged_swept_light_is_headed_by_its_direction() {
+        let doc = bundled("diffuse-only");
+        let panels = panels(&doc).unwrap();
+        let mut moved = panels[2].document.clone();
+        moved.lights[0].direction = Some([0.25, -0.5, -0.75]);
+        let written = write_back(&doc, &panels[2], &moved).unwrap();
+        let texts = sheet_texts(&written);
+        assert!(
+            texts.contains(&"direction = [0.25, -0.5, -0.75]".to_owned()),
+            "{texts:?}"
+        );
+        assert!(texts.contains(&"light upper right".to_owned()), "{texts:?}");
+        assert!(!texts.contains(&"light behind, from the left".to_owned()));
+    }
+
+    #[test]
+    fn a_panel_whose_caption_names_an_edited_value_is_captioned_anew() {
+        let doc = bundled("materials-lecture");
+        let panels = panels(&doc).unwrap();
+        let gold = &panels[0];
+        assert!(gold.overrides.is_empty(), "Gold is the base's material");
+        let written = write_back(
+            &doc,
+            gold,
+            &edited(gold, "objects.0.material", Value::from("silver")),
+        )
+        .unwrap();
+        assert_eq!(
+            written.panels[0].caption.as_deref(),
+            Some("material = silver")
+        );
+        assert_eq!(written.panels[1..], doc.panels[1..]);
+        let texts = sheet_texts(&written);
+        assert!(!texts.contains(&"Gold".to_owned()), "{texts:?}");
+        assert!(texts.contains(&"Copper".to_owned()), "{texts:?}");
+    }
+
+    #[test]
+    fn edits_of_what_no_panel_varies_keep_every_text() {
+        for name in ["ambient-ka", "diffuse-only", "gouraud-mesh-resolution"] {
+            let doc = bundled(name);
+            let panels = panels(&doc).unwrap();
+            let mut moved = panels[1].document.clone();
+            moved.camera.eye[0] += 0.5;
+            let written = write_back(&doc, &panels[1], &moved).unwrap();
+            assert_eq!(written.panels, doc.panels, "{name}");
+            assert_eq!(written.sweep, doc.sweep, "{name}");
+        }
+    }
+
+    /// Every bundled sheet, every panel, every key it replaces: set to another panel's
+    /// value, exactly the header or caption over that panel changes (none when it has
+    /// none), and it names the key.
+    #[test]
+    fn editing_any_panels_value_rewrites_exactly_the_text_written_for_it() {
+        let mut edits = 0;
+        for name in crate::diagram::bundled::names() {
+            let doc = bundled(name);
+            if !is_sheet(&doc) {
+                continue;
+            }
+            let templated = doc.sweep.as_ref().is_some_and(|s| {
+                [&s.columns, &s.rows]
+                    .into_iter()
+                    .flatten()
+                    .any(|a| a.labels.is_none())
+            });
+            let before = sheet_texts(&doc);
+            let panels = panels(&doc).unwrap();
+            for (i, panel) in panels.iter().enumerate() {
+                for o in &panel.overrides {
+                    let mine = lookup(&Value::try_from(&panel.document).unwrap(), &o.key).cloned();
+                    let Some(other) = panels.iter().find_map(|p| {
+                        let v = lookup(&Value::try_from(&p.document).unwrap(), &o.key).cloned();
+                        (v != mine).then_some(v).flatten()
+                    }) else {
+                        continue;
+                    };
+                    let written = write_back(&doc, panel, &edited(panel, &o.key, other)).unwrap();
+                    let Some(after) = try_sheet_texts(&written) else {
+                        // Another panel's value does not fit this one (a spot's exponent
+                        // on a point light): the app shows the error instead.
+                        continue;
+                    };
+                    assert_eq!(before.len(), after.len(), "{name} panel {i} {}", o.key);
+                    let changed: Vec<_> =
+                        before.iter().zip(&after).filter(|(b, a)| b != a).collect();
+                    let texts_written = doc.sweep.is_some() || doc.panels[i].caption.is_some();
+                    assert_eq!(
+                        changed.len(),
+                        usize::from(texts_written),
+                        "{name} panel {i} {}: {changed:?}",
+                        o.key
+                    );
+                    if !texts_written {
+                        continue;
+                    }
+                    let leaf = o.key.rsplit('.').find(|p| p.parse::<usize>().is_err());
+                    if !templated {
+                        assert!(
+                            changed[0].1.contains(&format!("{} = ", leaf.unwrap())),
+                            "{name} panel {i}: {changed:?}"
+                        );
+                    }
+                    edits += 1;
+                }
+            }
+        }
+        assert!(edits > 40, "{edits} edits");
     }
 }

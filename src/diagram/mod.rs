@@ -23,7 +23,8 @@ pub use error::{Context, Diagnostic, Location, Note, Severity};
 pub use format::*;
 pub use lint::lint;
 pub use panels::{
-    PanelDocument, PanelOverride, panel_documents, resolve_sheet, resolve_sheet_cached,
+    PanelDocument, PanelOverride, panel_documents, replace_stale_texts, resolve_sheet,
+    resolve_sheet_cached,
 };
 pub use resolve::{
     Disk, FileSource, Key, MAX_CANVAS, MAX_TRIANGLES, MeshCache, ResolveError, resolve,

@@ -148,6 +148,136 @@ pub fn panel_documents(diagram: &Diagram) -> Result<Vec<PanelDocument>, String> 
         .collect()
 }
 
+/// Replaces the header and caption texts of `after` that the file wrote for values
+/// which differ from `before`'s, with text generated from the new values, so that an
+/// edited sheet (the app's) never heads a panel with a value it no longer draws.
+///
+/// Written texts cannot be read, so a text is taken to be about the values that vary
+/// across the sheet: a sweep header about its axis's value at that position (a `label`
+/// template already follows the value; `labels` are replaced), a panel's caption and
+/// title about the keys any panel sets. When a panel's value of such a key changed, its
+/// caption (or, without one, its title) becomes the names and values of its keys; a
+/// panel with neither gets that caption when the grid has headers, which no longer hold
+/// for it.
+pub fn replace_stale_texts(before: &Diagram, after: &mut Diagram) -> Result<(), String> {
+    if let (Some(old), Some(new)) = (&before.sweep, &mut after.sweep) {
+        for (old, new) in [(&old.columns, &mut new.columns), (&old.rows, &mut new.rows)] {
+            if let (Some(old), Some(new)) = (old, new) {
+                replace_stale_labels(old, new);
+            }
+        }
+    }
+    if after.panels.is_empty() {
+        return Ok(());
+    }
+    let mut varied: Vec<&String> = Vec::new();
+    for key in after.panels.iter().flat_map(|p| p.set.keys()) {
+        if !varied.contains(&key) {
+            varied.push(key);
+        }
+    }
+    let tables = |d: &Diagram| -> Result<Vec<toml::Table>, String> {
+        panel_documents(d)?
+            .iter()
+            .map(|p| toml::Table::try_from(&p.document).map_err(|e| e.to_string()))
+            .collect()
+    };
+    let (old_tables, new_tables) = (tables(before)?, tables(after)?);
+    let mut captions = Vec::new();
+    for (i, (old, new)) in old_tables.iter().zip(&new_tables).enumerate() {
+        let changed: Vec<&String> = varied
+            .iter()
+            .copied()
+            .filter(|k| get_dotted(old, k) != get_dotted(new, k))
+            .collect();
+        if changed.is_empty() {
+            continue;
+        }
+        let panel = &after.panels[i];
+        let mut named: Vec<&String> = panel.set.keys().collect();
+        named.extend(changed.into_iter().filter(|k| !panel.set.contains_key(*k)));
+        let text = named
+            .iter()
+            .map(|k| key_value_text(k, get_dotted(new, k)))
+            .collect::<Vec<_>>()
+            .join(", ");
+        captions.push((i, text));
+    }
+    let layout = after.layout.as_ref();
+    let headed = layout.is_some_and(|l| l.column_headers.is_some() || l.row_headers.is_some());
+    for (i, text) in captions {
+        let panel = &mut after.panels[i];
+        if panel.caption.is_some() || (panel.title.is_none() && headed) {
+            panel.caption = Some(text);
+            panel.title = None;
+        } else if panel.title.is_some() {
+            panel.title = Some(text);
+        }
+    }
+    Ok(())
+}
+
+/// Replaces an axis's written header wherever its value differs from `old`'s.
+fn replace_stale_labels(old: &SweepAxis, new: &mut SweepAxis) {
+    let Some(mut labels) = new.labels.take() else {
+        return;
+    };
+    for (i, label) in labels.iter_mut().enumerate() {
+        if let Some(value) = new.values.get(i)
+            && old.values.get(i) != Some(value)
+        {
+            *label = match (&new.label, &new.set, value) {
+                (Some(_), _, _) => header_text(new, value),
+                (None, super::SweepKeys::Many(keys), toml::Value::Array(parts)) => keys
+                    .iter()
+                    .zip(parts)
+                    .map(|(k, v)| key_value_text(k, Some(v)))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                (None, super::SweepKeys::Many(_), _) => value_text(value),
+                (None, super::SweepKeys::One(key), _) => key_value_text(key, Some(value)),
+            };
+        }
+    }
+    new.labels = Some(labels);
+}
+
+/// `shininess = 80` for `objects.0.material.shininess`: the last name of the key path
+/// and the value.
+fn key_value_text(key: &str, value: Option<&toml::Value>) -> String {
+    let name = key
+        .rsplit('.')
+        .find(|part| part.parse::<usize>().is_err())
+        .unwrap_or(key);
+    match value {
+        Some(v) => format!("{name} = {}", value_text(v)),
+        None => format!("{name}: default"),
+    }
+}
+
+/// A value as a header shows it: strings without quotes, numbers as a person writes
+/// them, lists in brackets, tables as `name = value` pairs (a table inside a table in
+/// parentheses after its name: `sphere (stacks = 6, slices = 12)`).
+fn value_text(value: &toml::Value) -> String {
+    match value {
+        toml::Value::String(s) => s.clone(),
+        toml::Value::Float(f) => super::messages::number(*f),
+        toml::Value::Array(items) => format!(
+            "[{}]",
+            items.iter().map(value_text).collect::<Vec<_>>().join(", ")
+        ),
+        toml::Value::Table(table) => table
+            .iter()
+            .map(|(k, v)| match v {
+                toml::Value::Table(_) => format!("{k} ({})", value_text(v)),
+                _ => format!("{k} = {}", value_text(v)),
+            })
+            .collect::<Vec<_>>()
+            .join(", "),
+        other => other.to_string(),
+    }
+}
+
 /// Resolves a diagram with or without panels into a sheet.
 pub fn resolve_sheet(
     diagram: &Diagram,
@@ -601,10 +731,15 @@ fn arrange(diagram: &Diagram, layout: &Layout, figures: Vec<crate::Figure>, plan
     } else {
         caption_size * 1.8
     };
-    let row_header_width = row_headers
+    // Row headers widen the grid, up to a limit: a longer one (an edited value's, which
+    // changes as a light is dragged) is set smaller, so the panels do not move.
+    let row_header_limit = panel.x * 0.75;
+    let row_header_space = row_headers
         .iter()
         .map(|t| text_width(t, FontStyle::Sans, caption_size))
         .fold(0.0, f32::max)
+        .min(row_header_limit);
+    let row_header_width = row_header_space
         + if row_headers.is_empty() {
             0.0
         } else {
@@ -637,6 +772,15 @@ fn arrange(diagram: &Diagram, layout: &Layout, figures: Vec<crate::Figure>, plan
         anchor,
         color: text,
     };
+    // Headers and captions are set smaller where they would be wider than their space.
+    let fitted = |text_: &str, space: f32| {
+        let width = text_width(text_, FontStyle::Sans, caption_size);
+        if width > space {
+            caption_size * space / width
+        } else {
+            caption_size
+        }
+    };
     if let Some(title) = &diagram.title {
         labels.push(label(
             title,
@@ -652,7 +796,7 @@ fn arrange(diagram: &Diagram, layout: &Layout, figures: Vec<crate::Figure>, plan
             h,
             Vec2::new(x, grid_origin.y - caption_size * 0.6),
             FontStyle::Sans,
-            caption_size,
+            fitted(h, panel.x + gap),
             Anchor::BaselineCenter,
         ));
     }
@@ -662,7 +806,7 @@ fn arrange(diagram: &Diagram, layout: &Layout, figures: Vec<crate::Figure>, plan
             h,
             Vec2::new(grid_origin.x - caption_size * 0.5, y),
             FontStyle::Sans,
-            caption_size,
+            fitted(h, row_header_space),
             Anchor::CenterRight,
         ));
     }
@@ -676,7 +820,7 @@ fn arrange(diagram: &Diagram, layout: &Layout, figures: Vec<crate::Figure>, plan
                 caption,
                 at,
                 FontStyle::Sans,
-                caption_size,
+                fitted(caption, panel.x + gap),
                 Anchor::BaselineCenter,
             ));
         }
@@ -707,24 +851,19 @@ pub(super) fn axis_headers(axis: &SweepAxis) -> Vec<String> {
 /// `label` with `{}` replaced by the value (all values, with several keys) and `{0}`,
 /// `{1}`, … by each value of a several-key axis.
 fn header_text(axis: &SweepAxis, value: &toml::Value) -> String {
-    let shown = |v: &toml::Value| match v {
-        toml::Value::String(s) => s.clone(),
-        toml::Value::Float(f) => super::messages::number(*f),
-        other => other.to_string(),
-    };
     let template = axis.label.as_deref().unwrap_or("{}");
     match (&axis.set, value) {
         (super::SweepKeys::Many(_), toml::Value::Array(parts)) => {
             let mut text = template.replace(
                 "{}",
-                &parts.iter().map(shown).collect::<Vec<_>>().join(", "),
+                &parts.iter().map(value_text).collect::<Vec<_>>().join(", "),
             );
             for (j, part) in parts.iter().enumerate() {
-                text = text.replace(&format!("{{{j}}}"), &shown(part));
+                text = text.replace(&format!("{{{j}}}"), &value_text(part));
             }
             text
         }
-        _ => template.replace("{}", &shown(value)),
+        _ => template.replace("{}", &value_text(value)),
     }
 }
 
