@@ -73,18 +73,30 @@ pub(super) fn pixel_of(fixed: i64) -> i64 {
 /// exactly one of the two gets its value lowered by one.
 #[inline(always)]
 fn edges(q: [[i64; 2]; 3]) -> ([i64; 3], [i64; 3], [i64; 3]) {
+    let (a, b, bias) = edge_slopes(q);
+    let c = [0, 1, 2].map(|i| {
+        let s = q[(i + 1) % 3];
+        -a[i] * s[0] - b[i] * s[1] - bias[i]
+    });
+    (a, b, c)
+}
+
+/// The `a` and `b` of [`edges`], and what each edge's value is lowered by (0 or 1), so
+/// that edge i at `p` is `a·(p − s) − bias`, with `s` its first corner.
+#[inline(always)]
+fn edge_slopes(q: [[i64; 2]; 3]) -> ([i64; 3], [i64; 3], [i64; 3]) {
     let mut a = [0i64; 3];
     let mut b = [0i64; 3];
-    let mut c = [0i64; 3];
+    let mut bias = [0i64; 3];
     for i in 0..3 {
         let (s, e) = (q[(i + 1) % 3], q[(i + 2) % 3]);
         let (dx, dy) = (e[0] - s[0], e[1] - s[1]);
         a[i] = -dy;
         b[i] = dx;
         let owns_tie = dy < 0 || (dy == 0 && dx > 0);
-        c[i] = dy * s[0] - dx * s[1] - if owns_tie { 0 } else { 1 };
+        bias[i] = i64::from(!owns_tie);
     }
-    (a, b, c)
+    (a, b, bias)
 }
 
 /// Twice the signed area in fixed point; positive for the canvas winding (y down) that
@@ -176,16 +188,21 @@ impl Triangle {
         if x0 > x1 || y0 > y1 {
             return None;
         }
-        let (a, b, c) = edges(q);
-        let (px, py) = (x0 * SUBPIXEL + SUBPIXEL / 2, y0 * SUBPIXEL + SUBPIXEL / 2);
-        let e0 = [0, 1, 2].map(|i| a[i] * px + b[i] * py + c[i]);
+        let (a, b, bias) = edge_slopes(q);
         let step_x = a.map(|a| a * SUBPIXEL);
         let step_y = b.map(|b| b * SUBPIXEL);
         let (ox, oy) = (
             lo[0] * SUBPIXEL + SUBPIXEL / 2,
             lo[1] * SUBPIXEL + SUBPIXEL / 2,
         );
-        let at_origin = [0, 1, 2].map(|i| a[i] * ox + b[i] * oy + c[i]);
+        // Each edge's value at the origin's centre, from its first corner; the first
+        // pixel is a whole number of steps from there. (Written out, not `map`: that is
+        // left a function call of its own.)
+        let from = |i: usize, s: [i64; 2]| a[i] * (ox - s[0]) + b[i] * (oy - s[1]) - bias[i];
+        let at_origin = [from(0, q[1]), from(1, q[2]), from(2, q[0])];
+        let (dx0, dy0) = (x0 - lo[0], y0 - lo[1]);
+        let first_pixel = |i: usize| at_origin[i] + step_x[i] * dx0 + step_y[i] * dy0;
+        let e0 = [first_pixel(0), first_pixel(1), first_pixel(2)];
 
         // Screen-space barycentric weights are the edge values over the area: planes in
         // pixel steps, from which every attribute plane is a weighted sum.
@@ -269,11 +286,16 @@ fn vertex_values(
 ) -> (Fill, [F32s<Portable>; 3]) {
     let vertices = triangle.vertices.map(|i| &surface.vertices[i as usize]);
     // Perspective-correct interpolation divides by the interpolated 1/w; a corner whose
-    // 1/w is not positive (never after clipping) makes the triangle affine instead.
-    let perspective = vertices
-        .iter()
-        .all(|v| v.inv_w > 0.0 && v.inv_w <= f32::MAX);
-    let inv_w = |v: &crate::display::SurfaceVertex| if perspective { v.inv_w } else { 1.0 };
+    // 1/w is not positive (never after clipping) makes the triangle affine instead. (Not
+    // needed for flat triangles, so not worked out before.)
+    let perspective = || {
+        vertices
+            .iter()
+            .all(|v| v.inv_w > 0.0 && v.inv_w <= f32::MAX)
+    };
+    let inv_w = |v: &crate::display::SurfaceVertex, perspective: bool| {
+        if perspective { v.inv_w } else { 1.0 }
+    };
     match shading {
         ShadingMode::Flat => {
             let [r, g, b] = to_rgb8(triangle.face_color);
@@ -286,16 +308,18 @@ fn vertex_values(
             (Fill::Flat(rgba), values)
         }
         ShadingMode::Gouraud => {
+            let perspective = perspective();
             let values = vertices.map(|v| {
-                let w = inv_w(v);
+                let w = inv_w(v, perspective);
                 let c = v.color * w;
                 Portable.f_array([v.depth, w, c.x, c.y, c.z, 0.0, 0.0, 0.0])
             });
             (Fill::Gouraud, values)
         }
         ShadingMode::Phong => {
+            let perspective = perspective();
             let values = vertices.map(|v| {
-                let w = inv_w(v);
+                let w = inv_w(v, perspective);
                 let (p, n) = (v.eye_position * w, v.eye_normal * w);
                 Portable.f_array([v.depth, w, n.x, n.y, n.z, p.x, p.y, p.z])
             });
