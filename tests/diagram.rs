@@ -76,6 +76,60 @@ fn unknown_keys_are_errors_with_line_and_column() {
 }
 
 #[test]
+fn a_label_describes_keys_of_the_figure_with_indices_that_exist() {
+    let with = |describes: &str| {
+        format!(
+            "{ISSUE_EXAMPLE}[[labels]]\ntext = \"Phong\"\nat = [10, 20]\ndescribes = {describes}\n"
+        )
+    };
+    let line = |text: &str| {
+        text.lines()
+            .position(|l| l.starts_with("describes"))
+            .unwrap()
+            + 1
+    };
+    load(&with("\"objects.0.shading\"")).expect("a key of the figure");
+    load(&with("[\"objects.0.shading\", \"lights.0.attenuation\"]")).expect("two keys");
+    let text = with("\"objects.0.shadng\"");
+    let e = error(&text);
+    assert_eq!(e.line, line(&text), "{e}");
+    assert!(e.message.contains("`objects.0.shadng` is not a key"), "{e}");
+    let text = with("\"objects.3.shading\"");
+    let e = error(&text);
+    assert_eq!(e.line, line(&text), "{e}");
+    assert_eq!(
+        e.message, "there is no `objects.3.shading`: `objects` has 1 entry",
+        "{e}"
+    );
+    for sheet_key in ["\"title\"", "\"labels.0.text\"", "\"panels\""] {
+        let e = error(&with(sheet_key));
+        assert!(e.message.contains("is not a key of a figure"), "{e}");
+    }
+}
+
+#[test]
+fn a_label_drawn_in_every_panel_cannot_describe_what_a_panel_sets() {
+    let text = PANELS.to_owned()
+        + "[[labels]]\ntext = \"flat\"\nat = [10, 20]\ndescribes = \"objects.0.shading\"\n";
+    let e = sheet(&text).expect_err("panel 2 sets the shading");
+    let line = text
+        .lines()
+        .position(|l| l.starts_with("describes"))
+        .unwrap()
+        + 1;
+    assert_eq!(e.line, line, "{e}");
+    assert!(
+        e.message.contains("`objects.0.shading` is set by panel 2"),
+        "{e}"
+    );
+    let shared = text.replace(
+        "describes = \"objects.0.shading\"",
+        "describes = \"objects.0.mesh\"",
+    );
+    sheet(&shared).expect("no panel sets the mesh");
+}
+
+#[test]
 fn wrong_types_point_at_the_value() {
     let e = error(&ISSUE_EXAMPLE.replace("width = 600", "width = \"wide\""));
     assert_eq!(e.line, 3, "{e}");

@@ -45,7 +45,9 @@ pub fn write_back(
         base
     };
     if !is_sheet(doc) {
-        return Ok(keep_sheet(edited.clone(), doc));
+        let mut result = keep_sheet(edited.clone(), doc);
+        diagram::replace_stale_texts(doc, &mut result)?;
+        return Ok(result);
     }
     let to_value = |d: &Diagram| Value::try_from(d).map_err(|e| e.to_string());
     let old = to_value(&panel.document)?;
@@ -454,6 +456,46 @@ caption = "white"
         let texts = sheet_texts(&written);
         assert!(!texts.contains(&"Gold".to_owned()), "{texts:?}");
         assert!(texts.contains(&"Copper".to_owned()), "{texts:?}");
+    }
+
+    #[test]
+    fn a_label_that_describes_an_edited_value_names_the_new_value() {
+        let doc = bundled("flat-gouraud-phong");
+        let panels = panels(&doc).unwrap();
+        let texts = |d: &Diagram| d.labels.iter().map(|l| l.text.clone()).collect::<Vec<_>>();
+        let mut moved = panels[0].document.clone();
+        moved.lights[1].position = Some([-2.0, 1.0, 8.0]);
+        let written = write_back(&doc, &panels[0], &moved).unwrap();
+        assert_eq!(
+            texts(&written),
+            texts(&doc),
+            "the light is not what they describe"
+        );
+        let written = write_back(
+            &doc,
+            &panels[0],
+            &edited(&panels[0], "objects.1.shading", Value::from("phong")),
+        )
+        .unwrap();
+        assert_eq!(
+            texts(&written),
+            [
+                "flat: one colour per face",
+                "shading = phong",
+                "Phong: lit at every pixel"
+            ]
+        );
+        let figure = crate::diagram::resolve(
+            &written,
+            Path::new("diagrams"),
+            &crate::diagram::bundled::Bundled,
+        )
+        .unwrap();
+        assert_eq!(
+            figure.objects[1].shading,
+            crate::display::ShadingMode::Phong
+        );
+        assert_eq!(figure.labels[1].text, "shading = phong");
     }
 
     #[test]

@@ -920,6 +920,11 @@ pub struct LabelSpec {
     /// `"#rrggbb"`, default near-black.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub color: Option<String>,
+    /// The dotted key path (or paths) of the values the text is about, e.g.
+    /// `"objects.0.shading"`: when an editor (the app) changes one of them, the text
+    /// becomes the keys and their new values, so it never names a value no longer drawn.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub describes: Option<SweepKeys>,
 }
 
 /// The explanatory diagram of an `[explain]` table.

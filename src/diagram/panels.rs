@@ -158,8 +158,10 @@ pub fn panel_documents(diagram: &Diagram) -> Result<Vec<PanelDocument>, String> 
 /// title about the keys any panel sets. When a panel's value of such a key changed, its
 /// caption (or, without one, its title) becomes the names and values of its keys; a
 /// panel with neither gets that caption when the grid has headers, which no longer hold
-/// for it.
+/// for it. A `[[labels]]` text says which values it is about (`describes`); when one of
+/// them changed, it becomes their names and values.
 pub fn replace_stale_texts(before: &Diagram, after: &mut Diagram) -> Result<(), String> {
+    replace_described(before, after)?;
     if let (Some(old), Some(new)) = (&before.sweep, &mut after.sweep) {
         for (old, new) in [(&old.columns, &mut new.columns), (&old.rows, &mut new.rows)] {
             if let (Some(old), Some(new)) = (old, new) {
@@ -212,6 +214,34 @@ pub fn replace_stale_texts(before: &Diagram, after: &mut Diagram) -> Result<(), 
             panel.title = None;
         } else if panel.title.is_some() {
             panel.title = Some(text);
+        }
+    }
+    Ok(())
+}
+
+/// Replaces the text of every label whose `describes` values differ from `before`'s.
+/// (Labels of a sheet cannot describe what its panels replace, so the values are the
+/// base document's.)
+fn replace_described(before: &Diagram, after: &mut Diagram) -> Result<(), String> {
+    if after.labels.iter().all(|l| l.describes.is_none()) {
+        return Ok(());
+    }
+    let table = |d: &Diagram| toml::Table::try_from(d).map_err(|e| e.to_string());
+    let (old, new) = (table(before)?, table(after)?);
+    for label in &mut after.labels {
+        let Some(keys) = &label.describes else {
+            continue;
+        };
+        let keys = keys.paths();
+        if keys
+            .iter()
+            .any(|k| get_dotted(&old, k) != get_dotted(&new, k))
+        {
+            label.text = keys
+                .iter()
+                .map(|k| key_value_text(k, get_dotted(&new, k)))
+                .collect::<Vec<_>>()
+                .join(", ");
         }
     }
     Ok(())
@@ -339,6 +369,7 @@ pub fn resolve_sheet_cached(
     }
     for panel in &plan.panels {
         check_overlaps(&panel.overrides, &places)?;
+        check_described(diagram, &panel.overrides, &places)?;
     }
     let base_dir = path.parent().unwrap_or(Path::new(""));
     let mut figures = Vec::with_capacity(plan.panels.len());
@@ -470,6 +501,46 @@ fn check_overlaps(overrides: &[Override], places: &Places<'_>) -> Result<(), Dia
                 .with_note(
                     format!("`{}` is set by {} at", inner.key, inner.owner),
                     Some(places.location(&inner.declared_at)),
+                ));
+        }
+    }
+    Ok(())
+}
+
+/// A label is drawn in every panel, with one text: it cannot describe a value that
+/// panels replace (an editor would have to give it a text per panel).
+fn check_described(
+    diagram: &Diagram,
+    overrides: &[Override],
+    places: &Places<'_>,
+) -> Result<(), Diagnostic> {
+    for (i, label) in diagram.labels.iter().enumerate() {
+        let Some(keys) = &label.describes else {
+            continue;
+        };
+        for key in keys.paths() {
+            let Some(o) = overrides
+                .iter()
+                .find(|o| is_within(key, &o.key) || is_within(&o.key, key))
+            else {
+                continue;
+            };
+            let at = [Key::Name("labels"), Key::Index(i), Key::Name("describes")];
+            return Err(places
+                .error(
+                    &at,
+                    format!(
+                        "this label is drawn in every panel, and `{}` is set by {}: one \
+                         text cannot describe each panel's value",
+                        o.key, o.owner
+                    ),
+                )
+                .with_help(Some(
+                    "describe a key the panels share, or caption the panels instead".to_owned(),
+                ))
+                .with_note(
+                    format!("`{}` is set by {} at", o.key, o.owner),
+                    Some(places.location(&o.declared_at)),
                 ));
         }
     }

@@ -281,11 +281,20 @@ impl Resolver<'_> {
                 .map(|(i, p)| r.at(Key::Index(i), |r| r.probe(p, &lights, size)))
                 .collect()
         })?;
+        // The document as a table, to check the keys labels describe against.
+        let document = if d.labels.iter().any(|l| l.describes.is_some()) {
+            match toml::Table::try_from(d) {
+                Ok(table) => table,
+                Err(e) => return self.error(e.to_string()),
+            }
+        } else {
+            toml::Table::new()
+        };
         let labels = self.field("labels", |r| {
             d.labels
                 .iter()
                 .enumerate()
-                .map(|(i, l)| r.at(Key::Index(i), |r| r.label(l)))
+                .map(|(i, l)| r.at(Key::Index(i), |r| r.label(l, &document)))
                 .collect()
         })?;
         let explain = match &d.explain {
@@ -972,7 +981,14 @@ impl Resolver<'_> {
         })
     }
 
-    fn label(&mut self, l: &LabelSpec) -> Result<Label> {
+    fn label(&mut self, l: &LabelSpec, document: &toml::Table) -> Result<Label> {
+        if let Some(keys) = &l.describes {
+            self.field("describes", |r| {
+                keys.paths()
+                    .iter()
+                    .try_for_each(|key| r.described_key(key, document))
+            })?;
+        }
         let at = self.field("at", |r| {
             Ok(Vec2::new(
                 r.range(l.at[0], -1e5, 1e5)? as f32,
@@ -1005,6 +1021,51 @@ impl Resolver<'_> {
             anchor,
             color,
         })
+    }
+
+    /// Checks that a label's `describes` key is a key of the format whose list indices
+    /// exist in `document` (the diagram as a table); a table key it does not hold is
+    /// one left at its default.
+    fn described_key(&self, key: &str, document: &toml::Table) -> Result<()> {
+        let parts: Vec<&str> = key.split('.').collect();
+        let known = !parts.contains(&"")
+            && !matches!(parts[0], "labels" | "layout" | "panels" | "sweep" | "title")
+            && super::schema::schema()
+                .shape(&super::schema::schema_path(parts.iter().copied()))
+                .is_some();
+        if !known {
+            return self.error_with_help(
+                format!("`{key}` is not a key of a figure a label can describe"),
+                Some(
+                    "write the keys from the top of the file, joined by dots and with list \
+                     indices from 0: \"objects.0.shading\""
+                        .to_owned(),
+                ),
+            );
+        }
+        let mut current: Option<&toml::Value> = None;
+        for (depth, part) in parts.iter().enumerate() {
+            let next = match (current, part.parse::<usize>()) {
+                (None, _) => document.get(*part),
+                (Some(toml::Value::Table(t)), _) => t.get(*part),
+                (Some(toml::Value::Array(items)), Ok(index)) => {
+                    if index >= items.len() {
+                        return self.error(format!(
+                            "there is no `{key}`: `{}` has {}",
+                            parts[..depth].join("."),
+                            count(items.len(), "entry", "entries")
+                        ));
+                    }
+                    items.get(index)
+                }
+                _ => None,
+            };
+            match next {
+                Some(v) => current = Some(v),
+                None => break,
+            }
+        }
+        Ok(())
     }
 
     fn finite(&self, v: f64) -> Result<f64> {
