@@ -831,6 +831,36 @@ fn a_label_outside_the_canvas_is_a_warning() {
 }
 
 #[test]
+fn a_label_naming_an_objects_shading_without_describing_it_is_a_warning() {
+    let with = |label: &str| format!("{ISSUE_EXAMPLE}[[labels]]\nat = [300, 200]\n{label}\n");
+    let text = with("text = \"Phong: lit at every pixel\"");
+    let found = warnings(&text);
+    assert_eq!(found.len(), 1, "{found:?}");
+    assert_eq!(
+        found[0].line,
+        line_of(&text, "text = \"Phong"),
+        "{}",
+        found[0]
+    );
+    assert!(
+        found[0]
+            .message
+            .contains("names `phong`, the shading of object 1"),
+        "{}",
+        found[0]
+    );
+    assert_eq!(
+        found[0].context.help.as_deref(),
+        Some("add `describes = \"objects.0.shading\"`")
+    );
+    let declared = with("text = \"Phong: lit at every pixel\"\ndescribes = \"objects.0.shading\"");
+    assert!(warnings(&declared).is_empty());
+    // Another mode than the object's, or none: nothing to keep true.
+    assert!(warnings(&with("text = \"flat would show facets\"")).is_empty());
+    assert!(warnings(&with("text = \"the highlight\"")).is_empty());
+}
+
+#[test]
 fn fewer_labels_than_values_is_a_warning() {
     let text = format!(
         "{SWEEP_BASE}[sweep]\ncolumns = {{ set = \"objects.0.material.shininess\", values = [5, 30, 150], labels = [\"low\", \"mid\"] }}\n"

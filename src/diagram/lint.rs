@@ -6,7 +6,9 @@
 //! - a light that lights nothing visible: its diffuse and specular terms stay below half
 //!   a colour level on every front-facing surface in view;
 //! - a light whose `glyph` is not drawn: it is behind the camera or off the canvas, or
-//!   (a point light) the surface hides it.
+//!   (a point light) the surface hides it;
+//! - a label of a one-figure diagram that names an object's shading mode but does not
+//!   say it `describes` it: an edit in the app would leave it naming the old mode.
 //!
 //! Each warning is reported once, at the key in the file, and says in which panels it
 //! holds when a sheet has several.
@@ -175,6 +177,7 @@ pub(crate) fn lint_lowered(
         }
     }
     warnings.extend(glyphs_left_out(diagram, &figures, lowered, &at, &which));
+    warnings.extend(undeclared_shading_labels(diagram, &at));
     warnings
 }
 
@@ -319,4 +322,56 @@ fn sample(surface: &Surface, triangle: &SurfaceTriangle, screen: Vec3) -> Surfac
             surface.interpolate(triangle, bary)
         }
     }
+}
+
+/// Labels that name an object's shading mode (`"Gouraud: vertex colours"`) without
+/// `describes`, in a diagram without panels (a sheet's labels cannot describe what its
+/// panels set, and the mode named may be a panel's).
+fn undeclared_shading_labels(
+    diagram: &Diagram,
+    at: &impl Fn(&[Key], String) -> Diagnostic,
+) -> Vec<Diagnostic> {
+    if !diagram.panels.is_empty() || diagram.sweep.is_some() {
+        return Vec::new();
+    }
+    let modes: Vec<Option<String>> = diagram
+        .objects
+        .iter()
+        .map(|o| match toml::Value::try_from(o.shading) {
+            Ok(toml::Value::String(mode)) => Some(mode),
+            _ => None,
+        })
+        .collect();
+    let mut found = Vec::new();
+    for (i, label) in diagram.labels.iter().enumerate() {
+        if label.describes.is_some() {
+            continue;
+        }
+        let text = label.text.to_lowercase();
+        let words: Vec<&str> = text
+            .split(|c: char| !(c.is_alphanumeric() || c == '-'))
+            .collect();
+        let named = modes.iter().enumerate().find_map(|(j, mode)| {
+            mode.as_deref()
+                .filter(|m| words.contains(m))
+                .map(|m| (j, m))
+        });
+        if let Some((object, mode)) = named {
+            found.push(
+                at(
+                    &[Key::Name("labels"), Key::Index(i), Key::Name("text")],
+                    format!(
+                        "the label names `{mode}`, the shading of object {}, but does not say \
+                         it describes it: changed in the app, the shading would be drawn \
+                         under the old name",
+                        object + 1
+                    ),
+                )
+                .with_help(Some(format!(
+                    "add `describes = \"objects.{object}.shading\"`"
+                ))),
+            );
+        }
+    }
+    found
 }
