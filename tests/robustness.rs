@@ -72,7 +72,7 @@ fn mutate(rng: &mut Rng, text: &str) -> String {
 fn mutated_diagrams_are_rejected_or_rendered_without_panicking() {
     let mut rng = Rng(0x5eed_1234_abcd_ef01);
     let (mut rejected, mut rendered) = (0, 0);
-    for _ in 0..400 {
+    for _ in 0..600 {
         let text = mutate(&mut rng, SEED_DIAGRAM);
         let path = Path::new("mutant.toml");
         let outcome = std::panic::catch_unwind(|| {
