@@ -831,7 +831,7 @@ fn a_label_outside_the_canvas_is_a_warning() {
 }
 
 #[test]
-fn a_label_naming_an_objects_shading_without_describing_it_is_a_warning() {
+fn a_label_naming_an_objects_shading_or_material_without_describing_it_is_a_warning() {
     let with = |label: &str| format!("{ISSUE_EXAMPLE}[[labels]]\nat = [300, 200]\n{label}\n");
     let text = with("text = \"Phong: lit at every pixel\"");
     let found = warnings(&text);
@@ -855,8 +855,24 @@ fn a_label_naming_an_objects_shading_without_describing_it_is_a_warning() {
     );
     let declared = with("text = \"Phong: lit at every pixel\"\ndescribes = \"objects.0.shading\"");
     assert!(warnings(&declared).is_empty());
-    // Another mode than the object's, or none: nothing to keep true.
+    // The material preset, as words of their own.
+    let found = warnings(&with("text = \"Gold, lit by one point light\""));
+    assert_eq!(found.len(), 1, "{found:?}");
+    assert!(
+        found[0]
+            .message
+            .contains("names `gold`, the material of object 1"),
+        "{}",
+        found[0]
+    );
+    assert_eq!(
+        found[0].context.help.as_deref(),
+        Some("add `describes = \"objects.0.material\"`")
+    );
+    // Another mode than the object's, a name inside a longer word, or none: nothing to
+    // keep true.
     assert!(warnings(&with("text = \"flat would show facets\"")).is_empty());
+    assert!(warnings(&with("text = \"a golden highlight\"")).is_empty());
     assert!(warnings(&with("text = \"the highlight\"")).is_empty());
 }
 

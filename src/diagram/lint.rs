@@ -7,8 +7,9 @@
 //!   a colour level on every front-facing surface in view;
 //! - a light whose `glyph` is not drawn: it is behind the camera or off the canvas, or
 //!   (a point light) the surface hides it;
-//! - a label of a one-figure diagram that names an object's shading mode but does not
-//!   say it `describes` it: an edit in the app would leave it naming the old mode.
+//! - a label of a one-figure diagram that names an object's shading mode or material
+//!   preset but does not say it `describes` it: an edit in the app would leave it
+//!   naming the old value.
 //!
 //! Each warning is reported once, at the key in the file, and says in which panels it
 //! holds when a sheet has several.
@@ -18,7 +19,7 @@ use std::path::Path;
 use glam::{Vec2, Vec3};
 
 use super::error::{Diagnostic, Location};
-use super::format::Diagram;
+use super::format::{Diagram, MaterialSpec};
 use super::messages::{and_list, count, number32};
 use super::resolve::Key;
 use super::span_of;
@@ -177,7 +178,7 @@ pub(crate) fn lint_lowered(
         }
     }
     warnings.extend(glyphs_left_out(diagram, &figures, lowered, &at, &which));
-    warnings.extend(undeclared_shading_labels(diagram, &at));
+    warnings.extend(undeclared_value_labels(diagram, &at));
     warnings
 }
 
@@ -324,54 +325,65 @@ fn sample(surface: &Surface, triangle: &SurfaceTriangle, screen: Vec3) -> Surfac
     }
 }
 
-/// Labels that name an object's shading mode (`"Gouraud: vertex colours"`) without
-/// `describes`, in a diagram without panels (a sheet's labels cannot describe what its
-/// panels set, and the mode named may be a panel's).
-fn undeclared_shading_labels(
+/// Labels that name an object's shading mode (`"Gouraud: vertex colours"`) or material
+/// preset (`"Gold"`) without `describes`, in a diagram without panels (a sheet's labels
+/// cannot describe what its panels set, and the value named may be a panel's).
+fn undeclared_value_labels(
     diagram: &Diagram,
     at: &impl Fn(&[Key], String) -> Diagnostic,
 ) -> Vec<Diagnostic> {
     if !diagram.panels.is_empty() || diagram.sweep.is_some() {
         return Vec::new();
     }
-    let modes: Vec<Option<String>> = diagram
-        .objects
-        .iter()
-        .map(|o| match toml::Value::try_from(o.shading) {
-            Ok(toml::Value::String(mode)) => Some(mode),
-            _ => None,
-        })
-        .collect();
+    // (object, key, name) for every value a label might name, in object order.
+    let mut named_values: Vec<(usize, &str, String)> = Vec::new();
+    for (j, o) in diagram.objects.iter().enumerate() {
+        if let Ok(toml::Value::String(mode)) = toml::Value::try_from(o.shading) {
+            named_values.push((j, "shading", mode));
+        }
+        let preset = match &o.material {
+            MaterialSpec::Preset(name) => Some(name),
+            MaterialSpec::PresetWith(p) => Some(&p.preset),
+            MaterialSpec::Custom(_) => None,
+        };
+        if let Some(name) = preset {
+            named_values.push((j, "material", name.to_lowercase()));
+        }
+    }
     let mut found = Vec::new();
     for (i, label) in diagram.labels.iter().enumerate() {
         if label.describes.is_some() {
             continue;
         }
         let text = label.text.to_lowercase();
-        let words: Vec<&str> = text
-            .split(|c: char| !(c.is_alphanumeric() || c == '-'))
-            .collect();
-        let named = modes.iter().enumerate().find_map(|(j, mode)| {
-            mode.as_deref()
-                .filter(|m| words.contains(m))
-                .map(|m| (j, m))
-        });
-        if let Some((object, mode)) = named {
-            found.push(
-                at(
-                    &[Key::Name("labels"), Key::Index(i), Key::Name("text")],
-                    format!(
-                        "the label names `{mode}`, the shading of object {}, but does not say \
-                         it describes it: changed in the app, the shading would be drawn \
-                         under the old name",
-                        object + 1
-                    ),
-                )
-                .with_help(Some(format!(
-                    "add `describes = \"objects.{object}.shading\"`"
-                ))),
-            );
-        }
+        let Some((object, key, name)) = named_values.iter().find(|(_, _, n)| names(&text, n))
+        else {
+            continue;
+        };
+        found.push(
+            at(
+                &[Key::Name("labels"), Key::Index(i), Key::Name("text")],
+                format!(
+                    "the label names `{name}`, the {key} of object {}, but does not say it \
+                     describes it: changed in the app, the {key} would be drawn under the \
+                     old name",
+                    object + 1
+                ),
+            )
+            .with_help(Some(format!(
+                "add `describes = \"objects.{object}.{key}\"`"
+            ))),
+        );
     }
     found
+}
+
+/// Whether `text` holds `name` as words of its own: not inside a longer word
+/// (`"flat"` is not named by `"flatten"`).
+fn names(text: &str, name: &str) -> bool {
+    let part_of_word = |c: Option<char>| c.is_some_and(|c| c.is_alphanumeric() || c == '-');
+    text.match_indices(name).any(|(at, _)| {
+        !part_of_word(text[..at].chars().next_back())
+            && !part_of_word(text[at + name.len()..].chars().next())
+    })
 }
