@@ -46,7 +46,7 @@ pub fn write_back(
     };
     if !is_sheet(doc) {
         let mut result = keep_sheet(edited.clone(), doc);
-        diagram::replace_stale_texts(doc, &mut result)?;
+        diagram::replace_stale_texts(doc, &mut result, [&[], &[]])?;
         return Ok(result);
     }
     let to_value = |d: &Diagram| Value::try_from(d).map_err(|e| e.to_string());
@@ -91,15 +91,17 @@ pub fn write_back(
     }
     let base = Diagram::deserialize(base).map_err(|e| e.message().to_owned())?;
     let mut result = keep_sheet(base, &sheet);
-    diagram::replace_stale_texts(doc, &mut result)?;
-    let index = panels(doc)?
+    let (before, after) = (panels(doc)?, panels(&result)?);
+    let index = before
         .iter()
         .position(|p| p == panel)
         .ok_or("the panel is not one of this sheet's")?;
-    match panels(&result)?.get(index) {
-        Some(p) if &p.document == edited => Ok(result),
-        _ => Err("this change cannot be written into the sheet's panels".to_owned()),
+    match after.get(index) {
+        Some(p) if &p.document == edited => {}
+        _ => return Err("this change cannot be written into the sheet's panels".to_owned()),
     }
+    diagram::replace_stale_texts(doc, &mut result, [&before, &after])?;
+    Ok(result)
 }
 
 /// The changes from `old` to `new` as key paths with the new value (`None`: removed).

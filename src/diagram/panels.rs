@@ -26,7 +26,11 @@ use crate::sheet::{PlacedPanel, Sheet};
 pub const MAX_PANELS: usize = 256;
 
 /// Top-level keys that belong to the whole sheet; a panel cannot replace them.
-const SHEET_KEYS: [&str; 3] = ["layout", "panels", "sweep"];
+pub(super) const SHEET_KEYS: [&str; 3] = ["layout", "panels", "sweep"];
+
+/// How to write a dotted key path, for the errors about one.
+pub(super) const KEY_PATH_HELP: &str = "write the keys from the top of the file, joined by \
+    dots and with list indices from 0: \"objects.0.material.shininess\"";
 
 /// One replaced key of a panel and where in the file it was written.
 #[derive(Clone)]
@@ -160,7 +164,14 @@ pub fn panel_documents(diagram: &Diagram) -> Result<Vec<PanelDocument>, String> 
 /// panel with neither gets that caption when the grid has headers, which no longer hold
 /// for it. A `[[labels]]` text says which values it is about (`describes`); when one of
 /// them changed, it becomes their names and values.
-pub fn replace_stale_texts(before: &Diagram, after: &mut Diagram) -> Result<(), String> {
+///
+/// `documents` are [`panel_documents`] of `before` and of `after`, which an editor has
+/// worked out already (texts are not part of them).
+pub fn replace_stale_texts(
+    before: &Diagram,
+    after: &mut Diagram,
+    documents: [&[PanelDocument]; 2],
+) -> Result<(), String> {
     replace_described(before, after)?;
     if let (Some(old), Some(new)) = (&before.sweep, &mut after.sweep) {
         for (old, new) in [(&old.columns, &mut new.columns), (&old.rows, &mut new.rows)] {
@@ -178,13 +189,13 @@ pub fn replace_stale_texts(before: &Diagram, after: &mut Diagram) -> Result<(), 
             varied.push(key);
         }
     }
-    let tables = |d: &Diagram| -> Result<Vec<toml::Table>, String> {
-        panel_documents(d)?
+    let tables = |documents: &[PanelDocument]| -> Result<Vec<toml::Table>, String> {
+        documents
             .iter()
             .map(|p| toml::Table::try_from(&p.document).map_err(|e| e.to_string()))
             .collect()
     };
-    let (old_tables, new_tables) = (tables(before)?, tables(after)?);
+    let (old_tables, new_tables) = (tables(documents[0])?, tables(documents[1])?);
     let mut captions = Vec::new();
     for (i, (old, new)) in old_tables.iter().zip(&new_tables).enumerate() {
         let changed: Vec<&String> = varied
@@ -679,11 +690,7 @@ fn check_key(key: &str, places: &Places<'_>, at: &[Key]) -> Result<(), Diagnosti
     if key.is_empty() || key.split('.').any(str::is_empty) {
         return Err(places
             .error(at, format!("`{key}` is not a dotted key path"))
-            .with_help(Some(
-                "write the keys from the top of the file, joined by dots and with list \
-                 indices from 0: \"objects.0.material.shininess\""
-                    .to_owned(),
-            )));
+            .with_help(Some(KEY_PATH_HELP.to_owned())));
     }
     let first = key.split('.').next().unwrap_or("");
     if SHEET_KEYS.contains(&first) || (first == "title" && key != "title") {

@@ -1029,18 +1029,15 @@ impl Resolver<'_> {
     fn described_key(&self, key: &str, document: &toml::Table) -> Result<()> {
         let parts: Vec<&str> = key.split('.').collect();
         let known = !parts.contains(&"")
-            && !matches!(parts[0], "labels" | "layout" | "panels" | "sweep" | "title")
+            && !super::panels::SHEET_KEYS.contains(&parts[0])
+            && !matches!(parts[0], "labels" | "title")
             && super::schema::schema()
                 .shape(&super::schema::schema_path(parts.iter().copied()))
                 .is_some();
         if !known {
             return self.error_with_help(
                 format!("`{key}` is not a key of a figure a label can describe"),
-                Some(
-                    "write the keys from the top of the file, joined by dots and with list \
-                     indices from 0: \"objects.0.shading\""
-                        .to_owned(),
-                ),
+                Some(super::panels::KEY_PATH_HELP.to_owned()),
             );
         }
         let mut current: Option<&toml::Value> = None;
