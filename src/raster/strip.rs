@@ -431,6 +431,10 @@ fn visibility<S: Isa, const COUNT: bool>(
 /// The visibility pass over a small triangle's bounding box (see [`visibility`]), row by
 /// row in runs of [`LANES`] pixels: `RUNS` a row, or as many as the box needs when 0.
 /// Returns the ids found under covered lanes, or-ed, and with `COUNT` the centres covered.
+///
+/// Everything a run tests is kept in lanes and stepped by whole runs and rows (edge values
+/// wrapping, as the lanes past the box may leave `i32`; they are outside anyway), and
+/// each row's buffer is sliced once: a run costs its test and little else.
 #[inline(always)]
 fn scan_box<S: Isa, const COUNT: bool, const RUNS: usize>(
     isa: S,
@@ -441,36 +445,70 @@ fn scan_box<S: Isa, const COUNT: bool, const RUNS: usize>(
     let lane = isa.ramp(0);
     let mut overlap = isa.i(0);
     let mut count = 0;
+    let runs = if RUNS == 0 {
+        ((t.x1 - t.x0) / LANES as i32 + 1) as usize
+    } else {
+        RUNS
+    };
+    // Written out, not `map`: a closure compiled on its own has no AVX2.
     let [s0, s1, s2] = t.lane_steps(isa);
-    let run = t.step_x.map(|s| (s * LANES as i64) as i32);
-    let mut row = t.e0.map(|e| e as i32);
-    for y in t.y0..=t.y1 {
-        let mut e = row;
-        let mut x = t.x0;
-        let mut k = 0;
-        while if RUNS == 0 { x <= t.x1 } else { k < RUNS } {
-            // Lane k is inside when its three edge values and `x1 − x − k` are all ≥ 0:
-            // one sign test of their bitwise or.
-            let values = (isa.i(e[0]) + s0)
-                | (isa.i(e[1]) + s1)
-                | (isa.i(e[2]) + s2)
-                | (isa.i(t.x1 - x) - lane);
-            let inside = values.gt(isa.i(-1));
+    let [e0, e1, e2] = t.e0;
+    let mut row_edges = [
+        isa.i(e0 as i32) + s0,
+        isa.i(e1 as i32) + s1,
+        isa.i(e2 as i32) + s2,
+    ];
+    let [a0, a1, a2] = t.step_x;
+    let run = LANES as i64;
+    let along = [
+        isa.i((a0 * run) as i32),
+        isa.i((a1 * run) as i32),
+        isa.i((a2 * run) as i32),
+    ];
+    let [b0, b1, b2] = t.step_y;
+    let down = [isa.i(b0 as i32), isa.i(b1 as i32), isa.i(b2 as i32)];
+    let (zc, zdx, zdy) = (t.planes.c[0], t.planes.dx[0], t.planes.dy[0]);
+    // Per lane its column relative to the origin, and how many columns of the box are left
+    // from it (negative past the box).
+    let first_columns = isa.i(t.x0 - t.origin[0]) + lane;
+    let first_left = isa.i(t.x1 - t.x0) - lane;
+    let step = isa.i(LANES as i32);
+    let (x0, y0) = (
+        (t.x0 - buffer.bounds.x0 as i32) as usize,
+        (t.y0 - buffer.bounds.y0 as i32) as usize,
+    );
+    for (k, y) in (t.y0..=t.y1).enumerate() {
+        let z_row = isa.f(zc + zdy * (y - t.origin[1]) as f32);
+        let start = (y0 + k) * buffer.stride + x0;
+        let depth = &mut buffer.depth[start..][..runs * LANES];
+        let ids = &mut buffer.ids[start..][..runs * LANES];
+        let mut edges = row_edges;
+        let mut columns = first_columns;
+        let mut left = first_left;
+        for (depth, ids) in depth
+            .chunks_exact_mut(LANES)
+            .zip(ids.chunks_exact_mut(LANES))
+        {
+            // Lane k is inside when its three edge values and the columns left are all
+            // ≥ 0: one sign test of their bitwise or.
+            let inside = (edges[0] | edges[1] | edges[2] | left).gt(isa.i(-1));
+            let z = z_row + columns.to_f32() * zdx;
             // Runs that miss the triangle are tested too (no lane passes): a branch on
             // them mispredicts more than the test costs, even for a sliver's box whose
             // runs mostly miss it.
-            overlap = overlap | depth_test(isa, t, id, buffer, x, y, inside);
+            let (depth, ids) = (depth.try_into().unwrap(), ids.try_into().unwrap());
+            overlap = overlap | test_run(isa, depth, ids, id, z, inside);
             if COUNT {
                 count += inside.bits().count_ones();
             }
-            x += LANES as i32;
-            k += 1;
-            for (e, run) in e.iter_mut().zip(run) {
-                *e = e.wrapping_add(run);
+            for (edge, along) in edges.iter_mut().zip(along) {
+                *edge = *edge + along;
             }
+            columns = columns + step;
+            left = left - step;
         }
-        for (row, step) in row.iter_mut().zip(t.step_y) {
-            *row = row.wrapping_add(step as i32);
+        for (edge, down) in row_edges.iter_mut().zip(down) {
+            *edge = *edge + down;
         }
     }
     (overlap, count)
@@ -497,6 +535,21 @@ fn depth_test<S: Isa>(
         + (x - buffer.bounds.x0 as i32) as usize;
     let depth: &mut [f32; LANES] = (&mut buffer.depth[i..i + LANES]).try_into().unwrap();
     let ids: &mut [i32; LANES] = (&mut buffer.ids[i..i + LANES]).try_into().unwrap();
+    test_run(isa, depth, ids, id, z, inside)
+}
+
+/// Depth-tests depths `z` of triangle `id` in the `inside` lanes against a run of the
+/// buffer (`depth`, `ids`); returns the ids that were there under `inside` lanes (0
+/// elsewhere).
+#[inline(always)]
+fn test_run<S: Isa>(
+    isa: S,
+    depth: &mut [f32; LANES],
+    ids: &mut [i32; LANES],
+    id: i32,
+    z: F32s<S>,
+    inside: Mask<S>,
+) -> I32s<S> {
     let (stored, stored_id) = (isa.f_array(*depth), isa.i_array(*ids));
     // Lanes outside get an infinite depth, which never passes.
     let z = inside.select(z, isa.f(f32::INFINITY));
