@@ -31,7 +31,7 @@ use crate::display::{ShadingMode, Surface, SurfaceTriangle, SurfaceVertex};
 use crate::lanes::{Isa, Kernel, LANES, Lanes};
 use crate::lighting::LaneShader;
 use setup::{pixel_of, snap, snap_lanes};
-use strip::{Frame, STRIP_ROWS, Worker, bin, strip_count, strip_rows};
+use strip::{Frame, Worker, bin, strip_count, strip_height, strip_rows};
 pub use visibility::{DepthBuffer, Shown, Visibility, depth_buffer};
 
 /// A rasterized surface: straight RGBA8 pixels, row 0 at the top; alpha is 255 where a
@@ -387,7 +387,8 @@ fn strip_targets(region: PixelRect, out: &mut [[u8; 4]]) -> Vec<&mut [[u8; 4]]> 
     if width == 0 {
         return strips(region).map(|_| Default::default()).collect();
     }
-    out.chunks_mut(STRIP_ROWS as usize * width).collect()
+    out.chunks_mut(strip_height(region) as usize * width)
+        .collect()
 }
 
 /// A strip a [`RasterJob`] has rasterized.

@@ -1,6 +1,6 @@
 //! The strip rasterizer: visibility first, shading second, [`LANES`] pixels at a time.
 //!
-//! The image is cut into strips of [`STRIP_ROWS`] rows (their buffers stay in the L2
+//! The image is cut into strips of rows ([`strip_height`]: their buffers stay in the L2
 //! cache). For each strip:
 //!
 //! 1. Every triangle overlapping it is set up ([`Triangle`]).
@@ -32,8 +32,16 @@ use crate::display::Surface;
 use crate::lanes::{F32s, I32s, Isa, Kernel, LANES, Lanes, Mask, Portable, Vec3s};
 use crate::lighting::{LaneShader, SurfacePoints, to_rgba8, unit_to_rgba8};
 
-/// Rows per strip.
-pub(super) const STRIP_ROWS: u32 = 32;
+/// About how many bytes a strip's buffers take: its visibility buffer (depth and id) and
+/// its pixels, 12 bytes a pixel. Small enough for the L2 cache (1 MiB a core on recent
+/// CPUs), and as large as that allows: a triangle over two strips is set up and scanned
+/// in both, and at 1024 columns rows of 64 rather than 32 take 2 % fewer instructions.
+const STRIP_BYTES: u32 = 768 << 10;
+
+/// Rows per strip of `region`: [`STRIP_BYTES`] worth, from 16 to 64.
+pub(super) fn strip_height(region: PixelRect) -> u32 {
+    (STRIP_BYTES / (12 * region.width().max(1))).clamp(16, 64)
+}
 
 /// What every worker of one frame reads.
 #[derive(Clone, Copy)]
@@ -72,13 +80,14 @@ impl Frame<'_> {
 
 /// How many strips `region` is rasterized in.
 pub(super) fn strip_count(region: PixelRect) -> u32 {
-    region.height().div_ceil(STRIP_ROWS)
+    region.height().div_ceil(strip_height(region))
 }
 
 /// The rows `y0..y1` of strip `strip` of `region`.
 pub(super) fn strip_rows(region: PixelRect, strip: u32) -> (u32, u32) {
-    let y0 = region.y0 + strip * STRIP_ROWS;
-    (y0, (y0 + STRIP_ROWS).min(region.y1))
+    let rows = strip_height(region);
+    let y0 = region.y0 + strip * rows;
+    (y0, (y0 + rows).min(region.y1))
 }
 
 /// One worker's buffers, kept from frame to frame. Aligned to two cache lines (a line and
@@ -208,7 +217,7 @@ pub(super) fn bin(
         return;
     }
     let (y0, last) = (i64::from(region.y0), strips as i64 - 1);
-    let rows = STRIP_ROWS as i64;
+    let rows = i64::from(strip_height(region));
     for (index, triangle) in surface.triangles.iter().enumerate() {
         let [a, b, c] = triangle.vertices.map(|i| snapped[i as usize][1]);
         let (top, bottom) = (pixel_of(a.min(b).min(c)), pixel_of(a.max(b).max(c)));
