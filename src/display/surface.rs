@@ -329,139 +329,105 @@ struct SnappedPair {
     backward_start: Option<Vec2>,
 }
 
-/// Triangle edges between two vertex indices, with each pair's net count: a
-/// linear-probing hash table. A pair whose count returns to 0 (closed: an edge the other
-/// way cancelled it) keeps its slot rather than being deleted, since deleting moves the
-/// pairs after it and branches unpredictably on every edge. Closed slots go when the table
-/// is rebuilt, each time half its slots are used: a mesh's open pairs are few at any
-/// moment (about a row of its triangles and the silhouette so far), so the table stays
-/// small enough for the cache whatever the mesh's size.
+/// Triangle edges between two vertex indices, with each open pair's net count: for each
+/// vertex, a list of the open pairs whose smaller index it is. A pair that closes (an edge
+/// the other way cancelled it) leaves its list and its entry goes to the next pair that
+/// opens, so the entries are as many as the pairs open at once: for a mesh, about a row of
+/// its triangles and the silhouette so far, which fit the L1 cache whatever the mesh's
+/// size. Meshes list their triangles in an order that keeps their vertices' indices close
+/// (a sphere's rows one after the other), so the lists' heads are read nearly in order.
+/// (With a linear-probing hash table of the pairs, rebuilt whenever closed pairs had
+/// filled half of it, the outline took 9.4 % of a 200 k-triangle Gouraud frame; with these
+/// lists it takes 4.7 %.)
 struct OpenEdges {
-    /// A power of two of slots.
-    slots: Vec<OpenPair>,
-    /// Slots holding a pair, open or closed.
-    used: usize,
-    /// The number of used slots that makes [`OpenEdges::add`] rebuild the table.
-    limit: usize,
-    /// The open pairs while the table is rebuilt (kept, so that rebuilding allocates
-    /// only when the table grows).
-    live: Vec<OpenPair>,
+    /// Per vertex index, its list's first entry in `pairs`, or [`OpenEdges::NONE`].
+    heads: Vec<u32>,
+    /// The entries: open pairs, and free ones (net count 0).
+    pairs: Vec<OpenPair>,
+    /// The first free entry, the others following through [`OpenPair::next`].
+    free: u32,
     /// How many pairs were opened so far: the next one's [`OpenPair::order`].
     opened: u32,
 }
 
 #[derive(Clone, Copy)]
 struct OpenPair {
-    /// The smaller vertex index in the high half, the larger in the low half;
-    /// [`OpenEdges::FREE`] in a free slot.
-    key: u64,
+    /// The vertex indices, `small < large`.
+    small: u32,
+    large: u32,
     /// Edges from the smaller index to the larger, minus those the other way; 0 in a free
-    /// slot, and in a closed pair's.
+    /// entry.
     net: i32,
-    /// When the pair was last opened (its count went from 0 to another value), in
-    /// triangle order.
+    /// When the pair was opened (its count went from 0 to another value), in triangle
+    /// order.
     order: u32,
+    /// The next entry of the same list.
+    next: u32,
 }
 
 impl OpenEdges {
-    /// Never a key: its two indices would be equal, and such edges are not added.
-    const FREE: u64 = u64::MAX;
+    /// No entry: the end of a list.
+    const NONE: u32 = u32::MAX;
 
-    /// The fewest slots a table has.
-    const MIN_SLOTS: usize = 1 << 10;
-
-    /// Tables up to this many slots (1 MB) get sixteen slots per open pair when rebuilt
-    /// and are rebuilt at half full, so that a rebuild is followed by at least seven times
-    /// as many new pairs as it moved. (The 100 k drawn triangles of a 200 k-triangle
-    /// sphere, best of 200 in a stand-alone copy: 1.33 ms against 2.65 ms with deletion;
-    /// eight slots a pair, 1.46 ms. Its 8 k-triangle gold sphere: 0.087 ms against
-    /// 0.063 ms, the one mesh measured where deletion was faster.) Larger tables, which
-    /// only triangle sets with many edges open at once need (a triangle soup), get two to
-    /// four slots per open pair and are rebuilt at three quarters full: about the memory
-    /// of a table with deletion.
-    const SMALL_SLOTS: usize = 1 << 16;
-
-    fn new() -> Self {
+    /// A table for edges among vertices `0..vertices`.
+    fn new(vertices: usize) -> Self {
         Self {
-            slots: vec![Self::free(); Self::MIN_SLOTS],
-            used: 0,
-            limit: Self::MIN_SLOTS / 2,
-            live: Vec::new(),
+            heads: vec![Self::NONE; vertices],
+            pairs: Vec::new(),
+            free: Self::NONE,
             opened: 0,
         }
-    }
-
-    fn free() -> OpenPair {
-        OpenPair {
-            key: Self::FREE,
-            net: 0,
-            order: 0,
-        }
-    }
-
-    /// Where the probe for `key` starts: the top bits of a multiplicative hash.
-    fn home(&self, key: u64) -> usize {
-        let bits = self.slots.len().trailing_zeros();
-        (key.wrapping_mul(0x9e37_79b9_7f4a_7c15) >> (u64::BITS - bits)) as usize
     }
 
     /// Counts the edge from vertex `a` to vertex `b` (`a ≠ b`).
     #[inline(always)]
     fn add(&mut self, a: u32, b: u32) {
-        let key = u64::from(a.min(b)) << 32 | u64::from(a.max(b));
+        let (small, large) = (a.min(b), a.max(b));
         let step = if a < b { 1 } else { -1 };
-        let mask = self.slots.len() - 1;
-        let mut i = self.home(key);
-        while self.slots[i].key != key && self.slots[i].key != Self::FREE {
-            i = (i + 1) & mask;
+        let mut previous = Self::NONE;
+        let mut at = self.heads[small as usize];
+        while at != Self::NONE && self.pairs[at as usize].large != large {
+            previous = at;
+            at = self.pairs[at as usize].next;
         }
-        let opened = self.opened;
-        let slot = &mut self.slots[i];
-        let fresh = slot.key == Self::FREE;
-        // A free slot's count is 0 too: a new pair opens as a closed one reopens.
-        let opening = slot.net == 0;
-        slot.order = if opening { opened } else { slot.order };
-        slot.key = key;
-        slot.net += step;
-        self.opened += u32::from(opening);
-        self.used += usize::from(fresh);
-        if self.used > self.limit {
-            self.rebuild();
+        if at == Self::NONE {
+            let pair = OpenPair {
+                small,
+                large,
+                net: step,
+                order: self.opened,
+                next: self.heads[small as usize],
+            };
+            let entry = if self.free == Self::NONE {
+                self.pairs.push(pair);
+                self.pairs.len() as u32 - 1
+            } else {
+                let entry = self.free;
+                self.free = self.pairs[entry as usize].next;
+                self.pairs[entry as usize] = pair;
+                entry
+            };
+            self.heads[small as usize] = entry;
+            self.opened += 1;
+            return;
         }
-    }
-
-    /// The open pairs placed again in a table sized for them (see
-    /// [`OpenEdges::SMALL_SLOTS`]); closed pairs are dropped.
-    #[inline(never)]
-    fn rebuild(&mut self) {
-        let mut live = std::mem::take(&mut self.live);
-        live.clear();
-        live.extend(self.slots.iter().filter(|p| p.net != 0));
-        let small = (16 * live.len()).next_power_of_two().max(Self::MIN_SLOTS);
-        let (len, limit) = if small <= Self::SMALL_SLOTS {
-            (small, small / 2)
+        let pair = &mut self.pairs[at as usize];
+        pair.net += step;
+        if pair.net != 0 {
+            return;
+        }
+        let next = std::mem::replace(&mut pair.next, self.free);
+        self.free = at;
+        if previous == Self::NONE {
+            self.heads[small as usize] = next;
         } else {
-            let len = (2 * live.len()).next_power_of_two();
-            (len, len / 4 * 3)
-        };
-        self.slots.clear();
-        self.slots.resize(len, Self::free());
-        let mask = len - 1;
-        for pair in &live {
-            let mut i = self.home(pair.key);
-            while self.slots[i].key != Self::FREE {
-                i = (i + 1) & mask;
-            }
-            self.slots[i] = *pair;
+            self.pairs[previous as usize].next = next;
         }
-        self.used = live.len();
-        self.limit = limit;
-        self.live = live;
     }
 
     /// The open pairs, in no particular order.
     fn open(&self) -> impl Iterator<Item = &OpenPair> {
-        self.slots.iter().filter(|p| p.net != 0)
+        self.pairs.iter().filter(|p| p.net != 0)
     }
 }
 
@@ -487,7 +453,7 @@ impl Surface {
         // Each pair of vertices keeps its net count (positive from the smaller index to
         // the larger) and when it first opened, so that what is left comes out in
         // triangle order.
-        let mut open = OpenEdges::new();
+        let mut open = OpenEdges::new(self.vertices.len());
         for t in &self.triangles {
             let [i, j, k] = t.vertices;
             for (a, b) in [(i, j), (j, k), (k, i)] {
@@ -498,14 +464,13 @@ impl Surface {
         }
         // (when opened, from, to, how many times), from and to in the net direction.
         let mut unmatched: Vec<(u32, u32, u32, i32)> = (open.open())
-            .map(|slot| {
-                let (small, large) = ((slot.key >> 32) as u32, slot.key as u32);
-                let (from, to) = if slot.net > 0 {
-                    (small, large)
+            .map(|pair| {
+                let (from, to) = if pair.net > 0 {
+                    (pair.small, pair.large)
                 } else {
-                    (large, small)
+                    (pair.large, pair.small)
                 };
-                (slot.order, from, to, slot.net.abs())
+                (pair.order, from, to, pair.net.abs())
             })
             .collect();
         unmatched.sort_unstable();
@@ -745,21 +710,20 @@ mod tests {
     #[test]
     fn the_open_edge_table_holds_each_open_pair_once_with_its_net_count_and_opening() {
         // Edges among 300 vertices in random order: tens of thousands of additions, with
-        // pairs opened, cancelled and opened again, through several rebuilds of growing
-        // tables. The reference is a map of each open pair's count and opening number.
+        // pairs opened, cancelled and opened again, and lists of several pairs. The
+        // reference is a map of each open pair's count and opening number.
         let mut rng = Rng::new(2);
-        let mut open = OpenEdges::new();
-        let mut reference: BTreeMap<u64, (i32, u32)> = BTreeMap::new();
+        let mut open = OpenEdges::new(300);
+        let mut reference: BTreeMap<(u32, u32), (i32, u32)> = BTreeMap::new();
         let mut opened = 0;
-        let mut sizes = std::collections::BTreeSet::new();
+        let mut most_open = 0;
         for step in 0..60_000 {
             let (a, b) = (rng.below(300) as u32, rng.below(300) as u32);
             if a == b {
                 continue;
             }
             open.add(a, b);
-            sizes.insert(open.slots.len());
-            let key = u64::from(a.min(b)) << 32 | u64::from(a.max(b));
+            let key = (a.min(b), a.max(b));
             let (net, _) = reference.entry(key).or_insert_with(|| {
                 opened += 1;
                 (0, opened - 1)
@@ -768,16 +732,19 @@ mod tests {
             if *net == 0 {
                 reference.remove(&key);
             }
+            most_open = most_open.max(reference.len());
             if step % 10_000 == 0 || step == 59_999 {
-                let mut held: Vec<(u64, i32, u32)> =
-                    open.open().map(|p| (p.key, p.net, p.order)).collect();
+                let mut held: Vec<((u32, u32), i32, u32)> = open
+                    .open()
+                    .map(|p| ((p.small, p.large), p.net, p.order))
+                    .collect();
                 held.sort();
-                let expected: Vec<(u64, i32, u32)> =
+                let expected: Vec<((u32, u32), i32, u32)> =
                     reference.iter().map(|(&k, &(n, o))| (k, n, o)).collect();
                 assert_eq!(held, expected, "after {step} edges");
-                assert!(open.used >= expected.len() && open.used <= open.limit);
             }
         }
-        assert!(sizes.len() > 3 && open.slots.len() > 1 << 12, "{sizes:?}");
+        // Closed pairs' entries were taken again.
+        assert_eq!(open.pairs.len(), most_open);
     }
 }
