@@ -63,7 +63,8 @@ pub struct SurfaceTriangle {
     pub object: u32,
     /// Unit eye-space normal of the face the triangle was cut from.
     pub face_normal: Vec3,
-    /// Eye-space centroid of that face, where flat shading evaluates the model.
+    /// Eye-space centroid of that face, where flat shading evaluates the model; zero in
+    /// triangles of objects that are not flat-shaded (nothing reads it there).
     pub face_centroid: Vec3,
     /// The face's colour, lit once at its centroid (flat shading).
     pub face_color: Rgb,

@@ -226,7 +226,7 @@ fn scene_overlays(
                         normal: Vec3::Z,
                     });
                 }
-                faces[face] = face_frame(&object.mesh, run, |i| eye[i as usize], normal_m);
+                faces[face] = face_frame::<true>(&object.mesh, run, |i| eye[i as usize], normal_m);
             }
             shapes.extend(normals::normal_shapes(
                 style, object, &mesh, &faces, normal_m, &depth,

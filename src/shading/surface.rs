@@ -556,12 +556,12 @@ impl ObjectLowering<'_> {
             if part.triangles.len() == first_drawn && without_normal.len() == first_without {
                 continue;
             }
-            let frame = face_frame(
-                mesh,
-                run,
-                |i| own_vertices[i as usize].eye_position,
-                normal_m,
-            );
+            let eye = |i: u32| own_vertices[i as usize].eye_position;
+            let frame = if flat {
+                face_frame::<true>(mesh, run, eye, normal_m)
+            } else {
+                face_frame::<false>(mesh, run, eye, normal_m)
+            };
             for &vertex in &without_normal[first_without..] {
                 part.vertices[vertex].eye_normal = frame.normal;
             }
@@ -741,9 +741,10 @@ pub(super) fn face_runs(
 }
 
 /// The eye-space centroid (area-weighted over its triangles) and unit normal of the face
-/// made of `mesh`'s triangles `run`, whose vertices have eye-space positions `eye`. A face with zero area
-/// falls back to its mean vertex normal.
-pub(super) fn face_frame(
+/// made of `mesh`'s triangles `run`, whose vertices have eye-space positions `eye`. A face
+/// with zero area falls back to its mean vertex normal. Without `CENTROID` the centroid is
+/// left zero (only flat shading reads it), and the normal is the same.
+pub(super) fn face_frame<const CENTROID: bool>(
     mesh: &Mesh,
     run: Range<usize>,
     eye: impl Fn(u32) -> Vec3,
@@ -756,10 +757,12 @@ pub(super) fn face_frame(
     for t in triangles {
         let [a, b, c] = t.map(&eye);
         let cross = (b - a).cross(c - a);
-        let length = cross.length();
         area_normal += cross;
-        area += length;
-        weighted_centroid += (a + b + c) / 3.0 * length;
+        if CENTROID {
+            let length = cross.length();
+            area += length;
+            weighted_centroid += (a + b + c) / 3.0 * length;
+        }
     }
     let normal = area_normal.try_normalize().or_else(|| {
         let mut vertex_normal_sum = Vec3::ZERO;
