@@ -382,17 +382,34 @@ fn light_drawn_vertices(
     let shader = LaneShader::new(&settings.material, lights, settings.illumination);
     workers.run(chunks.len(), &|k| {
         let mut guard = chunks[k].lock().unwrap_or_else(PoisonError::into_inner);
-        let drawn = &drawn[k * chunk..];
-        let (places, points): (Vec<usize>, Vec<(Vec3, Vec3)>) = (guard.iter().enumerate())
-            .zip(drawn)
-            .filter(|(_, d)| **d)
-            .map(|((i, v), _)| (i, (v.eye_position, v.eye_normal)))
-            .unzip();
-        let mut colors = vec![Rgb::ZERO; points.len()];
-        light_points(&shader, *orthographic, &points, &mut colors);
-        for (i, color) in places.into_iter().zip(colors) {
-            guard[i].color = color;
+        let vertices: &mut [SurfaceVertex] = &mut guard;
+        let drawn = &drawn[k * chunk..][..vertices.len()];
+        // The drawn vertices lit in batches that stay in the L1 cache (a vertex's colour
+        // does not depend on the others lit with it).
+        const BATCH: usize = 256;
+        let mut places = Vec::with_capacity(BATCH);
+        let mut points = Vec::with_capacity(BATCH);
+        let mut colors = vec![Rgb::ZERO; BATCH];
+        let mut light = |places: &mut Vec<usize>| {
+            points.clear();
+            points.extend(places.iter().map(|&i| {
+                let v = &vertices[i];
+                (v.eye_position, v.eye_normal)
+            }));
+            let colors = &mut colors[..points.len()];
+            light_points(&shader, *orthographic, &points, colors);
+            for (&i, &color) in places.iter().zip(colors.iter()) {
+                vertices[i].color = color;
+            }
+            places.clear();
+        };
+        for (i, _) in drawn.iter().enumerate().filter(|(_, d)| **d) {
+            places.push(i);
+            if places.len() == BATCH {
+                light(&mut places);
+            }
         }
+        light(&mut places);
     });
 }
 
