@@ -407,8 +407,7 @@ fn visibility<S: Isa, const COUNT: bool>(
         if t.small {
             // Every row of the box has the same number of runs: for the usual one to three,
             // a loop of that many steps unrolled (no loop exit to mispredict per row).
-            let runs = (t.x1 - t.x0) / LANES as i32 + 1;
-            let (seen, n) = match runs {
+            let (seen, n) = match box_runs(t) {
                 1 => scan_box::<S, COUNT, 1>(isa, t, id, buffer),
                 2 => scan_box::<S, COUNT, 2>(isa, t, id, buffer),
                 3 => scan_box::<S, COUNT, 3>(isa, t, id, buffer),
@@ -437,6 +436,12 @@ fn visibility<S: Isa, const COUNT: bool>(
     overlap.gt(isa.i(0)).any()
 }
 
+/// How many runs of [`LANES`] pixels cover a row of triangle `t`'s box.
+#[inline(always)]
+fn box_runs(t: &Triangle) -> usize {
+    (t.x1 - t.x0) as usize / LANES + 1
+}
+
 /// The visibility pass over a small triangle's bounding box (see [`visibility`]), row by
 /// row in runs of [`LANES`] pixels: `RUNS` a row, or as many as the box needs when 0.
 /// Returns the ids found under covered lanes, or-ed, and with `COUNT` the centres covered.
@@ -454,11 +459,7 @@ fn scan_box<S: Isa, const COUNT: bool, const RUNS: usize>(
     let lane = isa.ramp(0);
     let mut overlap = isa.i(0);
     let mut count = 0;
-    let runs = if RUNS == 0 {
-        ((t.x1 - t.x0) / LANES as i32 + 1) as usize
-    } else {
-        RUNS
-    };
+    let runs = if RUNS == 0 { box_runs(t) } else { RUNS };
     // Written out, not `map`: a closure compiled on its own has no AVX2.
     let [s0, s1, s2] = t.lane_steps(isa);
     let [e0, e1, e2] = t.e0;
