@@ -10,18 +10,24 @@ const EDGE_SAMPLES: i64 = 4;
 
 /// Anti-aliases the edges where one part of the surface passes in front of another:
 /// pixels of `rows` whose neighbours show a triangle that shares no corner with theirs and
-/// lies at a clearly different depth there. Each such pixel becomes the mean of 4 × 4
+/// lies at a clearly different depth there, and with a pixel centre covered twice (one
+/// part over the other) in their 3 × 3 neighbourhood. Each such pixel becomes the mean of 4 × 4
 /// sub-samples, each the colour of the nearest of the triangles shown around it (by the
 /// scalar lighting core). Every other pixel keeps its exact centre value, and the outer
 /// silhouette is left to the backend's anti-aliased outline.
 ///
+/// The neighbourhood's double cover is what makes the result the same however the image
+/// is cut into strips and regions: each pixel's depends on its neighbours alone. (Where
+/// two silhouettes meet, an edge pixel can have none; it keeps its centre value.)
+///
 /// `owners` holds the surface triangle plus one (0: none) shown at each pixel of `grown`,
-/// which is `rows` with a border of one pixel (where the image has one); `out` holds the
-/// pixels of `rows`.
+/// which is `rows` with a border of one pixel (where the image has one), and `twice`
+/// whether two triangles or more cover its centre; `out` holds the pixels of `rows`.
 pub(super) fn smooth_occlusion_edges(
     surface: &Surface,
     scale: f32,
     owners: &[u32],
+    twice: &[bool],
     grown: PixelRect,
     rows: PixelRect,
     out: &mut [[u8; 4]],
@@ -88,6 +94,10 @@ pub(super) fn smooth_occlusion_edges(
                 || x + 1 >= grown.x1
                 || y + 1 >= grown.y1
             {
+                continue;
+            }
+            let over = (y - 1..=y + 1).any(|ny| (x - 1..=x + 1).any(|nx| twice[index(nx, ny)]));
+            if !over {
                 continue;
             }
             let mut around = Vec::with_capacity(9);

@@ -521,8 +521,33 @@ mod tests {
                 out[(y * width + x) as usize] = [r, g, b, 255];
             }
         }
+        // How many triangles cover each centre of `grown`, by their exact edge values.
+        let mut covers = vec![0u32; grown.width() as usize * grown.height() as usize];
+        for triangle in &surface.triangles {
+            let Some(exact) = ExactTriangle::new(surface, triangle, 1.0) else {
+                continue;
+            };
+            let corners = triangle
+                .vertices
+                .map(|i| surface.vertices[i as usize].screen);
+            let (lo, hi) = (
+                corners[0].min(corners[1]).min(corners[2]),
+                corners[0].max(corners[1]).max(corners[2]),
+            );
+            let clamp = |v: f32, end: u32| (v.floor().max(0.0) as u32).min(end);
+            for y in clamp(lo.y - 1.0, grown.y1)..clamp(hi.y + 2.0, grown.y1) {
+                for x in clamp(lo.x - 1.0, grown.x1)..clamp(hi.x + 2.0, grown.x1) {
+                    let centre = [x, y].map(|v| i64::from(v) * SUBPIXEL + SUBPIXEL / 2);
+                    if exact.covers(centre) {
+                        covers[(y * grown.width() + x) as usize] += 1;
+                    }
+                }
+            }
+        }
+        let twice: Vec<bool> = covers.iter().map(|&n| n > 1).collect();
         let image = PixelRect::image(width, height);
-        edges::smooth_occlusion_edges(surface, 1.0, &depth.triangles, grown, image, &mut out);
+        let owners = &depth.triangles;
+        edges::smooth_occlusion_edges(surface, 1.0, owners, &twice, grown, image, &mut out);
         out
     }
 
@@ -690,6 +715,44 @@ mod tests {
             .collect();
         assert_eq!(joined, whole.pixels);
         assert!(whole.pixels.iter().filter(|p| p[3] == 255).count() > 1000);
+    }
+
+    #[test]
+    fn occlusion_edges_do_not_depend_on_where_the_strips_fall() {
+        // The teapot's spout and handle pass in front of its body, and at places a
+        // silhouette of the body meets one of theirs. Regions starting at every row of a
+        // strip, and wide ones (shorter strips), cut the image into strips differently.
+        let path = std::path::Path::new("diagrams/toon-outlines.toml");
+        let figure = crate::diagram::load(path).expect("the bundled diagram loads");
+        let list = figure.display_list();
+        let (width, height) = (list.size.x as u32, list.size.y as u32);
+        let Some(crate::display::Shape::Surface(s)) =
+            (list.shapes.iter()).find(|shape| matches!(shape, crate::display::Shape::Surface(_)))
+        else {
+            panic!("the figure has a surface");
+        };
+        let whole = rasterize(s, width, height, 1.0);
+        let regions = (0..64)
+            .map(|y0| (y0, width))
+            .chain([(0, 1600), (5, 2100), (40, 3300)]);
+        for (y0, x1) in regions {
+            let region = PixelRect {
+                x0: 0,
+                y0,
+                x1,
+                y1: height,
+            };
+            let part = rasterize_region(s, 1.0, region);
+            for y in y0..height {
+                for x in 0..width {
+                    assert_eq!(
+                        part.pixel(x, y - y0),
+                        whole.pixel(x, y),
+                        "({x}, {y}) in the region from row {y0}, {x1} columns wide"
+                    );
+                }
+            }
+        }
     }
 
     #[test]

@@ -16,7 +16,8 @@
 //!    A strip whose triangles are all flat skips this: each pixel looks its triangle's
 //!    colour up.
 //! 4. Where a pixel centre was covered twice in the strip (one part of the surface in
-//!    front of another), occlusion edges are anti-aliased ([`super::edges`]).
+//!    front of another), the triangles covering each centre are counted, and occlusion
+//!    edges next to a centre covered twice are anti-aliased ([`super::edges`]).
 //!
 //! Each pixel's value depends only on the surface: planes are relative to a point fixed
 //! per triangle and evaluated per lane the same way wherever the run starts, so strips,
@@ -105,6 +106,9 @@ pub(super) struct Worker {
     ids: Vec<i32>,
     /// Surface triangle plus one per pixel, for the occlusion-edge pass.
     owners: Vec<u32>,
+    /// Per pixel, whether its centre is covered by two triangles or more, for the
+    /// occlusion-edge pass.
+    twice: Vec<bool>,
     lookup: Lookup,
     /// The pixels of the current strip's rows: small enough to stay in the L2 cache
     /// until whoever takes the strip has used them.
@@ -142,11 +146,14 @@ impl Worker {
             worker: self,
             rows,
         });
+        // Only where a centre is covered twice can an occlusion edge be smoothed: the
+        // strip looks for them where it found one.
         if overlap {
             let stride = stride(bounds);
+            let width = bounds.width() as usize;
             self.owners.clear();
             for y in 0..bounds.height() as usize {
-                let row = &self.ids[y * stride..y * stride + bounds.width() as usize];
+                let row = &self.ids[y * stride..][..width];
                 self.owners.extend(row.iter().map(|&id| {
                     if id > 0 {
                         self.triangles[id as usize - 1].index + 1
@@ -155,8 +162,19 @@ impl Worker {
                     }
                 }));
             }
-            let out = &mut self.pixels;
-            smooth_occlusion_edges(frame.surface, frame.scale, &self.owners, bounds, rows, out);
+            count_covers(CoverCounts {
+                frame,
+                bin: &frame.bins[strip as usize],
+                bounds,
+                worker: self,
+            });
+            self.twice.clear();
+            for y in 0..bounds.height() as usize {
+                let row = &self.ids[y * stride..][..width];
+                self.twice.extend(row.iter().map(|&count| count > 1));
+            }
+            let (owners, twice, out) = (&self.owners, &self.twice, &mut self.pixels);
+            smooth_occlusion_edges(frame.surface, frame.scale, owners, twice, bounds, rows, out);
         }
         &self.pixels
     }
@@ -307,7 +325,7 @@ impl Kernel for Strip<'_> {
         } = self.worker;
         let mut buffer = begin(self.frame, self.bin, self.bounds, triangles, depth, ids);
         lookup.fill(triangles);
-        let overlap = visibility::<S, false>(isa, triangles, &mut buffer, &mut []);
+        let overlap = visibility::<S, false, false>(isa, triangles, &mut buffer, &mut []);
         shade(
             isa, self.frame, triangles, lookup, &buffer, self.rows, pixels,
         );
@@ -381,17 +399,53 @@ impl Kernel for Depth<'_> {
         } = self.worker;
         let mut buffer = begin(self.frame, self.bin, self.bounds, triangles, depth, ids);
         match self.covered {
-            Some(covered) => visibility::<S, true>(isa, triangles, &mut buffer, covered),
-            None => visibility::<S, false>(isa, triangles, &mut buffer, &mut []),
+            Some(covered) => visibility::<S, true, false>(isa, triangles, &mut buffer, covered),
+            None => visibility::<S, false, false>(isa, triangles, &mut buffer, &mut []),
         };
+    }
+}
+
+/// How many triangles cover each pixel centre of a strip's buffer, into its ids, hidden
+/// or not (see [`CoverCounts`]).
+fn count_covers(counts: CoverCounts) {
+    #[cfg(target_arch = "x86_64")]
+    if counts.frame.simd == Simd::Best
+        && let Some(isa) = crate::lanes::Avx2::detect()
+    {
+        return isa.run(counts);
+    }
+    counts.run_with(Portable)
+}
+
+/// The arguments of [`count_covers`]: as [`Strip`]'s, without the shading.
+struct CoverCounts<'a> {
+    frame: &'a Frame<'a>,
+    bin: &'a [u32],
+    bounds: PixelRect,
+    worker: &'a mut Worker,
+}
+
+impl Kernel for CoverCounts<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn run_with<S: Isa>(self, isa: S) {
+        let Worker {
+            triangles,
+            depth,
+            ids,
+            ..
+        } = self.worker;
+        let mut buffer = begin(self.frame, self.bin, self.bounds, triangles, depth, ids);
+        visibility::<S, false, true>(isa, triangles, &mut buffer, &mut []);
     }
 }
 
 /// Depth-tests every triangle's covered pixel centres into `buffer`; with `COUNT`, adds
 /// to `covered[i]` how many centres surface triangle `i` covers. Returns whether a centre
-/// was covered twice.
+/// was covered twice. With `COVERS`, only counts the triangles covering each centre, in
+/// the buffer's ids, and returns false.
 #[inline(always)]
-fn visibility<S: Isa, const COUNT: bool>(
+fn visibility<S: Isa, const COUNT: bool, const COVERS: bool>(
     isa: S,
     triangles: &[Triangle],
     buffer: &mut Buffer,
@@ -408,10 +462,10 @@ fn visibility<S: Isa, const COUNT: bool>(
             // Every row of the box has the same number of runs: for the usual one to three,
             // a loop of that many steps unrolled (no loop exit to mispredict per row).
             let (seen, n) = match box_runs(t) {
-                1 => scan_box::<S, COUNT, 1>(isa, t, id, buffer),
-                2 => scan_box::<S, COUNT, 2>(isa, t, id, buffer),
-                3 => scan_box::<S, COUNT, 3>(isa, t, id, buffer),
-                _ => scan_box::<S, COUNT, 0>(isa, t, id, buffer),
+                1 => scan_box::<S, COUNT, COVERS, 1>(isa, t, id, buffer),
+                2 => scan_box::<S, COUNT, COVERS, 2>(isa, t, id, buffer),
+                3 => scan_box::<S, COUNT, COVERS, 3>(isa, t, id, buffer),
+                _ => scan_box::<S, COUNT, COVERS, 0>(isa, t, id, buffer),
             };
             overlap = overlap | seen;
             count += n;
@@ -421,7 +475,8 @@ fn visibility<S: Isa, const COUNT: bool>(
                 let mut offset = first;
                 while offset <= last {
                     let inside = (isa.i(last - offset) - lane).gt(isa.i(-1));
-                    overlap = overlap | depth_test(isa, t, id, buffer, t.x0 + offset, y, inside);
+                    let x = t.x0 + offset;
+                    overlap = overlap | depth_test::<S, COVERS>(isa, t, id, buffer, x, y, inside);
                     if COUNT {
                         count += (last - offset + 1).min(LANES as i32) as u32;
                     }
@@ -444,13 +499,14 @@ fn box_runs(t: &Triangle) -> usize {
 
 /// The visibility pass over a small triangle's bounding box (see [`visibility`]), row by
 /// row in runs of [`LANES`] pixels: `RUNS` a row, or as many as the box needs when 0.
-/// Returns the ids found under covered lanes, or-ed, and with `COUNT` the centres covered.
+/// Returns the ids found under covered lanes, or-ed, and with `COUNT` the centres covered;
+/// with `COVERS` it counts covers instead (see [`visibility`]).
 ///
 /// Everything a run tests is kept in lanes and stepped by whole runs and rows (edge values
 /// wrapping, as the lanes past the box may leave `i32`; they are outside anyway), and
 /// each row's buffer is sliced once: a run costs its test and little else.
 #[inline(always)]
-fn scan_box<S: Isa, const COUNT: bool, const RUNS: usize>(
+fn scan_box<S: Isa, const COUNT: bool, const COVERS: bool, const RUNS: usize>(
     isa: S,
     t: &Triangle,
     id: i32,
@@ -507,7 +563,11 @@ fn scan_box<S: Isa, const COUNT: bool, const RUNS: usize>(
             // them mispredicts more than the test costs, even for a sliver's box whose
             // runs mostly miss it.
             let (depth, ids) = (depth.try_into().unwrap(), ids.try_into().unwrap());
-            overlap = overlap | test_run(isa, depth, ids, id, z, inside);
+            if COVERS {
+                count_run(isa, ids, inside);
+            } else {
+                overlap = overlap | test_run(isa, depth, ids, id, z, inside);
+            }
             if COUNT {
                 count += inside.bits().count_ones();
             }
@@ -526,9 +586,9 @@ fn scan_box<S: Isa, const COUNT: bool, const RUNS: usize>(
 
 /// Depth-tests the `inside` lanes of a run of triangle `t` (id `id` in the buffer) at
 /// columns `x …` of row `y`; returns the ids that were there under `inside` lanes (0
-/// elsewhere).
+/// elsewhere). With `COVERS`, counts the covers instead and returns 0.
 #[inline(always)]
-fn depth_test<S: Isa>(
+fn depth_test<S: Isa, const COVERS: bool>(
     isa: S,
     t: &Triangle,
     id: i32,
@@ -545,7 +605,17 @@ fn depth_test<S: Isa>(
         + (x - buffer.bounds.x0 as i32) as usize;
     let depth: &mut [f32; LANES] = (&mut buffer.depth[i..i + LANES]).try_into().unwrap();
     let ids: &mut [i32; LANES] = (&mut buffer.ids[i..i + LANES]).try_into().unwrap();
+    if COVERS {
+        count_run(isa, ids, inside);
+        return isa.i(0);
+    }
     test_run(isa, depth, ids, id, z, inside)
+}
+
+/// Adds one to the cover counts `counts` in the `inside` lanes.
+#[inline(always)]
+fn count_run<S: Isa>(isa: S, counts: &mut [i32; LANES], inside: Mask<S>) {
+    *counts = (isa.i_array(*counts) + inside.select_i32(isa.i(1), isa.i(0))).to_array();
 }
 
 /// Depth-tests depths `z` of triangle `id` in the `inside` lanes against a run of the
