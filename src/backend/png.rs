@@ -17,7 +17,7 @@ use tiny_skia::{
 
 use crate::display::{Color, DisplayList, LineCap, Path, PathCommand, Shape, Stroke, Surface};
 use crate::raster::{
-    FinishedStrip, PixelRect, RasterJob, Rasterizer, covered_neighbour, covered_region, strips,
+    FinishedStrip, PixelRect, RasterJob, Rasterizer, covered_neighbour, covered_region_with, strips,
 };
 use crate::workers::Workers;
 
@@ -178,7 +178,8 @@ impl Renderer {
         let canvas = PixelRect::image(pixmap.width(), pixmap.height());
         // With a margin for the anti-aliased silhouette (which lies inside the box, up to
         // snapping) and the neighbours its edge pixels take their colour from.
-        let area = covered_region(surface, canvas.width(), canvas.height(), scale)
+        let workers = Threads(threads);
+        let area = covered_region_with(surface, canvas.width(), canvas.height(), scale, &workers)
             .map(|covered| covered.expand(2, canvas))
             .and_then(|region| Some((region, IntSize::from_wh(region.width(), region.height())?)));
         let Some((region, size)) = area else {
@@ -217,7 +218,9 @@ impl Renderer {
         };
         let composite_strip =
             |strip: FinishedStrip, target: StripTarget| compositor.strip(strip, target);
-        let mut jobs = rasterizer.jobs(surface, scale, region, targets, parts, &composite_strip);
+        let finish = &composite_strip;
+        let raster_workers = Threads(parts);
+        let mut jobs = rasterizer.jobs(surface, scale, region, targets, finish, &raster_workers);
         let first = jobs.remove(0);
         let mut mask = std::mem::take(coverage);
         // The background outside the region's rows, the silhouette and its coverage are

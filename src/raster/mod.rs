@@ -30,6 +30,7 @@ use glam::Vec2;
 use crate::display::{ShadingMode, Surface, SurfaceTriangle, SurfaceVertex};
 use crate::lanes::{Isa, Kernel, LANES, Lanes};
 use crate::lighting::LaneShader;
+use crate::workers::{OneThread, Workers, job_count};
 use setup::{pixel_of, snap, snap_lanes};
 use strip::{Frame, Worker, bin, strip_count, strip_height, strip_rows};
 pub use visibility::{DepthBuffer, Shown, Visibility, depth_buffer};
@@ -186,8 +187,10 @@ pub struct Rasterizer {
     workers: Vec<Worker>,
     /// The surface's vertices in fixed point ([`Frame::snapped`]).
     snapped: Vec<[i64; 2]>,
-    /// The triangles of each strip ([`Frame::bins`]).
-    bins: Vec<Vec<u32>>,
+    /// The triangles of each strip, binned in parts ([`Frame::bins`]); parts past
+    /// `bin_parts` are left from larger frames, with their buffers.
+    bins: Vec<Vec<Vec<u32>>>,
+    bin_parts: usize,
     simd: Simd,
 }
 
@@ -218,17 +221,20 @@ impl Rasterizer {
         out: &mut [[u8; 4]],
     ) {
         let targets = strip_targets(region, out);
-        for job in self.jobs(surface, scale, region, targets, 1, &copy_strip) {
+        for job in self.jobs(surface, scale, region, targets, &copy_strip, &OneThread) {
             job.run();
         }
     }
 
-    /// The work of [`Rasterizer::rasterize_into`] as `parts` jobs (at least one), to be
-    /// run on as many threads, in any order and at any time: each takes strips of rows
-    /// from a queue they share until none is left, and hands each strip's pixels, while
-    /// they are still in the cache, to `finish` with the strip's target, `targets[k]` for
-    /// strip `k` of [`strips`]. The pixels are the same whatever `parts` is and whichever
-    /// job rasterizes which strip.
+    /// The work of [`Rasterizer::rasterize_into`] as one job per thread of `workers` (at
+    /// most one per strip), to be run on as many threads, in any order and at any time:
+    /// each takes strips of rows from a queue they share until none is left, and hands
+    /// each strip's pixels, while they are still in the cache, to `finish` with the
+    /// strip's target, `targets[k]` for strip `k` of [`strips`]. The pixels are the same
+    /// however many jobs there are and whichever job rasterizes which strip.
+    ///
+    /// What every job reads (the vertices snapped, the triangles of each strip) is made
+    /// here, before any job starts, on `workers`.
     ///
     /// # Panics
     /// If there is not one target per strip.
@@ -238,15 +244,17 @@ impl Rasterizer {
         scale: f32,
         region: PixelRect,
         targets: Vec<T>,
-        parts: usize,
         finish: &'a (dyn Fn(FinishedStrip, T) + Sync),
+        workers: &dyn Workers,
     ) -> Vec<RasterJob<'a, T>> {
         assert_eq!(
             targets.len(),
             strips(region).len(),
             "one target per strip of the region"
         );
-        let parts = parts.clamp(1, strip_count(region).max(1) as usize);
+        let parts = workers
+            .threads()
+            .clamp(1, strip_count(region).max(1) as usize);
         self.shaders.truncate(surface.objects.len());
         for (i, object) in surface.objects.iter().enumerate() {
             match self.shaders.get_mut(i) {
@@ -263,14 +271,14 @@ impl Rasterizer {
         if self.workers.len() < parts {
             self.workers.resize_with(parts, Worker::default);
         }
-        snap_vertices(surface, scale, &mut self.snapped);
-        bin(surface, &self.snapped, region, &mut self.bins);
+        snap_vertices(surface, scale, &mut self.snapped, workers);
+        self.bin_parts = bin(surface, &self.snapped, region, &mut self.bins, workers);
         let frame = Frame {
             surface,
             scale,
             snapped: &self.snapped,
             region,
-            bins: &self.bins,
+            bins: &self.bins[..self.bin_parts],
             shaders: &self.shaders,
             simd: self.simd,
             eye_from_pixel: eye_from_pixel(surface, scale),
@@ -317,24 +325,41 @@ fn eye_from_pixel(surface: &Surface, scale: f32) -> Option<(Vec2, Vec2)> {
     Some((a, e.offset + a * 0.5))
 }
 
+/// Vertices snapped, or triangles binned or boxed, per job of [`snap_vertices`], [`bin`]
+/// and [`covered_region`]: below it a job costs more to start than it saves.
+const PER_JOB: usize = 1 << 14;
+
 /// Every vertex of `surface` at `scale` in fixed point, into `snapped`: [`snap`] of each,
-/// [`LANES`] vertices at a time (see [`SnapVertices`]).
-fn snap_vertices(surface: &Surface, scale: f32, snapped: &mut Vec<[i64; 2]>) {
-    snapped.clear();
-    snapped.reserve(surface.vertices.len());
-    crate::lanes::run(SnapVertices {
-        vertices: &surface.vertices,
-        scale,
-        snapped,
+/// [`LANES`] vertices at a time (see [`SnapVertices`]), in jobs of consecutive vertices on
+/// `workers`.
+fn snap_vertices(
+    surface: &Surface,
+    scale: f32,
+    snapped: &mut Vec<[i64; 2]>,
+    workers: &dyn Workers,
+) {
+    let count = surface.vertices.len();
+    // Every entry is written below: only new ones need a value first.
+    snapped.resize(count, [0; 2]);
+    let chunk = count.div_ceil(job_count(workers, count, PER_JOB)).max(1);
+    let parts: Vec<Mutex<&mut [[i64; 2]]>> = snapped.chunks_mut(chunk).map(Mutex::new).collect();
+    workers.run(parts.len(), &|k| {
+        let mut part = parts[k].lock().unwrap_or_else(PoisonError::into_inner);
+        crate::lanes::run(SnapVertices {
+            vertices: &surface.vertices[k * chunk..][..part.len()],
+            scale,
+            snapped: &mut part,
+        });
     });
 }
 
-/// The arguments of [`snap_vertices`], as a lane kernel: with AVX2 where the CPU has it
-/// (the bits are the same on every instruction set).
+/// The arguments of [`snap_vertices`] for one job, as a lane kernel: with AVX2 where the
+/// CPU has it (the bits are the same on every instruction set). `snapped` has one entry
+/// per vertex.
 struct SnapVertices<'a> {
     vertices: &'a [SurfaceVertex],
     scale: f32,
-    snapped: &'a mut Vec<[i64; 2]>,
+    snapped: &'a mut [[i64; 2]],
 }
 
 impl Kernel for SnapVertices<'_> {
@@ -343,19 +368,21 @@ impl Kernel for SnapVertices<'_> {
     fn run_with<S: Isa>(self, isa: S) {
         let sets = self.vertices.chunks_exact(LANES);
         let rest = sets.remainder();
-        for set in sets {
+        let mut out = self.snapped.chunks_exact_mut(LANES);
+        for (set, out) in sets.zip(&mut out) {
             let (mut x, mut y) = ([0.0; LANES], [0.0; LANES]);
             for (k, v) in set.iter().enumerate() {
                 [x[k], y[k]] = v.screen.to_array();
             }
             let x = snap_lanes(isa.f_array(x), self.scale).to_array();
             let y = snap_lanes(isa.f_array(y), self.scale).to_array();
-            for k in 0..LANES {
-                self.snapped.push([i64::from(x[k]), i64::from(y[k])]);
+            for (k, out) in out.iter_mut().enumerate() {
+                *out = [i64::from(x[k]), i64::from(y[k])];
             }
         }
-        self.snapped
-            .extend(rest.iter().map(|v| snap(v.screen, self.scale)));
+        for (v, out) in rest.iter().zip(out.into_remainder()) {
+            *out = snap(v.screen, self.scale);
+        }
     }
 }
 
@@ -434,37 +461,40 @@ impl<T> RasterJob<'_, T> {
 /// can cover at `scale` (the pixels under its triangles' bounding box); `None` when the
 /// surface covers no pixel of the image.
 pub fn covered_region(surface: &Surface, width: u32, height: u32, scale: f32) -> Option<PixelRect> {
-    if surface.triangles.is_empty() {
+    covered_region_with(surface, width, height, scale, &OneThread)
+}
+
+/// [`covered_region`], in jobs of consecutive triangles on `workers`.
+pub fn covered_region_with(
+    surface: &Surface,
+    width: u32,
+    height: u32,
+    scale: f32,
+    workers: &dyn Workers,
+) -> Option<PixelRect> {
+    let triangles = &surface.triangles;
+    if triangles.is_empty() {
         return None;
     }
-    // Snapping is monotonic, so the box of the snapped corners is the snapped box (NaN
-    // snaps to 0, so it counts as 0 here). Each triangle's corners are combined first,
-    // and two triangles at a time go into two boxes: a chain of one `min` per corner
-    // waits on each one's latency.
-    let corner = |i: u32| {
-        let p = surface.vertices[i as usize].screen;
-        Vec2::select(p.is_nan_mask(), Vec2::ZERO, p)
-    };
-    let corners = |t: &SurfaceTriangle| {
-        let [a, b, c] = t.vertices.map(corner);
-        (a.min(b).min(c), a.max(b).max(c))
-    };
-    let mut boxes = [(Vec2::INFINITY, Vec2::NEG_INFINITY); 2];
-    let pairs = surface.triangles.chunks_exact(2);
-    let last = pairs.remainder().first();
-    for pair in pairs {
-        for (t, (min, max)) in pair.iter().zip(&mut boxes) {
-            let (lo, hi) = corners(t);
-            *min = min.min(lo);
-            *max = max.max(hi);
-        }
-    }
-    if let Some(t) = last {
-        let (lo, hi) = corners(t);
-        boxes[0] = (boxes[0].0.min(lo), boxes[0].1.max(hi));
-    }
-    let min = boxes[0].0.min(boxes[1].0);
-    let max = boxes[0].1.max(boxes[1].1);
+    let chunk = triangles
+        .len()
+        .div_ceil(job_count(workers, triangles.len(), PER_JOB));
+    let parts = triangles.len().div_ceil(chunk);
+    let boxes: Vec<Mutex<(Vec2, Vec2)>> = (0..parts)
+        .map(|_| Mutex::new((Vec2::INFINITY, Vec2::NEG_INFINITY)))
+        .collect();
+    workers.run(parts, &|k| {
+        let part = &triangles[k * chunk..triangles.len().min((k + 1) * chunk)];
+        *boxes[k].lock().unwrap_or_else(PoisonError::into_inner) =
+            corner_box(&surface.vertices, part);
+    });
+    // `min` and `max` give the same box whichever way the triangles are split.
+    let (min, max) = (boxes.into_iter())
+        .map(|b| b.into_inner().unwrap_or_else(PoisonError::into_inner))
+        .fold(
+            (Vec2::INFINITY, Vec2::NEG_INFINITY),
+            |(lo, hi), (min, max)| (lo.min(min), hi.max(max)),
+        );
     let [x0, y0] = snap(min, scale).map(pixel_of);
     let [x1, y1] = snap(max, scale).map(pixel_of);
     let clamp = |v: i64, size: u32| v.clamp(0, size as i64) as u32;
@@ -477,6 +507,36 @@ pub fn covered_region(surface: &Surface, width: u32, height: u32, scale: f32) ->
     (rect.width() > 0 && rect.height() > 0).then_some(rect)
 }
 
+/// The box of the corners of `triangles` (screen positions of `vertices`), NaN counted as
+/// 0. Snapping is monotonic, so the box snapped is the box of the snapped corners.
+fn corner_box(vertices: &[SurfaceVertex], triangles: &[SurfaceTriangle]) -> (Vec2, Vec2) {
+    // Each triangle's corners are combined first, and two triangles at a time go into two
+    // boxes: a chain of one `min` per corner waits on each one's latency.
+    let corner = |i: u32| {
+        let p = vertices[i as usize].screen;
+        Vec2::select(p.is_nan_mask(), Vec2::ZERO, p)
+    };
+    let corners = |t: &SurfaceTriangle| {
+        let [a, b, c] = t.vertices.map(corner);
+        (a.min(b).min(c), a.max(b).max(c))
+    };
+    let mut boxes = [(Vec2::INFINITY, Vec2::NEG_INFINITY); 2];
+    let pairs = triangles.chunks_exact(2);
+    let last = pairs.remainder().first();
+    for pair in pairs {
+        for (t, (min, max)) in pair.iter().zip(&mut boxes) {
+            let (lo, hi) = corners(t);
+            *min = min.min(lo);
+            *max = max.max(hi);
+        }
+    }
+    if let Some(t) = last {
+        let (lo, hi) = corners(t);
+        boxes[0] = (boxes[0].0.min(lo), boxes[0].1.max(hi));
+    }
+    (boxes[0].0.min(boxes[1].0), boxes[0].1.max(boxes[1].1))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -486,6 +546,20 @@ mod tests {
     use crate::lighting::random::{self, Rng};
     use crate::lighting::{Light, Material, to_rgb8};
     use crate::{Figure, Object, geometry};
+
+    /// `n` threads' worth of jobs, run on this thread last first: what is computed must
+    /// not depend on how the work is split or in which order its jobs run.
+    struct Backwards(usize);
+
+    impl Workers for Backwards {
+        fn threads(&self) -> usize {
+            self.0
+        }
+
+        fn run(&self, count: usize, job: &(dyn Fn(usize) + Sync)) {
+            (0..count).rev().for_each(job);
+        }
+    }
 
     fn surface() -> Surface {
         let figure = Figure::new(120.0, 90.0)
@@ -640,7 +714,7 @@ mod tests {
                 let mut split = vec![[0; 4]; image.pixels.len()];
                 let region = PixelRect::image(width, height);
                 let targets = strip_targets(region, &mut split);
-                let jobs = threads.jobs(&surface, 1.0, region, targets, 3, &copy_strip);
+                let jobs = threads.jobs(&surface, 1.0, region, targets, &copy_strip, &Backwards(3));
                 std::thread::scope(|scope| {
                     for job in jobs {
                         scope.spawn(move || job.run());
@@ -756,6 +830,43 @@ mod tests {
     }
 
     #[test]
+    fn vertices_snapped_and_triangles_binned_in_jobs_give_the_same_image() {
+        // Enough triangles for three jobs of binning and of the covered region, and the
+        // vertices for three jobs of snapping.
+        let figure = Figure::new(160.0, 120.0)
+            .light(Light::point(glam::vec3(2.0, 3.0, 4.0)))
+            .object(Object::new(geometry::sphere(256, 384)).shading(ShadingMode::Gouraud));
+        let list = figure.display_list();
+        let Some(crate::display::Shape::Surface(s)) = list.shapes.first() else {
+            panic!("the figure has a surface");
+        };
+        assert!(
+            s.triangles.len() > 3 * PER_JOB && s.vertices.len() > 3 * PER_JOB,
+            "{} triangles, {} vertices",
+            s.triangles.len(),
+            s.vertices.len()
+        );
+        let whole = rasterize(s, 160, 120, 1.0);
+        let region = covered_region(s, 160, 120, 1.0).expect("the sphere is on the canvas");
+        assert_eq!(
+            covered_region_with(s, 160, 120, 1.0, &Backwards(3)),
+            Some(region)
+        );
+        let mut rasterizer = Rasterizer::new();
+        for workers in [&Backwards(3) as &dyn Workers, &Backwards(2), &OneThread] {
+            let mut pixels = vec![[0; 4]; region.width() as usize * region.height() as usize];
+            let targets = strip_targets(region, &mut pixels);
+            for job in rasterizer.jobs(s, 1.0, region, targets, &copy_strip, workers) {
+                job.run();
+            }
+            assert_eq!(rasterizer.bin_parts, workers.threads());
+            let crop = rasterize_region(s, 1.0, region);
+            assert_eq!(pixels, crop.pixels, "{} jobs", workers.threads());
+        }
+        assert!(whole.pixels.iter().filter(|p| p[3] == 255).count() > 5000);
+    }
+
+    #[test]
     fn vertices_snapped_in_lanes_are_snapped_one_at_a_time() {
         // Coordinates of every kind: halves of a fixed-point step either way (where the
         // rounding turns), large, beyond the snapping limit, infinite and NaN; counts that
@@ -772,7 +883,7 @@ mod tests {
                 _ => rng.range(-50.0, 600.0),
             }
         };
-        for count in [0, 1, 7, 8, 9, 100, 1003] {
+        for count in [0, 1, 7, 8, 9, 100, 1003, 50_001] {
             for scale in [1.0, 2.5, 0.37] {
                 let mut s = surface();
                 s.vertices.truncate(1);
@@ -781,10 +892,17 @@ mod tests {
                     v.screen = glam::vec2(coordinate(scale), coordinate(scale));
                 }
                 let mut snapped = Vec::new();
-                snap_vertices(&s, scale, &mut snapped);
+                snap_vertices(&s, scale, &mut snapped, &OneThread);
                 let one_at_a_time: Vec<[i64; 2]> =
                     s.vertices.iter().map(|v| snap(v.screen, scale)).collect();
                 assert_eq!(snapped, one_at_a_time, "{count} vertices at {scale}");
+                // In jobs, into a list left longer by a larger frame.
+                snapped.extend([[7, 7]; 3]);
+                snap_vertices(&s, scale, &mut snapped, &Backwards(3));
+                assert_eq!(
+                    snapped, one_at_a_time,
+                    "{count} vertices at {scale}, 3 jobs"
+                );
             }
         }
     }

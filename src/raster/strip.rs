@@ -24,14 +24,17 @@
 //! regions and threads give identical bytes. The hot loops run with AVX2 where the CPU has
 //! it, portable lanes elsewhere ([`crate::lanes`]), with identical results.
 
+use std::sync::{Mutex, PoisonError};
+
 use glam::{Vec2, Vec3};
 
 use super::edges::smooth_occlusion_edges;
 use super::setup::{Fill, Triangle, pixel_of};
 use super::{PixelRect, Simd};
-use crate::display::Surface;
+use crate::display::{Surface, SurfaceTriangle};
 use crate::lanes::{F32s, I32s, Isa, Kernel, LANES, Lanes, Mask, Portable, Vec3s};
 use crate::lighting::{LaneShader, SurfacePoints, to_rgba8, unit_to_rgba8};
+use crate::workers::{Workers, job_count};
 
 /// About how many bytes a strip's buffers take: its visibility buffer (depth and id) and
 /// its pixels, 12 bytes a pixel. Small enough for the L2 cache (1 MiB a core on recent
@@ -54,8 +57,9 @@ pub(super) struct Frame<'a> {
     pub snapped: &'a [[i64; 2]],
     /// The pixels being rasterized.
     pub region: PixelRect,
-    /// Per strip of the region, the triangles overlapping it ([`bin`]).
-    pub bins: &'a [Vec<u32>],
+    /// Per part of the surface's triangles and strip of the region, the part's triangles
+    /// overlapping the strip ([`bin`]).
+    pub bins: &'a [Vec<Vec<u32>>],
     /// One prepared kernel per object of the surface.
     pub shaders: &'a [LaneShader],
     /// Only x86-64 has a choice of instruction sets.
@@ -76,6 +80,33 @@ impl Frame<'_> {
     /// The rows of strip `strip`.
     pub fn strip_rows(&self, strip: u32) -> (u32, u32) {
         strip_rows(self.region, strip)
+    }
+
+    /// The triangles overlapping strip `strip`, in surface order.
+    pub fn bin(&self, strip: usize) -> Bin<'_> {
+        Bin {
+            parts: self.bins,
+            strip,
+        }
+    }
+}
+
+/// The triangles overlapping a strip: the strip's list of each part of [`Frame::bins`].
+#[derive(Clone, Copy)]
+pub(super) struct Bin<'a> {
+    parts: &'a [Vec<Vec<u32>>],
+    strip: usize,
+}
+
+impl<'a> Bin<'a> {
+    /// How many triangles there are.
+    fn len(self) -> usize {
+        self.parts.iter().map(|part| part[self.strip].len()).sum()
+    }
+
+    /// The triangles in lists, one per part, in surface order.
+    fn lists(self) -> impl Iterator<Item = &'a [u32]> {
+        (self.parts.iter()).map(move |part| part[self.strip].as_slice())
     }
 }
 
@@ -141,7 +172,7 @@ impl Worker {
             .resize(rows.width() as usize * rows.height() as usize, [0; 4]);
         let overlap = rasterize_strip(Strip {
             frame,
-            bin: &frame.bins[strip as usize],
+            bin: frame.bin(strip as usize),
             bounds,
             worker: self,
             rows,
@@ -164,7 +195,7 @@ impl Worker {
             }
             count_covers(CoverCounts {
                 frame,
-                bin: &frame.bins[strip as usize],
+                bin: frame.bin(strip as usize),
                 bounds,
                 worker: self,
             });
@@ -193,7 +224,7 @@ impl Worker {
     ) {
         depth_only(Depth {
             frame,
-            bin: &frame.bins[strip],
+            bin: frame.bin(strip),
             bounds: rows,
             worker: self,
             covered,
@@ -217,26 +248,56 @@ impl Worker {
 }
 
 /// Distributes the triangles of `surface` (vertices `snapped`, see [`Frame::snapped`])
-/// over the strips of `region`: `bins[s]` gets the triangles overlapping strip `s`, in
-/// surface order. Done once per frame, for all of its jobs.
+/// over the strips of `region`, in parts of consecutive triangles binned by jobs on
+/// `workers`: `bins[k][s]` gets the triangles of part `k` overlapping strip `s`, in
+/// surface order. Returns how many parts there are; the strip's triangles are those of
+/// every part in turn ([`Frame::bin`]). Done once per frame, for all of its jobs.
 pub(super) fn bin(
     surface: &Surface,
     snapped: &[[i64; 2]],
     region: PixelRect,
-    bins: &mut Vec<Vec<u32>>,
-) {
+    bins: &mut Vec<Vec<Vec<u32>>>,
+    workers: &dyn Workers,
+) -> usize {
     let strips = strip_count(region) as usize;
+    let triangles = &surface.triangles;
+    let chunk = triangles
+        .len()
+        .div_ceil(job_count(workers, triangles.len(), super::PER_JOB))
+        .max(1);
+    let parts = triangles.len().div_ceil(chunk).max(1);
     // Longer lists are kept, with their buffers, for larger frames.
-    bins.resize_with(strips.max(bins.len()), Vec::new);
-    for bin in bins.iter_mut() {
-        bin.clear();
+    if bins.len() < parts {
+        bins.resize_with(parts, Vec::new);
     }
-    if strips == 0 {
-        return;
-    }
-    let (y0, last) = (i64::from(region.y0), strips as i64 - 1);
+    let jobs: Vec<Mutex<&mut Vec<Vec<u32>>>> =
+        bins.iter_mut().take(parts).map(Mutex::new).collect();
+    workers.run(parts, &|k| {
+        let mut guard = jobs[k].lock().unwrap_or_else(PoisonError::into_inner);
+        let bins: &mut Vec<Vec<u32>> = &mut guard;
+        bins.resize_with(strips.max(bins.len()), Vec::new);
+        for bin in bins.iter_mut() {
+            bin.clear();
+        }
+        let first = (k * chunk).min(triangles.len());
+        let part = &triangles[first..triangles.len().min(first + chunk)];
+        bin_part(part, first, snapped, region, bins);
+    });
+    parts
+}
+
+/// Bins `triangles`, the surface's from index `first` on, over the strips of `region`
+/// (see [`bin`]).
+fn bin_part(
+    triangles: &[SurfaceTriangle],
+    first: usize,
+    snapped: &[[i64; 2]],
+    region: PixelRect,
+    bins: &mut [Vec<u32>],
+) {
+    let (y0, last) = (i64::from(region.y0), i64::from(strip_count(region)) - 1);
     let rows = i64::from(strip_height(region));
-    for (index, triangle) in surface.triangles.iter().enumerate() {
+    for (index, triangle) in (first..).zip(triangles) {
         let [a, b, c] = triangle.vertices.map(|i| snapped[i as usize][1]);
         let (top, bottom) = (pixel_of(a.min(b).min(c)), pixel_of(a.max(b).max(c)));
         // Strips whose rows, with a border row on each side, meet the triangle's.
@@ -260,7 +321,7 @@ fn stride(bounds: PixelRect) -> usize {
 #[inline(always)]
 fn begin<'a>(
     frame: &Frame,
-    bin: &[u32],
+    bin: Bin,
     bounds: PixelRect,
     triangles: &mut Vec<Triangle>,
     depth: &'a mut Vec<f32>,
@@ -268,9 +329,11 @@ fn begin<'a>(
 ) -> Buffer<'a> {
     triangles.clear();
     triangles.reserve(bin.len());
-    for &t in bin {
-        if let Some(triangle) = Triangle::new(frame.surface, t, frame.snapped, bounds) {
-            triangles.push(triangle);
+    for list in bin.lists() {
+        for &t in list {
+            if let Some(triangle) = Triangle::new(frame.surface, t, frame.snapped, bounds) {
+                triangles.push(triangle);
+            }
         }
     }
     let stride = stride(bounds);
@@ -305,7 +368,7 @@ fn rasterize_strip(strip: Strip) -> bool {
 /// shaded into its pixels.
 struct Strip<'a> {
     frame: &'a Frame<'a>,
-    bin: &'a [u32],
+    bin: Bin<'a>,
     bounds: PixelRect,
     worker: &'a mut Worker,
     rows: PixelRect,
@@ -381,7 +444,7 @@ fn depth_only(depth: Depth) {
 /// The arguments of [`depth_only`]: as [`Strip`]'s, and the covered centres to count.
 struct Depth<'a> {
     frame: &'a Frame<'a>,
-    bin: &'a [u32],
+    bin: Bin<'a>,
     bounds: PixelRect,
     worker: &'a mut Worker,
     covered: Option<&'a mut [u32]>,
@@ -420,7 +483,7 @@ fn count_covers(counts: CoverCounts) {
 /// The arguments of [`count_covers`]: as [`Strip`]'s, without the shading.
 struct CoverCounts<'a> {
     frame: &'a Frame<'a>,
-    bin: &'a [u32],
+    bin: Bin<'a>,
     bounds: PixelRect,
     worker: &'a mut Worker,
 }

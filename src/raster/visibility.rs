@@ -6,6 +6,7 @@ use glam::{DVec2, Vec2};
 use super::strip::{Frame, Worker, bin};
 use super::{PixelRect, Simd, covered_region, snap_vertices};
 use crate::display::Surface;
+use crate::workers::OneThread;
 
 /// The depth buffer of a surface over a region: at each pixel centre, the triangle the
 /// rasterizer shows there and its depth. These are the depths the pixels were drawn
@@ -71,15 +72,15 @@ fn sample(
     mut covered: Option<&mut [u32]>,
 ) {
     let mut snapped = Vec::new();
-    snap_vertices(surface, scale, &mut snapped);
+    snap_vertices(surface, scale, &mut snapped, &OneThread);
     let mut bins = Vec::new();
-    bin(surface, &snapped, region, &mut bins);
+    let parts = bin(surface, &snapped, region, &mut bins, &OneThread);
     let frame = Frame {
         surface,
         scale,
         snapped: &snapped,
         region,
-        bins: &bins,
+        bins: &bins[..parts],
         shaders: &[],
         simd: Simd::Best,
         eye_from_pixel: None,
