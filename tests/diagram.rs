@@ -329,14 +329,66 @@ fn headers_wider_than_their_space_are_set_smaller_and_row_headers_stop_widening_
         "a header that fits keeps its size"
     );
     let (column, row) = (header(&wide, 1), header(&wide, 3));
-    assert_eq!((column.text.as_str(), row.text.as_str()), (long, long));
+    assert_eq!(column.text, long);
     // The panel is 100 wide and the gap 8 (the layout default): a column header fits
     // in 108, a row header in three quarters of the panel.
     assert!(column.size < 18.0);
     let column_width = text_width(long, FontStyle::Sans, column.size);
     assert!((column_width - 108.0).abs() < 0.01, "{column_width}");
-    let row_width = text_width(long, FontStyle::Sans, row.size);
-    assert!((row_width - 75.0).abs() < 0.01, "{row_width}");
+    // A row header that long is wrapped onto three lines at spaces (the panel is 100
+    // high: four lines of 18 would fit) and set as large as its widest line allows.
+    assert_eq!(row.text.replace('\n', " "), long);
+    let lines: Vec<&str> = row.text.split('\n').collect();
+    assert_eq!(lines.len(), 3, "{lines:?}");
+    let widest = |size: f32| {
+        (lines.iter())
+            .map(|l| text_width(l, FontStyle::Sans, size))
+            .fold(0.0, f32::max)
+    };
+    assert!(
+        (widest(row.size) - 75.0).abs() < 0.01,
+        "{}",
+        widest(row.size)
+    );
+    let one_line = 18.0 * 75.0 / text_width(long, FontStyle::Sans, 18.0);
+    assert!(
+        row.size > 2.0 * one_line,
+        "{} against {one_line} on one line",
+        row.size
+    );
+    // Its lines are a line pitch apart, centred on the row.
+    let shape = |label: &shadelab::Label| match label.to_shape() {
+        shadelab::display::Shape::Text(text) => text,
+        _ => unreachable!("a label is text"),
+    };
+    let drawn = shape(&row);
+    let single = shape(&shadelab::Label {
+        text: lines[0].to_owned(),
+        ..row.clone()
+    });
+    let height = |t: &shadelab::display::TextShape| {
+        use shadelab::display::PathCommand::{Close, CubicTo, LineTo, MoveTo, QuadTo};
+        let ys: Vec<f32> = (t.outline.commands.iter())
+            .filter_map(|c| match *c {
+                MoveTo(p) | LineTo(p) | QuadTo(_, p) | CubicTo(_, _, p) => Some(p.y),
+                Close => None,
+            })
+            .collect();
+        ys.iter().fold(f32::MIN, |a, &b| a.max(b)) - ys.iter().fold(f32::MAX, |a, &b| a.min(b))
+    };
+    assert!(
+        height(&drawn) > height(&single) + 2.0 * 1.1 * row.size,
+        "{}",
+        height(&drawn)
+    );
+    assert!((drawn.width - widest(row.size)).abs() < 0.01);
+    // A header a little too wide is set a little smaller, not wrapped.
+    let slightly = with_labels("n", "a bit wide");
+    let row = header(&slightly, 3);
+    assert!(
+        row.text == "a bit wide" && (0.8 * 18.0..18.0).contains(&row.size),
+        "{row:?}"
+    );
     let longer = with_labels("n", &format!("{long}, and longer still"));
     assert_eq!(
         longer.size, wide.size,

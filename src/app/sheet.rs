@@ -563,7 +563,9 @@ caption = "white"
                     let leaf = o.key.rsplit('.').find(|p| p.parse::<usize>().is_err());
                     if !templated {
                         assert!(
-                            changed[0].1.contains(&format!("{} = ", leaf.unwrap())),
+                            // Long headers are wrapped at spaces.
+                            (changed[0].1.replace('\n', " "))
+                                .contains(&format!("{} = ", leaf.unwrap())),
                             "{name} panel {i}: {changed:?}"
                         );
                     }

@@ -18,7 +18,7 @@ use super::messages::{count, parse_message};
 use super::resolve::{FileSource, Key, MeshCache, resolve_cached};
 use super::schema::{schema, schema_path};
 use super::{dotted, span_of};
-use crate::display::{Anchor, Color, FontStyle, text_width};
+use crate::display::{Anchor, Color, FontStyle, LINE_PITCH, text_width};
 use crate::figure::Label;
 use crate::sheet::{PlacedPanel, Sheet};
 
@@ -880,11 +880,13 @@ fn arrange(diagram: &Diagram, layout: &Layout, figures: Vec<crate::Figure>, plan
     }
     for (r, h) in row_headers.iter().enumerate().take(rows) {
         let y = grid_origin.y + cell.y * r as f32 + panel.y * 0.5;
+        let lines = panel.y / (caption_size * LINE_PITCH);
+        let h = wrapped(h, row_header_space, caption_size, lines);
         labels.push(label(
-            h,
+            &h,
             Vec2::new(grid_origin.x - caption_size * 0.5, y),
             FontStyle::Sans,
-            fitted(h, row_header_space),
+            fitted(&h, row_header_space),
             Anchor::CenterRight,
         ));
     }
@@ -911,6 +913,47 @@ fn arrange(diagram: &Diagram, layout: &Layout, figures: Vec<crate::Figure>, plan
         labels,
     }
 }
+
+/// A row header that would be set smaller than [`WRAP_BELOW`] of `size` to fit `space`,
+/// broken at spaces onto at most [`MAX_HEADER_LINES`] lines and at most `lines`: lines as
+/// wide as `space` if that is enough, else as narrow as the number of lines allows. An
+/// edited value's header, such as `direction = [-0.059, -0.144, -0.988]`, then keeps a
+/// readable size.
+fn wrapped(text: &str, space: f32, size: f32, lines: f32) -> String {
+    let width = |t: &str| text_width(t, FontStyle::Sans, size);
+    let most = (lines.floor() as usize).min(MAX_HEADER_LINES);
+    if width(text) * WRAP_BELOW <= space || most < 2 || !text.contains(' ') {
+        return text.to_owned();
+    }
+    // Greedy lines no wider than `limit` (a word wider than that gets one of its own).
+    let wrap = |limit: f32| {
+        let mut out: Vec<String> = Vec::new();
+        for word in text.split(' ') {
+            match out.last_mut() {
+                Some(line) if width(&format!("{line} {word}")) <= limit => {
+                    line.push(' ');
+                    line.push_str(word);
+                }
+                _ => out.push(word.to_owned()),
+            }
+        }
+        out
+    };
+    // Wider lines until they are few enough: at the whole text's width there is one.
+    let mut limit = space;
+    let mut out = wrap(limit);
+    while out.len() > most {
+        limit *= 1.05;
+        out = wrap(limit);
+    }
+    out.join("\n")
+}
+
+/// How much smaller than the caption size a row header may be set before it is wrapped.
+const WRAP_BELOW: f32 = 0.8;
+
+/// The most lines a row header is wrapped onto.
+const MAX_HEADER_LINES: usize = 3;
 
 /// The header of each value of an axis: its `labels` entry, or `label` with `{}` filled.
 pub(super) fn axis_headers(axis: &SweepAxis) -> Vec<String> {

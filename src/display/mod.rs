@@ -19,7 +19,7 @@ pub use surface::{
     EyeFromScreen, GouraudTriangle, PhongTriangle, ShadingMode, Surface, SurfaceObject,
     SurfaceTriangle, SurfaceVertex, TriangleAttributes, TriangleShading, perspective_correct,
 };
-pub use text::{Anchor, FontStyle, TextShape, text_width};
+pub use text::{Anchor, FontStyle, LINE_PITCH, TextShape, text_width};
 
 use glam::Vec2;
 

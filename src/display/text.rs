@@ -53,13 +53,14 @@ pub struct TextShape {
     pub color: Color,
     /// Glyph outlines, positioned.
     pub outline: Path,
-    /// Advance width of the whole string.
+    /// Advance width of the string (of its widest line).
     pub width: f32,
 }
 
 impl TextShape {
     /// Lays out `text` in `font` at `size`, placing `anchor` at `position`. Characters the
-    /// font lacks are skipped.
+    /// font lacks are skipped. A `\n` starts a line [`LINE_PITCH`] sizes lower; each line
+    /// is aligned as the anchor says, and a centred anchor centres the whole block.
     pub fn new(
         text: &str,
         font: FontStyle,
@@ -70,33 +71,47 @@ impl TextShape {
     ) -> Self {
         let face = face(font);
         let scale = size / face.units_per_em() as f32;
-        let width = measure(face, text) * scale;
         let cap = face.capital_height().unwrap_or(face.ascender()) as f32 * scale;
-        let origin = position
-            - match anchor {
-                Anchor::BaselineLeft => Vec2::ZERO,
-                Anchor::BaselineCenter => Vec2::new(width * 0.5, 0.0),
-                Anchor::BaselineRight => Vec2::new(width, 0.0),
-                Anchor::Center => Vec2::new(width * 0.5, -cap * 0.5),
-                Anchor::CenterLeft => Vec2::new(0.0, -cap * 0.5),
-                Anchor::CenterRight => Vec2::new(width, -cap * 0.5),
+        let lines = text.split('\n').count();
+        // The first baseline: the anchor's for one line; lines below it are `LINE_PITCH`
+        // apart, and a centred block is centred from the first cap top to the last
+        // baseline.
+        let first_baseline = position.y
+            + match anchor {
+                Anchor::BaselineLeft | Anchor::BaselineCenter | Anchor::BaselineRight => 0.0,
+                Anchor::Center | Anchor::CenterLeft | Anchor::CenterRight => {
+                    (cap - (lines - 1) as f32 * LINE_PITCH * size) * 0.5
+                }
             };
         let mut builder = OutlineBuilder {
             path: Path::new(),
             scale,
-            origin,
+            origin: Vec2::ZERO,
         };
-        let mut previous = None;
-        for ch in text.chars() {
-            let Some(glyph) = face.glyph_index(ch) else {
-                continue;
-            };
-            if let Some(left) = previous {
-                builder.origin.x += kerning(face, left, glyph) * scale;
+        let mut width = 0.0f32;
+        for (row, line) in text.split('\n').enumerate() {
+            // Each line is aligned on its own, as the anchor says.
+            let line_width = measure(face, line) * scale;
+            width = width.max(line_width);
+            let x = position.x
+                - match anchor {
+                    Anchor::BaselineLeft | Anchor::CenterLeft => 0.0,
+                    Anchor::BaselineCenter | Anchor::Center => line_width * 0.5,
+                    Anchor::BaselineRight | Anchor::CenterRight => line_width,
+                };
+            builder.origin = Vec2::new(x, first_baseline + row as f32 * LINE_PITCH * size);
+            let mut previous = None;
+            for ch in line.chars() {
+                let Some(glyph) = face.glyph_index(ch) else {
+                    continue;
+                };
+                if let Some(left) = previous {
+                    builder.origin.x += kerning(face, left, glyph) * scale;
+                }
+                face.outline_glyph(glyph, &mut builder);
+                builder.origin.x += face.glyph_hor_advance(glyph).unwrap_or(0) as f32 * scale;
+                previous = Some(glyph);
             }
-            face.outline_glyph(glyph, &mut builder);
-            builder.origin.x += face.glyph_hor_advance(glyph).unwrap_or(0) as f32 * scale;
-            previous = Some(glyph);
         }
         Self {
             text: text.to_owned(),
@@ -114,10 +129,14 @@ impl TextShape {
     }
 }
 
-/// The advance width of `text` in `font` at `size`, in canvas units.
+/// The distance from one line's baseline to the next, in font sizes.
+pub const LINE_PITCH: f32 = 1.2;
+
+/// The advance width of `text` in `font` at `size`, in canvas units: of its widest line.
 pub fn text_width(text: &str, font: FontStyle, size: f32) -> f32 {
     let face = face(font);
-    measure(face, text) * size / face.units_per_em() as f32
+    let widest = (text.split('\n').map(|line| measure(face, line))).fold(0.0, f32::max);
+    widest * size / face.units_per_em() as f32
 }
 
 fn measure(face: &ttf_parser::Face<'_>, text: &str) -> f32 {
