@@ -193,11 +193,12 @@ impl Worker {
                     }
                 }));
             }
-            count_covers(CoverCounts {
+            depth_only(Depth {
                 frame,
                 bin: frame.bin(strip as usize),
                 bounds,
                 worker: self,
+                pass: DepthPass::CoverCounts,
             });
             self.twice.clear();
             for y in 0..bounds.height() as usize {
@@ -227,7 +228,7 @@ impl Worker {
             bin: frame.bin(strip),
             bounds: rows,
             worker: self,
-            covered,
+            pass: DepthPass::Nearest(covered),
         });
         let stride = stride(rows);
         let width = rows.width() as usize;
@@ -430,7 +431,7 @@ impl Lookup {
     }
 }
 
-/// The depth buffer alone (see [`Worker::depth_rows`]).
+/// A pass over a strip's buffer without shading (see [`DepthPass`]).
 fn depth_only(depth: Depth) {
     #[cfg(target_arch = "x86_64")]
     if depth.frame.simd == Simd::Best
@@ -441,13 +442,22 @@ fn depth_only(depth: Depth) {
     depth.run_with(Portable)
 }
 
-/// The arguments of [`depth_only`]: as [`Strip`]'s, and the covered centres to count.
+/// What [`depth_only`] leaves in the buffer.
+enum DepthPass<'a> {
+    /// The depth buffer ([`Worker::depth_rows`]); adds to `covered[i]` how many centres
+    /// surface triangle `i` covers, if given.
+    Nearest(Option<&'a mut [u32]>),
+    /// How many triangles cover each centre, hidden or not, in the ids.
+    CoverCounts,
+}
+
+/// The arguments of [`depth_only`]: as [`Strip`]'s, and the pass.
 struct Depth<'a> {
     frame: &'a Frame<'a>,
     bin: Bin<'a>,
     bounds: PixelRect,
     worker: &'a mut Worker,
-    covered: Option<&'a mut [u32]>,
+    pass: DepthPass<'a>,
 }
 
 impl Kernel for Depth<'_> {
@@ -461,45 +471,16 @@ impl Kernel for Depth<'_> {
             ..
         } = self.worker;
         let mut buffer = begin(self.frame, self.bin, self.bounds, triangles, depth, ids);
-        match self.covered {
-            Some(covered) => visibility::<S, true, false>(isa, triangles, &mut buffer, covered),
-            None => visibility::<S, false, false>(isa, triangles, &mut buffer, &mut []),
+        let buffer = &mut buffer;
+        match self.pass {
+            DepthPass::Nearest(Some(covered)) => {
+                visibility::<S, true, false>(isa, triangles, buffer, covered)
+            }
+            DepthPass::Nearest(None) => {
+                visibility::<S, false, false>(isa, triangles, buffer, &mut [])
+            }
+            DepthPass::CoverCounts => visibility::<S, false, true>(isa, triangles, buffer, &mut []),
         };
-    }
-}
-
-/// How many triangles cover each pixel centre of a strip's buffer, into its ids, hidden
-/// or not (see [`CoverCounts`]).
-fn count_covers(counts: CoverCounts) {
-    #[cfg(target_arch = "x86_64")]
-    if counts.frame.simd == Simd::Best
-        && let Some(isa) = crate::lanes::Avx2::detect()
-    {
-        return isa.run(counts);
-    }
-    counts.run_with(Portable)
-}
-
-/// The arguments of [`count_covers`]: as [`Strip`]'s, without the shading.
-struct CoverCounts<'a> {
-    frame: &'a Frame<'a>,
-    bin: Bin<'a>,
-    bounds: PixelRect,
-    worker: &'a mut Worker,
-}
-
-impl Kernel for CoverCounts<'_> {
-    type Output = ();
-    #[inline(always)]
-    fn run_with<S: Isa>(self, isa: S) {
-        let Worker {
-            triangles,
-            depth,
-            ids,
-            ..
-        } = self.worker;
-        let mut buffer = begin(self.frame, self.bin, self.bounds, triangles, depth, ids);
-        visibility::<S, false, true>(isa, triangles, &mut buffer, &mut []);
     }
 }
 
