@@ -10,15 +10,15 @@ const EDGE_SAMPLES: i64 = 4;
 
 /// Anti-aliases the edges where one part of the surface passes in front of another:
 /// pixels of `rows` whose neighbours show a triangle that shares no corner with theirs and
-/// lies at a clearly different depth there, and with a pixel centre covered twice (one
-/// part over the other) in their 3 × 3 neighbourhood. Each such pixel becomes the mean of 4 × 4
-/// sub-samples, each the colour of the nearest of the triangles shown around it (by the
-/// scalar lighting core). Every other pixel keeps its exact centre value, and the outer
-/// silhouette is left to the backend's anti-aliased outline.
+/// lies at a clearly different depth there, and whose 3 × 3 neighbourhood has a pixel
+/// centre covered twice (one part over the other). Each such pixel becomes the mean of
+/// 4 × 4 sub-samples, each the colour of the nearest of the triangles shown around it (by
+/// the scalar lighting core). Every other pixel keeps its exact centre value, and the
+/// outer silhouette is left to the backend's anti-aliased outline.
 ///
-/// The neighbourhood's double cover is what makes the result the same however the image
-/// is cut into strips and regions: each pixel's depends on its neighbours alone. (Where
-/// two silhouettes meet, an edge pixel can have none; it keeps its centre value.)
+/// Asking for a double cover nearby makes the result the same however the image is cut
+/// into strips and regions: each pixel's value depends on its neighbours alone. (Where two
+/// silhouettes meet, an edge pixel can have none nearby; it keeps its centre value.)
 ///
 /// `owners` holds the surface triangle plus one (0: none) shown at each pixel of `grown`,
 /// which is `rows` with a border of one pixel (where the image has one), and `twice`

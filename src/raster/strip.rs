@@ -177,8 +177,8 @@ impl Worker {
             worker: self,
             rows,
         });
-        // Only where a centre is covered twice can an occlusion edge be smoothed: the
-        // strip looks for them where it found one.
+        // Occlusion edges are smoothed only next to a centre covered twice: only a strip
+        // that has one counts its covers and looks for edges.
         if overlap {
             let stride = stride(bounds);
             let width = bounds.width() as usize;
