@@ -220,3 +220,50 @@ impl ttf_parser::OutlineBuilder for OutlineBuilder {
         self.path.close();
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lines_are_a_pitch_apart_each_aligned_by_the_anchor_and_centred_as_a_block() {
+        let (size, at, black) = (20.0, Vec2::new(100.0, 50.0), Color::rgb(0, 0, 0));
+        let face = face(FontStyle::Sans);
+        let cap = face.capital_height().unwrap_or(face.ascender()) as f32 * size
+            / face.units_per_em() as f32;
+        let line = |text: &str, y: f32, anchor| {
+            TextShape::new(
+                text,
+                FontStyle::Sans,
+                size,
+                black,
+                Vec2::new(at.x, y),
+                anchor,
+            )
+        };
+        for (centred, baseline) in [
+            (Anchor::CenterRight, Anchor::BaselineRight),
+            (Anchor::Center, Anchor::BaselineCenter),
+            (Anchor::CenterLeft, Anchor::BaselineLeft),
+        ] {
+            let block = TextShape::new("ab\nwider line", FontStyle::Sans, size, black, at, centred);
+            // From the first line's cap top to the last baseline, centred on `at`.
+            let first = at.y + (cap - LINE_PITCH * size) * 0.5;
+            let (top, bottom) = (first - cap, first + LINE_PITCH * size);
+            assert!(((top + bottom) * 0.5 - at.y).abs() < 1e-4);
+            let mut expected = line("ab", first, baseline).outline.commands;
+            let second = line("wider line", first + LINE_PITCH * size, baseline);
+            expected.extend(second.outline.commands);
+            assert_eq!(block.outline.commands, expected, "{centred:?}");
+            assert_eq!(block.width, second.width);
+            assert_eq!(
+                block.width,
+                text_width("ab\nwider line", FontStyle::Sans, size)
+            );
+        }
+        // One line is laid out as before: the anchor's point of its own box.
+        let one = TextShape::new("ab", FontStyle::Sans, size, black, at, Anchor::Center);
+        let by_baseline = line("ab", at.y + cap * 0.5, Anchor::BaselineCenter);
+        assert_eq!(one.outline.commands, by_baseline.outline.commands);
+    }
+}
