@@ -202,7 +202,7 @@ impl Renderer {
             .data_mut()
             .split_at_mut(region.y0 as usize * stride * 4);
         let (middle, below) = rest.split_at_mut(rows * stride * 4);
-        let strips: Vec<Range<usize>> = strips(region).collect();
+        let strips: Vec<Range<usize>> = strips(region, parts).collect();
         let targets = split_rows(middle, stride * 4, &strips)
             .into_iter()
             .zip(split_rows(pixels, width, &strips))
@@ -839,7 +839,7 @@ mod tests {
                 x1: (x0 + width) as u32,
                 y1: rows as u32,
             };
-            let strips: Vec<Range<usize>> = strips(region).collect();
+            let strips: Vec<Range<usize>> = strips(region, 2).collect();
             for fill in [None, Some(background)] {
                 let mut expected = pixmap.clone();
                 if let Some(fill) = fill {

@@ -32,7 +32,7 @@ use crate::lanes::{Isa, Kernel, LANES, Lanes};
 use crate::lighting::LaneShader;
 use crate::workers::{OneThread, Workers, job_count};
 use setup::{pixel_of, snap, snap_lanes};
-use strip::{Frame, Worker, bin, strip_count, strip_height, strip_rows};
+use strip::{Cut, Frame, Worker, bin};
 pub use visibility::{DepthBuffer, Shown, Visibility, depth_buffer};
 
 /// A rasterized surface: straight RGBA8 pixels, row 0 at the top; alpha is 255 where a
@@ -220,7 +220,7 @@ impl Rasterizer {
         region: PixelRect,
         out: &mut [[u8; 4]],
     ) {
-        let targets = strip_targets(region, out);
+        let targets = strip_targets(region, 1, out);
         for job in self.jobs(surface, scale, region, targets, &copy_strip, &OneThread) {
             job.run();
         }
@@ -230,8 +230,9 @@ impl Rasterizer {
     /// most one per strip), to be run on as many threads, in any order and at any time:
     /// each takes strips of rows from a queue they share until none is left, and hands
     /// each strip's pixels, while they are still in the cache, to `finish` with the
-    /// strip's target, `targets[k]` for strip `k` of [`strips`]. The pixels are the same
-    /// however many jobs there are and whichever job rasterizes which strip.
+    /// strip's target, `targets[k]` for strip `k` of [`strips`] (for as many jobs as
+    /// `workers` has threads). The pixels are the same however many jobs there are and
+    /// whichever job rasterizes which strip.
     ///
     /// What every job reads (the vertices snapped, the triangles of each strip) is made
     /// here, before any job starts, on `workers`.
@@ -247,14 +248,13 @@ impl Rasterizer {
         finish: &'a (dyn Fn(FinishedStrip, T) + Sync),
         workers: &dyn Workers,
     ) -> Vec<RasterJob<'a, T>> {
+        let cut = Cut::new(region, workers.threads());
         assert_eq!(
             targets.len(),
-            strips(region).len(),
+            cut.count() as usize,
             "one target per strip of the region"
         );
-        let parts = workers
-            .threads()
-            .clamp(1, strip_count(region).max(1) as usize);
+        let parts = workers.threads().clamp(1, cut.count().max(1) as usize);
         self.shaders.truncate(surface.objects.len());
         for (i, object) in surface.objects.iter().enumerate() {
             match self.shaders.get_mut(i) {
@@ -272,12 +272,13 @@ impl Rasterizer {
             self.workers.resize_with(parts, Worker::default);
         }
         snap_vertices(surface, scale, &mut self.snapped, workers);
-        self.bin_parts = bin(surface, &self.snapped, region, &mut self.bins, workers);
+        self.bin_parts = bin(surface, &self.snapped, cut, &mut self.bins, workers);
         let frame = Frame {
             surface,
             scale,
             snapped: &self.snapped,
             region,
+            cut,
             bins: &self.bins[..self.bin_parts],
             shaders: &self.shaders,
             simd: self.simd,
@@ -386,15 +387,17 @@ impl Kernel for SnapVertices<'_> {
     }
 }
 
-/// The rows of each strip a frame of `region` is rasterized in, relative to the region's
-/// first row: the strips [`Rasterizer::jobs`] hands out, top to bottom.
-pub fn strips(region: PixelRect) -> impl ExactSizeIterator<Item = Range<usize>> {
-    (0..strip_count(region)).map(move |k| relative_rows(region, k))
+/// The rows of each strip a frame of `region` in `jobs` jobs is rasterized in, relative
+/// to the region's first row: the strips [`Rasterizer::jobs`] hands out, top to bottom.
+/// Several jobs get shorter strips of small regions, to share them out evenly.
+pub fn strips(region: PixelRect, jobs: usize) -> impl ExactSizeIterator<Item = Range<usize>> {
+    let cut = Cut::new(region, jobs);
+    (0..cut.count()).map(move |k| relative_rows(cut, region, k))
 }
 
-/// The rows of strip `strip` of `region`, relative to the region's first row.
-fn relative_rows(region: PixelRect, strip: u32) -> Range<usize> {
-    let (y0, y1) = strip_rows(region, strip);
+/// The rows of strip `strip` of `cut` (of `region`), relative to the region's first row.
+fn relative_rows(cut: Cut, region: PixelRect, strip: u32) -> Range<usize> {
+    let (y0, y1) = cut.strip(strip);
     (y0 - region.y0) as usize..(y1 - region.y0) as usize
 }
 
@@ -403,8 +406,9 @@ fn copy_strip(strip: FinishedStrip, rows: &mut [[u8; 4]]) {
     rows.copy_from_slice(strip.pixels);
 }
 
-/// `out`, the pixels of `region` row by row, cut into the rows of each of its [`strips`].
-fn strip_targets(region: PixelRect, out: &mut [[u8; 4]]) -> Vec<&mut [[u8; 4]]> {
+/// `out`, the pixels of `region` row by row, cut into the rows of each of its [`strips`]
+/// for `jobs` jobs.
+fn strip_targets(region: PixelRect, jobs: usize, out: &mut [[u8; 4]]) -> Vec<&mut [[u8; 4]]> {
     let width = region.width() as usize;
     assert_eq!(
         out.len(),
@@ -412,9 +416,9 @@ fn strip_targets(region: PixelRect, out: &mut [[u8; 4]]) -> Vec<&mut [[u8; 4]]> 
         "the output holds the region"
     );
     if width == 0 {
-        return strips(region).map(|_| Default::default()).collect();
+        return strips(region, jobs).map(|_| Default::default()).collect();
     }
-    out.chunks_mut(strip_height(region) as usize * width)
+    out.chunks_mut(Cut::new(region, jobs).rows() as usize * width)
         .collect()
 }
 
@@ -450,7 +454,7 @@ impl<T> RasterJob<'_, T> {
         // A job that panicked while holding the lock took only its strip.
         let next = || queue.lock().unwrap_or_else(PoisonError::into_inner).pop();
         while let Some((strip, target)) = next() {
-            let rows = relative_rows(frame.region, strip);
+            let rows = relative_rows(frame.cut, frame.region, strip);
             let pixels = worker.strip(&frame, strip);
             finish(FinishedStrip { rows, pixels }, target);
         }
@@ -713,7 +717,7 @@ mod tests {
                 // Three jobs on three threads, which take the strips as they come.
                 let mut split = vec![[0; 4]; image.pixels.len()];
                 let region = PixelRect::image(width, height);
-                let targets = strip_targets(region, &mut split);
+                let targets = strip_targets(region, 3, &mut split);
                 let jobs = threads.jobs(&surface, 1.0, region, targets, &copy_strip, &Backwards(3));
                 std::thread::scope(|scope| {
                     for job in jobs {
@@ -855,7 +859,7 @@ mod tests {
         let mut rasterizer = Rasterizer::new();
         for workers in [&Backwards(3) as &dyn Workers, &Backwards(2), &OneThread] {
             let mut pixels = vec![[0; 4]; region.width() as usize * region.height() as usize];
-            let targets = strip_targets(region, &mut pixels);
+            let targets = strip_targets(region, workers.threads(), &mut pixels);
             for job in rasterizer.jobs(s, 1.0, region, targets, &copy_strip, workers) {
                 job.run();
             }

@@ -1,7 +1,7 @@
 //! The strip rasterizer: visibility first, shading second, [`LANES`] pixels at a time.
 //!
-//! The image is cut into strips of rows ([`strip_height`]: their buffers stay in the L2
-//! cache). For each strip:
+//! The image is cut into strips of rows ([`Cut`]: their buffers stay in the L2 cache).
+//! For each strip:
 //!
 //! 1. Every triangle overlapping it is set up ([`Triangle`]).
 //! 2. **Visibility**: each triangle's covered pixel centres are found row by row (small
@@ -42,9 +42,52 @@ use crate::workers::{Workers, job_count};
 /// in both, and at 1024 columns rows of 64 rather than 32 take 2 % fewer instructions.
 const STRIP_BYTES: u32 = 768 << 10;
 
-/// Rows per strip of `region`: [`STRIP_BYTES`] worth, from 16 to 64.
-pub(super) fn strip_height(region: PixelRect) -> u32 {
-    (STRIP_BYTES / (12 * region.width().max(1))).clamp(16, 64)
+/// Strips per job a region shared by several jobs is cut into at least, where strips of
+/// [`MIN_STRIP_ROWS`] allow: the jobs take strips from one queue, and of a small surface
+/// in three strips, one job of two does two while the other waits.
+const STRIPS_PER_JOB: u32 = 4;
+
+/// Fewest rows of a strip.
+const MIN_STRIP_ROWS: u32 = 16;
+
+/// How a region is cut into strips of rows, top to bottom: all as tall as
+/// [`STRIP_BYTES`] allows (16 to 64 rows), but the last; when several jobs share the
+/// region, short enough for [`STRIPS_PER_JOB`] strips a job. Every cut gives the same
+/// pixels.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) struct Cut {
+    region: PixelRect,
+    rows: u32,
+}
+
+impl Cut {
+    /// The cut of `region` for `jobs` jobs.
+    pub fn new(region: PixelRect, jobs: usize) -> Self {
+        let cache = (STRIP_BYTES / (12 * region.width().max(1))).clamp(MIN_STRIP_ROWS, 64);
+        let rows = if jobs > 1 {
+            let strips = STRIPS_PER_JOB.saturating_mul(u32::try_from(jobs).unwrap_or(u32::MAX));
+            cache.min(region.height().div_ceil(strips).max(MIN_STRIP_ROWS))
+        } else {
+            cache
+        };
+        Self { region, rows }
+    }
+
+    /// Rows per strip (the last may have fewer).
+    pub fn rows(self) -> u32 {
+        self.rows
+    }
+
+    /// How many strips there are.
+    pub fn count(self) -> u32 {
+        self.region.height().div_ceil(self.rows)
+    }
+
+    /// The rows `y0..y1` of strip `strip`.
+    pub fn strip(self, strip: u32) -> (u32, u32) {
+        let y0 = self.region.y0 + strip * self.rows;
+        (y0, (y0 + self.rows).min(self.region.y1))
+    }
 }
 
 /// What every worker of one frame reads.
@@ -57,6 +100,8 @@ pub(super) struct Frame<'a> {
     pub snapped: &'a [[i64; 2]],
     /// The pixels being rasterized.
     pub region: PixelRect,
+    /// How they are cut into strips.
+    pub cut: Cut,
     /// Per part of the surface's triangles and strip of the region, the part's triangles
     /// overlapping the strip ([`bin`]).
     pub bins: &'a [Vec<Vec<u32>>],
@@ -74,12 +119,12 @@ pub(super) struct Frame<'a> {
 impl Frame<'_> {
     /// How many strips the region has.
     pub fn strips(&self) -> u32 {
-        strip_count(self.region)
+        self.cut.count()
     }
 
     /// The rows of strip `strip`.
     pub fn strip_rows(&self, strip: u32) -> (u32, u32) {
-        strip_rows(self.region, strip)
+        self.cut.strip(strip)
     }
 
     /// The triangles overlapping strip `strip`, in surface order.
@@ -108,18 +153,6 @@ impl<'a> Bin<'a> {
     fn lists(self) -> impl Iterator<Item = &'a [u32]> {
         (self.parts.iter()).map(move |part| part[self.strip].as_slice())
     }
-}
-
-/// How many strips `region` is rasterized in.
-pub(super) fn strip_count(region: PixelRect) -> u32 {
-    region.height().div_ceil(strip_height(region))
-}
-
-/// The rows `y0..y1` of strip `strip` of `region`.
-pub(super) fn strip_rows(region: PixelRect, strip: u32) -> (u32, u32) {
-    let rows = strip_height(region);
-    let y0 = region.y0 + strip * rows;
-    (y0, (y0 + rows).min(region.y1))
 }
 
 /// One worker's buffers, kept from frame to frame. Aligned to two cache lines (a line and
@@ -249,18 +282,18 @@ impl Worker {
 }
 
 /// Distributes the triangles of `surface` (vertices `snapped`, see [`Frame::snapped`])
-/// over the strips of `region`, in parts of consecutive triangles binned by jobs on
+/// over the strips of `cut`, in parts of consecutive triangles binned by jobs on
 /// `workers`: `bins[k][s]` gets the triangles of part `k` overlapping strip `s`, in
 /// surface order. Returns how many parts there are; the strip's triangles are those of
 /// every part in turn ([`Frame::bin`]). Done once per frame, for all of its jobs.
 pub(super) fn bin(
     surface: &Surface,
     snapped: &[[i64; 2]],
-    region: PixelRect,
+    cut: Cut,
     bins: &mut Vec<Vec<Vec<u32>>>,
     workers: &dyn Workers,
 ) -> usize {
-    let strips = strip_count(region) as usize;
+    let strips = cut.count() as usize;
     let triangles = &surface.triangles;
     let chunk = triangles
         .len()
@@ -282,22 +315,22 @@ pub(super) fn bin(
         }
         let first = (k * chunk).min(triangles.len());
         let part = &triangles[first..triangles.len().min(first + chunk)];
-        bin_part(part, first, snapped, region, bins);
+        bin_part(part, first, snapped, cut, bins);
     });
     parts
 }
 
-/// Bins `triangles`, the surface's from index `first` on, over the strips of `region`
-/// (see [`bin`]).
+/// Bins `triangles`, the surface's from index `first` on, over the strips of `cut` (see
+/// [`bin`]).
 fn bin_part(
     triangles: &[SurfaceTriangle],
     first: usize,
     snapped: &[[i64; 2]],
-    region: PixelRect,
+    cut: Cut,
     bins: &mut [Vec<u32>],
 ) {
-    let (y0, last) = (i64::from(region.y0), i64::from(strip_count(region)) - 1);
-    let rows = i64::from(strip_height(region));
+    let (y0, last) = (i64::from(cut.region.y0), i64::from(cut.count()) - 1);
+    let rows = i64::from(cut.rows());
     for (index, triangle) in (first..).zip(triangles) {
         let [a, b, c] = triangle.vertices.map(|i| snapped[i as usize][1]);
         let (top, bottom) = (pixel_of(a.min(b).min(c)), pixel_of(a.max(b).max(c)));

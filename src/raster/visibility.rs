@@ -3,7 +3,7 @@
 
 use glam::{DVec2, Vec2};
 
-use super::strip::{Frame, Worker, bin};
+use super::strip::{Cut, Frame, Worker, bin};
 use super::{PixelRect, Simd, covered_region, snap_vertices};
 use crate::display::Surface;
 use crate::workers::OneThread;
@@ -74,12 +74,14 @@ fn sample(
     let mut snapped = Vec::new();
     snap_vertices(surface, scale, &mut snapped, &OneThread);
     let mut bins = Vec::new();
-    let parts = bin(surface, &snapped, region, &mut bins, &OneThread);
+    let cut = Cut::new(region, 1);
+    let parts = bin(surface, &snapped, cut, &mut bins, &OneThread);
     let frame = Frame {
         surface,
         scale,
         snapped: &snapped,
         region,
+        cut,
         bins: &bins[..parts],
         shaders: &[],
         simd: Simd::Best,
