@@ -940,13 +940,15 @@ fn wrapped(text: &str, space: f32, size: f32, lines: f32) -> String {
         out
     };
     // Wider lines until they are few enough: at the whole text's width there is one.
-    let mut limit = space;
-    let mut out = wrap(limit);
-    while out.len() > most {
-        limit *= 1.05;
-        out = wrap(limit);
+    let whole = width(text);
+    let mut limit = space.max(whole / 64.0);
+    loop {
+        let out = wrap(limit);
+        if out.len() <= most || limit >= whole {
+            return out.join("\n");
+        }
+        limit = (limit * 1.05).min(whole);
     }
-    out.join("\n")
 }
 
 /// How much smaller than the caption size a row header may be set before it is wrapped.
