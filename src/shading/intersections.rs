@@ -30,16 +30,34 @@ pub(crate) fn crossings(depth: &SceneDepth<'_>) -> Vec<Crossing> {
     let surface = depth.surface();
     let size = depth.viewport().size;
     let (width, height) = (size.x.max(0.0).ceil() as i64, size.y.max(0.0).ceil() as i64);
-    let owner = |x: i64, y: i64| {
-        depth
-            .triangle_at(DVec2::new(x as f64 + 0.5, y as f64 + 0.5))
-            .map(|t| t as u32)
+    // The triangle shown at each pixel of the three rows the scan reads (the row and the
+    // two below, each with the two columns past the viewport on either side), looked up
+    // once a row: plus one, 0 for none.
+    let (left, columns) = (-2, width + 4);
+    let fill = |row: &mut Vec<u32>, y: i64| {
+        row.clear();
+        row.extend((left..left + columns).map(|x| {
+            depth
+                .triangle_at(DVec2::new(x as f64 + 0.5, y as f64 + 0.5))
+                .map_or(0, |t| t as u32 + 1)
+        }));
     };
+    let mut rows: [Vec<u32>; 3] = Default::default();
+    for (dy, row) in rows.iter_mut().enumerate() {
+        fill(row, dy as i64);
+    }
     let mut pairs: HashSet<(u32, u32), FastHash> = HashSet::with_hasher(FastHash);
+    // The pair met last: neighbouring pixels mostly show the same two triangles.
+    let mut last = None;
     let mut found = Vec::new();
     for y in 0..height {
+        if y > 0 {
+            rows.rotate_left(1);
+            fill(&mut rows[2], y + 2);
+        }
+        let owner = |x: i64, dy: i64| rows[dy as usize][(x - left) as usize].checked_sub(1);
         for x in 0..width {
-            let Some(a) = owner(x, y) else { continue };
+            let Some(a) = owner(x, 0) else { continue };
             // The neighbours within two pixels ahead in row order (each pair once).
             for (dx, dy) in [
                 (1, 0),
@@ -53,14 +71,21 @@ pub(crate) fn crossings(depth: &SceneDepth<'_>) -> Vec<Crossing> {
                 (0, 2),
                 (1, 2),
             ] {
-                let Some(b) = owner(x + dx, y + dy) else {
+                let Some(b) = owner(x + dx, dy) else {
                     continue;
                 };
                 if a == b {
                     continue;
                 }
                 let key = (a.min(b), a.max(b));
-                if !pairs.insert(key) || share_a_corner(surface, key.0, key.1) {
+                // Triangles sharing a corner never cross, met once or again: only the
+                // others are remembered, and each is intersected once.
+                if last == Some(key) || share_a_corner(surface, key.0, key.1) {
+                    last = Some(key);
+                    continue;
+                }
+                last = Some(key);
+                if !pairs.insert(key) {
                     continue;
                 }
                 if let Some(ends) = intersect(surface, key.0, key.1) {
@@ -83,8 +108,10 @@ fn share_a_corner(surface: &Surface, a: u32, b: u32) -> bool {
         surface.triangles[b as usize].vertices,
     );
     let position = |i: u32| surface.vertices[i as usize].eye_position;
-    ta.iter()
-        .any(|&i| tb.iter().any(|&j| i == j || position(i) == position(j)))
+    ta.iter().any(|i| tb.contains(i))
+        || ta
+            .iter()
+            .any(|&i| tb.iter().any(|&j| position(i) == position(j)))
 }
 
 /// The segment where two triangles cross, if they do (and are not coplanar).
