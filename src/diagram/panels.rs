@@ -921,8 +921,9 @@ fn arrange(diagram: &Diagram, layout: &Layout, figures: Vec<crate::Figure>, plan
 /// readable size.
 fn wrapped(text: &str, space: f32, size: f32, lines: f32) -> String {
     let width = |t: &str| text_width(t, FontStyle::Sans, size);
+    let whole = width(text);
     let most = (lines.floor() as usize).min(MAX_HEADER_LINES);
-    if width(text) * WRAP_BELOW <= space || most < 2 || !text.contains(' ') {
+    if whole * WRAP_BELOW <= space || most < 2 || !text.contains(' ') {
         return text.to_owned();
     }
     // Greedy lines no wider than `limit` (a word wider than that gets one of its own).
@@ -940,7 +941,6 @@ fn wrapped(text: &str, space: f32, size: f32, lines: f32) -> String {
         out
     };
     // Wider lines until they are few enough: at the whole text's width there is one.
-    let whole = width(text);
     let mut limit = space.max(whole / 64.0);
     loop {
         let out = wrap(limit);

@@ -277,7 +277,6 @@ impl Rasterizer {
             surface,
             scale,
             snapped: &self.snapped,
-            region,
             cut,
             bins: &self.bins[..self.bin_parts],
             shaders: &self.shaders,
@@ -392,13 +391,14 @@ impl Kernel for SnapVertices<'_> {
 /// Several jobs get shorter strips of small regions, to share them out evenly.
 pub fn strips(region: PixelRect, jobs: usize) -> impl ExactSizeIterator<Item = Range<usize>> {
     let cut = Cut::new(region, jobs);
-    (0..cut.count()).map(move |k| relative_rows(cut, region, k))
+    (0..cut.count()).map(move |k| relative_rows(cut, k))
 }
 
-/// The rows of strip `strip` of `cut` (of `region`), relative to the region's first row.
-fn relative_rows(cut: Cut, region: PixelRect, strip: u32) -> Range<usize> {
+/// The rows of strip `strip` of `cut`, relative to the region's first row.
+fn relative_rows(cut: Cut, strip: u32) -> Range<usize> {
     let (y0, y1) = cut.strip(strip);
-    (y0 - region.y0) as usize..(y1 - region.y0) as usize
+    let first = cut.region().y0;
+    (y0 - first) as usize..(y1 - first) as usize
 }
 
 /// Copies a finished strip's pixels into `rows`, its rows of an image of the region.
@@ -454,7 +454,7 @@ impl<T> RasterJob<'_, T> {
         // A job that panicked while holding the lock took only its strip.
         let next = || queue.lock().unwrap_or_else(PoisonError::into_inner).pop();
         while let Some((strip, target)) = next() {
-            let rows = relative_rows(frame.cut, frame.region, strip);
+            let rows = relative_rows(frame.cut, strip);
             let pixels = worker.strip(&frame, strip);
             finish(FinishedStrip { rows, pixels }, target);
         }

@@ -73,6 +73,11 @@ impl Cut {
         Self { region, rows }
     }
 
+    /// The region cut.
+    pub fn region(self) -> PixelRect {
+        self.region
+    }
+
     /// Rows per strip (the last may have fewer).
     pub fn rows(self) -> u32 {
         self.rows
@@ -98,9 +103,7 @@ pub(super) struct Frame<'a> {
     /// Each surface vertex's screen position at `scale` in fixed point
     /// ([`super::setup::snap`]), snapped once per frame.
     pub snapped: &'a [[i64; 2]],
-    /// The pixels being rasterized.
-    pub region: PixelRect,
-    /// How they are cut into strips.
+    /// The pixels being rasterized, and how they are cut into strips.
     pub cut: Cut,
     /// Per part of the surface's triangles and strip of the region, the part's triangles
     /// overlapping the strip ([`bin`]).
@@ -192,7 +195,7 @@ impl Worker {
     /// Rasterizes strip `strip`: its rows of the region, row by row.
     pub fn strip(&mut self, frame: &Frame, strip: u32) -> &[[u8; 4]] {
         let (y0, y1) = frame.strip_rows(strip);
-        let region = frame.region;
+        let region = frame.cut.region();
         let bounds = PixelRect {
             x0: region.x0.saturating_sub(1),
             y0: y0.saturating_sub(1),

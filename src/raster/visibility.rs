@@ -80,7 +80,6 @@ fn sample(
         surface,
         scale,
         snapped: &snapped,
-        region,
         cut,
         bins: &bins[..parts],
         shaders: &[],
