@@ -3,6 +3,8 @@
 //! Like [`Figure`], a sheet is resolved: panels are complete figures with their places.
 //! A one-panel sheet draws exactly what its figure draws.
 
+use std::sync::{Mutex, PoisonError};
+
 use glam::Vec2;
 
 use crate::display::{Color, DisplayList};
@@ -65,11 +67,32 @@ impl Sheet {
         self.assemble(self.lower_panels(workers))
     }
 
-    /// Each panel's figure lowered on its own (in jobs run by `workers`), in order: what
-    /// [`Sheet::assemble`] places.
+    /// Each panel's figure lowered on its own, in order: what [`Sheet::assemble`] places.
+    /// The panels are the jobs run by `workers` (each lowered on one thread), unless one
+    /// panel holds most of the sheet's triangles: then each panel's large meshes are split
+    /// into jobs instead. Either way the result is the same.
     pub fn lower_panels(&self, workers: &dyn Workers) -> Vec<Lowered> {
-        (self.panels.iter())
-            .map(|p| crate::shading::lower_with(&p.figure, workers))
+        let triangles = |p: &PlacedPanel| -> usize {
+            (p.figure.objects.iter())
+                .map(|o| o.mesh.triangles.len())
+                .sum()
+        };
+        let largest = self.panels.iter().map(triangles).max().unwrap_or(0);
+        let total: usize = self.panels.iter().map(triangles).sum();
+        if self.panels.len() < 2 || workers.threads() < 2 || 2 * largest > total {
+            return (self.panels.iter())
+                .map(|p| crate::shading::lower_with(&p.figure, workers))
+                .collect();
+        }
+        let lowered: Vec<Mutex<Option<Lowered>>> =
+            self.panels.iter().map(|_| Mutex::new(None)).collect();
+        workers.run(self.panels.len(), &|k| {
+            let panel = crate::shading::lower_with(&self.panels[k].figure, &OneThread);
+            *lowered[k].lock().unwrap_or_else(PoisonError::into_inner) = Some(panel);
+        });
+        (lowered.into_iter())
+            .map(|m| m.into_inner().unwrap_or_else(PoisonError::into_inner))
+            .map(|panel| panel.expect("every panel's job has run"))
             .collect()
     }
 

@@ -841,3 +841,27 @@ fn lowered_flat_faces_and_gouraud_vertices_are_lit_by_the_model() {
         }
     }
 }
+
+#[test]
+fn a_sheet_lowered_panel_by_panel_in_jobs_is_the_sheet_lowered_on_one_thread() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("diagrams/phong-light-and-shininess.toml");
+    let sheet = shadelab::diagram::load_sheet(&path).expect("the bundled sheet loads");
+    assert!(sheet.panels.len() > 2, "{} panels", sheet.panels.len());
+    let workers = Backwards {
+        threads: 2,
+        most: 0.into(),
+    };
+    let (list, probes) = sheet.lower_with(&workers);
+    assert_eq!(
+        workers.most.into_inner(),
+        sheet.panels.len(),
+        "one job per panel"
+    );
+    let (alone, alone_probes) = sheet.lower();
+    assert!(list == alone, "the display lists differ");
+    assert!(probes == alone_probes, "the probe readouts differ");
+    let threads = shadelab::backend::png::Threads(2);
+    let in_frame = shadelab::backend::png::run_frame(2, || sheet.lower_with(&threads).0);
+    assert!(in_frame == alone, "lowered on a frame's pool");
+}
