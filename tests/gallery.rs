@@ -128,7 +128,8 @@ fn every_diagram_matches_its_gallery_image() {
 }
 
 /// Threads take a surface's strips from a queue, and the background and the silhouette are
-/// drawn while they rasterize: which thread does what must not change a byte.
+/// drawn while they rasterize; a sheet's surfaces are rasterized side by side, one per
+/// thread: which thread does what must not change a byte.
 #[test]
 fn every_diagram_draws_the_same_pixels_on_any_number_of_threads() {
     for stem in diagrams() {

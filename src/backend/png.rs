@@ -5,9 +5,12 @@
 //! anti-aliased coverage of the surface's silhouette (a tiny-skia mask): interior pixels
 //! keep their exact values and only the outline is blended. Edges where one part of a
 //! surface passes in front of another, inside the outline, are anti-aliased by the
-//! rasterizer itself.
+//! rasterizer itself. A list of several surfaces of similar size (a sheet's panels) has
+//! them rasterized side by side instead, one surface per thread at a time, and each
+//! composited whole in its place.
 
 use std::ops::Range;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Mutex, OnceLock, PoisonError};
 
 use tiny_skia::{
@@ -17,7 +20,8 @@ use tiny_skia::{
 
 use crate::display::{Color, DisplayList, LineCap, Path, PathCommand, Shape, Stroke, Surface};
 use crate::raster::{
-    FinishedStrip, PixelRect, RasterJob, Rasterizer, covered_neighbour, covered_region_with, strips,
+    FinishedStrip, PixelRect, RasterJob, Rasterizer, covered_neighbour, covered_region,
+    covered_region_with, strips,
 };
 use crate::workers::Workers;
 
@@ -99,6 +103,9 @@ pub struct Renderer {
     pixels: Vec<[u8; 4]>,
     /// The anti-aliased coverage of a surface's silhouette over the same region.
     coverage: Vec<u8>,
+    /// One per surface of the list when its surfaces are drawn side by side
+    /// ([`Renderer::draw_side_by_side`]).
+    side_by_side: Vec<SurfaceImage>,
 }
 
 impl Renderer {
@@ -127,13 +134,21 @@ impl Renderer {
         // while other threads rasterize it (the fill is memory-bound, the raster is not).
         let mut background = Some(list.background.map_or(tiny_skia::Color::TRANSPARENT, color));
         let transform = Transform::from_scale(scale, scale);
+        let side_by_side = self.draw_side_by_side(list, scale, threads, &pixmap);
+        let side_by_side_images = std::mem::take(&mut self.side_by_side);
+        let mut images = side_by_side_images.iter();
         for shape in &list.shapes {
-            if !matches!(shape, Shape::Surface(_))
+            if (side_by_side || !matches!(shape, Shape::Surface(_)))
                 && let Some(background) = background.take()
             {
                 fill(&mut pixmap, background, threads);
             }
             match shape {
+                Shape::Surface(_) if side_by_side => {
+                    if let Some(image) = images.next() {
+                        image.composite(&mut pixmap);
+                    }
+                }
                 Shape::Surface(surface) => {
                     background =
                         self.draw_surface(&mut pixmap, surface, scale, threads, background.take());
@@ -152,6 +167,7 @@ impl Renderer {
         if let Some(background) = background {
             fill(&mut pixmap, background, threads);
         }
+        self.side_by_side = side_by_side_images;
         Some(self.pixmap.insert(pixmap))
     }
 
@@ -179,10 +195,9 @@ impl Renderer {
         // With a margin for the anti-aliased silhouette (which lies inside the box, up to
         // snapping) and the neighbours its edge pixels take their colour from.
         let workers = Threads(threads);
-        let area = covered_region_with(surface, canvas.width(), canvas.height(), scale, &workers)
-            .map(|covered| covered.expand(2, canvas))
-            .and_then(|region| Some((region, IntSize::from_wh(region.width(), region.height())?)));
-        let Some((region, size)) = area else {
+        let covered =
+            covered_region_with(surface, canvas.width(), canvas.height(), scale, &workers);
+        let Some(region) = covered.map(|covered| covered.expand(2, canvas)) else {
             return background;
         };
         let (width, rows) = (region.width() as usize, region.height() as usize);
@@ -222,7 +237,7 @@ impl Renderer {
         let raster_workers = Threads(parts);
         let mut jobs = rasterizer.jobs(surface, scale, region, targets, finish, &raster_workers);
         let first = jobs.remove(0);
-        let mut mask = std::mem::take(coverage);
+        let mask = std::mem::take(coverage);
         // The background outside the region's rows, the silhouette and its coverage are
         // done on this thread while the others rasterize. (Without an outline nothing is
         // composited.)
@@ -232,24 +247,136 @@ impl Renderer {
                     bytemuck::cast_slice_mut::<u8, [u8; 4]>(rows).fill(background);
                 }
             }
-            let outline = to_skia_path(&surface.outline()).and_then(|p| {
-                p.transform(
-                    Transform::from_scale(scale, scale)
-                        .post_translate(-(region.x0 as f32), -(region.y0 as f32)),
-                )
-            });
-            mask.clear();
-            if let Some(outline) = outline {
-                mask.resize(count, 0);
-                if let Some(mut silhouette) = Mask::from_vec(std::mem::take(&mut mask), size) {
-                    silhouette.fill_path(&outline, FillRule::Winding, true, Transform::identity());
-                    mask = silhouette.take();
-                }
-            }
-            compositor.set_coverage(mask);
+            compositor.set_coverage(silhouette_coverage(surface, scale, region, mask));
         });
         *coverage = compositor.finish(&strips, middle, pixels);
         None
+    }
+
+    /// Rasterizes every surface of `list`, each whole on one thread, as jobs `threads`
+    /// threads take in turn (the largest first), when the list has several surfaces and
+    /// none holds most of their triangles: a sheet's panels. Each is then composited in its
+    /// place in the list ([`SurfaceImage::composite`]), with the same bytes as
+    /// [`Renderer::draw_surface`] gives, which splits one surface among the threads but
+    /// finds its silhouette and composites it on this thread, while the others wait.
+    /// Returns whether it did.
+    fn draw_side_by_side(
+        &mut self,
+        list: &DisplayList,
+        scale: f32,
+        threads: usize,
+        pixmap: &Pixmap,
+    ) -> bool {
+        let surfaces: Vec<&Surface> = (list.shapes.iter())
+            .filter_map(|shape| match shape {
+                Shape::Surface(surface) => Some(&**surface),
+                _ => None,
+            })
+            .collect();
+        let triangles = |k: usize| surfaces[k].triangles.len();
+        let total: usize = (0..surfaces.len()).map(triangles).sum();
+        let largest = (0..surfaces.len()).map(triangles).max().unwrap_or(0);
+        if threads < 2 || surfaces.len() < 2 || 2 * largest > total {
+            return false;
+        }
+        if self.side_by_side.len() < surfaces.len() {
+            self.side_by_side
+                .resize_with(surfaces.len(), SurfaceImage::default);
+        }
+        self.side_by_side.truncate(surfaces.len());
+        let mut order: Vec<usize> = (0..surfaces.len()).collect();
+        order.sort_by_key(|&k| std::cmp::Reverse(triangles(k)));
+        let images: Vec<Mutex<&mut SurfaceImage>> =
+            self.side_by_side.iter_mut().map(Mutex::new).collect();
+        let next = AtomicUsize::new(0);
+        let canvas = PixelRect::image(pixmap.width(), pixmap.height());
+        let jobs = threads.min(surfaces.len());
+        Threads(threads).run(jobs, &|_| {
+            while let Some(&k) = order.get(next.fetch_add(1, Ordering::Relaxed)) {
+                let mut image = images[k].lock().unwrap_or_else(PoisonError::into_inner);
+                image.draw(surfaces[k], scale, canvas);
+            }
+        });
+        true
+    }
+}
+
+/// The anti-aliased coverage of `surface`'s silhouette at `scale` over `region`, in the
+/// buffer `mask` (its old contents are dropped); empty when the surface has no outline,
+/// and nothing of it is composited.
+fn silhouette_coverage(
+    surface: &Surface,
+    scale: f32,
+    region: PixelRect,
+    mut mask: Vec<u8>,
+) -> Vec<u8> {
+    mask.clear();
+    let outline = to_skia_path(&surface.outline()).and_then(|p| {
+        p.transform(
+            Transform::from_scale(scale, scale)
+                .post_translate(-(region.x0 as f32), -(region.y0 as f32)),
+        )
+    });
+    let (Some(outline), Some(size)) = (outline, IntSize::from_wh(region.width(), region.height()))
+    else {
+        return mask;
+    };
+    mask.resize(region.width() as usize * region.height() as usize, 0);
+    match Mask::from_vec(mask, size) {
+        Some(mut silhouette) => {
+            silhouette.fill_path(&outline, FillRule::Winding, true, Transform::identity());
+            silhouette.take()
+        }
+        None => Vec::new(),
+    }
+}
+
+/// A surface rasterized on its own, before the list is painted
+/// ([`Renderer::draw_side_by_side`]): its covered region, with the margin
+/// [`Renderer::draw_surface`] gives it, the pixels there and its silhouette's coverage.
+/// Its buffers are kept from frame to frame.
+#[derive(Clone, Debug, Default)]
+struct SurfaceImage {
+    rasterizer: Rasterizer,
+    /// `None` when the surface covers no pixel.
+    region: Option<PixelRect>,
+    pixels: Vec<[u8; 4]>,
+    coverage: Vec<u8>,
+}
+
+impl SurfaceImage {
+    /// Rasterizes `surface` at `scale` over its covered region of `canvas`, and finds its
+    /// silhouette's coverage there, on this thread.
+    fn draw(&mut self, surface: &Surface, scale: f32, canvas: PixelRect) {
+        self.region = covered_region(surface, canvas.width(), canvas.height(), scale)
+            .map(|covered| covered.expand(2, canvas));
+        let Some(region) = self.region else {
+            return;
+        };
+        self.pixels
+            .resize(region.width() as usize * region.height() as usize, [0; 4]);
+        (self.rasterizer).rasterize_into(surface, scale, region, &mut self.pixels);
+        let mask = std::mem::take(&mut self.coverage);
+        self.coverage = silhouette_coverage(surface, scale, region, mask);
+    }
+
+    /// Composites the surface into `pixmap`, as [`Renderer::draw_surface`] does.
+    fn composite(&self, pixmap: &mut Pixmap) {
+        let Some(region) = self.region else {
+            return;
+        };
+        if self.coverage.is_empty() {
+            return;
+        }
+        let stride = pixmap.width() as usize;
+        let rows = region.y0 as usize * stride * 4..region.y1 as usize * stride * 4;
+        let source = Source {
+            pixels: &self.pixels,
+            width: region.width() as usize,
+            first: 0,
+        };
+        let target = &mut pixmap.data_mut()[rows];
+        composite(target, stride, region.x0 as usize, source, &self.coverage);
     }
 }
 
