@@ -130,45 +130,45 @@ impl Renderer {
             Some(p) if p.width() == width && p.height() == height => p,
             _ => Pixmap::new(width, height)?,
         };
+        let background = list.background.map_or(tiny_skia::Color::TRANSPARENT, color);
+        if self.side_by_side(list, threads) {
+            self.draw_side_by_side(list, &mut pixmap, scale, threads, background);
+        } else {
+            self.draw_in_order(list, &mut pixmap, scale, threads, background);
+        }
+        Some(self.pixmap.insert(pixmap))
+    }
+
+    /// Draws the shapes of `list` one after the other, each surface split among `threads`
+    /// threads ([`Renderer::draw_surface`]).
+    fn draw_in_order(
+        &mut self,
+        list: &DisplayList,
+        pixmap: &mut Pixmap,
+        scale: f32,
+        threads: usize,
+        background: tiny_skia::Color,
+    ) {
         // The background is filled before the first shape is drawn; when that is a surface,
         // while other threads rasterize it (the fill is memory-bound, the raster is not).
-        let mut background = Some(list.background.map_or(tiny_skia::Color::TRANSPARENT, color));
+        let mut background = Some(background);
         let transform = Transform::from_scale(scale, scale);
-        let side_by_side = self.draw_side_by_side(list, scale, threads, &pixmap);
-        let side_by_side_images = std::mem::take(&mut self.side_by_side);
-        let mut images = side_by_side_images.iter();
         for shape in &list.shapes {
-            if (side_by_side || !matches!(shape, Shape::Surface(_)))
-                && let Some(background) = background.take()
-            {
-                fill(&mut pixmap, background, threads);
-            }
             match shape {
-                Shape::Surface(_) if side_by_side => {
-                    if let Some(image) = images.next() {
-                        image.composite(&mut pixmap);
-                    }
-                }
                 Shape::Surface(surface) => {
-                    background =
-                        self.draw_surface(&mut pixmap, surface, scale, threads, background.take());
+                    background = self.draw_surface(pixmap, surface, scale, threads, background);
                 }
-                Shape::Path(p) => {
-                    if let Some(fill) = p.fill {
-                        fill_path(&mut pixmap, &p.path, fill, transform);
+                other => {
+                    if let Some(background) = background.take() {
+                        fill(pixmap, background, threads);
                     }
-                    if let Some(stroke) = &p.stroke {
-                        stroke_path(&mut pixmap, &p.path, stroke, transform);
-                    }
+                    paint(pixmap, other, transform);
                 }
-                Shape::Text(t) => fill_path(&mut pixmap, &t.outline, t.color, transform),
             }
         }
         if let Some(background) = background {
-            fill(&mut pixmap, background, threads);
+            fill(pixmap, background, threads);
         }
-        self.side_by_side = side_by_side_images;
-        Some(self.pixmap.insert(pixmap))
     }
 
     /// The pixmap of the last [`Renderer::draw`], taken out of the renderer.
@@ -253,51 +253,86 @@ impl Renderer {
         None
     }
 
-    /// Rasterizes every surface of `list`, each whole on one thread, as jobs `threads`
-    /// threads take in turn (the largest first), when the list has several surfaces and
-    /// none holds most of their triangles: a sheet's panels. Each is then composited in its
-    /// place in the list ([`SurfaceImage::composite`]), with the same bytes as
-    /// [`Renderer::draw_surface`] gives, which splits one surface among the threads but
-    /// finds its silhouette and composites it on this thread, while the others wait.
-    /// Returns whether it did.
+    /// Whether to draw `list` with [`Renderer::draw_side_by_side`]: on several threads, when
+    /// it has several surfaces and none holds most of their triangles (a sheet's panels).
+    /// Then keeps a [`SurfaceImage`] per surface.
+    fn side_by_side(&mut self, list: &DisplayList, threads: usize) -> bool {
+        let triangles = surfaces(list).map(|s| s.triangles.len());
+        let (count, total, largest) = triangles.fold((0, 0, 0), |(n, total, largest), t| {
+            (n + 1, total + t, largest.max(t))
+        });
+        if threads < 2 || count < 2 || 2 * largest > total {
+            return false;
+        }
+        self.side_by_side.resize_with(count, SurfaceImage::default);
+        true
+    }
+
+    /// Draws `list`, rasterizing its surfaces side by side first: each whole on one thread,
+    /// as jobs that `threads` threads take in turn, the largest first. Then paints the
+    /// shapes in order, compositing each surface ([`SurfaceImage::composite`]). The bytes
+    /// are those of [`Renderer::draw_in_order`], which splits each surface among the
+    /// threads but finds its silhouette and composites it on this thread while the others
+    /// wait: for many small surfaces, most of the time.
     fn draw_side_by_side(
         &mut self,
         list: &DisplayList,
+        pixmap: &mut Pixmap,
         scale: f32,
         threads: usize,
-        pixmap: &Pixmap,
-    ) -> bool {
-        let surfaces: Vec<&Surface> = (list.shapes.iter())
-            .filter_map(|shape| match shape {
-                Shape::Surface(surface) => Some(&**surface),
-                _ => None,
-            })
-            .collect();
-        let triangles = |k: usize| surfaces[k].triangles.len();
-        let total: usize = (0..surfaces.len()).map(triangles).sum();
-        let largest = (0..surfaces.len()).map(triangles).max().unwrap_or(0);
-        if threads < 2 || surfaces.len() < 2 || 2 * largest > total {
-            return false;
-        }
-        if self.side_by_side.len() < surfaces.len() {
-            self.side_by_side
-                .resize_with(surfaces.len(), SurfaceImage::default);
-        }
-        self.side_by_side.truncate(surfaces.len());
+        background: tiny_skia::Color,
+    ) {
+        let surfaces: Vec<&Surface> = surfaces(list).collect();
+        let canvas = PixelRect::image(pixmap.width(), pixmap.height());
         let mut order: Vec<usize> = (0..surfaces.len()).collect();
-        order.sort_by_key(|&k| std::cmp::Reverse(triangles(k)));
+        order.sort_by_key(|&k| std::cmp::Reverse(surfaces[k].triangles.len()));
         let images: Vec<Mutex<&mut SurfaceImage>> =
             self.side_by_side.iter_mut().map(Mutex::new).collect();
         let next = AtomicUsize::new(0);
-        let canvas = PixelRect::image(pixmap.width(), pixmap.height());
-        let jobs = threads.min(surfaces.len());
-        Threads(threads).run(jobs, &|_| {
+        Threads(threads).run(threads.min(surfaces.len()), &|_| {
             while let Some(&k) = order.get(next.fetch_add(1, Ordering::Relaxed)) {
                 let mut image = images[k].lock().unwrap_or_else(PoisonError::into_inner);
                 image.draw(surfaces[k], scale, canvas);
             }
         });
-        true
+        fill(pixmap, background, threads);
+        let transform = Transform::from_scale(scale, scale);
+        let mut images = self.side_by_side.iter();
+        for shape in &list.shapes {
+            match shape {
+                Shape::Surface(_) => {
+                    if let Some(image) = images.next() {
+                        image.composite(pixmap);
+                    }
+                }
+                other => paint(pixmap, other, transform),
+            }
+        }
+    }
+}
+
+/// The surfaces of `list`, in order.
+fn surfaces(list: &DisplayList) -> impl Iterator<Item = &Surface> {
+    list.shapes.iter().filter_map(|shape| match shape {
+        Shape::Surface(surface) => Some(&**surface),
+        _ => None,
+    })
+}
+
+/// Paints a path or a text shape of a display list into `pixmap` (surfaces are the
+/// renderer's).
+fn paint(pixmap: &mut Pixmap, shape: &Shape, transform: Transform) {
+    match shape {
+        Shape::Surface(_) => {}
+        Shape::Path(p) => {
+            if let Some(fill) = p.fill {
+                fill_path(pixmap, &p.path, fill, transform);
+            }
+            if let Some(stroke) = &p.stroke {
+                stroke_path(pixmap, &p.path, stroke, transform);
+            }
+        }
+        Shape::Text(t) => fill_path(pixmap, &t.outline, t.color, transform),
     }
 }
 
