@@ -1,5 +1,5 @@
 //! Light handles in the view: where each light's handle goes on screen (kept inside the
-//! panel, with an arrow towards a light that lies outside it), what it shows (a spot
+//! panel and off its title, with an arrow towards a light that lies outside that), what it shows (a spot
 //! light's axis and cone, a directional light's direction) and how it is drawn (hidden
 //! behind a surface: faded and dashed). [`draw`] is the one place that paints them, so it
 //! can later paint the display list's light glyphs instead.
@@ -41,13 +41,13 @@ pub enum Extent {
 pub struct Handle {
     /// Index of the light.
     pub light: usize,
-    /// Where the handle is drawn (inside the panel).
+    /// Where the handle is drawn (inside the panel, below its title).
     pub at: Pos2,
     /// Where the light itself projects, if in front of the camera (a spot cone or a
     /// direction starts there, even when the handle had to move to the panel's edge).
     pub projected: Option<Pos2>,
-    /// For a light outside the panel (or behind the camera): the screen direction towards
-    /// it; the handle sits on the panel's edge.
+    /// For a light outside the panel, over its title or behind the camera: the screen
+    /// direction towards it; the handle sits on the edge of the panel below the title.
     pub outside: Option<Vec2>,
     /// A surface lies between the camera and the light.
     pub hidden: bool,
@@ -73,12 +73,16 @@ pub fn handle(
             .world_to_screen(p.as_vec3())
             .map(|s| rect.min + vec2(s.x, s.y) * per_unit)
     };
-    let inner = rect.shrink(HANDLE_RADIUS + 6.0);
+    // Below the title's band: a light that projects onto the title is shown at the band's
+    // edge, pointing to it, as one outside the panel is.
+    let (below_title, _) = crate::shading::explain_area(figure);
+    let scene = Rect::from_min_max(rect.min + vec2(0.0, below_title.y * per_unit), rect.max);
+    let inner = scene.shrink(HANDLE_RADIUS + 6.0);
     let projected = to_screen(world);
     let (at, outside) = match projected {
         Some(p) if inner.contains(p) => (p, None),
         Some(p) => {
-            let direction = (p - rect.center()).normalized();
+            let direction = (p - scene.center()).normalized();
             (edge_point(inner, direction), Some(direction))
         }
         None => {
@@ -329,6 +333,43 @@ fn keep_inside(rect: Rect, bounds: Rect) -> Rect {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_handle_keeps_off_the_title_and_points_to_a_light_over_it() {
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("diagrams/toon-outlines.toml");
+        let source = std::fs::read_to_string(&path).expect("the bundled diagram");
+        let doc = crate::diagram::parse(&source, &path).expect("parses");
+        let sheet = crate::diagram::load_sheet(&path).expect("resolves");
+        let figure = &sheet.panels[0].figure;
+        let rect = Rect::from_min_size(Pos2::ZERO, vec2(figure.size.x, figure.size.y));
+        let band = crate::shading::explain_area(figure).0.y;
+        assert!(band > 20.0, "the figure has a title: band {band}");
+        let light = &doc.lights[1];
+        assert_eq!(light.kind, LightType::Directional);
+        let on_title = handle(1, light, &doc.camera, figure, rect, false).expect("a handle");
+        let projected = on_title.projected.expect("in front of the camera");
+        assert!(
+            projected.y < band,
+            "the light projects onto the title: {projected:?}"
+        );
+        assert!(
+            on_title.at.y >= band + HANDLE_RADIUS,
+            "the handle at {:?} keeps below the title's band ({band})",
+            on_title.at
+        );
+        let towards = on_title.outside.expect("an arrow towards the light");
+        assert!(
+            towards.y < 0.0,
+            "the arrow points up to the light: {towards:?}"
+        );
+        // A light that projects below the title is drawn where it projects.
+        let mut lower = light.clone();
+        lower.direction = Some([-0.5, -0.3, -0.8]);
+        let below = handle(1, &lower, &doc.camera, figure, rect, false).expect("a handle");
+        assert_eq!(Some(below.at), below.projected);
+        assert!(below.outside.is_none() && below.at.y > band);
+    }
 
     #[test]
     fn a_name_stays_inside_the_panel_and_off_the_names_before_it() {
