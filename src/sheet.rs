@@ -9,7 +9,7 @@ use glam::Vec2;
 
 use crate::display::{Color, DisplayList};
 use crate::figure::{Figure, Label};
-use crate::shading::{Lowered, ProbeReadout};
+use crate::shading::{Lowered, OverlayCache, ProbeReadout};
 use crate::workers::{OneThread, Workers};
 
 /// A panel and where its top-left corner sits on the sheet.
@@ -67,11 +67,31 @@ impl Sheet {
         self.assemble(self.lower_panels(workers))
     }
 
+    /// [`Sheet::lower_with`], panel `k`'s geometric overlays kept in `caches[k]`
+    /// ([`crate::shading::lower_cached`]; one cache per panel is made as needed).
+    pub fn lower_cached(
+        &self,
+        workers: &dyn Workers,
+        caches: &mut Vec<OverlayCache>,
+    ) -> (DisplayList, Vec<Vec<Option<ProbeReadout>>>) {
+        self.assemble(self.lower_panels_cached(workers, caches))
+    }
+
     /// Each panel's figure lowered on its own, in order: what [`Sheet::assemble`] places.
     /// The panels are the jobs run by `workers` (each lowered on one thread), unless one
     /// panel holds most of the sheet's triangles: then each panel's large meshes are split
     /// into jobs instead. Either way the result is the same.
     pub fn lower_panels(&self, workers: &dyn Workers) -> Vec<Lowered> {
+        self.lower_panels_cached(workers, &mut Vec::new())
+    }
+
+    /// [`Sheet::lower_panels`] with the caches of [`Sheet::lower_cached`].
+    fn lower_panels_cached(
+        &self,
+        workers: &dyn Workers,
+        caches: &mut Vec<OverlayCache>,
+    ) -> Vec<Lowered> {
+        caches.resize_with(self.panels.len(), OverlayCache::default);
         let triangles = |p: &PlacedPanel| -> usize {
             (p.figure.objects.iter())
                 .map(|o| o.mesh.triangles.len())
@@ -80,18 +100,25 @@ impl Sheet {
         let largest = self.panels.iter().map(triangles).max().unwrap_or(0);
         let total: usize = self.panels.iter().map(triangles).sum();
         if self.panels.len() < 2 || workers.threads() < 2 || 2 * largest > total {
-            return (self.panels.iter())
-                .map(|p| crate::shading::lower_with(&p.figure, workers))
+            return (self.panels.iter().zip(caches))
+                .map(|(p, cache)| crate::shading::lower_cached(&p.figure, workers, cache))
                 .collect();
         }
-        let lowered: Vec<Mutex<Option<Lowered>>> =
-            self.panels.iter().map(|_| Mutex::new(None)).collect();
+        let jobs: Vec<Mutex<(&mut OverlayCache, Option<Lowered>)>> = caches
+            .iter_mut()
+            .map(|cache| Mutex::new((cache, None)))
+            .collect();
         workers.run(self.panels.len(), &|k| {
-            let panel = crate::shading::lower_with(&self.panels[k].figure, &OneThread);
-            *lowered[k].lock().unwrap_or_else(PoisonError::into_inner) = Some(panel);
+            let mut job = jobs[k].lock().unwrap_or_else(PoisonError::into_inner);
+            let (cache, lowered) = &mut *job;
+            *lowered = Some(crate::shading::lower_cached(
+                &self.panels[k].figure,
+                &OneThread,
+                cache,
+            ));
         });
-        (lowered.into_iter())
-            .map(|m| m.into_inner().unwrap_or_else(PoisonError::into_inner))
+        (jobs.into_iter())
+            .map(|m| m.into_inner().unwrap_or_else(PoisonError::into_inner).1)
             .map(|panel| panel.expect("every panel's job has run"))
             .collect()
     }

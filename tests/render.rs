@@ -865,3 +865,36 @@ fn a_sheet_lowered_panel_by_panel_in_jobs_is_the_sheet_lowered_on_one_thread() {
     let in_frame = shadelab::backend::png::run_frame(2, || sheet.lower_with(&threads).0);
     assert!(in_frame == alone, "lowered on a frame's pool");
 }
+
+#[test]
+fn overlays_kept_for_the_same_geometry_are_those_found_again() {
+    use shadelab::shading::{OverlayCache, lower_cached};
+    use shadelab::workers::OneThread;
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("diagrams/toon-outlines.toml");
+    let sheet = shadelab::diagram::load_sheet(&path).expect("the bundled diagram loads");
+    let figure = sheet.panels[0].figure.clone();
+    let mut cache = OverlayCache::default();
+    assert!(!cache.holds(&figure));
+    let first = lower_cached(&figure, &OneThread, &mut cache);
+    assert!(first == figure.lower(), "lowered with an empty cache");
+    assert!(cache.holds(&figure));
+    // Another light direction: the edges are kept, and the frame is the one lowered afresh.
+    let mut lit = figure.clone();
+    lit.lights[1] = Light::directional(vec3(-0.4, -1.0, -0.5));
+    assert!(cache.holds(&lit), "a light is not geometry");
+    let reused = lower_cached(&lit, &OneThread, &mut cache);
+    assert!(reused == lit.lower(), "lowered with the edges kept");
+    assert!(reused.display_list != first.display_list, "the light changes the shading");
+    // Another camera: the edges are found again.
+    let mut turned = lit.clone();
+    turned.camera.eye += vec3(0.4, 0.0, 0.0);
+    assert!(!cache.holds(&turned), "the camera is geometry");
+    let found = lower_cached(&turned, &OneThread, &mut cache);
+    assert!(found == turned.lower(), "lowered after the camera moved");
+    assert!(cache.holds(&turned));
+    // Another mesh with the same shape is another mesh.
+    let mut remeshed = turned.clone();
+    remeshed.objects[0].mesh = std::sync::Arc::new((*turned.objects[0].mesh).clone());
+    assert!(!cache.holds(&remeshed), "meshes are compared by identity");
+}

@@ -25,7 +25,7 @@ use crate::camera::Camera;
 use crate::diagram::{self, Diagnostic, Diagram, MeshCache};
 use crate::display::{Shape, Surface};
 use crate::lighting::{Light, LightKind};
-use crate::shading::ProbeReadout;
+use crate::shading::{OverlayCache, ProbeReadout};
 
 /// Largest image the view asks for, in pixels: larger views show it stretched.
 pub const MAX_VIEW_PIXELS: f32 = 4.0e6;
@@ -96,12 +96,14 @@ pub struct Frame {
     pub millis: f32,
 }
 
-/// What rendering keeps from one frame to the next: the rasterizer's buffers and the
-/// meshes the last frame drew (a drag that moves a light parses no OBJ file again).
+/// What rendering keeps from one frame to the next: the rasterizer's buffers, the meshes
+/// the last frame drew (a drag that moves a light parses no OBJ file again) and each
+/// panel's edge lines and normals (a drag that moves a light finds no edge again).
 #[derive(Debug, Default)]
 pub struct FrameCache {
     pixels: png::Renderer,
     meshes: MeshCache,
+    overlays: Vec<OverlayCache>,
 }
 
 impl FrameCache {
@@ -179,7 +181,8 @@ fn render_image(
     cache: &mut FrameCache,
 ) -> Result<Image, String> {
     let mut sheet = resolve_cached(doc, path, files, &mut cache.meshes)?;
-    let (mut list, mut probes) = sheet.lower_with(&png::Threads(png::default_threads()));
+    let threads = png::Threads(png::default_threads());
+    let (mut list, mut probes) = sheet.lower_cached(&threads, &mut cache.overlays);
     let mut hidden_probes: Vec<Vec<bool>> = Vec::with_capacity(sheet.panels.len());
     let mut any_hidden = false;
     for (panel, found) in sheet.panels.iter().zip(&probes) {
@@ -203,7 +206,7 @@ fn render_image(
                 !hidden[j - 1]
             });
         }
-        (list, probes) = sheet.lower_with(&png::Threads(png::default_threads()));
+        (list, probes) = sheet.lower_cached(&threads, &mut cache.overlays);
         for (found, hidden) in probes.iter_mut().zip(&hidden_probes) {
             let mut kept = std::mem::take(found).into_iter();
             *found = hidden

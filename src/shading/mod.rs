@@ -8,6 +8,7 @@
 //! the explanatory diagram ([`crate::explain`]), probes, labels and the title, in that
 //! order. The explanatory diagram fills the canvas below the title's band.
 
+mod cache;
 mod clip;
 mod depth;
 mod edges;
@@ -31,6 +32,7 @@ use crate::geometry::normal_matrix;
 use crate::lighting::{Explanation, Rgb, SurfacePoint, explain};
 use crate::workers::{OneThread, Workers};
 
+pub use cache::OverlayCache;
 pub use glyphs::{GLYPH_RADIUS, LightGlyph, light_icon};
 use overlay::probe_shapes;
 pub use overlay::vector_direction;
@@ -94,12 +96,19 @@ pub fn lower(figure: &Figure) -> Lowered {
 /// [`lower`], a large mesh's work split into jobs run by `workers`; the result is the same
 /// for every way of running them.
 pub fn lower_with(figure: &Figure, workers: &dyn Workers) -> Lowered {
+    lower_cached(figure, workers, &mut OverlayCache::default())
+}
+
+/// [`lower_with`], the overlays that follow from the geometry alone taken from `cache`
+/// when it holds them for this figure's geometry, else found and kept there. The result
+/// is the same as without the cache.
+pub fn lower_cached(figure: &Figure, workers: &dyn Workers, cache: &mut OverlayCache) -> Lowered {
     let viewport = Viewport::new(&figure.camera, figure.size);
     let surface = build_surface_with(figure, &viewport, workers);
     let mut list = DisplayList::new(figure.size, figure.background);
     let probes: Vec<Option<ProbeReadout>> =
         figure.probes.iter().map(|p| pick(&surface, p.at)).collect();
-    let (overlays, glyphs) = scene_overlays(figure, &viewport, &surface);
+    let (overlays, glyphs) = scene_overlays(figure, &viewport, &surface, cache);
     // Only probes' readouts need the surface's box, a pass over every drawn corner.
     let scene = if figure.probes.is_empty() {
         None
@@ -150,20 +159,53 @@ pub fn lower_with(figure: &Figure, workers: &dyn Workers) -> Lowered {
 
 /// The edges, normals and light glyphs of a figure, in that order (each object's edges
 /// and normals together, in object order), with the glyphs of [`Figure::light_glyphs`].
+/// The edges and normals come from `cache` when it holds them for this geometry.
 fn scene_overlays(
     figure: &Figure,
     viewport: &Viewport,
     surface: &Surface,
+    cache: &mut OverlayCache,
 ) -> (Vec<Shape>, Vec<LightGlyph>) {
-    let wanted = figure
+    let geometric = figure
         .objects
         .iter()
-        .any(|o| !o.edges.is_empty() || o.normals.is_some())
-        || !figure.light_glyphs.is_empty();
-    if !wanted {
+        .any(|o| !o.edges.is_empty() || o.normals.is_some());
+    if !geometric && figure.light_glyphs.is_empty() {
         return (Vec::new(), Vec::new());
     }
-    let depth = SceneDepth::new(surface, viewport);
+    // The depth buffer is built only when something is tested against it: not for the
+    // overlays the cache holds, when there are no light glyphs.
+    let depth = std::cell::OnceCell::new();
+    let depth = || depth.get_or_init(|| SceneDepth::new(surface, viewport));
+    let mut shapes = if geometric {
+        cache.overlays(figure, || {
+            edges_and_normals(figure, viewport, surface, depth())
+        })
+    } else {
+        Vec::new()
+    };
+    let mut glyphs = Vec::new();
+    for &index in &figure.light_glyphs {
+        let Some(light) = surface.lights.get(index) else {
+            continue;
+        };
+        if let Some(glyph) = glyphs::light_glyph(index, light, depth()) {
+            if !glyph.hidden || matches!(light.kind, crate::lighting::LightKind::Spot { .. }) {
+                shapes.extend(glyph.shapes.iter().cloned());
+            }
+            glyphs.push(glyph);
+        }
+    }
+    (shapes, glyphs)
+}
+
+/// Each object's edges and normals, in object order ([`scene_overlays`]).
+fn edges_and_normals(
+    figure: &Figure,
+    viewport: &Viewport,
+    surface: &Surface,
+    depth: &SceneDepth,
+) -> Vec<Shape> {
     // Objects with a singular transform were left out of the surface: the surface's
     // object k is the k-th object with a normal matrix.
     let mut surface_object = Vec::with_capacity(figure.objects.len());
@@ -175,7 +217,7 @@ fn scene_overlays(
     }
     let wants_crossings = |o: &Object| o.edges.iter().any(|e| e.intersections);
     let crossings = if figure.objects.iter().any(wants_crossings) {
-        intersections::crossings(&depth)
+        intersections::crossings(depth)
     } else {
         Vec::new()
     };
@@ -207,7 +249,7 @@ fn scene_overlays(
             .map(|(c, _)| *c)
             .collect();
         for style in &object.edges {
-            shapes.extend(edges::edge_shapes(style, &mesh, &own, &depth));
+            shapes.extend(edges::edge_shapes(style, &mesh, &own, depth));
         }
         if let Some(style) = &object.normals {
             let eye: Vec<Vec3> = object
@@ -229,23 +271,11 @@ fn scene_overlays(
                 faces[face] = face_frame::<true>(&object.mesh, run, |i| eye[i as usize], normal_m);
             }
             shapes.extend(normals::normal_shapes(
-                style, object, &mesh, &faces, normal_m, &depth,
+                style, object, &mesh, &faces, normal_m, depth,
             ));
         }
     }
-    let mut glyphs = Vec::new();
-    for &index in &figure.light_glyphs {
-        let Some(light) = surface.lights.get(index) else {
-            continue;
-        };
-        if let Some(glyph) = glyphs::light_glyph(index, light, &depth) {
-            if !glyph.hidden || matches!(light.kind, crate::lighting::LightKind::Spot { .. }) {
-                shapes.extend(glyph.shapes.iter().cloned());
-            }
-            glyphs.push(glyph);
-        }
-    }
-    (shapes, glyphs)
+    shapes
 }
 
 /// The canvas box the surface's vertices span.
