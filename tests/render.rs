@@ -870,8 +870,7 @@ fn a_sheet_lowered_panel_by_panel_in_jobs_is_the_sheet_lowered_on_one_thread() {
 fn overlays_kept_for_the_same_geometry_are_those_found_again() {
     use shadelab::shading::{OverlayCache, lower_cached};
     use shadelab::workers::OneThread;
-    let path =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("diagrams/toon-outlines.toml");
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("diagrams/toon-outlines.toml");
     let sheet = shadelab::diagram::load_sheet(&path).expect("the bundled diagram loads");
     let figure = sheet.panels[0].figure.clone();
     let mut cache = OverlayCache::default();
@@ -885,7 +884,10 @@ fn overlays_kept_for_the_same_geometry_are_those_found_again() {
     assert!(cache.holds(&lit), "a light is not geometry");
     let reused = lower_cached(&lit, &OneThread, &mut cache);
     assert!(reused == lit.lower(), "lowered with the edges kept");
-    assert!(reused.display_list != first.display_list, "the light changes the shading");
+    assert!(
+        reused.display_list != first.display_list,
+        "the light changes the shading"
+    );
     // Another camera: the edges are found again.
     let mut turned = lit.clone();
     turned.camera.eye += vec3(0.4, 0.0, 0.0);

@@ -273,7 +273,7 @@ impl Renderer {
     /// shapes in order, compositing each surface ([`SurfaceImage::composite`]). The bytes
     /// are those of [`Renderer::draw_in_order`], which splits each surface among the
     /// threads but finds its silhouette and composites it on this thread while the others
-    /// wait: for many small surfaces, most of the time.
+    /// wait: with many small surfaces, for most of the frame.
     fn draw_side_by_side(
         &mut self,
         list: &DisplayList,
