@@ -130,25 +130,25 @@ impl Renderer {
             Some(p) if p.width() == width && p.height() == height => p,
             _ => Pixmap::new(width, height)?,
         };
-        let background = list.background.map_or(tiny_skia::Color::TRANSPARENT, color);
+        let target = Target {
+            pixmap: &mut pixmap,
+            scale,
+            threads,
+            background: list.background.map_or(tiny_skia::Color::TRANSPARENT, color),
+        };
         if self.side_by_side(list, threads) {
-            self.draw_side_by_side(list, &mut pixmap, scale, threads, background);
+            self.draw_side_by_side(list, target);
         } else {
-            self.draw_in_order(list, &mut pixmap, scale, threads, background);
+            self.draw_in_order(list, target);
         }
         Some(self.pixmap.insert(pixmap))
     }
 
-    /// Draws the shapes of `list` one after the other, each surface split among `threads`
-    /// threads ([`Renderer::draw_surface`]).
-    fn draw_in_order(
-        &mut self,
-        list: &DisplayList,
-        pixmap: &mut Pixmap,
-        scale: f32,
-        threads: usize,
-        background: tiny_skia::Color,
-    ) {
+    /// Draws the shapes of `list` one after the other, each surface split among the
+    /// target's threads ([`Renderer::draw_surface`]).
+    fn draw_in_order(&mut self, list: &DisplayList, target: Target) {
+        let Target { pixmap, scale, .. } = target;
+        let (threads, background) = (target.threads, target.background);
         // The background is filled before the first shape is drawn; when that is a surface,
         // while other threads rasterize it (the fill is memory-bound, the raster is not).
         let mut background = Some(background);
@@ -269,19 +269,14 @@ impl Renderer {
     }
 
     /// Draws `list`, rasterizing its surfaces side by side first: each whole on one thread,
-    /// as jobs that `threads` threads take in turn, the largest first. Then paints the
+    /// as jobs that the target's threads take in turn, the largest first. Then paints the
     /// shapes in order, compositing each surface ([`SurfaceImage::composite`]). The bytes
     /// are those of [`Renderer::draw_in_order`], which splits each surface among the
     /// threads but finds its silhouette and composites it on this thread while the others
     /// wait: with many small surfaces, for most of the frame.
-    fn draw_side_by_side(
-        &mut self,
-        list: &DisplayList,
-        pixmap: &mut Pixmap,
-        scale: f32,
-        threads: usize,
-        background: tiny_skia::Color,
-    ) {
+    fn draw_side_by_side(&mut self, list: &DisplayList, target: Target) {
+        let Target { pixmap, scale, .. } = target;
+        let (threads, background) = (target.threads, target.background);
         let surfaces: Vec<&Surface> = surfaces(list).collect();
         let canvas = PixelRect::image(pixmap.width(), pixmap.height());
         let mut order: Vec<usize> = (0..surfaces.len()).collect();
@@ -309,6 +304,15 @@ impl Renderer {
             }
         }
     }
+}
+
+/// What [`Renderer::draw`] draws a list into: `pixmap`, at `scale` pixels per canvas unit,
+/// filled with `background` first, on `threads` threads.
+struct Target<'a> {
+    pixmap: &'a mut Pixmap,
+    scale: f32,
+    threads: usize,
+    background: tiny_skia::Color,
 }
 
 /// The surfaces of `list`, in order.
