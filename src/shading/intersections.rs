@@ -7,11 +7,14 @@
 //! not the pixel staircase where the depth buffer switches between them.
 
 use std::collections::HashSet;
+use std::ops::Range;
+use std::sync::{Mutex, PoisonError};
 
 use glam::{DVec2, Vec3};
 
 use crate::display::Surface;
 use crate::hash::FastHash;
+use crate::workers::{Workers, job_count};
 
 use super::depth::SceneDepth;
 
@@ -25,11 +28,40 @@ pub(crate) struct Crossing {
     pub triangles: [u32; 2],
 }
 
-/// The intersection segments of the triangles the depth buffer shows near each other.
-pub(crate) fn crossings(depth: &SceneDepth<'_>) -> Vec<Crossing> {
-    let surface = depth.surface();
+/// Depth-buffer pixels of a band of rows scanned for crossings by one job: fewer are not
+/// worth handing to another thread.
+const PIXELS_PER_JOB: usize = 1 << 16;
+
+/// The intersection segments of the triangles the depth buffer shows near each other, in
+/// the order a scan of the pixels row by row first meets each pair. The rows are scanned
+/// in bands, one job each on `workers`; a pair met in several bands is kept where the
+/// first one met it, so the result is the same however many bands there are.
+pub(crate) fn crossings(depth: &SceneDepth<'_>, workers: &dyn Workers) -> Vec<Crossing> {
     let size = depth.viewport().size;
     let (width, height) = (size.x.max(0.0).ceil() as i64, size.y.max(0.0).ceil() as i64);
+    let pixels = (width.max(0) * height.max(0)) as usize;
+    let bands = job_count(workers, pixels, PIXELS_PER_JOB);
+    if bands == 1 {
+        return scan(depth, width, 0..height);
+    }
+    let rows = (height.max(0) as usize).div_ceil(bands) as i64;
+    let found: Vec<Mutex<Vec<Crossing>>> = (0..bands).map(|_| Mutex::default()).collect();
+    workers.run(bands, &|k| {
+        let first = k as i64 * rows;
+        let band = scan(depth, width, first..height.min(first + rows));
+        *found[k].lock().unwrap_or_else(PoisonError::into_inner) = band;
+    });
+    let mut kept: HashSet<[u32; 2], FastHash> = HashSet::with_hasher(FastHash);
+    (found.into_iter())
+        .flat_map(|band| band.into_inner().unwrap_or_else(PoisonError::into_inner))
+        .filter(|crossing| kept.insert(crossing.triangles))
+        .collect()
+}
+
+/// The crossings of pairs first met in rows `rows` of a depth buffer `width` pixels wide
+/// (see [`crossings`]).
+fn scan(depth: &SceneDepth<'_>, width: i64, rows: Range<i64>) -> Vec<Crossing> {
+    let surface = depth.surface();
     // The triangle shown at each pixel of the three rows the scan reads (the row and the
     // two below, each with the two columns past the viewport on either side), looked up
     // once a row: plus one, 0 for none.
@@ -42,20 +74,20 @@ pub(crate) fn crossings(depth: &SceneDepth<'_>) -> Vec<Crossing> {
                 .map_or(0, |t| t as u32 + 1)
         }));
     };
-    let mut rows: [Vec<u32>; 3] = Default::default();
-    for (dy, row) in rows.iter_mut().enumerate() {
-        fill(row, dy as i64);
+    let mut window: [Vec<u32>; 3] = Default::default();
+    for (dy, row) in window.iter_mut().enumerate() {
+        fill(row, rows.start + dy as i64);
     }
     let mut pairs: HashSet<(u32, u32), FastHash> = HashSet::with_hasher(FastHash);
     // The pair met last: neighbouring pixels mostly show the same two triangles.
     let mut last = None;
     let mut found = Vec::new();
-    for y in 0..height {
-        if y > 0 {
-            rows.rotate_left(1);
-            fill(&mut rows[2], y + 2);
+    for y in rows.clone() {
+        if y > rows.start {
+            window.rotate_left(1);
+            fill(&mut window[2], y + 2);
         }
-        let owner = |x: i64, dy: i64| rows[dy as usize][(x - left) as usize].checked_sub(1);
+        let owner = |x: i64, dy: i64| window[dy as usize][(x - left) as usize].checked_sub(1);
         for x in 0..width {
             let Some(a) = owner(x, 0) else { continue };
             // The neighbours within two pixels ahead in row order (each pair once).
@@ -176,4 +208,44 @@ fn intersect(surface: &Surface, a: u32, b: u32) -> Option<[Vec3; 2]> {
     let along = direction / direction.length_squared();
     let at = |s: f64| (origin + along * (s - origin.dot(direction))).as_vec3();
     Some([at(lo), at(hi)])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::camera::Viewport;
+    use crate::workers::OneThread;
+
+    /// Runs jobs one after the other, last first, as if on `.0` threads.
+    struct Backwards(usize);
+
+    impl Workers for Backwards {
+        fn threads(&self) -> usize {
+            self.0
+        }
+
+        fn run(&self, count: usize, job: &(dyn Fn(usize) + Sync)) {
+            (0..count).rev().for_each(job);
+        }
+    }
+
+    #[test]
+    fn crossings_found_in_bands_of_rows_are_those_of_one_scan() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("diagrams/toon-outlines.toml");
+        let sheet = crate::diagram::load_sheet(&path).expect("the bundled diagram loads");
+        let figure = &sheet.panels[0].figure;
+        let viewport = Viewport::new(&figure.camera, figure.size);
+        let surface = crate::shading::build_surface(figure, &viewport);
+        let depth = SceneDepth::new(&surface, &viewport);
+        let one = crossings(&depth, &OneThread);
+        assert!(
+            one.len() > 20,
+            "the spout and the handle pass through the body: {} crossings",
+            one.len()
+        );
+        for threads in [2, 3] {
+            assert!(crossings(&depth, &Backwards(threads)) == one, "{threads} bands");
+        }
+    }
 }

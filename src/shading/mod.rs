@@ -108,7 +108,7 @@ pub fn lower_cached(figure: &Figure, workers: &dyn Workers, cache: &mut OverlayC
     let mut list = DisplayList::new(figure.size, figure.background);
     let probes: Vec<Option<ProbeReadout>> =
         figure.probes.iter().map(|p| pick(&surface, p.at)).collect();
-    let (overlays, glyphs) = scene_overlays(figure, &viewport, &surface, cache);
+    let (overlays, glyphs) = scene_overlays(figure, &viewport, &surface, workers, cache);
     // Only probes' readouts need the surface's box, a pass over every drawn corner.
     let scene = if figure.probes.is_empty() {
         None
@@ -159,11 +159,13 @@ pub fn lower_cached(figure: &Figure, workers: &dyn Workers, cache: &mut OverlayC
 
 /// The edges, normals and light glyphs of a figure, in that order (each object's edges
 /// and normals together, in object order), with the glyphs of [`Figure::light_glyphs`].
-/// The edges and normals come from `cache` when it holds them for this geometry.
+/// The edges and normals come from `cache` when it holds them for this geometry, else
+/// are found in jobs on `workers`.
 fn scene_overlays(
     figure: &Figure,
     viewport: &Viewport,
     surface: &Surface,
+    workers: &dyn Workers,
     cache: &mut OverlayCache,
 ) -> (Vec<Shape>, Vec<LightGlyph>) {
     let geometric = figure
@@ -179,7 +181,7 @@ fn scene_overlays(
     let depth = || depth.get_or_init(|| SceneDepth::new(surface, viewport));
     let mut shapes = if geometric {
         cache.overlays(figure, || {
-            edges_and_normals(figure, viewport, surface, depth())
+            edges_and_normals(figure, viewport, surface, depth(), workers)
         })
     } else {
         Vec::new()
@@ -205,6 +207,7 @@ fn edges_and_normals(
     viewport: &Viewport,
     surface: &Surface,
     depth: &SceneDepth,
+    workers: &dyn Workers,
 ) -> Vec<Shape> {
     // Objects with a singular transform were left out of the surface: the surface's
     // object k is the k-th object with a normal matrix.
@@ -217,7 +220,7 @@ fn edges_and_normals(
     }
     let wants_crossings = |o: &Object| o.edges.iter().any(|e| e.intersections);
     let crossings = if figure.objects.iter().any(wants_crossings) {
-        intersections::crossings(depth)
+        intersections::crossings(depth, workers)
     } else {
         Vec::new()
     };
