@@ -893,10 +893,21 @@ fn overlays_kept_for_the_same_geometry_are_those_found_again() {
     turned.camera.eye += vec3(0.4, 0.0, 0.0);
     assert!(!cache.holds(&turned), "the camera is geometry");
     let found = lower_cached(&turned, &OneThread, &mut cache);
-    assert!(found == turned.lower(), "lowered after the camera moved");
+    assert!(
+        found == turned.lower(),
+        "lowered after the camera moved, the topology kept"
+    );
     assert!(cache.holds(&turned));
+    assert_eq!(cache.kept_topologies(), 1);
     // Another mesh with the same shape is another mesh.
     let mut remeshed = turned.clone();
     remeshed.objects[0].mesh = std::sync::Arc::new((*turned.objects[0].mesh).clone());
     assert!(!cache.holds(&remeshed), "meshes are compared by identity");
+    let again = lower_cached(&remeshed, &OneThread, &mut cache);
+    assert!(again == remeshed.lower(), "lowered with another mesh");
+    assert_eq!(
+        cache.kept_topologies(),
+        1,
+        "the old mesh's topology is dropped"
+    );
 }

@@ -9,15 +9,35 @@ use crate::display::{ShadingMode, Shape};
 use crate::figure::{Edges, Figure, NormalArrows, Object};
 use crate::geometry::{Mesh, Transform};
 
+use super::topology::Topology;
+
 /// The overlays of a figure that follow from its geometry and camera alone (edge lines,
 /// intersection curves, normal arrows), kept with what they were found for. Lowering with
 /// the same cache after a change to the lights or materials only (a light dragged in the
 /// app) reuses them: for a figure with edges they are most of the lowering's work. Any
-/// other change finds them again. (epaint keeps a laid-out text in the same way, for as
-/// long as the text and its font are the same.)
+/// other change finds them again, but keeps each mesh's edge topology, which follows from
+/// the mesh alone (the camera orbited). (epaint keeps a laid-out text in the same way, for
+/// as long as the text and its font are the same.)
 #[derive(Clone, Debug, Default)]
 pub struct OverlayCache {
     held: Option<(Geometry, Vec<Shape>)>,
+    topologies: Topologies,
+}
+
+/// The edge topology of each mesh the overlays were last found for, by mesh identity.
+#[derive(Clone, Debug, Default)]
+pub(super) struct Topologies(Vec<(Arc<Mesh>, Arc<Topology>)>);
+
+impl Topologies {
+    /// The topology of `mesh`: the one kept, or found now and kept.
+    pub fn of(&mut self, mesh: &Arc<Mesh>) -> Arc<Topology> {
+        if let Some((_, topology)) = self.0.iter().find(|(m, _)| Arc::ptr_eq(m, mesh)) {
+            return Arc::clone(topology);
+        }
+        let topology = Arc::new(Topology::new(mesh));
+        self.0.push((Arc::clone(mesh), Arc::clone(&topology)));
+        topology
+    }
 }
 
 impl OverlayCache {
@@ -28,19 +48,27 @@ impl OverlayCache {
             .is_some_and(|(geometry, _)| geometry.is_of(figure))
     }
 
+    /// How many meshes' topologies it keeps.
+    pub fn kept_topologies(&self) -> usize {
+        self.topologies.0.len()
+    }
+
     /// The overlays of `figure`: those held, if found for the same geometry, else
-    /// `find()`, which are then held.
+    /// `find(topologies)`, which are then held; only the topologies of the figure's meshes
+    /// are kept.
     pub(super) fn overlays(
         &mut self,
         figure: &Figure,
-        find: impl FnOnce() -> Vec<Shape>,
+        find: impl FnOnce(&mut Topologies) -> Vec<Shape>,
     ) -> Vec<Shape> {
         if let Some((geometry, shapes)) = &self.held
             && geometry.is_of(figure)
         {
             return shapes.clone();
         }
-        let shapes = find();
+        let shapes = find(&mut self.topologies);
+        let used = |mesh: &Arc<Mesh>| figure.objects.iter().any(|o| Arc::ptr_eq(&o.mesh, mesh));
+        self.topologies.0.retain(|(mesh, _)| used(mesh));
         self.held = Some((Geometry::of(figure), shapes.clone()));
         shapes
     }

@@ -231,8 +231,8 @@ mod tests {
 
     #[test]
     fn crossings_found_in_bands_of_rows_are_those_of_one_scan() {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("diagrams/toon-outlines.toml");
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("diagrams/toon-outlines.toml");
         let sheet = crate::diagram::load_sheet(&path).expect("the bundled diagram loads");
         let figure = &sheet.panels[0].figure;
         let viewport = Viewport::new(&figure.camera, figure.size);
@@ -245,7 +245,10 @@ mod tests {
             one.len()
         );
         for threads in [2, 3] {
-            assert!(crossings(&depth, &Backwards(threads)) == one, "{threads} bands");
+            assert!(
+                crossings(&depth, &Backwards(threads)) == one,
+                "{threads} bands"
+            );
         }
     }
 }

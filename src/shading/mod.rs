@@ -37,11 +37,12 @@ pub use glyphs::{GLYPH_RADIUS, LightGlyph, light_icon};
 use overlay::probe_shapes;
 pub use overlay::vector_direction;
 
+use cache::Topologies;
 use depth::SceneDepth;
 use labels::Rect;
 use surface::{FaceFrame, face_frame, face_runs};
 pub use surface::{build_surface, build_surface_with};
-use topology::{EyeTopology, Topology};
+use topology::EyeTopology;
 
 /// The result of lowering: the display list and what each probe found.
 #[derive(Clone, Debug, PartialEq)]
@@ -180,8 +181,8 @@ fn scene_overlays(
     let depth = std::cell::OnceCell::new();
     let depth = || depth.get_or_init(|| SceneDepth::new(surface, viewport));
     let mut shapes = if geometric {
-        cache.overlays(figure, || {
-            edges_and_normals(figure, viewport, surface, depth(), workers)
+        cache.overlays(figure, |topologies| {
+            edges_and_normals(figure, viewport, surface, depth(), workers, topologies)
         })
     } else {
         Vec::new()
@@ -201,13 +202,15 @@ fn scene_overlays(
     (shapes, glyphs)
 }
 
-/// Each object's edges and normals, in object order ([`scene_overlays`]).
+/// Each object's edges and normals, in object order ([`scene_overlays`]), its mesh's
+/// topology from `topologies`.
 fn edges_and_normals(
     figure: &Figure,
     viewport: &Viewport,
     surface: &Surface,
     depth: &SceneDepth,
     workers: &dyn Workers,
+    topologies: &mut Topologies,
 ) -> Vec<Shape> {
     // Objects with a singular transform were left out of the surface: the surface's
     // object k is the k-th object with a normal matrix.
@@ -243,7 +246,7 @@ fn edges_and_normals(
         let Some(normal_m) = normal_matrix(model_view) else {
             continue;
         };
-        let topology = Topology::new(&object.mesh);
+        let topology = topologies.of(&object.mesh);
         let mesh = EyeTopology::new(&topology, model_view, surface.orthographic);
         let own: Vec<intersections::Crossing> = crossings
             .iter()
