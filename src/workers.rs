@@ -29,6 +29,22 @@ impl Workers for OneThread {
     }
 }
 
+/// `.0` threads' worth of jobs, run on the calling thread last first: for tests that what
+/// is computed does not depend on how the work is split or in which order its jobs run.
+#[cfg(test)]
+pub(crate) struct Backwards(pub usize);
+
+#[cfg(test)]
+impl Workers for Backwards {
+    fn threads(&self) -> usize {
+        self.0
+    }
+
+    fn run(&self, count: usize, job: &(dyn Fn(usize) + Sync)) {
+        (0..count).rev().for_each(job);
+    }
+}
+
 /// How many jobs `items` pieces of work are worth on `workers`: one per `per_job` pieces,
 /// at least one and at most one per thread.
 pub(crate) fn job_count(workers: &dyn Workers, items: usize, per_job: usize) -> usize {

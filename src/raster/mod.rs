@@ -551,19 +551,7 @@ mod tests {
     use crate::lighting::{Light, Material, to_rgb8};
     use crate::{Figure, Object, geometry};
 
-    /// `n` threads' worth of jobs, run on this thread last first: what is computed must
-    /// not depend on how the work is split or in which order its jobs run.
-    struct Backwards(usize);
-
-    impl Workers for Backwards {
-        fn threads(&self) -> usize {
-            self.0
-        }
-
-        fn run(&self, count: usize, job: &(dyn Fn(usize) + Sync)) {
-            (0..count).rev().for_each(job);
-        }
-    }
+    use crate::workers::Backwards;
 
     fn surface() -> Surface {
         let figure = Figure::new(120.0, 90.0)

@@ -214,20 +214,7 @@ fn intersect(surface: &Surface, a: u32, b: u32) -> Option<[Vec3; 2]> {
 mod tests {
     use super::*;
     use crate::camera::Viewport;
-    use crate::workers::OneThread;
-
-    /// Runs jobs one after the other, last first, as if on `.0` threads.
-    struct Backwards(usize);
-
-    impl Workers for Backwards {
-        fn threads(&self) -> usize {
-            self.0
-        }
-
-        fn run(&self, count: usize, job: &(dyn Fn(usize) + Sync)) {
-            (0..count).rev().for_each(job);
-        }
-    }
+    use crate::workers::{Backwards, OneThread};
 
     #[test]
     fn crossings_found_in_bands_of_rows_are_those_of_one_scan() {
