@@ -24,22 +24,6 @@ pub struct OverlayCache {
     topologies: Topologies,
 }
 
-/// The edge topology of each mesh the overlays were last found for, by mesh identity.
-#[derive(Clone, Debug, Default)]
-pub(super) struct Topologies(Vec<(Arc<Mesh>, Arc<Topology>)>);
-
-impl Topologies {
-    /// The topology of `mesh`: the one kept, or found now and kept.
-    pub fn of(&mut self, mesh: &Arc<Mesh>) -> Arc<Topology> {
-        if let Some((_, topology)) = self.0.iter().find(|(m, _)| Arc::ptr_eq(m, mesh)) {
-            return Arc::clone(topology);
-        }
-        let topology = Arc::new(Topology::new(mesh));
-        self.0.push((Arc::clone(mesh), Arc::clone(&topology)));
-        topology
-    }
-}
-
 impl OverlayCache {
     /// Whether lowering `figure` with this cache reuses the overlays it holds.
     pub fn holds(&self, figure: &Figure) -> bool {
@@ -71,6 +55,22 @@ impl OverlayCache {
         self.topologies.0.retain(|(mesh, _)| used(mesh));
         self.held = Some((Geometry::of(figure), shapes.clone()));
         shapes
+    }
+}
+
+/// The edge topology of each mesh the overlays were last found for, by mesh identity.
+#[derive(Clone, Debug, Default)]
+pub(super) struct Topologies(Vec<(Arc<Mesh>, Arc<Topology>)>);
+
+impl Topologies {
+    /// The topology of `mesh`: the one kept, or found now and kept.
+    pub fn of(&mut self, mesh: &Arc<Mesh>) -> Arc<Topology> {
+        if let Some((_, topology)) = self.0.iter().find(|(m, _)| Arc::ptr_eq(m, mesh)) {
+            return Arc::clone(topology);
+        }
+        let topology = Arc::new(Topology::new(mesh));
+        self.0.push((Arc::clone(mesh), Arc::clone(&topology)));
+        topology
     }
 }
 
