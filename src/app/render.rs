@@ -97,13 +97,14 @@ pub struct Frame {
 }
 
 /// What rendering keeps from one frame to the next: the rasterizer's buffers, the meshes
-/// the last frame drew (a drag that moves a light parses no OBJ file again) and each
-/// panel's edge lines and normals (a drag that moves a light finds no edge again).
+/// the last frame drew (a drag that moves a light parses no OBJ file again) and the edge
+/// lines and normals of each panel of each document compared (a drag that moves a light
+/// finds no edge again).
 #[derive(Debug, Default)]
 pub struct FrameCache {
     pixels: png::Renderer,
     meshes: MeshCache,
-    overlays: Vec<OverlayCache>,
+    overlays: Vec<Vec<OverlayCache>>,
 }
 
 impl FrameCache {
@@ -122,10 +123,11 @@ impl FrameCache {
 /// kept from the frames before.
 pub fn render(request: &Request, cache: &mut FrameCache) -> Frame {
     let elapsed = stopwatch();
-    let images = request
-        .documents
-        .iter()
-        .map(|doc| {
+    cache
+        .overlays
+        .resize_with(request.documents.len(), Vec::new);
+    let images = (request.documents.iter().enumerate())
+        .map(|(k, doc)| {
             render_image(
                 doc,
                 &request.path,
@@ -133,6 +135,7 @@ pub fn render(request: &Request, cache: &mut FrameCache) -> Frame {
                 request.scale,
                 &request.anchors,
                 cache,
+                k,
             )
         })
         .collect();
@@ -172,6 +175,8 @@ fn resolve_cached(
     diagram::resolve_sheet_cached(doc, &source, path, files, meshes).map_err(|e| describe(&e))
 }
 
+/// Renders `doc`, document `document` of a request, keeping its panels' overlays in that
+/// document's caches.
 fn render_image(
     doc: &Diagram,
     path: &Path,
@@ -179,10 +184,12 @@ fn render_image(
     scale: f32,
     anchors: &[Option<Vec3>],
     cache: &mut FrameCache,
+    document: usize,
 ) -> Result<Image, String> {
     let mut sheet = resolve_cached(doc, path, files, &mut cache.meshes)?;
     let threads = png::Threads(png::default_threads());
-    let (mut list, mut probes) = sheet.lower_cached(&threads, &mut cache.overlays);
+    let overlays = &mut cache.overlays[document];
+    let (mut list, mut probes) = sheet.lower_cached(&threads, overlays);
     let mut hidden_probes: Vec<Vec<bool>> = Vec::with_capacity(sheet.panels.len());
     let mut any_hidden = false;
     for (panel, found) in sheet.panels.iter().zip(&probes) {
@@ -206,7 +213,7 @@ fn render_image(
                 !hidden[j - 1]
             });
         }
-        (list, probes) = sheet.lower_cached(&threads, &mut cache.overlays);
+        (list, probes) = sheet.lower_cached(&threads, overlays);
         for (found, hidden) in probes.iter_mut().zip(&hidden_probes) {
             let mut kept = std::mem::take(found).into_iter();
             *found = hidden
