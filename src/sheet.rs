@@ -10,7 +10,7 @@ use glam::Vec2;
 use crate::display::{Color, DisplayList};
 use crate::figure::{Figure, Label};
 use crate::shading::{Lowered, OverlayCache, ProbeReadout};
-use crate::workers::{OneThread, Workers};
+use crate::workers::{OneThread, Workers, map, one_job_each};
 
 /// A panel and where its top-left corner sits on the sheet.
 #[derive(Clone, Debug, PartialEq)]
@@ -97,30 +97,16 @@ impl Sheet {
                 .map(|o| o.mesh.triangles.len())
                 .sum()
         };
-        let largest = self.panels.iter().map(triangles).max().unwrap_or(0);
-        let total: usize = self.panels.iter().map(triangles).sum();
-        if self.panels.len() < 2 || workers.threads() < 2 || 2 * largest > total {
+        if !one_job_each(workers, self.panels.iter().map(triangles)) {
             return (self.panels.iter().zip(caches))
                 .map(|(p, cache)| crate::shading::lower_cached(&p.figure, workers, cache))
                 .collect();
         }
-        let jobs: Vec<Mutex<(&mut OverlayCache, Option<Lowered>)>> = caches
-            .iter_mut()
-            .map(|cache| Mutex::new((cache, None)))
-            .collect();
-        workers.run(self.panels.len(), &|k| {
-            let mut job = jobs[k].lock().unwrap_or_else(PoisonError::into_inner);
-            let (cache, lowered) = &mut *job;
-            *lowered = Some(crate::shading::lower_cached(
-                &self.panels[k].figure,
-                &OneThread,
-                cache,
-            ));
-        });
-        (jobs.into_iter())
-            .map(|m| m.into_inner().unwrap_or_else(PoisonError::into_inner).1)
-            .map(|panel| panel.expect("every panel's job has run"))
-            .collect()
+        let caches: Vec<Mutex<&mut OverlayCache>> = caches.iter_mut().map(Mutex::new).collect();
+        map(workers, self.panels.len(), |k| {
+            let mut cache = caches[k].lock().unwrap_or_else(PoisonError::into_inner);
+            crate::shading::lower_cached(&self.panels[k].figure, &OneThread, &mut cache)
+        })
     }
 
     /// What [`Sheet::lower`] returns, from the panels lowered already (`lowered`, one per

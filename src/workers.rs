@@ -6,6 +6,8 @@
 //! PNG backend ([`crate::backend::png::Threads`]). Jobs write only their own part of the
 //! result, so what is computed does not depend on how they are run.
 
+use std::sync::{Mutex, PoisonError};
+
 /// Runs jobs `0..count`, in any order and maybe several at once.
 pub trait Workers: Sync {
     /// How many jobs can run at once: splitting work into more gains nothing.
@@ -43,6 +45,34 @@ impl Workers for Backwards {
     fn run(&self, count: usize, job: &(dyn Fn(usize) + Sync)) {
         (0..count).rev().for_each(job);
     }
+}
+
+/// `job(k)` for every `k` in `0..count`, run by `workers`; the results in the order of
+/// `k`, however the jobs ran.
+pub(crate) fn map<T: Send>(
+    workers: &dyn Workers,
+    count: usize,
+    job: impl Fn(usize) -> T + Sync,
+) -> Vec<T> {
+    let results: Vec<Mutex<Option<T>>> = (0..count).map(|_| Mutex::new(None)).collect();
+    workers.run(count, &|k| {
+        let result = job(k);
+        *results[k].lock().unwrap_or_else(PoisonError::into_inner) = Some(result);
+    });
+    (results.into_iter())
+        .map(|r| r.into_inner().unwrap_or_else(PoisonError::into_inner))
+        .map(|r| r.expect("every job has run"))
+        .collect()
+}
+
+/// Whether pieces of work of these `sizes` are best run one job each on `workers` (a
+/// sheet's panels): there are several threads and several pieces, and none holds more
+/// than half of the work. Else the largest is better split itself.
+pub(crate) fn one_job_each(workers: &dyn Workers, sizes: impl Iterator<Item = usize>) -> bool {
+    let (count, total, largest) = sizes.fold((0, 0, 0), |(n, total, largest), size| {
+        (n + 1, total + size, largest.max(size))
+    });
+    workers.threads() > 1 && count > 1 && 2 * largest <= total
 }
 
 /// How many jobs `items` pieces of work are worth on `workers`: one per `per_job` pieces,

@@ -23,7 +23,7 @@ use crate::raster::{
     FinishedStrip, PixelRect, RasterJob, Rasterizer, covered_neighbour, covered_region,
     covered_region_with, strips,
 };
-use crate::workers::Workers;
+use crate::workers::{Workers, one_job_each};
 
 /// The largest image side this backend draws, in pixels.
 pub const MAX_SIDE: u32 = 16_384;
@@ -258,13 +258,11 @@ impl Renderer {
     /// Then keeps a [`SurfaceImage`] per surface.
     fn side_by_side(&mut self, list: &DisplayList, threads: usize) -> bool {
         let triangles = surfaces(list).map(|s| s.triangles.len());
-        let (count, total, largest) = triangles.fold((0, 0, 0), |(n, total, largest), t| {
-            (n + 1, total + t, largest.max(t))
-        });
-        if threads < 2 || count < 2 || 2 * largest > total {
+        if !one_job_each(&Threads(threads), triangles) {
             return false;
         }
-        self.side_by_side.resize_with(count, SurfaceImage::default);
+        self.side_by_side
+            .resize_with(surfaces(list).count(), SurfaceImage::default);
         true
     }
 

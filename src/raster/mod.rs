@@ -30,7 +30,7 @@ use glam::Vec2;
 use crate::display::{ShadingMode, Surface, SurfaceTriangle, SurfaceVertex};
 use crate::lanes::{Isa, Kernel, LANES, Lanes};
 use crate::lighting::LaneShader;
-use crate::workers::{OneThread, Workers, job_count};
+use crate::workers::{OneThread, Workers, job_count, map};
 use setup::{pixel_of, snap, snap_lanes};
 use strip::{Cut, Frame, Worker, bin};
 pub use visibility::{DepthBuffer, Shown, Visibility, depth_buffer};
@@ -484,21 +484,15 @@ pub fn covered_region_with(
         .len()
         .div_ceil(job_count(workers, triangles.len(), PER_JOB));
     let parts = triangles.len().div_ceil(chunk);
-    let boxes: Vec<Mutex<(Vec2, Vec2)>> = (0..parts)
-        .map(|_| Mutex::new((Vec2::INFINITY, Vec2::NEG_INFINITY)))
-        .collect();
-    workers.run(parts, &|k| {
+    let boxes = map(workers, parts, |k| {
         let part = &triangles[k * chunk..triangles.len().min((k + 1) * chunk)];
-        *boxes[k].lock().unwrap_or_else(PoisonError::into_inner) =
-            corner_box(&surface.vertices, part);
+        corner_box(&surface.vertices, part)
     });
     // `min` and `max` give the same box whichever way the triangles are split.
-    let (min, max) = (boxes.into_iter())
-        .map(|b| b.into_inner().unwrap_or_else(PoisonError::into_inner))
-        .fold(
-            (Vec2::INFINITY, Vec2::NEG_INFINITY),
-            |(lo, hi), (min, max)| (lo.min(min), hi.max(max)),
-        );
+    let (min, max) = (boxes.into_iter()).fold(
+        (Vec2::INFINITY, Vec2::NEG_INFINITY),
+        |(lo, hi), (min, max)| (lo.min(min), hi.max(max)),
+    );
     let [x0, y0] = snap(min, scale).map(pixel_of);
     let [x1, y1] = snap(max, scale).map(pixel_of);
     let clamp = |v: i64, size: u32| v.clamp(0, size as i64) as u32;

@@ -8,13 +8,12 @@
 
 use std::collections::HashSet;
 use std::ops::Range;
-use std::sync::{Mutex, PoisonError};
 
 use glam::{DVec2, Vec3};
 
 use crate::display::Surface;
 use crate::hash::FastHash;
-use crate::workers::{Workers, job_count};
+use crate::workers::{Workers, job_count, map};
 
 use super::depth::SceneDepth;
 
@@ -45,15 +44,12 @@ pub(crate) fn crossings(depth: &SceneDepth<'_>, workers: &dyn Workers) -> Vec<Cr
         return scan(depth, width, 0..height);
     }
     let rows = (height.max(0) as usize).div_ceil(bands) as i64;
-    let found: Vec<Mutex<Vec<Crossing>>> = (0..bands).map(|_| Mutex::default()).collect();
-    workers.run(bands, &|k| {
+    let found = map(workers, bands, |k| {
         let first = k as i64 * rows;
-        let band = scan(depth, width, first..height.min(first + rows));
-        *found[k].lock().unwrap_or_else(PoisonError::into_inner) = band;
+        scan(depth, width, first..height.min(first + rows))
     });
     let mut kept: HashSet<[u32; 2], FastHash> = HashSet::with_hasher(FastHash);
-    (found.into_iter())
-        .flat_map(|band| band.into_inner().unwrap_or_else(PoisonError::into_inner))
+    (found.into_iter().flatten())
         .filter(|crossing| kept.insert(crossing.triangles))
         .collect()
 }
