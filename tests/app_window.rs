@@ -14,7 +14,7 @@ use std::time::{Duration, Instant};
 use shadelab::app::edit::default_diagram;
 use shadelab::diagram::{Disk, resolve};
 
-/// Kills the child (Xvfb or the app) it holds when dropped, by its own pid.
+/// Kills the child (the app) it holds when dropped, by its own pid.
 struct Reaped(Child);
 
 impl Drop for Reaped {
@@ -31,51 +31,79 @@ fn find_xvfb() -> Option<PathBuf> {
         .find(|p| p.is_file())
 }
 
-/// Starts Xvfb on a free display; returns it and the display name.
-fn start_xvfb(xvfb: &Path) -> (Reaped, String) {
-    for number in (90 + std::process::id() % 50)..200 {
-        let socket = PathBuf::from(format!("/tmp/.X11-unix/X{number}"));
-        let lock = PathBuf::from(format!("/tmp/.X{number}-lock"));
-        if socket.exists() || lock.exists() {
-            continue;
-        }
-        let mut child = Reaped(
-            Command::new(xvfb)
-                .args([
-                    &format!(":{number}"),
-                    "-screen",
-                    "0",
-                    "1600x900x24",
-                    "-nolisten",
-                    "tcp",
-                ])
-                .stdout(Stdio::null())
-                .stderr(Stdio::null())
-                .spawn()
-                .expect("Xvfb starts"),
-        );
+/// A running Xvfb. Dropping it asks the server to stop (SIGTERM through `kill`) so that it
+/// removes its lock file and socket, and kills it if it has not stopped within 5 s.
+struct XServer(Child);
+
+impl Drop for XServer {
+    fn drop(&mut self) {
+        let asked = Command::new("kill")
+            .args(["-TERM", &self.0.id().to_string()])
+            .stderr(Stdio::null())
+            .status()
+            .is_ok_and(|s| s.success());
         let start = Instant::now();
-        while start.elapsed() < Duration::from_secs(10) {
-            if socket.exists() {
-                return (child, format!(":{number}"));
+        while asked && start.elapsed() < Duration::from_secs(5) {
+            if let Ok(Some(_)) = self.0.try_wait() {
+                return;
             }
-            if let Ok(Some(_)) = child.0.try_wait() {
-                break;
-            }
-            std::thread::sleep(Duration::from_millis(50));
+            std::thread::sleep(Duration::from_millis(20));
         }
+        let _ = self.0.kill();
+        let _ = self.0.wait();
     }
-    panic!("could not start Xvfb on any display from :90 to :199");
 }
 
-/// One Xvfb at a time: the tests of this file would otherwise race for a display number.
+/// Starts Xvfb on a display it chooses itself (`-displayfd`: it skips displays in use and
+/// takes over the lock files of servers that died); returns it and the display name.
+/// The server's own messages go to `log`, and are quoted when it does not start.
+fn start_xvfb(xvfb: &Path, log: &Path) -> (XServer, String) {
+    use std::io::BufRead;
+    let mut server = XServer(
+        Command::new(xvfb)
+            .args([
+                "-displayfd",
+                "1",
+                "-screen",
+                "0",
+                "1600x900x24",
+                "-nolisten",
+                "tcp",
+            ])
+            .stdout(Stdio::piped())
+            .stderr(std::fs::File::create(log).unwrap())
+            .spawn()
+            .expect("Xvfb starts"),
+    );
+    let stdout = server.0.stdout.take().unwrap();
+    let (sender, receiver) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let mut line = String::new();
+        let _ = std::io::BufReader::new(stdout).read_line(&mut line);
+        let _ = sender.send(line);
+    });
+    let number = receiver
+        .recv_timeout(Duration::from_secs(30))
+        .ok()
+        .and_then(|line| line.trim().parse::<u32>().ok());
+    match number {
+        Some(number) => (server, format!(":{number}")),
+        None => panic!(
+            "Xvfb did not start: {}",
+            std::fs::read_to_string(log).unwrap_or_default()
+        ),
+    }
+}
+
+/// One Xvfb and app at a time: on two cores, the two tests' apps would slow each other
+/// towards their time limit.
 static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 /// A private XDG runtime folder and the environment the app runs in.
 struct Session {
     dir: PathBuf,
     display: String,
-    _xvfb: Reaped,
+    _xvfb: XServer,
     _turn: std::sync::MutexGuard<'static, ()>,
 }
 
@@ -92,10 +120,10 @@ impl Session {
             eprintln!("SKIPPED: {message}");
             return None;
         };
-        let (xvfb, display) = start_xvfb(&xvfb);
         let dir = std::env::temp_dir().join(format!("shadelab-{name}-{}", std::process::id()));
         let runtime = dir.join("xdg");
         std::fs::create_dir_all(&runtime).unwrap();
+        let (xvfb, display) = start_xvfb(&xvfb, &dir.join("xvfb.log"));
         #[cfg(unix)]
         {
             use std::os::unix::fs::PermissionsExt;
