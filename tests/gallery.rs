@@ -143,6 +143,65 @@ fn every_diagram_draws_the_same_pixels_on_any_number_of_threads() {
     }
 }
 
+/// A sheet's panels are drawn side by side on several threads, and shapes that share no
+/// pixel with what comes before them are painted first. Three opaque squares appended to
+/// the 12-panel sheet keep the bytes of one thread: a bar from inside the first panel out
+/// into the margin (it must wait for the panel), a square that only overlaps the bar's end
+/// in the margin (it must wait for the bar), and one clear of both.
+#[test]
+fn shapes_over_panels_or_over_shapes_that_wait_keep_their_order_on_several_threads() {
+    use glam::Vec2;
+    use shadelab::display::{Color, Path as Outline, Shape};
+    let mut list = display_list("phong-light-and-shininess");
+    let first = list
+        .shapes
+        .iter()
+        .find_map(|shape| match shape {
+            Shape::Surface(surface) => Some(surface),
+            _ => None,
+        })
+        .expect("a panel");
+    let (low, high) = first
+        .vertices
+        .iter()
+        .fold((Vec2::INFINITY, Vec2::NEG_INFINITY), |(low, high), v| {
+            (low.min(v.screen), high.max(v.screen))
+        });
+    assert!(low.x > 12.0, "the first panel leaves a margin ({low})");
+    let y = (low.y + high.y) * 0.5;
+    let square = |x0: f32, y0: f32, x1: f32, y1: f32| {
+        Outline::polygon(&[
+            Vec2::new(x0, y0),
+            Vec2::new(x1, y0),
+            Vec2::new(x1, y1),
+            Vec2::new(x0, y1),
+        ])
+    };
+    let opaque = |r, g, b| Some(Color::rgb(r, g, b));
+    list.path(
+        square(2.0, y, (low.x + high.x) * 0.5, y + 8.0),
+        opaque(230, 25, 25),
+        None,
+    );
+    list.path(
+        square(1.0, y - 3.0, 6.0, y + 3.0),
+        opaque(25, 230, 25),
+        None,
+    );
+    let corner = list.size - Vec2::splat(6.0);
+    list.path(
+        square(corner.x, corner.y, corner.x + 4.0, corner.y + 4.0),
+        opaque(25, 25, 230),
+        None,
+    );
+    let draw = |threads| shadelab::backend::png::render_with_threads(&list, 1.0, threads);
+    let one = draw(1).expect("renders");
+    for threads in [2, 3] {
+        let many = draw(threads).expect("renders");
+        assert!(one.data() == many.data(), "on {threads} threads");
+    }
+}
+
 #[test]
 fn the_gallery_holds_only_the_diagrams_figures() {
     let stems = diagrams();

@@ -10,7 +10,7 @@
 //! composited whole in its place.
 
 use std::ops::Range;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Mutex, OnceLock, PoisonError};
 
 use tiny_skia::{
@@ -266,42 +266,178 @@ impl Renderer {
         true
     }
 
-    /// Draws `list`, rasterizing its surfaces side by side first: each whole on one thread,
-    /// as jobs that the target's threads take in turn, the largest first. Then paints the
-    /// shapes in order, compositing each surface ([`SurfaceImage::composite`]). The bytes
-    /// are those of [`Renderer::draw_in_order`], which splits each surface among the
-    /// threads but finds its silhouette and composites it on this thread while the others
-    /// wait: with many small surfaces, for most of the frame.
+    /// Draws `list`, rasterizing its surfaces side by side: each whole on one thread, as
+    /// jobs that the target's threads take in turn, the largest first. One thread also
+    /// paints: first the background and the shapes that can go before the surfaces
+    /// ([`paintable_ahead`]: in a sheet, its title, headers and captions), then, after each
+    /// surface it draws, the rest of the list in order as far as the finished surfaces
+    /// allow ([`InOrder`]), compositing each surface ([`SurfaceImage::composite`]). What is
+    /// left when the last surface is done is painted then. The bytes are those of
+    /// [`Renderer::draw_in_order`], which splits each surface among the threads but finds
+    /// its silhouette and composites it on this thread while the others wait: with many
+    /// small surfaces, for most of the frame.
     fn draw_side_by_side(&mut self, list: &DisplayList, target: Target) {
         let Target { pixmap, scale, .. } = target;
         let (threads, background) = (target.threads, target.background);
         let surfaces: Vec<&Surface> = surfaces(list).collect();
         let canvas = PixelRect::image(pixmap.width(), pixmap.height());
+        let regions = crate::workers::map(&Threads(threads), surfaces.len(), |k| {
+            covered_region(surfaces[k], canvas.width(), canvas.height(), scale)
+                .map(|covered| covered.expand(2, canvas))
+        });
         let mut order: Vec<usize> = (0..surfaces.len()).collect();
         order.sort_by_key(|&k| std::cmp::Reverse(surfaces[k].triangles.len()));
+        let next = AtomicUsize::new(0);
         let images: Vec<Mutex<&mut SurfaceImage>> =
             self.side_by_side.iter_mut().map(Mutex::new).collect();
-        let next = AtomicUsize::new(0);
-        Threads(threads).run(threads.min(surfaces.len()), &|_| {
+        let done: Vec<AtomicBool> = surfaces.iter().map(|_| AtomicBool::new(false)).collect();
+        let painter = Mutex::new(InOrder {
+            list,
+            ahead: paintable_ahead(list, &regions, scale, canvas),
+            images: &images,
+            done: &done,
+            transform: Transform::from_scale(scale, scale),
+            pixmap,
+            shape: 0,
+            surface: 0,
+        });
+        Threads(threads).run(threads.min(surfaces.len()), &|job| {
+            let mut painting = (job == 0).then(|| lock(&painter));
+            if let Some(painter) = painting.as_deref_mut() {
+                fill(painter.pixmap, background, 1);
+                painter.paint_ahead();
+            }
             while let Some(&k) = order.get(next.fetch_add(1, Ordering::Relaxed)) {
-                let mut image = images[k].lock().unwrap_or_else(PoisonError::into_inner);
-                image.draw(surfaces[k], scale, canvas);
+                lock(&images[k]).draw(surfaces[k], scale, regions[k]);
+                done[k].store(true, Ordering::Release);
+                if let Some(painter) = painting.as_deref_mut() {
+                    painter.paint_finished();
+                }
             }
         });
-        fill(pixmap, background, threads);
-        let transform = Transform::from_scale(scale, scale);
-        let mut images = self.side_by_side.iter();
-        for shape in &list.shapes {
-            match shape {
-                Shape::Surface(_) => {
-                    if let Some(image) = images.next() {
-                        image.composite(pixmap);
-                    }
-                }
-                other => paint(pixmap, other, transform),
-            }
+        lock(&painter).paint_finished();
+    }
+}
+
+/// The shapes of a list drawn side by side ([`Renderer::draw_side_by_side`]), painted into
+/// `pixmap` in order as the surfaces are finished: `shape` is the first shape not yet
+/// painted (or passed, when it was painted ahead), `surface` the surface it is or the
+/// next one.
+struct InOrder<'a> {
+    list: &'a DisplayList,
+    /// Per shape, whether it was painted ahead ([`paintable_ahead`]).
+    ahead: Vec<bool>,
+    images: &'a [Mutex<&'a mut SurfaceImage>],
+    /// Per surface, whether its image is drawn.
+    done: &'a [AtomicBool],
+    transform: Transform,
+    pixmap: &'a mut Pixmap,
+    shape: usize,
+    surface: usize,
+}
+
+impl InOrder<'_> {
+    /// Paints the shapes that go before the surfaces, in order.
+    fn paint_ahead(&mut self) {
+        let shapes = self.list.shapes.iter().zip(&self.ahead);
+        for (shape, _) in shapes.filter(|(_, ahead)| **ahead) {
+            paint(self.pixmap, shape, self.transform);
         }
     }
+
+    /// Paints the list on from where it stopped, up to the first surface not yet drawn.
+    fn paint_finished(&mut self) {
+        while let Some(shape) = self.list.shapes.get(self.shape) {
+            if let Shape::Surface(_) = shape {
+                if !self.done[self.surface].load(Ordering::Acquire) {
+                    return;
+                }
+                lock(&self.images[self.surface]).composite(self.pixmap);
+                self.surface += 1;
+            } else if !self.ahead[self.shape] {
+                paint(self.pixmap, shape, self.transform);
+            }
+            self.shape += 1;
+        }
+    }
+}
+
+/// Locks `mutex`, poisoned or not: a job that panics makes the whole frame panic where its
+/// jobs are joined.
+fn lock<T>(mutex: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    mutex.lock().unwrap_or_else(PoisonError::into_inner)
+}
+
+/// Which shapes of `list` (surfaces drawn over `regions`) can be painted before every
+/// surface is composited, with the same bytes: those that touch no pixel of a surface
+/// before them in the list, nor of a shape before them that is not painted ahead. Painting
+/// them earlier only swaps them with shapes whose pixels they do not share. Surfaces are
+/// `false`.
+fn paintable_ahead(
+    list: &DisplayList,
+    regions: &[Option<PixelRect>],
+    scale: f32,
+    canvas: PixelRect,
+) -> Vec<bool> {
+    let mut later: Vec<PixelRect> = Vec::new();
+    let mut regions = regions.iter();
+    let shares =
+        |a: PixelRect, b: &PixelRect| a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1;
+    (list.shapes.iter())
+        .map(|shape| {
+            if let Shape::Surface(_) = shape {
+                later.extend(regions.next().copied().flatten());
+                return false;
+            }
+            let Some(painted) = painted_box(shape, scale, canvas) else {
+                return true;
+            };
+            let ahead = !later.iter().any(|region| shares(painted, region));
+            if !ahead {
+                later.push(painted);
+            }
+            ahead
+        })
+        .collect()
+}
+
+/// The pixels that painting `shape` at `scale` may change, inside `canvas`: the box of its
+/// points (a curve lies within the box of its control points), grown by half its stroke's
+/// width (joins are round, caps butt or round) and by two pixels for anti-aliasing and
+/// hairlines. `None` when it paints nothing; all of `canvas` when a point is not finite.
+fn painted_box(shape: &Shape, scale: f32, canvas: PixelRect) -> Option<PixelRect> {
+    let (path, margin) = match shape {
+        Shape::Surface(_) => return None,
+        Shape::Path(p) if p.fill.is_none() && p.stroke.is_none() => return None,
+        Shape::Path(p) => (&p.path, p.stroke.as_ref().map_or(0.0, |s| s.width * 0.5)),
+        Shape::Text(t) => (&t.outline, 0.0),
+    };
+    let points = path.commands.iter().flat_map(|command| match *command {
+        PathCommand::MoveTo(p) | PathCommand::LineTo(p) => [Some(p), None, None],
+        PathCommand::QuadTo(a, p) => [Some(a), Some(p), None],
+        PathCommand::CubicTo(a, b, p) => [Some(a), Some(b), Some(p)],
+        PathCommand::Close => [None; 3],
+    });
+    let (mut low, mut high) = (glam::Vec2::INFINITY, glam::Vec2::NEG_INFINITY);
+    for p in points.flatten() {
+        if !p.is_finite() {
+            return Some(canvas);
+        }
+        (low, high) = (low.min(p), high.max(p));
+    }
+    if !(low.x <= high.x && low.y <= high.y) {
+        return None;
+    }
+    let grow = margin * scale + 2.0;
+    let (low, high) = (low * scale - grow, high * scale + grow);
+    let column = |x: f32| (x.max(0.0) as u32).clamp(canvas.x0, canvas.x1);
+    let row = |y: f32| (y.max(0.0) as u32).clamp(canvas.y0, canvas.y1);
+    Some(PixelRect {
+        x0: column(low.x.floor()),
+        y0: row(low.y.floor()),
+        x1: column(high.x.ceil() + 1.0),
+        y1: row(high.y.ceil() + 1.0),
+    })
 }
 
 /// What [`Renderer::draw`] draws a list into: `pixmap`, at `scale` pixels per canvas unit,
@@ -382,12 +518,12 @@ struct SurfaceImage {
 }
 
 impl SurfaceImage {
-    /// Rasterizes `surface` at `scale` over its covered region of `canvas`, and finds its
+    /// Rasterizes `surface` at `scale` over `region` (its covered region with the margin
+    /// [`Renderer::draw_surface`] gives it; `None` when it covers no pixel), and finds its
     /// silhouette's coverage there, on this thread.
-    fn draw(&mut self, surface: &Surface, scale: f32, canvas: PixelRect) {
-        self.region = covered_region(surface, canvas.width(), canvas.height(), scale)
-            .map(|covered| covered.expand(2, canvas));
-        let Some(region) = self.region else {
+    fn draw(&mut self, surface: &Surface, scale: f32, region: Option<PixelRect>) {
+        self.region = region;
+        let Some(region) = region else {
             return;
         };
         self.pixels
@@ -456,7 +592,7 @@ impl StripCompositor {
         }
         let Some(coverage) = self.coverage.get() else {
             kept.copy_from_slice(strip.pixels);
-            let mut waiting = self.waiting.lock().unwrap_or_else(PoisonError::into_inner);
+            let mut waiting = lock(&self.waiting);
             waiting.push(start);
             return;
         };
@@ -773,12 +909,12 @@ pub fn run_frame<R: Send>(threads: usize, frame: impl FnOnce() -> R + Send) -> R
 /// is done on the calling thread.
 #[cfg(not(target_arch = "wasm32"))]
 fn workers(count: usize) -> Option<&'static rayon_core::ThreadPool> {
-    use std::sync::{Mutex, PoisonError};
+    use std::sync::Mutex;
     static POOLS: Mutex<Vec<(usize, &'static rayon_core::ThreadPool)>> = Mutex::new(Vec::new());
     if count == 0 {
         return None;
     }
-    let mut pools = POOLS.lock().unwrap_or_else(PoisonError::into_inner);
+    let mut pools = lock(&POOLS);
     if let Some(&(_, pool)) = pools.iter().find(|(n, _)| *n == count) {
         return Some(pool);
     }
