@@ -75,10 +75,12 @@ enum Command {
 struct AppArgs {
     /// A diagram file to open (default: the document of the last session).
     diagram: Option<PathBuf>,
-    /// Render a few frames, save a screenshot of the window to this PNG file and exit.
+    /// Render a few frames, save a screenshot of the window to this PNG file and exit. The
+    /// app starts as on a new machine: nothing of earlier sessions is read or kept.
     #[arg(long, value_name = "FILE")]
     screenshot: Option<PathBuf>,
-    /// The window's size in points, e.g. `1100x750` (default 1400x860).
+    /// The window's size in points, e.g. `1100x750` (default: as the last session left it,
+    /// else 1400x860).
     #[arg(long, value_name = "WxH", value_parser = parse_size)]
     size: Option<[f32; 2]>,
 }

@@ -160,6 +160,7 @@ impl Session {
                 .current_dir(folder)
                 .env("DISPLAY", &self.display)
                 .env("XDG_RUNTIME_DIR", self.dir.join("xdg"))
+                .env("XDG_DATA_HOME", self.dir.join("data"))
                 .env("HOME", &self.dir)
                 .env_remove("WAYLAND_DISPLAY")
                 .stderr(Stdio::piped())
@@ -222,6 +223,14 @@ fn the_app_window_shows_the_scene_at_the_size_shown() {
     let Some(session) = Session::start("window") else {
         return;
     };
+    // What eframe keeps of an earlier session that left the window at 700 × 500: neither
+    // that size nor anything else of it may show in a screenshot, which writes nothing.
+    let kept = session.dir.join("data").join("shadelab").join("app.ron");
+    std::fs::create_dir_all(kept.parent().unwrap()).unwrap();
+    let earlier = r#"{
+    "window": "(normal_geometry:(outer_position_pixels:Some((x:0.0,y:0.0)),scale_factor:1.0,inner_size_points:(x:700.0,y:500.0)),fullscreen:false,maximized:false)",
+}"#;
+    std::fs::write(&kept, earlier).unwrap();
     for (size, name) in [("1400x860", "wide"), ("1100x750", "smaller")] {
         let (screen, stderr, shot) = session.screenshot(&["--size", size], name);
         let ((x, y), (w, h), scale) = reported_view(&stderr);
@@ -253,6 +262,7 @@ fn the_app_window_shows_the_scene_at_the_size_shown() {
             shot.display()
         );
     }
+    assert_eq!(std::fs::read_to_string(&kept).unwrap(), earlier);
 }
 
 #[test]

@@ -1432,10 +1432,11 @@ impl eframe::App for ShadelabApp {
 pub struct RunOptions {
     /// A diagram file to open (else the remembered document, else the default scene).
     pub file: Option<PathBuf>,
-    /// Render a few frames, save a screenshot of the window there and exit (nothing is
-    /// remembered then).
+    /// Render a few frames, save a screenshot of the window there and exit: the app as it
+    /// starts on a new machine (nothing of earlier sessions is read, nothing is remembered).
     pub screenshot: Option<PathBuf>,
-    /// The window's inner size in points (default 1400 × 860).
+    /// The window's inner size in points (default: as the last session left it, else
+    /// 1400 × 860).
     pub size: Option<[f32; 2]>,
 }
 
@@ -1455,6 +1456,11 @@ pub fn run(options: RunOptions) -> Result<(), String> {
         started: std::time::Instant::now(),
     });
     let remember = shot.is_none();
+    // A screenshot shows the app as it starts on a new machine: eframe's state of earlier
+    // sessions (window size, panel widths, zoom) is not read, and its own is thrown away.
+    let scratch = (shot.as_ref()).map(|_| {
+        std::env::temp_dir().join(format!("shadelab-screenshot-{}.ron", std::process::id()))
+    });
     let native = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_title("shadelab")
@@ -1462,9 +1468,10 @@ pub fn run(options: RunOptions) -> Result<(), String> {
             .with_min_inner_size([320.0, 320.0])
             .with_drag_and_drop(true),
         persist_window: remember && options.size.is_none(),
+        persistence_path: scratch.clone(),
         ..Default::default()
     };
-    eframe::run_native(
+    let run = eframe::run_native(
         "shadelab",
         native,
         Box::new(move |cc| {
@@ -1484,10 +1491,19 @@ pub fn run(options: RunOptions) -> Result<(), String> {
             };
             app.remember = remember;
             app.screenshot = shot;
+            // eframe sizes the window as the last session left it, if it saved one,
+            // whatever the viewport asks for: an explicit size is set again.
+            if let Some(size) = options.size {
+                cc.egui_ctx
+                    .send_viewport_cmd(egui::ViewportCommand::InnerSize(size.into()));
+            }
             Ok(Box::new(app))
         }),
-    )
-    .map_err(|e| format!("cannot open the app window: {e}"))?;
+    );
+    if let Some(scratch) = scratch {
+        let _ = std::fs::remove_file(scratch);
+    }
+    run.map_err(|e| format!("cannot open the app window: {e}"))?;
     match result.lock().map_err(|e| e.to_string())?.take() {
         Some(outcome) => outcome,
         None if remember => Ok(()),
