@@ -999,6 +999,30 @@ mod tests {
         );
     }
 
+    /// A row of owners read at once is what `triangle_at` gives pixel by pixel, also for
+    /// rows and columns outside the sampled region.
+    #[test]
+    fn owners_in_a_row_are_the_triangles_shown_at_each_pixel() {
+        let surface = surface();
+        let visibility = Visibility::new(&surface);
+        let mut row = Vec::new();
+        let mut shown = 0;
+        for y in -3..95 {
+            for (x, count) in [(-3, 130), (40, 7), (118, 9), (200, 4), (-9, 5)] {
+                visibility.owners_in_row(y, x, count, &mut row);
+                let one_by_one: Vec<u32> = (x..x + count as i64)
+                    .map(|x| {
+                        let centre = glam::DVec2::new(x as f64 + 0.5, y as f64 + 0.5);
+                        visibility.triangle_at(centre).map_or(0, |t| t as u32 + 1)
+                    })
+                    .collect();
+                assert_eq!(row, one_by_one, "row {y} from column {x}");
+                shown += row.iter().filter(|&&t| t > 0).count();
+            }
+        }
+        assert!(shown > 1000, "{shown} pixels show a triangle");
+    }
+
     #[test]
     fn dilation_takes_the_first_covered_neighbour_in_row_order() {
         let mut image = RasterImage {

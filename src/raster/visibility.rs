@@ -251,6 +251,28 @@ impl Visibility {
         Some(self.owners[i] == index as u32 + 1)
     }
 
+    /// The triangles shown at `count` pixels of row `y` from column `x` on, into `row`:
+    /// each as its index plus one, 0 where [`Visibility::triangle_at`] is `None`.
+    pub fn owners_in_row(&self, y: i64, x: i64, count: usize, row: &mut Vec<u32>) {
+        let r = &self.region;
+        row.clear();
+        row.resize(count, 0);
+        if !(i64::from(r.y0)..i64::from(r.y1)).contains(&y) {
+            return;
+        }
+        let (first, end) = (
+            x.max(i64::from(r.x0)),
+            (x + count as i64).min(i64::from(r.x1)),
+        );
+        if first >= end {
+            return;
+        }
+        let width = r.width() as usize;
+        let start = (y - i64::from(r.y0)) as usize * width + (first - i64::from(r.x0)) as usize;
+        let shown = &self.owners[start..start + (end - first) as usize];
+        row[(first - x) as usize..(end - x) as usize].copy_from_slice(shown);
+    }
+
     /// The triangle the depth buffer shows at the pixel holding `p` (canvas units): `None`
     /// where no triangle covers that pixel's centre, outside the sampled region, and
     /// everywhere when nothing was sampled. Overlays use it for hidden-line removal.

@@ -93,9 +93,10 @@ impl<'a> SceneDepth<'a> {
         self.near
     }
 
-    /// The triangle the depth buffer shows at the pixel holding `p`.
-    pub fn triangle_at(&self, p: DVec2) -> Option<usize> {
-        self.visibility.triangle_at(p)
+    /// The triangles shown at `count` pixels of row `y` from column `x` on (see
+    /// [`Visibility::owners_in_row`]).
+    pub fn owners_in_row(&self, y: i64, x: i64, count: usize, row: &mut Vec<u32>) {
+        self.visibility.owners_in_row(y, x, count, row);
     }
 
     /// The lowered surface.

@@ -9,7 +9,7 @@
 use std::collections::HashSet;
 use std::ops::Range;
 
-use glam::{DVec2, Vec3};
+use glam::Vec3;
 
 use crate::display::Surface;
 use crate::hash::FastHash;
@@ -62,14 +62,7 @@ fn scan(depth: &SceneDepth<'_>, width: i64, rows: Range<i64>) -> Vec<Crossing> {
     // two below, each with the two columns past the viewport on either side), looked up
     // once a row: plus one, 0 for none.
     let (left, columns) = (-2, width + 4);
-    let fill = |row: &mut Vec<u32>, y: i64| {
-        row.clear();
-        row.extend((left..left + columns).map(|x| {
-            depth
-                .triangle_at(DVec2::new(x as f64 + 0.5, y as f64 + 0.5))
-                .map_or(0, |t| t as u32 + 1)
-        }));
-    };
+    let fill = |row: &mut Vec<u32>, y: i64| depth.owners_in_row(y, left, columns as usize, row);
     let mut window: [Vec<u32>; 3] = Default::default();
     for (dy, row) in window.iter_mut().enumerate() {
         fill(row, rows.start + dy as i64);
