@@ -307,8 +307,17 @@ impl Renderer {
                 fill(painter.pixmap, background, 1);
                 painter.paint_ahead();
             }
-            while let Some(&k) = order.get(next.fetch_add(1, Ordering::Relaxed)) {
-                lock(&images[k]).draw(surfaces[k], scale, regions[k]);
+            loop {
+                let taken = next.fetch_add(1, Ordering::Relaxed);
+                let Some(&k) = order.get(taken) else { break };
+                // Only the last surfaces, which some thread may run out of work beside,
+                // share their strips: shorter strips cost set-up.
+                let sharing = if order.len() - taken <= threads {
+                    threads
+                } else {
+                    1
+                };
+                lock(&images[k]).draw(surfaces[k], scale, regions[k], sharing);
                 done[k].store(true, Ordering::Release);
                 if let Some(painter) = painting.as_deref_mut() {
                     painter.paint_finished();
@@ -520,15 +529,26 @@ struct SurfaceImage {
 impl SurfaceImage {
     /// Rasterizes `surface` at `scale` over `region` (its covered region with the margin
     /// [`Renderer::draw_surface`] gives it; `None` when it covers no pixel), and finds its
-    /// silhouette's coverage there, on this thread.
-    fn draw(&mut self, surface: &Surface, scale: f32, region: Option<PixelRect>) {
+    /// silhouette's coverage there. The strips are shared with up to `threads - 1` other
+    /// jobs, left in this thread's queue of the frame's pool: one of them runs only when a
+    /// thread that has no surface left to draw takes it, and then takes strips of this
+    /// surface from this thread. (With more jobs the strips are shorter.)
+    fn draw(&mut self, surface: &Surface, scale: f32, region: Option<PixelRect>, threads: usize) {
         self.region = region;
         let Some(region) = region else {
             return;
         };
-        self.pixels
-            .resize(region.width() as usize * region.height() as usize, [0; 4]);
-        (self.rasterizer).rasterize_into(surface, scale, region, &mut self.pixels);
+        let width = region.width() as usize;
+        let count = width * region.height() as usize;
+        self.pixels.resize(count, [0; 4]);
+        let parts = worth_splitting(threads, count, RASTER_PIXELS_PER_THREAD);
+        let strips: Vec<Range<usize>> = strips(region, parts).collect();
+        let targets = split_rows(&mut self.pixels, width, &strips);
+        let copy = |strip: FinishedStrip, rows: &mut [[u8; 4]]| rows.copy_from_slice(strip.pixels);
+        let mut jobs =
+            (self.rasterizer).jobs(surface, scale, region, targets, &copy, &Threads(parts));
+        let first = jobs.remove(0);
+        run_jobs(first, jobs, || ());
         let mask = std::mem::take(&mut self.coverage);
         self.coverage = silhouette_coverage(surface, scale, region, mask);
     }
