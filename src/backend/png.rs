@@ -6,8 +6,8 @@
 //! keep their exact values and only the outline is blended. Edges where one part of a
 //! surface passes in front of another, inside the outline, are anti-aliased by the
 //! rasterizer itself. A list of several surfaces of similar size (a sheet's panels) has
-//! them rasterized side by side instead, one surface per thread at a time, and each
-//! composited whole in its place.
+//! them rasterized side by side instead, one surface per thread at a time (the last ones
+//! shared), and each composited whole in its place.
 
 use std::ops::Range;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -266,8 +266,10 @@ impl Renderer {
         true
     }
 
-    /// Draws `list`, rasterizing its surfaces side by side: each whole on one thread, as
-    /// jobs that the target's threads take in turn, the largest first. One thread also
+    /// Draws `list`, rasterizing its surfaces side by side: each on one thread, as jobs
+    /// that the target's threads take in turn, the largest first; the last ones (as many
+    /// as there are threads) share their strips with a thread that has no surface left
+    /// ([`SurfaceImage::draw`]). One thread also
     /// paints: first the background and the shapes that can go before the surfaces
     /// ([`paintable_ahead`]: in a sheet, its title, headers and captions), then, after each
     /// surface it draws, the rest of the list in order as far as the finished surfaces
