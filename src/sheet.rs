@@ -3,14 +3,14 @@
 //! Like [`Figure`], a sheet is resolved: panels are complete figures with their places.
 //! A one-panel sheet draws exactly what its figure draws.
 
-use std::sync::{Mutex, PoisonError};
+use std::sync::Mutex;
 
 use glam::Vec2;
 
 use crate::display::{Color, DisplayList};
 use crate::figure::{Figure, Label};
 use crate::shading::{Lowered, OverlayCache, ProbeReadout};
-use crate::workers::{OneThread, Workers, map, one_job_each};
+use crate::workers::{OneThread, Workers, lock, map, one_job_each};
 
 /// A panel and where its top-left corner sits on the sheet.
 #[derive(Clone, Debug, PartialEq)]
@@ -104,7 +104,7 @@ impl Sheet {
         }
         let caches: Vec<Mutex<&mut OverlayCache>> = caches.iter_mut().map(Mutex::new).collect();
         map(workers, self.panels.len(), |k| {
-            let mut cache = caches[k].lock().unwrap_or_else(PoisonError::into_inner);
+            let mut cache = lock(&caches[k]);
             crate::shading::lower_cached(&self.panels[k].figure, &OneThread, &mut cache)
         })
     }

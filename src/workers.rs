@@ -6,7 +6,7 @@
 //! PNG backend ([`crate::backend::png::Threads`]). Jobs write only their own part of the
 //! result, so what is computed does not depend on how they are run.
 
-use std::sync::{Mutex, PoisonError};
+use std::sync::{Mutex, MutexGuard, PoisonError};
 
 /// Runs jobs `0..count`, in any order and maybe several at once.
 pub trait Workers: Sync {
@@ -47,6 +47,12 @@ impl Workers for Backwards {
     }
 }
 
+/// Locks `mutex`, poisoned or not: a job that panics makes the whole run panic where its
+/// jobs are joined, so what a poisoned lock guards is never read as a result.
+pub(crate) fn lock<T>(mutex: &Mutex<T>) -> MutexGuard<'_, T> {
+    mutex.lock().unwrap_or_else(PoisonError::into_inner)
+}
+
 /// `job(k)` for every `k` in `0..count`, run by `workers`; the results in the order of
 /// `k`, however the jobs ran.
 pub(crate) fn map<T: Send>(
@@ -57,7 +63,7 @@ pub(crate) fn map<T: Send>(
     let results: Vec<Mutex<Option<T>>> = (0..count).map(|_| Mutex::new(None)).collect();
     workers.run(count, &|k| {
         let result = job(k);
-        *results[k].lock().unwrap_or_else(PoisonError::into_inner) = Some(result);
+        *lock(&results[k]) = Some(result);
     });
     (results.into_iter())
         .map(|r| r.into_inner().unwrap_or_else(PoisonError::into_inner))

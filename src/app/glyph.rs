@@ -1,8 +1,8 @@
 //! Light handles in the view: where each light's handle goes on screen (kept inside the
 //! panel and off its title, with an arrow towards a light that lies outside that), what
 //! it shows (a spot light's axis and cone, a directional light's direction) and how it is
-//! drawn (hidden behind a surface: faded and dashed). [`draw`] is the one place that paints them, so it
-//! can later paint the display list's light glyphs instead.
+//! drawn (hidden behind a surface: faded and dashed). [`draw`] is the one place that
+//! paints them, so it can later paint the display list's light glyphs instead.
 
 use eframe::egui::{self, Color32, Painter, Pos2, Rect, Stroke, Vec2, vec2};
 use glam::DVec3;

@@ -23,7 +23,7 @@ use crate::raster::{
     FinishedStrip, PixelRect, RasterJob, Rasterizer, covered_neighbour, covered_region,
     covered_region_with, strips,
 };
-use crate::workers::{Workers, one_job_each};
+use crate::workers::{Workers, lock, one_job_each};
 
 /// The largest image side this backend draws, in pixels.
 pub const MAX_SIDE: u32 = 16_384;
@@ -371,12 +371,6 @@ impl InOrder<'_> {
             self.shape += 1;
         }
     }
-}
-
-/// Locks `mutex`, poisoned or not: a job that panics makes the whole frame panic where its
-/// jobs are joined.
-fn lock<T>(mutex: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
-    mutex.lock().unwrap_or_else(PoisonError::into_inner)
 }
 
 /// Which shapes of `list` (surfaces drawn over `regions`) can be painted before every
