@@ -7,6 +7,8 @@
 
 use glam::{Vec3, Vec4};
 
+use crate::lanes::{F32s, I32s, Isa, LANES, Lanes, Mask};
+
 /// Half-width of the guard band in NDC units: |x|, |y| ≤ GUARD·w survive.
 const GUARD: f32 = 2.0;
 
@@ -48,7 +50,7 @@ fn distances(c: Vec4) -> [f32; 6] {
 
 /// Where one clip position lies against the six planes and the eye, tested once per
 /// vertex so that a triangle's tests are bit operations on its corners' codes.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ClipCode(u8);
 
 impl ClipCode {
@@ -60,21 +62,29 @@ impl ClipCode {
     /// In front of the eye: `w > 0`.
     const IN_FRONT: u8 = 1 << 7;
 
-    /// The code of clip position `c`.
-    pub fn of(c: Vec4) -> Self {
-        // The six distances as two vectors; the second's last two lanes are 0, inside.
-        let [a, b, e, f, g, h] = distances(c);
-        let (first, second) = (Vec4::new(a, b, e, f), Vec4::new(g, h, 0.0, 0.0));
-        let outside = first.cmplt(Vec4::ZERO).bitmask() | second.cmplt(Vec4::ZERO).bitmask() << 4;
-        let inside = first.cmpge(Vec4::ZERO).all() && second.cmpge(Vec4::ZERO).all();
-        let mut code = outside as u8;
-        if !inside {
-            code |= Self::NOT_INSIDE;
+    /// The codes of [`LANES`] clip positions, given as lanes of their coordinates `x`,
+    /// `y`, `z` and `w`: the six distances of [`distances`], by the same operations, tested
+    /// in lanes.
+    #[inline(always)]
+    pub fn of_lanes<S: Isa>([x, y, z, w]: [F32s<S>; 4]) -> [Self; LANES] {
+        let isa = w.isa();
+        let (zero, guard) = (isa.f(0.0), isa.f(GUARD));
+        let distances = [
+            z + w,
+            w - z,
+            guard * w - x,
+            guard * w + x,
+            guard * w - y,
+            guard * w + y,
+        ];
+        let mut code = flag(isa, w.gt(zero), Self::IN_FRONT);
+        let mut inside = isa.mask(true);
+        for (plane, d) in distances.into_iter().enumerate() {
+            code = code | flag(isa, d.lt(zero), 1 << plane);
+            inside = inside & d.ge(zero);
         }
-        if c.w > 0.0 {
-            code |= Self::IN_FRONT;
-        }
-        Self(code)
+        code = code | flag(isa, !inside, Self::NOT_INSIDE);
+        code.to_array().map(|c| Self(c as u8))
     }
 
     /// Whether all three corners are in front of the eye.
@@ -91,6 +101,13 @@ impl ClipCode {
     pub fn all_outside_one_plane(codes: [Self; 3]) -> bool {
         codes[0].0 & codes[1].0 & codes[2].0 & Self::OUTSIDE != 0
     }
+}
+
+/// `bit` in the lanes of `mask`, 0 elsewhere. A function, not a closure: a closure
+/// compiled on its own has no AVX2.
+#[inline(always)]
+fn flag<S: Isa>(isa: S, mask: Mask<S>, bit: u8) -> I32s<S> {
+    mask.select_i32(isa.i(i32::from(bit)), isa.i(0))
 }
 
 /// Clips a convex polygon against all six planes (Sutherland–Hodgman). The intersection
@@ -131,9 +148,22 @@ fn intersect(a: &ClipVertex, da: f32, b: &ClipVertex, db: f32) -> ClipVertex {
 mod tests {
     use super::*;
 
+    /// The codes of `points`, [`LANES`] at a time on `isa`.
+    fn codes_in_lanes<S: Lanes>(isa: S, points: &[Vec4]) -> Vec<ClipCode> {
+        let mut codes = Vec::new();
+        for set in points.chunks(LANES) {
+            let lanes =
+                |axis: usize| isa.f_array(std::array::from_fn(|k| set[k.min(set.len() - 1)][axis]));
+            let set_codes = ClipCode::of_lanes([lanes(0), lanes(1), lanes(2), lanes(3)]);
+            codes.extend_from_slice(&set_codes[..set.len()]);
+        }
+        codes
+    }
+
     #[test]
     fn clip_codes_answer_what_the_plane_distances_say() {
-        // Corners inside, outside, on the planes, behind the eye and NaN, in triples.
+        // Corners inside, outside, on the planes, behind the eye, infinite and NaN, in
+        // triples; more corners than lanes, so that a short set of lanes is tested too.
         let corners = [
             Vec4::new(0.0, 0.0, 0.0, 1.0),
             Vec4::new(1.9, -1.9, 0.9, 1.0),
@@ -144,25 +174,30 @@ mod tests {
             Vec4::new(0.0, 0.0, 0.0, -1.0),
             Vec4::new(0.0, 0.0, 0.0, 0.0),
             Vec4::new(f32::NAN, 0.0, 0.0, 1.0),
+            Vec4::new(0.0, f32::INFINITY, 0.0, 1.0),
+            Vec4::new(0.0, 0.0, -0.0, -0.0),
         ];
-        for a in corners {
-            for b in corners {
-                for c in corners {
-                    let triangle = [a, b, c];
-                    let codes = triangle.map(ClipCode::of);
-                    let inside = (triangle.iter()).all(|&v| distances(v).iter().all(|&d| d >= 0.0));
-                    let outside =
-                        (0..6).any(|plane| triangle.iter().all(|&v| distances(v)[plane] < 0.0));
-                    let in_front = triangle.iter().all(|v| v.w > 0.0);
-                    assert_eq!(ClipCode::all_inside(codes), inside, "{triangle:?}");
-                    assert_eq!(
-                        ClipCode::all_outside_one_plane(codes),
-                        outside,
-                        "{triangle:?}"
-                    );
-                    assert_eq!(ClipCode::all_in_front(codes), in_front, "{triangle:?}");
-                }
-            }
+        let codes = codes_in_lanes(crate::lanes::Portable, &corners);
+        #[cfg(target_arch = "x86_64")]
+        if let Some(isa) = crate::lanes::Avx2::detect() {
+            assert_eq!(codes_in_lanes(isa, &corners), codes);
+        }
+        let count = corners.len();
+        for (a, b, c) in (0..count)
+            .flat_map(|a| (0..count).flat_map(move |b| (0..count).map(move |c| (a, b, c))))
+        {
+            let triangle = [corners[a], corners[b], corners[c]];
+            let codes = [codes[a], codes[b], codes[c]];
+            let inside = (triangle.iter()).all(|&v| distances(v).iter().all(|&d| d >= 0.0));
+            let outside = (0..6).any(|plane| triangle.iter().all(|&v| distances(v)[plane] < 0.0));
+            let in_front = triangle.iter().all(|v| v.w > 0.0);
+            assert_eq!(ClipCode::all_inside(codes), inside, "{triangle:?}");
+            assert_eq!(
+                ClipCode::all_outside_one_plane(codes),
+                outside,
+                "{triangle:?}"
+            );
+            assert_eq!(ClipCode::all_in_front(codes), in_front, "{triangle:?}");
         }
     }
 }

@@ -316,6 +316,7 @@ impl Kernel for ProjectVertices<'_, '_> {
                 usable.select(ty * reciprocal, zero).to_array(),
                 usable.select(tz * reciprocal, one).to_array(),
             );
+            let codes = ClipCode::of_lanes([cx, cy, cz, cw]);
             let (ex, ey, ez) = (ex.to_array(), ey.to_array(), ez.to_array());
             let (cx, cy, cz, cw) = (cx.to_array(), cy.to_array(), cz.to_array(), cw.to_array());
             let (sx, sy, depth, qw) = (
@@ -324,23 +325,22 @@ impl Kernel for ProjectVertices<'_, '_> {
                 depth.to_array(),
                 qw.to_array(),
             );
-            for k in 0..positions.len() {
-                let c = Vec4::new(cx[k], cy[k], cz[k], cw[k]);
-                let screen = Vec2::new(sx[k], sy[k]);
-                part.clip.push(c);
-                part.cull.push(CullVertex {
-                    screen,
-                    code: ClipCode::of(c),
-                });
-                part.vertices.push(SurfaceVertex {
-                    screen,
-                    depth: depth[k],
-                    inv_w: qw[k],
-                    eye_position: Vec3::new(ex[k], ey[k], ez[k]),
-                    eye_normal: Vec3::new(tx[k], ty[k], tz[k]),
-                    color: Rgb::ZERO,
-                });
-            }
+            // Each list extended from a range, whose length is known: no capacity test
+            // per vertex (pushes took most of the projection's instructions).
+            let set = 0..positions.len();
+            (part.clip).extend(set.clone().map(|k| Vec4::new(cx[k], cy[k], cz[k], cw[k])));
+            part.cull.extend(set.clone().map(|k| CullVertex {
+                screen: Vec2::new(sx[k], sy[k]),
+                code: codes[k],
+            }));
+            part.vertices.extend(set.map(|k| SurfaceVertex {
+                screen: Vec2::new(sx[k], sy[k]),
+                depth: depth[k],
+                inv_w: qw[k],
+                eye_position: Vec3::new(ex[k], ey[k], ez[k]),
+                eye_normal: Vec3::new(tx[k], ty[k], tz[k]),
+                color: Rgb::ZERO,
+            }));
         }
     }
 }
