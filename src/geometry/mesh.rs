@@ -133,12 +133,13 @@ impl Mesh {
             positions: &self.positions,
             normals: &mut self.normals,
         })?;
+        // The largest index first; the triangle is looked for only when one is out of
+        // range.
         let count = self.positions.len() as u32;
-        if let Some(triangle) = self
-            .triangles
-            .iter()
-            .position(|t| t.iter().any(|&i| i >= count))
-        {
+        if crate::lanes::run(LargestIndex(bytemuck::cast_slice(&self.triangles))) >= count {
+            let triangle = (self.triangles.iter())
+                .position(|t| t.iter().any(|&i| i >= count))
+                .unwrap_or_default();
             return Err(MeshError::IndexOutOfRange { triangle });
         }
         Ok(())
@@ -200,6 +201,19 @@ impl Kernel for UnitNormals<'_> {
             }
         }
         Ok(())
+    }
+}
+
+/// The largest of the indices, 0 if there are none: a plain loop, which LLVM vectorizes
+/// when it is compiled for AVX2 (the SSE2 baseline has no unsigned maximum, and this took
+/// 1.7 M instructions of a 200 k-triangle sphere's check, one index at a time).
+struct LargestIndex<'a>(&'a [u32]);
+
+impl Kernel for LargestIndex<'_> {
+    type Output = u32;
+    #[inline(always)]
+    fn run_with<S: Isa>(self, _: S) -> u32 {
+        self.0.iter().fold(0, |largest, &i| largest.max(i))
     }
 }
 
@@ -287,5 +301,35 @@ mod tests {
         }
         // Both outcomes are exercised.
         assert!((40..360).contains(&errors), "{errors} meshes failed");
+    }
+
+    #[test]
+    fn the_first_triangle_with_an_index_out_of_range_is_named() {
+        let mut rng = Rng::new(5);
+        for case in 0..200 {
+            let vertices = 1 + rng.below(40) as u32;
+            let mut mesh = Mesh::default();
+            for _ in 0..vertices {
+                mesh.push_vertex(Vec3::ONE, Vec3::Z);
+            }
+            let triangles = 1 + rng.below(50);
+            // Half the meshes have bad indices: just past the last vertex, or far past it.
+            let bad = case % 2 == 0;
+            let mut first_bad = None;
+            for t in 0..triangles {
+                let face = mesh.next_face();
+                let mut corners = [0; 3].map(|_| rng.below(vertices as usize) as u32);
+                if bad && rng.below(triangles) < 2 {
+                    corners[rng.below(3)] = [vertices, vertices + 1, u32::MAX][rng.below(3)];
+                    first_bad.get_or_insert(t);
+                }
+                mesh.push_triangle(corners, face);
+            }
+            let expected = match first_bad {
+                Some(triangle) => Err(MeshError::IndexOutOfRange { triangle }),
+                None => Ok(()),
+            };
+            assert_eq!(mesh.validate(), expected, "case {case}");
+        }
     }
 }
