@@ -44,7 +44,7 @@ pub(crate) fn map_parallel<T: Send>(count: usize, work: impl Fn(usize) -> T + Sy
     use std::sync::{Mutex, PoisonError};
     let slots: Vec<Mutex<Option<T>>> = (0..count).map(|_| Mutex::new(None)).collect();
     for_each_parallel(count, |i| {
-        *slots[i].lock().unwrap_or_else(PoisonError::into_inner) = Some(work(i));
+        *crate::workers::lock(&slots[i]) = Some(work(i));
     });
     slots
         .into_iter()

@@ -269,8 +269,7 @@ impl Renderer {
     /// Draws `list`, rasterizing its surfaces side by side: each on one thread, as jobs
     /// that the target's threads take in turn, the largest first; the last ones (as many
     /// as there are threads) share their strips with a thread that has no surface left
-    /// ([`SurfaceImage::draw`]). One thread also
-    /// paints: first the background and the shapes that can go before the surfaces
+    /// ([`SurfaceImage::draw`]). One thread also paints: first the background and the shapes that can go before the surfaces
     /// ([`paintable_ahead`]: in a sheet, its title, headers and captions), then, after each
     /// surface it draws, the rest of the list in order as far as the finished surfaces
     /// allow ([`InOrder`]), compositing each surface ([`SurfaceImage::composite`]). What is

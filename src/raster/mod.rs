@@ -23,14 +23,14 @@ mod strip;
 mod visibility;
 
 use std::ops::Range;
-use std::sync::{Arc, Mutex, PoisonError};
+use std::sync::{Arc, Mutex};
 
 use glam::Vec2;
 
 use crate::display::{ShadingMode, Surface, SurfaceTriangle, SurfaceVertex};
 use crate::lanes::{Isa, Kernel, LANES, Lanes};
 use crate::lighting::LaneShader;
-use crate::workers::{OneThread, Workers, job_count, map};
+use crate::workers::{OneThread, Workers, job_count, lock, map};
 use setup::{pixel_of, snap, snap_lanes};
 use strip::{Cut, Frame, Worker, bin};
 pub use visibility::{DepthBuffer, Shown, Visibility, depth_buffer};
@@ -344,7 +344,7 @@ fn snap_vertices(
     let chunk = count.div_ceil(job_count(workers, count, PER_JOB)).max(1);
     let parts: Vec<Mutex<&mut [[i64; 2]]>> = snapped.chunks_mut(chunk).map(Mutex::new).collect();
     workers.run(parts.len(), &|k| {
-        let mut part = parts[k].lock().unwrap_or_else(PoisonError::into_inner);
+        let mut part = lock(&parts[k]);
         crate::lanes::run(SnapVertices {
             vertices: &surface.vertices[k * chunk..][..part.len()],
             scale,
@@ -452,7 +452,7 @@ impl<T> RasterJob<'_, T> {
             finish,
         } = self;
         // A job that panicked while holding the lock took only its strip.
-        let next = || queue.lock().unwrap_or_else(PoisonError::into_inner).pop();
+        let next = || lock(&queue).pop();
         while let Some((strip, target)) = next() {
             let rows = relative_rows(frame.cut, strip);
             let pixels = worker.strip(&frame, strip);

@@ -24,7 +24,7 @@
 //! regions and threads give identical bytes. The hot loops run with AVX2 where the CPU has
 //! it, portable lanes elsewhere ([`crate::lanes`]), with identical results.
 
-use std::sync::{Mutex, PoisonError};
+use std::sync::Mutex;
 
 use glam::{Vec2, Vec3};
 
@@ -34,7 +34,7 @@ use super::{PixelRect, Simd};
 use crate::display::{Surface, SurfaceTriangle};
 use crate::lanes::{F32s, I32s, Isa, Kernel, LANES, Lanes, Mask, Portable, Vec3s};
 use crate::lighting::{LaneShader, SurfacePoints, to_rgba8, unit_to_rgba8};
-use crate::workers::{Workers, job_count};
+use crate::workers::{Workers, job_count, lock};
 
 /// About how many bytes a strip's buffers take: its visibility buffer (depth and id) and
 /// its pixels, 12 bytes a pixel. Small enough for the L2 cache (1 MiB a core on recent
@@ -310,7 +310,7 @@ pub(super) fn bin(
     let jobs: Vec<Mutex<&mut Vec<Vec<u32>>>> =
         bins.iter_mut().take(parts).map(Mutex::new).collect();
     workers.run(parts, &|k| {
-        let mut guard = jobs[k].lock().unwrap_or_else(PoisonError::into_inner);
+        let mut guard = lock(&jobs[k]);
         let bins: &mut Vec<Vec<u32>> = &mut guard;
         bins.resize_with(strips.max(bins.len()), Vec::new);
         for bin in bins.iter_mut() {

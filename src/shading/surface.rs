@@ -17,7 +17,7 @@ use crate::geometry::{Mesh, normal_matrix};
 use crate::lanes::{Isa, Kernel, LANES, Lanes, Vec3s, finite_positive};
 use crate::lighting::{LaneShader, Light, Rgb, SurfacePoint, SurfacePoints};
 use crate::triangulate::triangulate_polygon;
-use crate::workers::{OneThread, Workers, job_count};
+use crate::workers::{OneThread, Workers, job_count, lock};
 
 /// Builds the depth-tested surface of all objects.
 pub fn build_surface(figure: &Figure, viewport: &Viewport) -> Surface {
@@ -105,13 +105,10 @@ fn add_object(surface: &mut Surface, object: &Object, viewport: &Viewport, worke
     let chunk = count.div_ceil(vertex_jobs);
     let projected: Vec<Mutex<ProjectedPart>> = (0..vertex_jobs).map(|_| Mutex::default()).collect();
     if let Some(first) = projected.first() {
-        first
-            .lock()
-            .unwrap_or_else(PoisonError::into_inner)
-            .vertices = std::mem::take(&mut surface.vertices);
+        lock(first).vertices = std::mem::take(&mut surface.vertices);
     }
     workers.run(vertex_jobs, &|k| {
-        let mut guard = projected[k].lock().unwrap_or_else(PoisonError::into_inner);
+        let mut guard = lock(&projected[k]);
         // Filled as locals: the lists' lengths in the shared vector of jobs would share a
         // cache line with the other jobs' and go back and forth between the cores at
         // every push.
@@ -169,10 +166,7 @@ fn add_object(surface: &mut Surface, object: &Object, viewport: &Viewport, worke
         .map(|_| Mutex::new(LoweredPart::default()))
         .collect();
     if let Some(first) = parts.first() {
-        first
-            .lock()
-            .unwrap_or_else(PoisonError::into_inner)
-            .triangles = std::mem::take(&mut surface.triangles);
+        lock(first).triangles = std::mem::take(&mut surface.triangles);
     }
     let lowering = ObjectLowering {
         surface,
@@ -186,7 +180,7 @@ fn add_object(surface: &mut Surface, object: &Object, viewport: &Viewport, worke
         viewport,
     };
     workers.run(parts.len(), &|k| {
-        let mut guard = parts[k].lock().unwrap_or_else(PoisonError::into_inner);
+        let mut guard = lock(&parts[k]);
         // Filled as a local, as the projected vertices above.
         let mut part = std::mem::take(&mut *guard);
         // Room for every triangle of the range (fewer are drawn unless clipping adds
@@ -381,7 +375,7 @@ fn light_drawn_vertices(
         (vertices[own].chunks_mut(chunk)).map(Mutex::new).collect();
     let shader = LaneShader::new(&settings.material, lights, settings.illumination);
     workers.run(chunks.len(), &|k| {
-        let mut guard = chunks[k].lock().unwrap_or_else(PoisonError::into_inner);
+        let mut guard = lock(&chunks[k]);
         let vertices: &mut [SurfaceVertex] = &mut guard;
         let drawn = &drawn[k * chunk..][..vertices.len()];
         // The drawn vertices lit in batches that stay in the L1 cache (a vertex's colour
